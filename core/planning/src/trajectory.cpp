@@ -1,0 +1,102 @@
+// Piecewise quintic evaluation (ascending-power coefficients, local time per piece).
+#include "flip/planning/trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace flip::planning {
+
+const char* toString(TrajectoryCheck check) {
+  switch (check) {
+    case TrajectoryCheck::kOk: return "ok";
+    case TrajectoryCheck::kNoPieces: return "no pieces";
+    case TrajectoryCheck::kSizeMismatch: return "coefficient count is not 6 x 3 per piece";
+    case TrajectoryCheck::kNonFinite: return "non-finite value";
+    case TrajectoryCheck::kBadDuration: return "piece duration out of range";
+  }
+  return "unknown";
+}
+
+Trajectory::Trajectory(double start_time, Eigen::VectorXd durations, Coefficients coeffs)
+    : start_time_(start_time), durations_(std::move(durations)), coeffs_(std::move(coeffs)) {
+  total_ = durations_.size() > 0 ? durations_.sum() : 0.0;
+}
+
+TrajectoryCheck Trajectory::check() const {
+  if (durations_.size() == 0) return TrajectoryCheck::kNoPieces;
+  if (durations_.size() > kMaxPieces || coeffs_.rows() != kCoeffsPerPiece * durations_.size()) {
+    return TrajectoryCheck::kSizeMismatch;
+  }
+  if (!std::isfinite(start_time_) || !durations_.allFinite() || !coeffs_.allFinite()) {
+    return TrajectoryCheck::kNonFinite;
+  }
+  for (int i = 0; i < durations_.size(); ++i) {
+    if (!(durations_[i] > kMinPieceDuration) || durations_[i] > kMaxPieceDuration) {
+      return TrajectoryCheck::kBadDuration;
+    }
+  }
+  return TrajectoryCheck::kOk;
+}
+
+PieceTime Trajectory::locate(double t_rel) const {
+  PieceTime pt;
+  const int m = pieceCount();
+  if (m == 0) return pt;
+  if (!(t_rel > 0.0)) return pt;  // also catches NaN
+  double t = t_rel;
+  for (int i = 0; i < m; ++i) {
+    if (t <= durations_[i] || i == m - 1) {
+      pt.piece = i;
+      pt.local = std::min(t, durations_[i]);
+      return pt;
+    }
+    t -= durations_[i];
+  }
+  return pt;
+}
+
+Eigen::Matrix<double, 1, 6> basisRow(double t, int order) {
+  Eigen::Matrix<double, 1, 6> row = Eigen::Matrix<double, 1, 6>::Zero();
+  for (int k = order; k < 6; ++k) {
+    double factor = 1.0;
+    for (int j = 0; j < order; ++j) factor *= static_cast<double>(k - j);
+    row[k] = factor * std::pow(t, k - order);
+  }
+  return row;
+}
+
+Eigen::Vector3d Trajectory::derivativeInPiece(int piece, double local, int order) const {
+  return (basisRow(local, order) * coeffs_.middleRows<kCoeffsPerPiece>(kCoeffsPerPiece * piece))
+      .transpose();
+}
+
+Eigen::Vector3d Trajectory::derivative(double t_rel, int order) const {
+  if (empty()) return Eigen::Vector3d::Zero();
+  const PieceTime pt = locate(t_rel);
+  return derivativeInPiece(pt.piece, pt.local, order);
+}
+
+Eigen::Matrix3d Trajectory::stateAt(double t_rel) const {
+  Eigen::Matrix3d s;
+  s.col(0) = derivative(t_rel, 0);
+  s.col(1) = derivative(t_rel, 1);
+  s.col(2) = derivative(t_rel, 2);
+  return s;
+}
+
+Trajectory::Extremes Trajectory::extremes(double dt) const {
+  Extremes e;
+  if (empty() || !(dt > 0.0)) return e;
+  for (int i = 0; i < pieceCount(); ++i) {
+    const int steps = std::max(1, static_cast<int>(std::ceil(durations_[i] / dt)));
+    for (int k = 0; k <= steps; ++k) {
+      const double s = durations_[i] * k / steps;
+      e.max_speed = std::max(e.max_speed, derivativeInPiece(i, s, 1).norm());
+      e.max_acc = std::max(e.max_acc, derivativeInPiece(i, s, 2).norm());
+      e.max_jerk = std::max(e.max_jerk, derivativeInPiece(i, s, 3).norm());
+    }
+  }
+  return e;
+}
+
+}  // namespace flip::planning
