@@ -1,0 +1,71 @@
+// Sim(3) registration with known correspondences: closed-form Umeyama (with scale, reflection-safe)
+// and RANSAC around it (FLIP paper Eq. 9, Table I). Direction: desired -> current, y ~ s R x + t,
+// so residuals and the inlier threshold are in world metres (see docs/algorithms.md pitfall).
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include <cstdint>
+#include <vector>
+
+namespace flip::planning {
+
+struct Sim3 {
+  double scale = 1.0;
+  Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d translation = Eigen::Vector3d::Zero();
+
+  Eigen::Vector3d apply(const Eigen::Vector3d& x) const { return scale * (rotation * x) + translation; }
+  Eigen::Matrix3Xd apply(const Eigen::Matrix3Xd& x) const {
+    return (scale * rotation * x).colwise() + translation;
+  }
+};
+
+enum class Sim3Status {
+  kOk,
+  kTooFewPoints,     // fewer than 3 correspondences
+  kSizeMismatch,     // src and dst have different column counts
+  kNonFinite,        // NaN or infinity in the input
+  kDegenerate,       // points (nearly) coincident or collinear in src or dst: rotation undetermined
+  kNoConsensus,      // RANSAC found no hypothesis with at least min_inliers inliers
+};
+const char* toString(Sim3Status status);
+
+struct UmeyamaResult {
+  Sim3Status status = Sim3Status::kTooFewPoints;
+  Sim3 transform;
+};
+
+// Least-squares Sim(3) mapping src columns onto dst columns: min sum ||dst_j - (s R src_j + t)||^2.
+// Reflection-safe (det(U) det(V) correction). With with_scale = false, s = 1.
+UmeyamaResult umeyama(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, bool with_scale = true);
+
+struct Sim3RansacParams {
+  double inlier_threshold_m = 0.15;  // tau_ran (Table I): residual below this is an inlier, metres
+  double confidence = 0.99;          // p_ran (Table I): probability of drawing one all-inlier sample
+  int max_iterations = 1000;         // k_ran (Table I): hard cap on hypotheses
+  int min_inliers = 3;               // a consensus needs at least this many inliers
+  double min_scale = 0.2;            // hypotheses with s outside [min_scale, max_scale] are rejected
+  double max_scale = 5.0;
+  double min_sample_distance_m = 1e-3;  // degenerate-sample test: pairwise distance, both clouds
+  double min_sample_area_m2 = 1e-4;     // degenerate-sample test: triangle area, both clouds
+  std::uint64_t seed = 0;            // deterministic sampling: same inputs + seed -> same result
+};
+
+struct Sim3Estimate {
+  Sim3Status status = Sim3Status::kTooFewPoints;
+  Sim3 transform;            // final refit on the inliers
+  std::vector<int> inliers;  // column indices into src/dst
+  int iterations = 0;        // hypotheses drawn (including a tried warm start)
+  int degenerate_samples = 0;
+  double rms_inlier_residual_m = 0.0;
+};
+
+// RANSAC Sim(3): minimal 3-point samples, degenerate samples rejected in both clouds, MSAC-style
+// tie-break, adaptive iteration count k = log(1-p)/log(1-w^3), final Umeyama refit on inliers.
+// A warm start (e.g. the previous time stamp's model) is scored first when given.
+Sim3Estimate ransacSim3(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
+                        const Sim3RansacParams& params, const Sim3* warm_start = nullptr);
+
+}  // namespace flip::planning
