@@ -1,0 +1,68 @@
+// Other agents' predicted positions over one planning horizon, tabulated once per cycle so that the
+// swarm-avoidance term only evaluates the polynomials of agents that can matter at a sample.
+#pragma once
+
+#include "flip/planning/prediction.hpp"
+
+#include <Eigen/Core>
+
+#include <vector>
+
+namespace flip::planning {
+
+class SwarmPredictor {
+ public:
+  struct Params {
+    double table_dt_s = 0.1;  // spacing of the coarse position table used for culling, s
+  };
+
+  // Tabulates every usable neighbour over [t_begin, t_end] (absolute, s). Neighbours with a null,
+  // invalid or entirely stale trajectory are skipped.
+  void build(const std::vector<Neighbor>& neighbors, double t_begin, double t_end,
+             const PredictionRule& rule, const Params& params);
+  void build(const std::vector<Neighbor>& neighbors, double t_begin, double t_end,
+             const PredictionRule& rule) {
+    build(neighbors, t_begin, t_end, rule, Params{});
+  }
+
+  int usableCount() const { return static_cast<int>(agents_.size()); }
+
+  // Calls visit(slot, position, velocity) for every neighbour whose predicted position at t_abs
+  // can lie within `radius` of p (exact polynomial evaluation for those only).
+  template <typename Visitor>
+  void forEachNear(double t_abs, const Eigen::Vector3d& p, double radius, Visitor&& visit) const;
+
+ private:
+  struct Agent {
+    int slot = -1;
+    const Trajectory* trajectory = nullptr;
+    std::vector<Eigen::Vector3d> table;  // positions at t_begin_ + k * dt_ (nullopt -> NaN)
+    double max_speed = 0.0;              // bound on |dp/dt| inside the table window
+  };
+  std::vector<Agent> agents_;
+  PredictionRule rule_;
+  double t_begin_ = 0.0;
+  double dt_ = 0.1;
+};
+
+template <typename Visitor>
+void SwarmPredictor::forEachNear(double t_abs, const Eigen::Vector3d& p, double radius,
+                                 Visitor&& visit) const {
+  const double u = (t_abs - t_begin_) / dt_;
+  for (const Agent& a : agents_) {
+    const int n = static_cast<int>(a.table.size());
+    int k = static_cast<int>(u + 0.5);
+    k = k < 0 ? 0 : (k >= n ? n - 1 : k);
+    const Eigen::Vector3d& q = a.table[k];
+    if (!q.allFinite()) continue;  // silent at that time
+    // The true position is within max_speed * |t - t_k| of the table entry.
+    const double slack = a.max_speed * (std::abs(t_abs - (t_begin_ + k * dt_)));
+    const double reach = radius + slack;
+    if ((q - p).squaredNorm() > reach * reach) continue;
+    const auto pos = predictPosition(*a.trajectory, t_abs, rule_);
+    if (!pos) continue;
+    visit(a.slot, *pos, predictVelocity(*a.trajectory, t_abs, rule_));
+  }
+}
+
+}  // namespace flip::planning
