@@ -29,6 +29,7 @@ enum class Sim3Status {
   kNonFinite,        // NaN or infinity in the input
   kDegenerate,       // points (nearly) coincident or collinear in src or dst: rotation undetermined
   kNoConsensus,      // RANSAC found no hypothesis with at least min_inliers inliers
+  kInvalidParameters,  // a Sim3RansacParams field is out of range (see its comment)
 };
 const char* toString(Sim3Status status);
 
@@ -39,6 +40,8 @@ struct UmeyamaResult {
 
 // Least-squares Sim(3) mapping src columns onto dst columns: min sum ||dst_j - (s R src_j + t)||^2.
 // Reflection-safe (det(U) det(V) correction). With with_scale = false, s = 1.
+// kDegenerate (coincident or collinear src or dst) still carries a least-squares minimiser, which is
+// not unique then: coincident src gives s = 1, R = I, t = centroid(dst) - centroid(src).
 UmeyamaResult umeyama(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, bool with_scale = true);
 
 struct Sim3RansacParams {
