@@ -138,5 +138,188 @@ TEST(UmeyamaTest, RejectsBadSizesAndNonFiniteInput) {
   EXPECT_EQ(umeyama(x, bad).status, Sim3Status::kNonFinite);
 }
 
+// A registration problem with known truth: dst = truth(src) + noise, `outlier_ratio` of the
+// columns moved 1..10 m away from where the truth puts them (gross outliers).
+struct Problem {
+  Sim3 truth;
+  Eigen::Matrix3Xd src;
+  Eigen::Matrix3Xd dst;
+  std::set<int> true_inliers;
+};
+
+Problem makeProblem(std::uint64_t seed, int n, double outlier_ratio, double noise_m = 0.01) {
+  std::mt19937_64 rng(seed);
+  Problem p;
+  p.truth = randomSim3(rng);
+  p.src = randomCloud(rng, n);
+  p.dst = p.truth.apply(p.src);
+  std::normal_distribution<double> noise(0.0, noise_m);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::uniform_real_distribution<double> far(1.0, 10.0);
+  std::vector<int> order(n);
+  for (int j = 0; j < n; ++j) order[j] = j;
+  std::shuffle(order.begin(), order.end(), rng);
+  const int outliers = static_cast<int>(std::lround(outlier_ratio * n));
+  for (int k = 0; k < n; ++k) {
+    const int j = order[k];
+    if (k < outliers) {
+      const Eigen::Vector3d dir = Eigen::Vector3d(u(rng), u(rng), u(rng)).normalized();
+      p.dst.col(j) += far(rng) * dir;
+    } else {
+      p.dst.col(j) += Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+      p.true_inliers.insert(j);
+    }
+  }
+  return p;
+}
+
+class RansacOutlierTest : public ::testing::TestWithParam<double> {};
+
+TEST_P(RansacOutlierTest, RecoversKnownSim3AndExactlyTheTrueInliers) {
+  const double ratio = GetParam();
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const Problem p = makeProblem(100 + seed, 100, ratio);
+    Sim3RansacParams params;
+    params.seed = seed;
+    const Sim3Estimate e = ransacSim3(p.src, p.dst, params);
+    ASSERT_EQ(e.status, Sim3Status::kOk) << "seed " << seed << ": " << toString(e.status);
+    EXPECT_NEAR(e.transform.scale, p.truth.scale, 5e-3);
+    EXPECT_LT(rotationErrorRad(e.transform.rotation, p.truth.rotation), 5e-3);
+    // Compare where the estimate puts the formation, in metres.
+    const double max_err = (e.transform.apply(p.src) - p.truth.apply(p.src)).colwise().norm().maxCoeff();
+    EXPECT_LT(max_err, 0.03) << "seed " << seed;
+    const std::set<int> found(e.inliers.begin(), e.inliers.end());
+    EXPECT_EQ(found, p.true_inliers) << "seed " << seed;
+    EXPECT_LT(e.iterations, params.max_iterations);
+    EXPECT_GT(e.rms_inlier_residual_m, 0.0);
+    EXPECT_LT(e.rms_inlier_residual_m, 0.05);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(OutlierRatios, RansacOutlierTest, ::testing::Values(0.0, 0.1, 0.3, 0.5));
+
+TEST(RansacTest, StopsAfterOneHypothesisOnCleanData) {
+  const Problem p = makeProblem(3, 50, 0.0, 0.0);
+  const Sim3Estimate e = ransacSim3(p.src, p.dst, Sim3RansacParams{});
+  ASSERT_EQ(e.status, Sim3Status::kOk);
+  EXPECT_EQ(e.iterations, 1);
+  EXPECT_EQ(static_cast<int>(e.inliers.size()), 50);
+}
+
+TEST(RansacTest, ScoresTheWarmStartFirst) {
+  const Problem p = makeProblem(5, 200, 0.0, 0.0);
+  Sim3RansacParams params;
+  params.min_sample_area_m2 = 1e9;  // every drawn sample is rejected: only the warm start can win
+  const Sim3Estimate cold = ransacSim3(p.src, p.dst, params);
+  EXPECT_EQ(cold.status, Sim3Status::kDegenerate);
+  EXPECT_EQ(cold.degenerate_samples, params.max_iterations);
+  const Sim3Estimate warm = ransacSim3(p.src, p.dst, params, &p.truth);
+  ASSERT_EQ(warm.status, Sim3Status::kOk);
+  EXPECT_EQ(warm.iterations, 1);
+  EXPECT_EQ(warm.degenerate_samples, 0);
+  EXPECT_LT(rotationErrorRad(warm.transform.rotation, p.truth.rotation), 1e-9);
+}
+
+TEST(RansacTest, RejectsSamplesThatAreCollinearAndStillFindsTheTransform) {
+  // 90 % of the points on one line (collinear in both clouds), 10 % spread out: about 3 in 4
+  // samples are degenerate and must be skipped.
+  int degenerate = 0;
+  for (std::uint64_t seed = 0; seed < 5; ++seed) {
+    std::mt19937_64 rng(29 + seed);
+    const int n = 60;
+    Eigen::Matrix3Xd src = randomCloud(rng, n);
+    std::uniform_real_distribution<double> along(-5.0, 5.0);
+    for (int j = 0; j < 54; ++j) src.col(j) = Eigen::Vector3d(1.0, 0.5, -0.2) * along(rng);
+    const Sim3 truth = randomSim3(rng);
+    Sim3RansacParams params;
+    params.seed = seed;
+    const Sim3Estimate e = ransacSim3(src, truth.apply(src), params);
+    ASSERT_EQ(e.status, Sim3Status::kOk);
+    EXPECT_LT(rotationErrorRad(e.transform.rotation, truth.rotation), 1e-9);
+    EXPECT_EQ(static_cast<int>(e.inliers.size()), n);
+    degenerate += e.degenerate_samples;
+  }
+  EXPECT_GT(degenerate, 0);
+}
+
+TEST(RansacTest, ReportsDegenerateWhenEitherCloudIsCollinear) {
+  std::mt19937_64 rng(31);
+  const Eigen::Matrix3Xd spread = randomCloud(rng, 20);
+  Eigen::Matrix3Xd line(3, 20);
+  for (int j = 0; j < 20; ++j) line.col(j) = Eigen::Vector3d(0.3, -1.0, 2.0) * (j - 10.0);
+  Sim3RansacParams params;
+  params.max_iterations = 200;
+  for (const auto& [src, dst] : {std::pair{spread, line}, std::pair{line, spread}}) {
+    const Sim3Estimate e = ransacSim3(src, dst, params);
+    EXPECT_EQ(e.status, Sim3Status::kDegenerate);
+    EXPECT_EQ(e.degenerate_samples, params.max_iterations);
+  }
+  const Eigen::Matrix3Xd point = Eigen::Matrix3Xd::Constant(3, 20, 2.0);
+  EXPECT_EQ(ransacSim3(spread, point, params).status, Sim3Status::kDegenerate);
+}
+
+TEST(RansacTest, IsDeterministicForOneSeed) {
+  const Problem p = makeProblem(37, 150, 0.4);
+  Sim3RansacParams params;
+  params.seed = 99;
+  const Sim3Estimate a = ransacSim3(p.src, p.dst, params);
+  Sim3Ransac reused(params);
+  reused.estimate(p.dst, p.src);  // an unrelated call in between must not change the next result
+  const Sim3Estimate b = reused.estimate(p.src, p.dst);
+  ASSERT_EQ(a.status, Sim3Status::kOk);
+  EXPECT_EQ(a.iterations, b.iterations);
+  EXPECT_EQ(a.degenerate_samples, b.degenerate_samples);
+  EXPECT_EQ(a.inliers, b.inliers);
+  EXPECT_EQ(a.transform.rotation, b.transform.rotation);
+  EXPECT_EQ(a.transform.translation, b.transform.translation);
+  EXPECT_EQ(a.transform.scale, b.transform.scale);
+}
+
+TEST(RansacTest, RejectsHypothesesOutsideTheScaleBounds) {
+  Problem p = makeProblem(41, 40, 0.0, 0.0);
+  p.dst *= 10.0;  // true scale is now 10 x [0.5, 2], outside the default [0.2, 5]
+  p.truth.scale *= 10.0;
+  EXPECT_EQ(ransacSim3(p.src, p.dst, Sim3RansacParams{}).status, Sim3Status::kNoConsensus);
+  Sim3RansacParams wide;
+  wide.max_scale = 50.0;
+  const Sim3Estimate e = ransacSim3(p.src, p.dst, wide);
+  ASSERT_EQ(e.status, Sim3Status::kOk);
+  EXPECT_NEAR(e.transform.scale, p.truth.scale, 1e-9);
+}
+
+TEST(RansacTest, ReportsNoConsensusWhenNothingAgrees) {
+  std::mt19937_64 rng(43);
+  const Eigen::Matrix3Xd src = randomCloud(rng, 30);
+  const Eigen::Matrix3Xd dst = randomCloud(rng, 30);
+  Sim3RansacParams params;
+  params.min_inliers = 10;
+  const Sim3Estimate e = ransacSim3(src, dst, params);
+  EXPECT_EQ(e.status, Sim3Status::kNoConsensus);
+  EXPECT_EQ(e.iterations, params.max_iterations);
+}
+
+TEST(RansacTest, RejectsTooFewPointsBadSizesNonFiniteInputAndBadParameters) {
+  const Problem p = makeProblem(47, 10, 0.0);
+  const Eigen::Matrix3Xd two = p.src.leftCols(2);
+  const Eigen::Matrix3Xd nine = p.dst.leftCols(9);
+  EXPECT_EQ(ransacSim3(two, two, {}).status, Sim3Status::kTooFewPoints);
+  EXPECT_EQ(ransacSim3(p.src, nine, {}).status, Sim3Status::kSizeMismatch);
+  Eigen::Matrix3Xd bad = p.dst;
+  bad(2, 4) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(ransacSim3(p.src, bad, {}).status, Sim3Status::kNonFinite);
+  const auto statusWith = [&](auto edit) {
+    Sim3RansacParams params;
+    edit(params);
+    return ransacSim3(p.src, p.dst, params).status;
+  };
+  EXPECT_EQ(statusWith([](auto& q) { q.inlier_threshold_m = 0.0; }), Sim3Status::kInvalidParameters);
+  EXPECT_EQ(statusWith([](auto& q) { q.confidence = 1.0; }), Sim3Status::kInvalidParameters);
+  EXPECT_EQ(statusWith([](auto& q) { q.max_iterations = 0; }), Sim3Status::kInvalidParameters);
+  EXPECT_EQ(statusWith([](auto& q) { q.min_inliers = 2; }), Sim3Status::kInvalidParameters);
+  EXPECT_EQ(statusWith([](auto& q) { q.max_scale = q.min_scale; }), Sim3Status::kInvalidParameters);
+  EXPECT_EQ(statusWith([](auto& q) { q.refine_iterations = -1; }), Sim3Status::kInvalidParameters);
+  EXPECT_EQ(statusWith([](auto&) {}), Sim3Status::kOk);
+}
+
 }  // namespace
 }  // namespace flip::planning

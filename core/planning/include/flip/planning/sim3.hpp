@@ -53,6 +53,7 @@ struct Sim3RansacParams {
   double max_scale = 5.0;
   double min_sample_distance_m = 1e-3;  // degenerate-sample test: pairwise distance, both clouds
   double min_sample_area_m2 = 1e-4;     // degenerate-sample test: triangle area, both clouds
+  int refine_iterations = 2;  // re-classify + refit passes after the final refit; 0 = one refit only
   std::uint64_t seed = 0;            // deterministic sampling: same inputs + seed -> same result
 };
 
@@ -68,7 +69,32 @@ struct Sim3Estimate {
 // RANSAC Sim(3): minimal 3-point samples, degenerate samples rejected in both clouds, MSAC-style
 // tie-break, adaptive iteration count k = log(1-p)/log(1-w^3), final Umeyama refit on inliers.
 // A warm start (e.g. the previous time stamp's model) is scored first when given.
+// True when every field is in range (ransacSim3 returns kInvalidParameters otherwise).
+bool isValid(const Sim3RansacParams& params);
+
+// kInvalidParameters: threshold <= 0, confidence outside (0, 1), max_iterations < 1,
+// min_inliers < 3, scale bounds not 0 < min_scale < max_scale, negative sample tolerances.
 Sim3Estimate ransacSim3(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
                         const Sim3RansacParams& params, const Sim3* warm_start = nullptr);
+
+// The same estimator with its buffers kept between calls, for repeated registrations (OFPS runs
+// one per time stamp): after the first calls of a given size, estimate() does not allocate. The
+// RNG is re-seeded from params.seed on every call, so each call is deterministic on its own.
+class Sim3Ransac {
+ public:
+  explicit Sim3Ransac(const Sim3RansacParams& params = {}) : params_(params) {}
+  const Sim3RansacParams& params() const { return params_; }
+  void setParams(const Sim3RansacParams& params) { params_ = params; }
+  void setSeed(std::uint64_t seed) { params_.seed = seed; }
+
+  // Result valid until the next call.
+  const Sim3Estimate& estimate(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
+                               const Sim3* warm_start = nullptr);
+
+ private:
+  Sim3RansacParams params_;
+  Sim3Estimate result_;
+  std::vector<int> scratch_;  // inlier indices of the current candidate
+};
 
 }  // namespace flip::planning
