@@ -210,8 +210,9 @@ TEST(FormationsTest, RejectsBadExplicitPointsWithTheirIndex) {
 }
 
 TEST(FormationsTest, RejectsBadSpacing) {
-  for (const double spacing : {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(),
-                               std::numeric_limits<double>::infinity(), 2.0 * kMaxFormationSpacing}) {
+  for (const double spacing :
+       {0.0, -1.0, std::numeric_limits<double>::quiet_NaN(),
+        std::numeric_limits<double>::infinity(), 2.0 * kMaxFormationSpacing}) {
     FormationSpec spec;
     spec.spacing_m = spacing;
     const std::string message = errorOf(spec);
@@ -231,7 +232,8 @@ TEST(FormationsTest, RejectsCountsTheShapeCannotTake) {
     spec.shape = shape;
     spec.agents = n;
     const std::string message = errorOf(spec);
-    EXPECT_NE(message.find(std::string("formation(") + toString(shape) + "): agents"), std::string::npos)
+    EXPECT_NE(message.find(std::string("formation(") + toString(shape) + "): agents"),
+              std::string::npos)
         << message;
     EXPECT_NE(message.find(std::to_string(n)), std::string::npos) << message;
   }
@@ -239,8 +241,9 @@ TEST(FormationsTest, RejectsCountsTheShapeCannotTake) {
 
 TEST(FormationsTest, ShapeNamesRoundTripAndUnknownNamesAreListed) {
   for (const FormationShape shape :
-       {FormationShape::kCube, FormationShape::kHeart, FormationShape::kCone, FormationShape::kRandom,
-        FormationShape::kRectangle, FormationShape::kRocket, FormationShape::kExplicit}) {
+       {FormationShape::kCube, FormationShape::kHeart, FormationShape::kCone,
+        FormationShape::kRandom, FormationShape::kRectangle, FormationShape::kRocket,
+        FormationShape::kExplicit}) {
     const Result<FormationShape> parsed = shapeFromName(toString(shape));
     ASSERT_TRUE(parsed.ok());
     EXPECT_EQ(parsed.value(), shape);

@@ -144,13 +144,16 @@ TEST(FormationErrorTest, SubsetIgnoresAbnormalAgents) {
 TEST(FormationErrorTest, ReportsBadSelectionsAndSizes) {
   const Eigen::Matrix3Xd desired = shape(FormationShape::kCube);
   const Eigen::Matrix3Xd actual = desired;
-  EXPECT_EQ(formationErrorSubset(actual, desired, {0, 1, 20}).status, FormationErrorStatus::kBadSelection);
-  EXPECT_EQ(formationErrorSubset(actual, desired, {0, -1, 2}).status, FormationErrorStatus::kBadSelection);
+  EXPECT_EQ(formationErrorSubset(actual, desired, {0, 1, 20}).status,
+            FormationErrorStatus::kBadSelection);
+  EXPECT_EQ(formationErrorSubset(actual, desired, {0, -1, 2}).status,
+            FormationErrorStatus::kBadSelection);
   EXPECT_EQ(formationErrorSubset(actual, desired, {0, 1, 1, 2}).status,
             FormationErrorStatus::kBadSelection);
   EXPECT_EQ(formationErrorMasked(actual, desired, std::vector<bool>(19, true)).status,
             FormationErrorStatus::kSizeMismatch);
-  EXPECT_EQ(formationError(actual.leftCols(19), desired).status, FormationErrorStatus::kSizeMismatch);
+  EXPECT_EQ(formationError(actual.leftCols(19), desired).status,
+            FormationErrorStatus::kSizeMismatch);
   const FormationError two = formationErrorSubset(actual, desired, {4, 9});
   EXPECT_EQ(two.status, FormationErrorStatus::kTooFewAgents);
   EXPECT_TRUE(std::isnan(two.value));
@@ -229,7 +232,8 @@ TEST(LaplacianDistanceTest, SingleAgentGradientMatchesFiniteDifferencesAndTheFul
   const Eigen::Matrix3Xd desired = shape(FormationShape::kRandom, n);
   LaplacianDistance distance;
   ASSERT_EQ(distance.setDesired(desired), LaplacianStatus::kOk);
-  const Eigen::Matrix3Xd positions = desired + flatten3(flip_test::randomVector(rng, 3 * n, -1.0, 1.0));
+  const Eigen::Matrix3Xd positions =
+      desired + flatten3(flip_test::randomVector(rng, 3 * n, -1.0, 1.0));
   Eigen::Matrix3Xd full;
   ASSERT_EQ(distance.evaluate(positions, &full).status, LaplacianStatus::kOk);
   for (const int k : {0, 5, n - 1}) {
@@ -272,13 +276,15 @@ TEST(LaplacianDistanceTest, ReportsBadInput) {
   LaplacianDistance distance;
   EXPECT_EQ(distance.evaluate(desired).status, LaplacianStatus::kNoDesired);
   EXPECT_EQ(distance.setDesired(desired.leftCols(1)), LaplacianStatus::kTooFewAgents);
-  EXPECT_EQ(distance.setDesired(Eigen::Vector3d::Ones().replicate(1, 5)), LaplacianStatus::kDegenerate);
+  EXPECT_EQ(distance.setDesired(Eigen::Vector3d::Ones().replicate(1, 5)),
+            LaplacianStatus::kDegenerate);
   ASSERT_EQ(distance.setDesired(desired), LaplacianStatus::kOk);
   EXPECT_EQ(distance.evaluate(desired.leftCols(7)).status, LaplacianStatus::kSizeMismatch);
   Eigen::Matrix3Xd bad = desired;
   bad(2, 4) = kNaN;
   EXPECT_EQ(distance.evaluate(bad).status, LaplacianStatus::kNonFinite);
-  EXPECT_EQ(distance.evaluate(Eigen::Vector3d::Zero().replicate(1, 8)).status, LaplacianStatus::kDegenerate);
+  EXPECT_EQ(distance.evaluate(Eigen::Vector3d::Zero().replicate(1, 8)).status,
+            LaplacianStatus::kDegenerate);
   Eigen::Vector3d g;
   EXPECT_EQ(distance.evaluateAgent(desired, 8, &g).status, LaplacianStatus::kBadAgent);
   EXPECT_EQ(distance.evaluateAgent(desired, -1, &g).status, LaplacianStatus::kBadAgent);

@@ -144,7 +144,8 @@ Result<Eigen::Matrix3Xd> randomBox(int n, double d, std::uint64_t seed) {
   Eigen::Matrix3Xd p(3, n);
   int accepted = 0;
   for (long attempt = 0; attempt < max_attempts && accepted < n; ++attempt) {
-    const Eigen::Vector3d c(side * (uniform() - 0.5), side * (uniform() - 0.5), side * (uniform() - 0.5));
+    const Eigen::Vector3d c(side * (uniform() - 0.5), side * (uniform() - 0.5),
+                            side * (uniform() - 0.5));
     bool free = true;
     for (int j = 0; j < accepted && free; ++j) free = (p.col(j) - c).squaredNorm() >= d * d;
     if (free) p.col(accepted++) = c;
@@ -257,8 +258,9 @@ const char* toString(FormationShape shape) {
 
 Result<FormationShape> shapeFromName(const std::string& name) {
   for (const FormationShape shape :
-       {FormationShape::kCube, FormationShape::kHeart, FormationShape::kCone, FormationShape::kRandom,
-        FormationShape::kRectangle, FormationShape::kRocket, FormationShape::kExplicit}) {
+       {FormationShape::kCube, FormationShape::kHeart, FormationShape::kCone,
+        FormationShape::kRandom, FormationShape::kRectangle, FormationShape::kRocket,
+        FormationShape::kExplicit}) {
     if (name == toString(shape)) return shape;
   }
   return Error{"formation shape: unknown name '" + name +
@@ -275,8 +277,9 @@ Result<Eigen::Matrix3Xd> makeFormation(const FormationSpec& spec) {
                                      "] m, got " + std::to_string(d));
   }
   if (n < minimumAgents(spec.shape)) {
-    return specError(spec.shape, "agents: need at least " + std::to_string(minimumAgents(spec.shape)) +
-                                     ", got " + std::to_string(n));
+    return specError(spec.shape, "agents: need at least " +
+                                     std::to_string(minimumAgents(spec.shape)) + ", got " +
+                                     std::to_string(n));
   }
   if (n > kMaxFormationAgents) {
     return specError(spec.shape, "agents: at most " + std::to_string(kMaxFormationAgents) +
@@ -292,7 +295,9 @@ Result<Eigen::Matrix3Xd> makeFormation(const FormationSpec& spec) {
       return centred(std::move(p).value());
     }
     case FormationShape::kRectangle:
-      if (n % 2 != 0) return specError(spec.shape, "agents: must be even, got " + std::to_string(n));
+      if (n % 2 != 0) {
+        return specError(spec.shape, "agents: must be even, got " + std::to_string(n));
+      }
       return centred(rectangle(n, d));
     case FormationShape::kRocket:
       if (n != 120) return specError(spec.shape, "agents: must be 120, got " + std::to_string(n));

@@ -51,8 +51,8 @@ FormationError alignedError(const Eigen::Matrix3Xd& actual, const Eigen::Matrix3
 }
 
 // L = I - D^-1/2 A D^-1/2 from the points; also returns A and D^-1/2. False if a degree is ~0.
-bool fillLaplacian(const Eigen::Matrix3Xd& p, Eigen::MatrixXd& weights, Eigen::VectorXd& inv_sqrt_degree,
-                   Eigen::MatrixXd& laplacian) {
+bool fillLaplacian(const Eigen::Matrix3Xd& p, Eigen::MatrixXd& weights,
+                   Eigen::VectorXd& inv_sqrt_degree, Eigen::MatrixXd& laplacian) {
   const Eigen::Index n = p.cols();
   weights.resize(n, n);
   inv_sqrt_degree.resize(n);
@@ -72,7 +72,8 @@ bool fillLaplacian(const Eigen::Matrix3Xd& p, Eigen::MatrixXd& weights, Eigen::V
   }
   for (Eigen::Index j = 0; j < n; ++j) {
     for (Eigen::Index i = 0; i < n; ++i) {
-      laplacian(i, j) = (i == j ? 1.0 : 0.0) - weights(i, j) * inv_sqrt_degree[i] * inv_sqrt_degree[j];
+      laplacian(i, j) =
+          (i == j ? 1.0 : 0.0) - weights(i, j) * inv_sqrt_degree[i] * inv_sqrt_degree[j];
     }
   }
   return true;
@@ -124,7 +125,8 @@ FormationError formationErrorSubset(const Eigen::Matrix3Xd& actual, const Eigen:
 
 FormationError formationErrorMasked(const Eigen::Matrix3Xd& actual, const Eigen::Matrix3Xd& desired,
                                     const std::vector<bool>& include) {
-  if (actual.cols() != desired.cols() || static_cast<Eigen::Index>(include.size()) != actual.cols()) {
+  if (actual.cols() != desired.cols() ||
+      static_cast<Eigen::Index>(include.size()) != actual.cols()) {
     return failed(FormationErrorStatus::kSizeMismatch, 0);
   }
   std::vector<int> agents;
@@ -172,7 +174,9 @@ LaplacianStatus LaplacianDistance::setDesired(const Eigen::Matrix3Xd& desired) {
   const LaplacianStatus status = checkPoints(desired);
   if (status != LaplacianStatus::kOk) return status;
   Eigen::MatrixXd laplacian;
-  if (!fillLaplacian(desired, weights_, inv_sqrt_degree_, laplacian)) return LaplacianStatus::kDegenerate;
+  if (!fillLaplacian(desired, weights_, inv_sqrt_degree_, laplacian)) {
+    return LaplacianStatus::kDegenerate;
+  }
   desired_laplacian_ = std::move(laplacian);
   delta_.resize(desired.cols(), desired.cols());
   r_.resize(desired.cols());
@@ -184,7 +188,9 @@ LaplacianStatus LaplacianDistance::prepare(const Eigen::Matrix3Xd& positions) {
   if (positions.cols() != agents()) return LaplacianStatus::kSizeMismatch;
   const LaplacianStatus status = checkPoints(positions);
   if (status != LaplacianStatus::kOk) return status;
-  if (!fillLaplacian(positions, weights_, inv_sqrt_degree_, delta_)) return LaplacianStatus::kDegenerate;
+  if (!fillLaplacian(positions, weights_, inv_sqrt_degree_, delta_)) {
+    return LaplacianStatus::kDegenerate;
+  }
   delta_ -= desired_laplacian_;
   return LaplacianStatus::kOk;
 }
@@ -205,7 +211,8 @@ double LaplacianDistance::edgeGrad(int i, int k) const {
   return r_[i] + r_[k] - 4.0 * delta_(i, k) * inv_sqrt_degree_[i] * inv_sqrt_degree_[k];
 }
 
-LaplacianResult LaplacianDistance::evaluate(const Eigen::Matrix3Xd& positions, Eigen::Matrix3Xd* grad) {
+LaplacianResult LaplacianDistance::evaluate(const Eigen::Matrix3Xd& positions,
+                                            Eigen::Matrix3Xd* grad) {
   LaplacianResult result;
   result.status = prepare(positions);
   if (result.status != LaplacianStatus::kOk) return result;
@@ -244,8 +251,8 @@ LaplacianResult LaplacianDistance::evaluateAgent(const Eigen::Matrix3Xd& positio
   return result;
 }
 
-LaplacianResult laplacianDistance(const Eigen::Matrix3Xd& positions, const Eigen::Matrix3Xd& desired,
-                                  Eigen::Matrix3Xd* grad) {
+LaplacianResult laplacianDistance(const Eigen::Matrix3Xd& positions,
+                                  const Eigen::Matrix3Xd& desired, Eigen::Matrix3Xd* grad) {
   LaplacianDistance distance;
   LaplacianResult result;
   result.status = distance.setDesired(desired);

@@ -1,5 +1,6 @@
 // Formation metrics: the Sim(3)-aligned formation error e_dist (FLIP paper Eq. 1) and the
-// normalized-Laplacian formation distance of Quan et al. with its gradient. Definitions: docs/metrics.md.
+// normalized-Laplacian formation distance of Quan et al. with its gradient. Definitions:
+// docs/metrics.md.
 #pragma once
 
 #include "flip/planning/sim3.hpp"
@@ -89,7 +90,8 @@ class LaplacianDistance {
   // f at positions (3 x N) and, when grad is given, df/dp for every agent (resized to 3 x N).
   LaplacianResult evaluate(const Eigen::Matrix3Xd& positions, Eigen::Matrix3Xd* grad = nullptr);
   // f and df/dp_agent only, what one agent's planner needs. O(N^2).
-  LaplacianResult evaluateAgent(const Eigen::Matrix3Xd& positions, int agent, Eigen::Vector3d* grad);
+  LaplacianResult evaluateAgent(const Eigen::Matrix3Xd& positions, int agent,
+                                Eigen::Vector3d* grad);
 
  private:
   LaplacianStatus prepare(const Eigen::Matrix3Xd& positions);
@@ -107,7 +109,8 @@ class LaplacianDistance {
 LaplacianStatus normalizedLaplacian(const Eigen::Matrix3Xd& points, Eigen::MatrixXd& laplacian);
 
 // One-shot f(positions, desired) with the optional all-agent gradient.
-LaplacianResult laplacianDistance(const Eigen::Matrix3Xd& positions, const Eigen::Matrix3Xd& desired,
+LaplacianResult laplacianDistance(const Eigen::Matrix3Xd& positions,
+                                  const Eigen::Matrix3Xd& desired,
                                   Eigen::Matrix3Xd* grad = nullptr);
 
 }  // namespace flip::planning
