@@ -38,6 +38,12 @@ enum class LbfgsStatus {
 };
 const char* toString(LbfgsStatus status);
 // Statuses after which x holds a point no worse than the start and the result may be used.
+// lbfgsMinimize only ever moves x to a point that passed the Armijo test, and restores the last
+// such point when a line search ends without one, so f(x) <= f(start) for every status that gets
+// past the start point. Hence the line-search outcomes (kLineSearchFailed, kMinStepReached,
+// kMaxStepReached, kRoundingLimit) are usable, like kConverged, kStalled, kCanceled and
+// kMaxIterations. Not usable: kInvalidParameters, kNonFiniteStart, kNotDescent (rounding or a
+// broken gradient made g'd >= 0).
 bool isUsable(LbfgsStatus status);
 
 struct LbfgsResult {
@@ -52,7 +58,9 @@ using LbfgsCost = std::function<double(const Eigen::VectorXd& x, Eigen::VectorXd
 // Called after each iteration; return false to cancel.
 using LbfgsProgress = std::function<bool(const Eigen::VectorXd& x, double f, int iteration)>;
 
-// Minimizes f starting from x; x is overwritten with the final point.
+// Minimizes f starting from x; x is overwritten with the final point (the best accepted one). The
+// last call of f may have been at a rejected trial point: re-evaluate at x if f keeps state.
+// A NaN or infinite cost or gradient at a trial point counts as a step that went too far.
 LbfgsResult lbfgsMinimize(Eigen::VectorXd& x, const LbfgsCost& f, const LbfgsParams& params,
                           const LbfgsProgress& progress = {});
 

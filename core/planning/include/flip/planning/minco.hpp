@@ -19,7 +19,8 @@ class MincoS3 {
   void reset(const Eigen::Matrix3d& head, const Eigen::Matrix3d& tail, int pieces);
 
   // q: 3 x (pieces-1) inner waypoints; T: pieces durations, each > 0. Fills the banded system
-  // M(T) C = b(q), factorizes it (banded LU without pivoting) and solves for C.
+  // M(T) C = b(q), factorizes it (banded LU without pivoting) and solves for C. Sizes that do not
+  // match reset() are a programmer error: a debug assert, and ignored (C unchanged) in release.
   void generate(const Eigen::Matrix3Xd& q, const Eigen::VectorXd& T);
 
   int pieces() const { return pieces_; }
@@ -66,14 +67,14 @@ class MincoS3 {
   Eigen::Matrix3d tail_ = Eigen::Matrix3d::Zero();
   Eigen::VectorXd T_;
   BandedSystem system_;
-  Eigen::MatrixXd rhs_;      // 6M x 3 work buffer
-  Coefficients coeffs_;      // 6M x 3
+  Coefficients coeffs_;      // 6M x 3; holds b(q) before the in-place solve
   Eigen::MatrixXd adjoint_;  // 6M x 3, Lambda of the last propagateGrad()
 };
 
 // Time diffeomorphism tau (unconstrained) <-> T > 0, C1 at tau = 0 with T(0) = 1:
 // T = tau > 0 ? tau^2/2 + tau + 1 : 1 / (tau^2/2 - tau + 1).
 double timeFromTau(double tau);
+// Inverse map; NaN when T <= 0 or T is NaN (no tau exists).
 double tauFromTime(double T);
 // dT/dtau.
 double timeGradTau(double tau);
