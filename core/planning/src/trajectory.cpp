@@ -66,8 +66,18 @@ Eigen::Matrix<double, 1, 6> basisRow(double t, int order) {
 }
 
 Eigen::Vector3d Trajectory::derivativeInPiece(int piece, double local, int order) const {
-  return (basisRow(local, order) * coeffs_.middleRows<kCoeffsPerPiece>(kCoeffsPerPiece * piece))
-      .transpose();
+  // Horner's scheme on the order-th derivative (same value as basisRow(local, order) * piece rows,
+  // without std::pow: this runs for every neighbour at every OFPS stamp and penalty sample).
+  static constexpr double kFalling[6][6] = {{1, 1, 1, 1, 1, 1},     {0, 1, 2, 3, 4, 5},
+                                            {0, 0, 2, 6, 12, 20},   {0, 0, 0, 6, 24, 60},
+                                            {0, 0, 0, 0, 24, 120},  {0, 0, 0, 0, 0, 120}};
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  if (order < 0 || order >= kCoeffsPerPiece) return r;
+  const int row0 = kCoeffsPerPiece * piece;
+  for (int k = kCoeffsPerPiece - 1; k >= order; --k) {
+    r = r * local + kFalling[order][k] * coeffs_.row(row0 + k).transpose();
+  }
+  return r;
 }
 
 Eigen::Vector3d Trajectory::derivative(double t_rel, int order) const {
