@@ -1,5 +1,5 @@
-// lbfgsMinimize tests: Rosenbrock in 2-D and 100-D, every status reached on purpose, and the returned
-// point never worse than the start.
+// lbfgsMinimize tests: Rosenbrock in 2-D and 100-D, every status reached on purpose, and the
+// returned point never worse than the start.
 #include "flip/planning/lbfgs.hpp"
 
 #include "flip_test/gradient_check.hpp"

@@ -1,5 +1,6 @@
-// MincoS3 tests: boundary, waypoint and continuity conditions, energy against quadrature, minimum-jerk
-// optimality against a dense KKT solve, finite-difference checks of every gradient, no allocation.
+// MincoS3 tests: boundary, waypoint and continuity conditions, energy against quadrature,
+// minimum-jerk optimality against a dense KKT solve, finite-difference checks of every gradient,
+// no allocation after reset().
 #include "flip/planning/minco.hpp"
 
 #include "flip_test/gradient_check.hpp"
@@ -142,7 +143,7 @@ TEST_P(MincoPieces, EnergyPartialGradientsMatchFiniteDifferences) {
   auto cost = [&](const Eigen::VectorXd& v, Eigen::VectorXd& grad) {
     const Coefficients c = Eigen::Map<const Coefficients>(v.data(), 6 * m, 3);
     const Eigen::VectorXd T = v.tail(m);
-    if (v == x) {
+    if (v == x) {  // analytic partials exist at MINCO's own (C, T); probes use quadrature only
       Coefficients grad_c = Coefficients::Zero(6 * m, 3);
       Eigen::VectorXd grad_t = Eigen::VectorXd::Zero(m);
       minco.addEnergyGrad(weight, grad_c, grad_t);
@@ -157,8 +158,9 @@ TEST_P(MincoPieces, EnergyPartialGradientsMatchFiniteDifferences) {
   EXPECT_GT(check.analytic.norm(), 1.0);
 }
 
-// Test cost K(C(q, T), T) = w_e J + sum_i sum_j w_j ||p_i(t_j) - target||^2 + rho sum T + kappa sum T^2,
-// with t_j = (j / K) T_i; returns K and writes its partials dK/dC and dK/dT at fixed C.
+// Test cost K(C(q, T), T) = w_e J + sum_i sum_j w_j ||p_i(t_j) - target||^2 + rho sum T
+//   + kappa sum T^2, with t_j = (j / K) T_i. Returns K and writes its partials dK/dC and dK/dT
+// at fixed C.
 double testCost(const MincoS3& minco, Coefficients& grad_c, Eigen::VectorXd& grad_t) {
   constexpr int kSamples = 7;
   constexpr double kEnergyWeight = 0.05, kRho = 1.3, kKappa = 0.4;
@@ -283,7 +285,8 @@ TEST_P(MincoPieces, PerturbingWithinConstraintsIncreasesEnergy) {
   for (int trial = 0; trial < 5; ++trial) {
     Coefficients delta(6 * m, 3);
     for (int axis = 0; axis < 3; ++axis) {
-      const Eigen::VectorXd z = flip_test::randomVector(rng, static_cast<int>(kernel.cols()), -1, 1);
+      const int dims = static_cast<int>(kernel.cols());
+      const Eigen::VectorXd z = flip_test::randomVector(rng, dims, -1.0, 1.0);
       delta.col(axis) = kernel * z;
     }
     delta *= 1e-3 / delta.norm();
@@ -345,7 +348,9 @@ TEST(MincoTimeMapTest, RoundTripsBetweenTauAndTime) {
     EXPECT_GT(T, 0.0);
     EXPECT_NEAR(tauFromTime(T), tau, 1e-9 * std::max(1.0, std::abs(tau)));
   }
-  for (double T : {0.01, 0.3, 1.0, 1.7, 25.0}) EXPECT_NEAR(timeFromTau(tauFromTime(T)), T, 1e-12 * T);
+  for (double T : {0.01, 0.3, 1.0, 1.7, 25.0}) {
+    EXPECT_NEAR(timeFromTau(tauFromTime(T)), T, 1e-12 * T);
+  }
   EXPECT_DOUBLE_EQ(timeFromTau(0.0), 1.0);
 }
 

@@ -176,7 +176,8 @@ double MincoS3::energy() const {
   double total = 0.0;
   for (int i = 0; i < pieces_; ++i) {
     const double t1 = T_[i], t2 = t1 * t1, t3 = t2 * t1, t4 = t3 * t1, t5 = t4 * t1;
-    const auto c3 = coeffs_.row(6 * i + 3), c4 = coeffs_.row(6 * i + 4), c5 = coeffs_.row(6 * i + 5);
+    const int r = 6 * i;
+    const auto c3 = coeffs_.row(r + 3), c4 = coeffs_.row(r + 4), c5 = coeffs_.row(r + 5);
     total += 36.0 * c3.squaredNorm() * t1 + 144.0 * c3.dot(c4) * t2 +
              (192.0 * c4.squaredNorm() + 240.0 * c3.dot(c5)) * t3 + 720.0 * c4.dot(c5) * t4 +
              720.0 * c5.squaredNorm() * t5;
@@ -190,7 +191,8 @@ void MincoS3::addEnergyGrad(double weight, Coefficients& grad_c, Eigen::VectorXd
   for (int i = 0; i < pieces_; ++i) {
     const double t1 = T_[i], t2 = t1 * t1, t3 = t2 * t1, t4 = t3 * t1, t5 = t4 * t1;
     const int r = 6 * i;
-    const Eigen::RowVector3d c3 = coeffs_.row(r + 3), c4 = coeffs_.row(r + 4), c5 = coeffs_.row(r + 5);
+    const Eigen::RowVector3d c3 = coeffs_.row(r + 3), c4 = coeffs_.row(r + 4),
+                             c5 = coeffs_.row(r + 5);
     grad_c.row(r + 3) += weight * (72.0 * t1 * c3 + 144.0 * t2 * c4 + 240.0 * t3 * c5);
     grad_c.row(r + 4) += weight * (144.0 * t2 * c3 + 384.0 * t3 * c4 + 720.0 * t4 * c5);
     grad_c.row(r + 5) += weight * (240.0 * t3 * c3 + 720.0 * t4 * c4 + 1440.0 * t5 * c5);
