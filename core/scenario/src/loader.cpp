@@ -1,0 +1,122 @@
+// Scenario loading: read the file, apply --set overrides, read every section, check across fields,
+// and report all problems at once.
+#include "sections.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+namespace flip::scenario {
+
+std::string Problem::toString() const {
+  return field.empty() ? source + ": " + reason : source + ": " + field + ": " + reason;
+}
+
+namespace detail {
+namespace {
+
+bool isRunName(const std::string& name) {
+  return !name.empty() && name.front() != '.' &&
+         std::all_of(name.begin(), name.end(), [](char c) {
+           return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+         });
+}
+
+void readTopLevel(MapReader& root, Scenario& s) {
+  root.text("name", s.name);
+  if (!isRunName(s.name)) {
+    root.diag().add("name", "expected letters, digits, '-', '_' or '.' (it names the run "
+                            "directory), got '" + s.name + "'");
+  }
+  root.seed("seed", s.seed);
+  root.number("duration_s", s.duration_s, NumberRange::upTo(1e6));
+  root.number("timeout_s", s.timeout_s, NumberRange::upTo(1e6));
+}
+
+}  // namespace
+}  // namespace detail
+
+ParseOutcome parseScenario(const ParseInput& input) {
+  using namespace detail;
+  Diagnostics diag(input.source, input.overrides);
+  YAML::Node doc;
+  try {
+    doc = YAML::Load(input.text);
+  } catch (const YAML::Exception& e) {
+    diag.addForSource(input.source, "", "line " + std::to_string(e.mark.line + 1) + ", column " +
+                                            std::to_string(e.mark.column + 1) + ": " + e.msg);
+    return {std::nullopt, diag.take()};
+  }
+  if (!doc.IsDefined() || doc.IsNull()) {
+    diag.addForSource(input.source, "", "the file is empty; see docs/scenario_format.md");
+    return {std::nullopt, diag.take()};
+  }
+  applyOverrides(doc, input.overrides, diag);
+
+  Scenario s;
+  s.name = input.default_name;
+  MapReader root(doc, "", diag);
+  readTopLevel(root, s);
+  // Sections without their own seed inherit the scenario seed.
+  s.agents.formation.seed = s.seed;
+  s.world.map.forest.seed = s.seed;
+  s.network.seed = s.seed;
+  readAgents(root, s.agents);
+  readWorld(root, input.base_dir, s.world);
+  readPlanner(root, s.planner);
+  readNetwork(root, s.network);
+  readFaults(root, s.faults);
+  readCommands(root, s.agents.formation, s.commands);
+  readRecorder(root, s.recorder);
+  root.finish();
+  // Cross-field checks compare values, so they only run once every field read cleanly; otherwise a
+  // default standing in for a bad field would produce misleading follow-up problems.
+  if (diag.empty()) validateAcrossFields(s, diag);
+  if (!diag.empty()) return {std::nullopt, diag.take()};
+  // Sorted through an index (sorting the optionals in place trips GCC 12's -Wmaybe-uninitialized).
+  std::vector<std::size_t> order(s.commands.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&s](std::size_t a, std::size_t b) {
+    return s.commands[a].at_s < s.commands[b].at_s;
+  });
+  std::vector<CommandSpec> sorted;
+  for (std::size_t i : order) sorted.push_back(s.commands[i]);
+  s.commands = std::move(sorted);
+  return {std::move(s), {}};
+}
+
+Result<Scenario> loadScenario(const std::filesystem::path& file,
+                              const std::vector<Override>& overrides) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) {
+    return Error{file.string() + ": cannot read the file (" +
+                 std::error_code(errno, std::generic_category()).message() + ")"};
+  }
+  std::stringstream text;
+  text << in.rdbuf();
+  std::error_code ec;
+  const std::filesystem::path absolute = std::filesystem::absolute(file, ec);
+  ParseInput input{text.str(), file.string(), (ec ? file : absolute).parent_path(),
+                   file.stem().string(), overrides};
+  ParseOutcome outcome = parseScenario(input);
+  if (outcome.scenario && outcome.scenario->world.map.kind == MapKind::kOctomap) {
+    const std::string& bt = outcome.scenario->world.map.octomap_file;
+    if (!std::filesystem::is_regular_file(bt, ec)) {
+      detail::Diagnostics diag(input.source, overrides);
+      diag.add("world.map.octomap_file", "no such file: " + bt);
+      outcome.problems = diag.take();
+    }
+  }
+  if (outcome.problems.empty()) return std::move(*outcome.scenario);
+  std::string message;
+  for (const Problem& p : outcome.problems) {
+    if (!message.empty()) message += '\n';
+    message += p.toString();
+  }
+  return Error{message};
+}
+
+}  // namespace flip::scenario

@@ -1,0 +1,161 @@
+// Readers for the network, faults and commands sections of a scenario file.
+#include "sections.hpp"
+
+#include <charconv>
+
+namespace flip::scenario::detail {
+namespace {
+
+// A sequence section: absent is empty, anything else but a sequence is a problem.
+bool isListOrAbsent(const YAML::Node& node, const std::string& path, const std::string& what,
+                    Diagnostics& diag) {
+  if (!node.IsDefined()) return false;
+  if (node.IsSequence()) return true;
+  diag.add(path, "expected a sequence of " + what + ", got " + describe(node));
+  return false;
+}
+
+// An absent map counts as empty, so its required keys are missing too.
+void requireKey(MapReader& r, const std::string& key, const std::string& what) {
+  if (!r.malformed() && !r.has(key)) r.diag().add(r.field(key), "required (" + what + ")");
+}
+
+void readLinkFields(MapReader& r, LinkSpec& link) {
+  r.number("latency_ms", link.latency_ms, NumberRange::between(0.0, 60000.0));
+  r.number("jitter_ms", link.jitter_ms, NumberRange::between(0.0, 60000.0));
+  r.number("loss", link.loss, NumberRange::unit());
+  const YAML::Node ge = r.take("gilbert_elliott");
+  if (!ge.IsDefined()) return;
+  if (ge.IsScalar() && ge.Scalar() == "none") {
+    link.gilbert_elliott.reset();
+    return;
+  }
+  GilbertElliottSpec model = link.gilbert_elliott.value_or(GilbertElliottSpec{});
+  MapReader g(ge, r.field("gilbert_elliott"), r.diag());
+  g.number("p_good_to_bad", model.p_good_to_bad, NumberRange::unit());
+  g.number("p_bad_to_good", model.p_bad_to_good, NumberRange::unit());
+  g.number("loss_in_bad", model.loss_in_bad, NumberRange::unit());
+  g.finish();
+  link.gilbert_elliott = model;
+}
+
+std::optional<Endpoint> readEndpoint(const YAML::Node& node, const std::string& field,
+                                     Diagnostics& diag) {
+  if (node.IsScalar()) {
+    const std::string& text = node.Scalar();
+    if (text == "*") return Endpoint{Endpoint::Kind::kAny, -1};
+    if (text == "world") return Endpoint{Endpoint::Kind::kWorld, -1};
+    if (text == "recorder") return Endpoint{Endpoint::Kind::kRecorder, -1};
+    int id = -1;
+    const auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), id);
+    if (ec == std::errc() && ptr == text.data() + text.size() && id >= 0) {
+      return Endpoint{Endpoint::Kind::kAgent, id};
+    }
+  }
+  diag.add(field, "expected an agent id >= 0, world, recorder or *, got " + describe(node));
+  return std::nullopt;
+}
+
+void readFaultParams(MapReader& r, FaultSpec& fault) {
+  MapReader params(r.take("params"), r.field("params"), r.diag());
+  switch (fault.type) {
+    case FaultType::kDrift:
+      requireKey(params, "velocity_mps", "[vx, vy, vz] in m/s for a drift fault");
+      params.vec3("velocity_mps", fault.drift_velocity_mps);
+      break;
+    case FaultType::kWander:
+      params.number("radius_m", fault.wander_radius_m, NumberRange::upTo(1000.0));
+      params.number("speed_mps", fault.wander_speed_mps, NumberRange::upTo(100.0));
+      break;
+    default:
+      break;
+  }
+  params.finish();
+}
+
+}  // namespace
+
+void readNetwork(MapReader& root, NetworkSpec& network) {
+  MapReader r(root.take("network"), "network", root.diag());
+  r.seed("seed", network.seed);
+  MapReader def(r.take("default"), r.field("default"), r.diag());
+  readLinkFields(def, network.default_link);
+  def.finish();
+  const YAML::Node links = r.take("links");
+  if (isListOrAbsent(links, r.field("links"), "{from, to, ...} links", r.diag())) {
+    for (std::size_t i = 0; i < links.size(); ++i) {
+      MapReader e(links[i], indexPath(r.field("links"), i), r.diag());
+      LinkOverride link{Endpoint{}, Endpoint{}, network.default_link};
+      std::optional<Endpoint> from;
+      std::optional<Endpoint> to;
+      requireKey(e, "from", "agent id, world, recorder or *");
+      requireKey(e, "to", "agent id, world, recorder or *");
+      if (e.has("from")) from = readEndpoint(e.take("from"), e.field("from"), r.diag());
+      if (e.has("to")) to = readEndpoint(e.take("to"), e.field("to"), r.diag());
+      readLinkFields(e, link.link);
+      e.finish();
+      if (from && to) {
+        link.from = *from;
+        link.to = *to;
+        network.links.push_back(link);
+      }
+    }
+  }
+  r.finish();
+}
+
+void readFaults(MapReader& root, std::vector<FaultSpec>& faults) {
+  const YAML::Node list = root.take("faults");
+  if (!isListOrAbsent(list, "faults", "{agent, type, at_s} faults", root.diag())) return;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    MapReader r(list[i], indexPath("faults", i), root.diag());
+    FaultSpec fault;
+    requireKey(r, "agent", "the abnormal agent's id");
+    requireKey(r, "type", "hover, drift, wander, ignore_formation, crash or silent");
+    requireKey(r, "at_s", "sim time the fault starts, seconds");
+    r.integer("agent", fault.agent, NumberRange::integers(0, kMaxAgents - 1));
+    const bool type_known =
+        r.choice("type", fault.type, faultTypeFromString, enumNames(FaultType::kSilent));
+    r.number("at_s", fault.at_s, NumberRange::nonNegative());
+    if (r.has("until_s")) {
+      double until = 0.0;
+      r.number("until_s", until, NumberRange::nonNegative());
+      fault.until_s = until;
+    }
+    if (type_known) {
+      readFaultParams(r, fault);
+    } else {
+      r.take("params");
+    }
+    r.finish();
+    faults.push_back(fault);
+  }
+}
+
+void readCommands(MapReader& root, const FormationSpec& base, std::vector<CommandSpec>& commands) {
+  const YAML::Node list = root.take("commands");
+  if (!isListOrAbsent(list, "commands", "{at_s, goal_center, formation} commands", root.diag())) {
+    return;
+  }
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    MapReader r(list[i], indexPath("commands", i), root.diag());
+    CommandSpec command;
+    requireKey(r, "at_s", "sim time of the command, seconds");
+    r.number("at_s", command.at_s, NumberRange::nonNegative());
+    if (r.has("goal_center")) {
+      Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+      r.vec3("goal_center", goal);
+      command.goal_center = goal;
+    }
+    if (r.has("formation")) {
+      command.formation = readFormation(r.take("formation"), r.field("formation"), r.diag(), base);
+    }
+    if (r.present() && !command.goal_center && !command.formation) {
+      r.diag().add(r.field("goal_center"), "a command needs goal_center, formation or both");
+    }
+    r.finish();
+    commands.push_back(command);
+  }
+}
+
+}  // namespace flip::scenario::detail

@@ -1,0 +1,113 @@
+// Names of the scenario enums, endpoint matching and per-link lookup.
+#include "flip/scenario/scenario.hpp"
+
+#include <array>
+#include <utility>
+
+namespace flip::scenario {
+namespace {
+
+template <typename Enum, std::size_t N>
+std::optional<Enum> lookup(const std::array<std::pair<Enum, const char*>, N>& table,
+                           std::string_view name) {
+  for (const auto& [value, text] : table) {
+    if (name == text) return value;
+  }
+  return std::nullopt;
+}
+
+template <typename Enum, std::size_t N>
+const char* nameOf(const std::array<std::pair<Enum, const char*>, N>& table, Enum value) {
+  for (const auto& [candidate, text] : table) {
+    if (candidate == value) return text;
+  }
+  return "unknown";
+}
+
+constexpr std::array<std::pair<FormationShape, const char*>, 7> kShapes{{
+    {FormationShape::kCube, "cube"},
+    {FormationShape::kHeart, "heart"},
+    {FormationShape::kCone, "cone"},
+    {FormationShape::kRandom, "random"},
+    {FormationShape::kRectangle, "rectangle"},
+    {FormationShape::kRocket, "rocket"},
+    {FormationShape::kExplicit, "explicit"},
+}};
+
+constexpr std::array<std::pair<MapKind, const char*>, 3> kMapKinds{{
+    {MapKind::kForest, "forest"},
+    {MapKind::kOctomap, "octomap"},
+    {MapKind::kEmpty, "empty"},
+}};
+
+constexpr std::array<std::pair<PlannerMethod, const char*>, 2> kMethods{{
+    {PlannerMethod::kFlip, "flip"},
+    {PlannerMethod::kLaplacian, "laplacian"},
+}};
+
+constexpr std::array<std::pair<FaultType, const char*>, 6> kFaults{{
+    {FaultType::kHover, "hover"},
+    {FaultType::kDrift, "drift"},
+    {FaultType::kWander, "wander"},
+    {FaultType::kIgnoreFormation, "ignore_formation"},
+    {FaultType::kCrash, "crash"},
+    {FaultType::kSilent, "silent"},
+}};
+
+}  // namespace
+
+const char* toString(FormationShape shape) { return nameOf(kShapes, shape); }
+std::optional<FormationShape> formationShapeFromString(std::string_view name) {
+  return lookup(kShapes, name);
+}
+
+const char* toString(MapKind kind) { return nameOf(kMapKinds, kind); }
+std::optional<MapKind> mapKindFromString(std::string_view name) { return lookup(kMapKinds, name); }
+
+const char* toString(PlannerMethod method) { return nameOf(kMethods, method); }
+std::optional<PlannerMethod> plannerMethodFromString(std::string_view name) {
+  return lookup(kMethods, name);
+}
+
+const char* toString(FaultType type) { return nameOf(kFaults, type); }
+std::optional<FaultType> faultTypeFromString(std::string_view name) { return lookup(kFaults, name); }
+
+const std::vector<std::string>& plannerParameterNames() {
+  static const std::vector<std::string> kNames = {
+      "max_vel",           "max_acc",          "max_jerk",
+      "replan_period_s",   "horizon_m",        "w_formation",
+      "w_effort",          "w_time",           "w_obstacle",
+      "w_swarm",           "w_feasibility",    "obstacle_clearance",
+      "swarm_clearance",   "ransac_threshold", "ransac_confidence",
+      "ransac_max_iterations"};
+  return kNames;
+}
+
+bool Endpoint::matches(const Endpoint& concrete) const {
+  if (kind == Kind::kAny) return true;
+  if (kind != concrete.kind) return false;
+  return kind != Kind::kAgent || agent_id == concrete.agent_id;
+}
+
+std::string toString(const Endpoint& endpoint) {
+  switch (endpoint.kind) {
+    case Endpoint::Kind::kAgent:
+      return std::to_string(endpoint.agent_id);
+    case Endpoint::Kind::kWorld:
+      return "world";
+    case Endpoint::Kind::kRecorder:
+      return "recorder";
+    case Endpoint::Kind::kAny:
+      break;
+  }
+  return "*";
+}
+
+LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to) {
+  for (auto it = network.links.rbegin(); it != network.links.rend(); ++it) {
+    if (it->from.matches(from) && it->to.matches(to)) return it->link;
+  }
+  return network.default_link;
+}
+
+}  // namespace flip::scenario

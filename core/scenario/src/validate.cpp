@@ -1,0 +1,141 @@
+// Checks across fields of a scenario: agent ids against the count, formation shapes against the
+// count (through flip::planning::makeFormation), times against the duration, goal against start.
+#include "sections.hpp"
+
+#include "flip/planning/formations.hpp"
+
+#include <algorithm>
+#include <limits>
+
+namespace flip::scenario::detail {
+namespace {
+
+std::string num(double value) { return formatNumber(value); }
+
+void checkFormation(const FormationSpec& formation, const AgentsSpec& agents,
+                    const std::string& path, Diagnostics& diag) {
+  const double min_gap = 2.0 * agents.radius_m;
+  const bool is_explicit = formation.shape == FormationShape::kExplicit;
+  if (!is_explicit && formation.spacing_m <= min_gap) {
+    diag.add(path + ".spacing_m", "expected a number > 2 * agents.radius_m (" + num(min_gap) +
+                                      "), got " + num(formation.spacing_m));
+    return;
+  }
+  const auto points = static_cast<int>(formation.points.size());
+  if (is_explicit && points != agents.count) {
+    diag.add(path + ".points", "expected " + std::to_string(agents.count) +
+                                   " points (agents.count), got " + std::to_string(points));
+    return;
+  }
+  const auto shape = planning::shapeFromName(toString(formation.shape));
+  if (!shape) {
+    diag.add(path + ".shape", "not supported by the planner: " + shape.error().message);
+    return;
+  }
+  planning::FormationSpec spec;
+  spec.shape = *shape;
+  spec.agents = agents.count;
+  spec.spacing_m = formation.spacing_m;
+  spec.seed = formation.seed;
+  spec.points.resize(3, points);
+  for (int i = 0; i < points; ++i) spec.points.col(i) = formation.points[static_cast<std::size_t>(i)];
+  const auto made = planning::makeFormation(spec);
+  if (!made) {
+    diag.add(path, made.error().message);
+    return;
+  }
+  if (!is_explicit) return;
+  double closest = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < formation.points.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      closest = std::min(closest, (formation.points[i] - formation.points[j]).norm());
+    }
+  }
+  if (closest < min_gap) {
+    diag.add(path + ".points", "two points are " + num(closest) +
+                                   " m apart, closer than 2 * agents.radius_m (" + num(min_gap) + ")");
+  }
+}
+
+void checkForest(const ForestSpec& forest, Diagnostics& diag) {
+  const char* axes = "xyz";
+  for (int i = 0; i < 3; ++i) {
+    if (forest.region_min[i] >= forest.region_max[i]) {
+      diag.add("world.map.forest.region_max", std::string("expected more than region_min on ") +
+                                                  axes[i] + " (" + num(forest.region_min[i]) +
+                                                  "), got " + num(forest.region_max[i]));
+    }
+  }
+  const double room = forest.region_max.z() - forest.region_min.z();
+  if (room > 0.0 && forest.height_max_m > room) {
+    diag.add("world.map.forest.height_m", "the tallest cylinder (" + num(forest.height_max_m) +
+                                              " m) exceeds the region height (" + num(room) + " m)");
+  }
+}
+
+void checkAgentId(int id, const AgentsSpec& agents, const std::string& field, Diagnostics& diag) {
+  if (id >= agents.count) {
+    diag.add(field, "agent " + std::to_string(id) + " does not exist (agents.count is " +
+                        std::to_string(agents.count) + ")");
+  }
+}
+
+void checkTime(double at_s, double duration_s, const std::string& field, Diagnostics& diag) {
+  if (at_s >= duration_s) {
+    diag.add(field, "expected a time before the end of the run (duration_s " + num(duration_s) +
+                        "), got " + num(at_s));
+  }
+}
+
+void checkFaults(const Scenario& s, Diagnostics& diag) {
+  constexpr double kForever = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < s.faults.size(); ++i) {
+    const FaultSpec& f = s.faults[i];
+    const std::string path = indexPath("faults", i);
+    checkAgentId(f.agent, s.agents, path + ".agent", diag);
+    checkTime(f.at_s, s.duration_s, path + ".at_s", diag);
+    if (f.until_s && *f.until_s <= f.at_s) {
+      diag.add(path + ".until_s", "expected a time after at_s (" + num(f.at_s) + "), got " +
+                                      num(*f.until_s));
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const FaultSpec& g = s.faults[j];
+      if (g.agent != f.agent) continue;
+      if (f.at_s < g.until_s.value_or(kForever) && g.at_s < f.until_s.value_or(kForever)) {
+        diag.add(path, "overlaps " + indexPath("faults", j) + " for agent " +
+                           std::to_string(f.agent) + "; an agent has one fault at a time");
+      }
+    }
+  }
+}
+
+}  // namespace
+
+void validateAcrossFields(const Scenario& s, Diagnostics& diag) {
+  const AgentsSpec& agents = s.agents;
+  const double gap = (agents.goal_center - agents.start_center).norm();
+  if (gap < 2.0 * agents.radius_m) {
+    diag.add("agents.goal_center", "is " + num(gap) +
+                                       " m from agents.start_center; the goal must differ from "
+                                       "the start by more than 2 * agents.radius_m");
+  }
+  checkFormation(agents.formation, agents, "agents.formation", diag);
+  if (s.world.map.kind == MapKind::kForest) checkForest(s.world.map.forest, diag);
+  checkFaults(s, diag);
+  for (std::size_t i = 0; i < s.network.links.size(); ++i) {
+    const LinkOverride& link = s.network.links[i];
+    const std::string path = indexPath("network.links", i);
+    if (link.from.kind == Endpoint::Kind::kAgent) {
+      checkAgentId(link.from.agent_id, agents, path + ".from", diag);
+    }
+    if (link.to.kind == Endpoint::Kind::kAgent) checkAgentId(link.to.agent_id, agents, path + ".to", diag);
+  }
+  for (std::size_t i = 0; i < s.commands.size(); ++i) {
+    const CommandSpec& c = s.commands[i];
+    const std::string path = indexPath("commands", i);
+    checkTime(c.at_s, s.duration_s, path + ".at_s", diag);
+    if (c.formation) checkFormation(*c.formation, agents, path + ".formation", diag);
+  }
+}
+
+}  // namespace flip::scenario::detail

@@ -1,0 +1,282 @@
+// Scenario loader: valid files load, every kind of problem is reported as "source: field: reason",
+// all problems are listed at once, unknown keys are caught, and --set overrides apply or fail.
+#include "flip/scenario/loader.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <unistd.h>
+
+namespace flip::scenario {
+namespace {
+
+std::vector<Override> overrides(const std::vector<std::string>& args) {
+  std::vector<Override> out;
+  for (const auto& a : args) {
+    auto o = parseOverride(a);
+    EXPECT_TRUE(o.ok()) << a;
+    if (o) out.push_back(*o);
+  }
+  return out;
+}
+
+ParseOutcome parse(const std::string& text, const std::vector<std::string>& sets = {}) {
+  return parseScenario(ParseInput{text, "x.yaml", "/base", "x", overrides(sets)});
+}
+
+std::vector<std::string> messages(const ParseOutcome& outcome) {
+  std::vector<std::string> out;
+  for (const auto& p : outcome.problems) out.push_back(p.toString());
+  return out;
+}
+
+bool contains(const std::vector<std::string>& lines, const std::string& line) {
+  return std::find(lines.begin(), lines.end(), line) != lines.end();
+}
+
+::testing::AssertionResult hasProblem(const ParseOutcome& outcome, const std::string& line) {
+  const auto lines = messages(outcome);
+  if (contains(lines, line)) return ::testing::AssertionSuccess();
+  std::string all;
+  for (const auto& l : lines) all += "\n  " + l;
+  return ::testing::AssertionFailure() << "missing '" << line << "'; got:" << all;
+}
+
+constexpr const char* kMinimal = "agents: {count: 4}\n";
+
+TEST(LoaderTest, LoadsEveryShippedScenario) {
+  int loaded = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(FLIP_SCENARIO_DIR)) {
+    if (entry.path().extension() != ".yaml") continue;
+    const auto scenario = loadScenario(entry.path());
+    ASSERT_TRUE(scenario.ok()) << scenario.error().message;
+    EXPECT_EQ(scenario->name, entry.path().stem().string());
+    ++loaded;
+  }
+  EXPECT_GE(loaded, 7);
+}
+
+TEST(LoaderTest, ShippedSmokeScenariosMatchTheirDescription) {
+  const std::filesystem::path dir(FLIP_SCENARIO_DIR);
+  const auto smoke = loadScenario(dir / "smoke20.yaml");
+  const auto lossy = loadScenario(dir / "smoke20_lossy.yaml");
+  const auto faults = loadScenario(dir / "faults20.yaml");
+  ASSERT_TRUE(smoke.ok() && lossy.ok() && faults.ok());
+  EXPECT_EQ(smoke->agents.count, 20);
+  EXPECT_EQ(smoke->agents.formation.shape, FormationShape::kCube);
+  EXPECT_EQ(smoke->world.map.kind, MapKind::kForest);
+  const double distance = (smoke->agents.goal_center - smoke->agents.start_center).norm();
+  EXPECT_NEAR(distance, 30.0, 3.0);
+  EXPECT_EQ(lossy->agents, smoke->agents);
+  EXPECT_EQ(lossy->world, smoke->world);
+  EXPECT_DOUBLE_EQ(lossy->network.default_link.loss, 0.2);
+  EXPECT_DOUBLE_EQ(lossy->network.default_link.latency_ms, 100.0);
+  EXPECT_TRUE(lossy->network.links.empty());
+  ASSERT_EQ(faults->faults.size(), 2u);
+  EXPECT_NE(faults->faults[0].agent, faults->faults[1].agent);
+  for (int n : {40, 60, 80, 100}) {
+    const auto cube = loadScenario(dir / ("cube" + std::to_string(n) + ".yaml"));
+    ASSERT_TRUE(cube.ok()) << cube.error().message;
+    EXPECT_EQ(cube->agents.count, n);
+  }
+}
+
+TEST(LoaderTest, FillsDefaultsAndInheritsTheScenarioSeed) {
+  const auto outcome = parse("seed: 77\nagents: {count: 4}\n");
+  ASSERT_TRUE(outcome.scenario) << messages(outcome).front();
+  const Scenario& s = *outcome.scenario;
+  EXPECT_EQ(s.name, "x");
+  EXPECT_EQ(s.agents.count, 4);
+  EXPECT_EQ(s.world.map.forest.seed, 77u);
+  EXPECT_EQ(s.network.seed, 77u);
+  EXPECT_EQ(s.agents.formation.seed, 77u);
+  EXPECT_EQ(s.world.clock, ClockSpec{});
+}
+
+TEST(LoaderTest, ReportsFileFieldAndReason) {
+  EXPECT_TRUE(hasProblem(parse("agents: {count: -3}\n"),
+                         "x.yaml: agents.count: expected an integer in [1, 1000], got -3"));
+  EXPECT_TRUE(hasProblem(parse("agents: {count: 2.5}\n"),
+                         "x.yaml: agents.count: expected an integer in [1, 1000], got 2.5"));
+  EXPECT_TRUE(hasProblem(parse("agents: {count: many}\n"),
+                         "x.yaml: agents.count: expected an integer in [1, 1000], got 'many'"));
+  EXPECT_TRUE(hasProblem(parse("agents: {count: 4, start_center: [1, 2]}\n"),
+                         "x.yaml: agents.start_center: expected 3 numbers [x, y, z], got a "
+                         "sequence of 2 items"));
+  EXPECT_TRUE(hasProblem(parse("world: {clock: {lockstep: maybe}}\n"),
+                         "x.yaml: world.clock.lockstep: expected true or false, got 'maybe'"));
+  EXPECT_TRUE(hasProblem(parse("network: {default: {loss: 1.5}}\n"),
+                         "x.yaml: network.default.loss: expected a number in [0, 1], got 1.5"));
+  EXPECT_TRUE(hasProblem(parse("duration_s: .nan\n"),
+                         "x.yaml: duration_s: expected a number in (0, 1000000], got '.nan'"));
+  EXPECT_TRUE(hasProblem(parse("agents: [1, 2]\n"),
+                         "x.yaml: agents: expected a map of keys, got a sequence of 2 items"));
+}
+
+TEST(LoaderTest, ListsEveryProblemAtOnce) {
+  const auto outcome = parse(
+      "agents: {count: 0, radius_m: -1}\n"
+      "world: {clock: {tick_hz: 0}}\n"
+      "faults: [{agent: 1, type: teleport, at_s: 1}]\n"
+      "recorder: {rate_hz: fast}\n");
+  EXPECT_FALSE(outcome.scenario);
+  EXPECT_EQ(outcome.problems.size(), 5u);
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: agents.count: expected an integer in [1, 1000], got 0"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: agents.radius_m: expected a number in (0, 5], got -1"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: world.clock.tick_hz: expected a number in (0, 1000], "
+                                  "got 0"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[0].type: expected one of hover, drift, wander, "
+                                  "ignore_formation, crash or silent, got 'teleport'"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: recorder.rate_hz: expected a number in (0, 1000], got "
+                                  "'fast'"));
+}
+
+TEST(LoaderTest, RejectsUnknownKeysWithASuggestion) {
+  const auto outcome = parse(
+      "nmae: demo\n"
+      "agents: {cout: 3, formation: {shape: cube, spacnig_m: 2}}\n"
+      "planner: {max_velocity: 2, w_formaton: 3, zzz: 1}\n"
+      "network: {links: [{from: 1, to: '*', lossy: 0.1}]}\n");
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: nmae: unknown key (did you mean 'name'?)"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: agents.cout: unknown key (did you mean 'count'?)"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: agents.formation.spacnig_m: unknown key (did you mean "
+                                  "'spacing_m'?)"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: planner.w_formaton: unknown key (did you mean "
+                                  "'w_formation'?)"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: planner.zzz: unknown key"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: network.links[0].lossy: unknown key (did you mean "
+                                  "'loss'?)"));
+  EXPECT_EQ(outcome.problems.size(), 7u) << "max_velocity is unknown too";
+}
+
+TEST(LoaderTest, SuggestsTheClosestChoiceForABadName) {
+  EXPECT_TRUE(hasProblem(parse("agents: {formation: {shape: hart}}\n"),
+                         "x.yaml: agents.formation.shape: expected one of cube, heart, cone, "
+                         "random, rectangle, rocket or explicit, got 'hart' (did you mean "
+                         "'heart'?)"));
+}
+
+TEST(LoaderTest, ReportsSyntaxErrorsAndDuplicateKeys) {
+  const auto syntax = parse("agents:\n  count: [1, 2\n");
+  ASSERT_EQ(syntax.problems.size(), 1u);
+  EXPECT_EQ(syntax.problems[0].source, "x.yaml");
+  EXPECT_EQ(syntax.problems[0].reason.rfind("line ", 0), 0u) << syntax.problems[0].reason;
+  EXPECT_TRUE(hasProblem(parse("agents: {count: 3}\nagents: {count: 4}\n"),
+                         "x.yaml: agents: duplicate key"));
+  EXPECT_TRUE(hasProblem(parse(""), "x.yaml: the file is empty; see docs/scenario_format.md"));
+}
+
+TEST(LoaderTest, RequiresFaultAndCommandFields) {
+  const auto outcome = parse(
+      "faults: [{type: drift, at_s: 1}]\n"
+      "commands: [{at_s: 3}, {goal_center: [1, 2, 3]}]\n");
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[0].agent: required (the abnormal agent's id)"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[0].params.velocity_mps: required ([vx, vy, vz] "
+                                  "in m/s for a drift fault)"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: commands[0].goal_center: a command needs goal_center, "
+                                  "formation or both"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: commands[1].at_s: required (sim time of the command, "
+                                  "seconds)"));
+}
+
+TEST(LoaderTest, ChecksAcrossFields) {
+  const auto outcome = parse(
+      "duration_s: 30\n"
+      "agents: {count: 5, start_center: [0, 0, 2], goal_center: [0, 0.1, 2]}\n"
+      "faults:\n"
+      "  - {agent: 5, type: hover, at_s: 1}\n"
+      "  - {agent: 2, type: hover, at_s: 8, until_s: 4}\n"
+      "  - {agent: 3, type: crash, at_s: 40}\n"
+      "  - {agent: 1, type: hover, at_s: 1, until_s: 10}\n"
+      "  - {agent: 1, type: silent, at_s: 5}\n"
+      "network: {links: [{from: 9, to: world}]}\n"
+      "commands: [{at_s: 31, goal_center: [5, 5, 5]}]\n");
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: agents.goal_center: is 0.1 m from agents.start_center; "
+                                  "the goal must differ from the start by more than 2 * "
+                                  "agents.radius_m"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[0].agent: agent 5 does not exist (agents.count "
+                                  "is 5)"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[1].until_s: expected a time after at_s (8), got "
+                                  "4"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[2].at_s: expected a time before the end of the "
+                                  "run (duration_s 30), got 40"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[4]: overlaps faults[3] for agent 1; an agent "
+                                  "has one fault at a time"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: network.links[0].from: agent 9 does not exist "
+                                  "(agents.count is 5)"));
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: commands[0].at_s: expected a time before the end of "
+                                  "the run (duration_s 30), got 31"));
+  EXPECT_EQ(outcome.problems.size(), 7u);
+}
+
+TEST(LoaderTest, AsksThePlannerWhichCountsAShapeAllows) {
+  const auto rocket = parse("agents: {count: 20, formation: {shape: rocket}}\n");
+  ASSERT_EQ(rocket.problems.size(), 1u);
+  EXPECT_EQ(rocket.problems[0].field, "agents.formation");
+  EXPECT_NE(rocket.problems[0].reason.find("rocket"), std::string::npos);
+  EXPECT_EQ(parse("agents: {count: 7, formation: {shape: rectangle}}\n").problems.size(), 1u);
+  EXPECT_TRUE(parse("agents: {count: 8, formation: {shape: rectangle}}\n").scenario);
+  EXPECT_TRUE(parse("agents: {count: 120, formation: {shape: rocket}}\n").scenario);
+  EXPECT_TRUE(hasProblem(parse("agents: {count: 4, radius_m: 1, formation: {spacing_m: 1.5}}\n"),
+                         "x.yaml: agents.formation.spacing_m: expected a number > 2 * "
+                         "agents.radius_m (2), got 1.5"));
+}
+
+TEST(LoaderTest, ChecksExplicitPoints) {
+  const std::string head = "agents: {count: 3, formation: {shape: explicit, points: ";
+  EXPECT_TRUE(parse(head + "[[0, 0, 0], [2, 0, 0], [0, 2, 0]]}}\n").scenario);
+  EXPECT_TRUE(hasProblem(parse(head + "[[0, 0, 0], [2, 0, 0]]}}\n"),
+                         "x.yaml: agents.formation.points: expected 3 points (agents.count), got 2"));
+  EXPECT_TRUE(hasProblem(parse(head + "[[0, 0, 0], [0.1, 0, 0], [0, 2, 0]]}}\n"),
+                         "x.yaml: agents.formation.points: two points are 0.1 m apart, closer "
+                         "than 2 * agents.radius_m (0.3)"));
+  EXPECT_TRUE(hasProblem(parse("agents: {count: 3, formation: {shape: explicit}}\n"),
+                         "x.yaml: agents.formation.points: required for shape: explicit (one "
+                         "[x, y, z] offset per agent)"));
+  EXPECT_TRUE(hasProblem(parse("agents: {count: 3, formation: {points: [[0, 0, 0]]}}\n"),
+                         "x.yaml: agents.formation.points: only used with shape: explicit "
+                         "(shape is cube)"));
+}
+
+TEST(LoaderTest, ResolvesTheForestAndTheOctomapPath) {
+  const auto density = parse(
+      "world: {map: {forest: {region_min: [0, 0, 0], region_max: [10, 20, 6], "
+      "density_per_m2: 0.05}}}\n");
+  ASSERT_TRUE(density.scenario);
+  EXPECT_EQ(density.scenario->world.map.forest.obstacle_count, 10);
+  EXPECT_TRUE(hasProblem(parse("world: {map: {forest: {obstacle_count: 3, density_per_m2: 0.1}}}\n"),
+                         "x.yaml: world.map.forest.density_per_m2: give either obstacle_count or "
+                         "density_per_m2, not both"));
+  EXPECT_TRUE(hasProblem(parse("world: {map: {forest: {radius_m: [2, 1]}}}\n"),
+                         "x.yaml: world.map.forest.radius_m: min 2 is greater than max 1"));
+  const auto bt = parse("world: {map: {kind: octomap, octomap_file: maps/a.bt}}\n");
+  ASSERT_TRUE(bt.scenario);
+  EXPECT_EQ(bt.scenario->world.map.octomap_file, "/base/maps/a.bt");
+  EXPECT_TRUE(hasProblem(parse("world: {map: {kind: octomap}}\n"),
+                         "x.yaml: world.map.octomap_file: required when kind is octomap (path of "
+                         "a .bt file)"));
+}
+
+TEST(LoaderTest, LoadScenarioNamesTheFileAndChecksTheOctomapExists) {
+  const auto dir = std::filesystem::temp_directory_path() / ("flip_loader_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto file = dir / "bad.yaml";
+  std::ofstream(file) << "agents: {count: -3}\nworld: {map: {kind: octomap, octomap_file: no.bt}}\n";
+  const auto loaded = loadScenario(file);
+  ASSERT_FALSE(loaded.ok());
+  EXPECT_EQ(loaded.error().message,
+            file.string() + ": agents.count: expected an integer in [1, 1000], got -3");
+  const auto fixed = loadScenario(file, overrides({"agents.count=3"}));
+  ASSERT_FALSE(fixed.ok());
+  EXPECT_EQ(fixed.error().message,
+            file.string() + ": world.map.octomap_file: no such file: " + (dir / "no.bt").string());
+  std::ofstream(dir / "no.bt") << "x";
+  EXPECT_TRUE(loadScenario(file, overrides({"agents.count=3"})).ok());
+  EXPECT_FALSE(loadScenario(dir / "missing.yaml").ok());
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace flip::scenario

@@ -1,0 +1,130 @@
+// Scenario struct helpers: enum names, endpoint matching, per-link lookup, and the YAML writer
+// (a written scenario loads back equal, also for seeded random scenarios).
+#include "flip/scenario/loader.hpp"
+#include "flip/scenario/scenario.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace flip::scenario {
+namespace {
+
+Endpoint agent(int id) { return Endpoint{Endpoint::Kind::kAgent, id}; }
+const Endpoint kWorld{Endpoint::Kind::kWorld, -1};
+const Endpoint kAny{Endpoint::Kind::kAny, -1};
+
+TEST(ScenarioTest, NamesRoundTrip) {
+  for (int i = 0; i <= static_cast<int>(FormationShape::kExplicit); ++i) {
+    const auto shape = static_cast<FormationShape>(i);
+    EXPECT_EQ(formationShapeFromString(toString(shape)), shape);
+  }
+  for (int i = 0; i <= static_cast<int>(FaultType::kSilent); ++i) {
+    const auto type = static_cast<FaultType>(i);
+    EXPECT_EQ(faultTypeFromString(toString(type)), type);
+  }
+  EXPECT_EQ(mapKindFromString("octomap"), MapKind::kOctomap);
+  EXPECT_EQ(plannerMethodFromString("laplacian"), PlannerMethod::kLaplacian);
+  EXPECT_FALSE(formationShapeFromString("Cube"));
+  EXPECT_FALSE(faultTypeFromString(""));
+}
+
+TEST(ScenarioTest, EndpointsMatchConcreteProcesses) {
+  EXPECT_TRUE(kAny.matches(agent(3)));
+  EXPECT_TRUE(kAny.matches(kWorld));
+  EXPECT_TRUE(agent(3).matches(agent(3)));
+  EXPECT_FALSE(agent(3).matches(agent(4)));
+  EXPECT_FALSE(agent(3).matches(kWorld));
+  EXPECT_EQ(toString(agent(12)), "12");
+  EXPECT_EQ(toString(kAny), "*");
+}
+
+TEST(ScenarioTest, LinkForPrefersTheLastMatchingOverride) {
+  NetworkSpec network;
+  network.default_link.latency_ms = 5.0;
+  LinkSpec slow;
+  slow.latency_ms = 200.0;
+  LinkSpec lossy;
+  lossy.loss = 0.5;
+  network.links = {{agent(1), kAny, slow}, {agent(1), kWorld, lossy}};
+  EXPECT_DOUBLE_EQ(linkFor(network, agent(1), agent(2)).latency_ms, 200.0);
+  EXPECT_DOUBLE_EQ(linkFor(network, agent(1), kWorld).loss, 0.5);
+  EXPECT_DOUBLE_EQ(linkFor(network, agent(2), agent(1)).latency_ms, 5.0);
+}
+
+TEST(ScenarioTest, LinkOverridesInheritTheDefaultLink) {
+  const auto outcome = parseScenario(ParseInput{
+      "agents: {count: 4}\n"
+      "network:\n"
+      "  default: {latency_ms: 20, loss: 0.1, gilbert_elliott: {p_good_to_bad: 0.05}}\n"
+      "  links: [{from: 2, to: '*', loss: 0.3, gilbert_elliott: {loss_in_bad: 0.5}}]\n",
+      "x.yaml", "/", "x", {}});
+  ASSERT_TRUE(outcome.scenario);
+  const LinkSpec link = linkFor(outcome.scenario->network, agent(2), kWorld);
+  EXPECT_DOUBLE_EQ(link.latency_ms, 20.0);
+  EXPECT_DOUBLE_EQ(link.loss, 0.3);
+  ASSERT_TRUE(link.gilbert_elliott);
+  EXPECT_DOUBLE_EQ(link.gilbert_elliott->p_good_to_bad, 0.05);
+  EXPECT_DOUBLE_EQ(link.gilbert_elliott->loss_in_bad, 0.5);
+}
+
+// A valid scenario with every optional part filled from a seeded generator.
+Scenario randomScenario(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  Scenario s;
+  s.name = "random-" + std::to_string(rng() % 1000);
+  s.seed = rng();
+  s.duration_s = 50.0 + 50.0 * u(rng);
+  s.agents.count = 4;
+  s.agents.start_center = Eigen::Vector3d(u(rng), u(rng), 1.0 + u(rng));
+  s.agents.goal_center = s.agents.start_center + Eigen::Vector3d(30.0 * u(rng) + 5.0, u(rng), 0.0);
+  s.agents.formation.shape = FormationShape::kExplicit;
+  for (int i = 0; i < 4; ++i) s.agents.formation.points.emplace_back(2.0 * i + u(rng), u(rng), 0.0);
+  s.world.map.forest.obstacle_count = static_cast<int>(rng() % 50);
+  s.world.map.forest.radius_min_m = 0.1 + 0.1 * u(rng);
+  s.world.map.octomap_file = "/tmp/a map.bt";
+  s.world.clock = {0.1 + u(rng), 10.0 + 90.0 * u(rng), true};
+  s.world.tracking_noise_m = 0.1 * u(rng);
+  s.planner.method = PlannerMethod::kLaplacian;
+  s.planner.overrides = {{"max_vel", 1.0 + u(rng)}, {"w_formation", 1e4 * u(rng)}};
+  s.network.default_link = {100.0 * u(rng), 10.0 * u(rng), u(rng), GilbertElliottSpec{u(rng), u(rng), u(rng)}};
+  s.network.links = {{agent(1), kWorld, {u(rng), 0.0, 0.2, std::nullopt}},
+                     {kAny, Endpoint{Endpoint::Kind::kRecorder, -1}, {0.0, 1.0, 0.0, std::nullopt}}};
+  FaultSpec drift{2, FaultType::kDrift, 5.0 * u(rng), 30.0, Eigen::Vector3d(u(rng), 0, 0), 3.0, 1.0};
+  FaultSpec wander{3, FaultType::kWander, 1.0, std::nullopt, Eigen::Vector3d::Zero(), 1 + u(rng), u(rng) + 0.1};
+  s.faults = {drift, wander};
+  FormationSpec cube;
+  cube.spacing_m = 2.0 + u(rng);
+  s.commands = {{10.0, Eigen::Vector3d(u(rng), 2.0, 3.0), std::nullopt}, {20.0, std::nullopt, cube}};
+  s.recorder.rate_hz = 1.0 + 20.0 * u(rng);
+  return s;
+}
+
+TEST(ScenarioTest, WrittenYamlLoadsBackEqual) {
+  std::mt19937_64 rng(2024);
+  for (int trial = 0; trial < 20; ++trial) {
+    const Scenario original = randomScenario(rng);
+    const std::string yaml = toYaml(original);
+    const auto outcome = parseScenario(ParseInput{yaml, "copy.yaml", "/elsewhere", "copy", {}});
+    ASSERT_TRUE(outcome.scenario) << outcome.problems.front().toString() << "\n" << yaml;
+    const Scenario& copy = *outcome.scenario;
+    EXPECT_TRUE(copy.agents == original.agents) << yaml;
+    EXPECT_TRUE(copy.world == original.world) << yaml;
+    EXPECT_TRUE(copy.planner == original.planner) << yaml;
+    EXPECT_TRUE(copy.network == original.network) << yaml;
+    EXPECT_TRUE(copy.faults == original.faults) << yaml;
+    EXPECT_TRUE(copy.commands == original.commands) << yaml;
+    EXPECT_TRUE(copy == original) << yaml;
+  }
+}
+
+TEST(ScenarioTest, WrittenDefaultsLoadBackEqual) {
+  Scenario defaults;
+  defaults.name = "defaults";
+  const auto outcome = parseScenario(ParseInput{toYaml(defaults), "d.yaml", "/", "d", {}});
+  ASSERT_TRUE(outcome.scenario) << outcome.problems.front().toString();
+  EXPECT_TRUE(*outcome.scenario == defaults);
+}
+
+}  // namespace
+}  // namespace flip::scenario
