@@ -1,0 +1,81 @@
+// Typed writers and readers of the runtime's topics. T is one of the message types of
+// messages.hpp (or RawTrajectory, writer only); the DDS entities behind them stay in the .cpp.
+#pragma once
+
+#include "flip/common/result.hpp"
+#include "flip/transport/sender.hpp"
+#include "flip/transport/validation.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace flip::transport {
+
+enum class WaitResult {
+  kData,     // a sample is available (take it: the condition stays set until taken)
+  kTimeout,  // nothing arrived within the timeout
+  kWoken,    // Participant::wake() was called
+};
+const char* toString(WaitResult result);
+
+// Metadata of an accepted sample.
+struct ReceiveInfo {
+  SenderId sender;              // the publishing participant
+  int64_t source_wall_ns = 0;   // DDS source timestamp (sender's CLOCK_REALTIME), ns
+  int64_t receive_wall_ns = 0;  // receiver's CLOCK_REALTIME when taken, ns
+};
+
+namespace detail {
+template <typename T>
+struct WriterImpl;
+template <typename T>
+struct ReaderImpl;
+}  // namespace detail
+
+template <typename T>
+class Writer {
+ public:
+  explicit Writer(std::unique_ptr<detail::WriterImpl<T>> impl);
+  ~Writer();
+  Writer(const Writer&) = delete;
+  Writer& operator=(const Writer&) = delete;
+
+  // Converts and writes one sample; sets its wall_stamp_ns (and, for trajectories, the
+  // participant's NetworkStats). Errors: "rt/flip/<topic>: write failed (<DDS return code>)".
+  // Does not validate: a process publishes what it computed (readers validate).
+  Status publish(const T& sample);
+  uint32_t matchedReaders() const;  // remote readers currently matched
+  const std::string& topic() const;
+
+ private:
+  std::unique_ptr<detail::WriterImpl<T>> impl_;
+};
+
+template <typename T>
+class Reader {
+ public:
+  explicit Reader(std::unique_ptr<detail::ReaderImpl<T>> impl);
+  ~Reader();
+  Reader(const Reader&) = delete;
+  Reader& operator=(const Reader&) = delete;
+
+  // Takes every available sample and never blocks. Appends the accepted ones to `out` (and their
+  // metadata to `infos` if given); drops, counts and logs (rate-limited) the invalid ones.
+  // Returns the number appended.
+  size_t take(std::vector<T>& out, std::vector<ReceiveInfo>* infos = nullptr);
+  // Blocks until this reader has data, Participant::wake() is called, or the timeout passes.
+  WaitResult wait(std::chrono::nanoseconds timeout);
+  // The receiver's sim time (s) for the trajectory start-time window; NaN (the default) skips it.
+  void setSimTime(double now);
+  RejectionCounts counts() const;   // accepted and dropped by reason, since creation
+  uint32_t matchedWriters() const;  // remote writers currently matched
+  const std::string& topic() const;
+
+ private:
+  std::unique_ptr<detail::ReaderImpl<T>> impl_;
+};
+
+}  // namespace flip::transport

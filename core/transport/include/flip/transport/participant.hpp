@@ -1,0 +1,105 @@
+// One DDS participant per process: loads the Fast DDS XML profile (user files first, so they can
+// override it), sets the run's identity and unicast peers, puts the emulated network under the
+// UDPv4 transport, and creates the typed writers and readers of the runtime's topics.
+#pragma once
+
+#include "flip/common/result.hpp"
+#include "flip/transport/endpoint.hpp"
+#include "flip/transport/link_model.hpp"
+#include "flip/transport/messages.hpp"
+#include "flip/transport/sender.hpp"
+#include "flip/transport/validation.hpp"
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace flip::transport {
+
+struct ParticipantConfig {
+  // DDS domain of the run; the launcher gives every run its own so runs never see each other.
+  // With the shipped profile (500 ports per domain) at most 115.
+  uint32_t domain_id = 0;
+  // This process's index in the run (RunLayout: agents first); also its DDS participant id, so
+  // its ports are well known. Must be below participant_count.
+  uint32_t participant_index = 0;
+  // Participants in the run; the unicast initial peers are indices 0..participant_count-1.
+  // At most 244 with the shipped profile.
+  uint32_t participant_count = 1;
+  // Agents in the run (indices 0..agent_count-1). Readers drop trajectories from anyone else.
+  uint32_t agent_count = 0;
+  // Participant name shown by DDS tools, e.g. "flip_agent_7".
+  std::string name = "flip";
+  // Extra Fast DDS XML loaded before the built-in profile, so its profiles of the same names win
+  // (FASTRTPS_DEFAULT_PROFILES_FILE and ./DEFAULT_FASTRTPS_PROFILES.xml are loaded before it).
+  std::string profile_file;
+  // Participant profile to use; change only with your own XML.
+  std::string participant_profile = "flip_participant";
+  // IPv4 addresses of the hosts running the run's participants (initial peers on each).
+  std::vector<std::string> peer_hosts = {"127.0.0.1"};
+  // Interface whitelist replacing the profile's (127.0.0.1); set for multi-host runs.
+  std::vector<std::string> interfaces;
+  // GUID prefix nonce; 0 derives one from the pid and the clock (a restart is a new participant).
+  uint32_t incarnation = 0;
+  // Impairment of every datagram this process receives (off by default).
+  NetworkEmulation emulation;
+  // Sample checks of this process's readers; agent_count and participant_count are filled from
+  // the fields above when left 0.
+  ValidationParams validation;
+  // Sink for the transport's rate-limited warnings (dropped samples); empty = stderr.
+  std::function<void(std::string_view)> log;
+};
+
+// Errors name the field: "participant_index: 7 is not below participant_count 5".
+Status checkParticipantConfig(const ParticipantConfig& config);
+
+namespace detail {
+struct ParticipantCore;
+}
+
+class Participant {
+ public:
+  // Creates the participant (discovery starts at once). Errors name the cause, e.g.
+  // "participant 3 in domain 4: could not create (ports in use by another run?)".
+  static Result<std::unique_ptr<Participant>> create(const ParticipantConfig& config);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
+
+  // One writer or reader of T's topic (AgentTrajectory, ClockTick, GroundTruth, ObstacleMap,
+  // Event, Command; RawTrajectory for writers). Endpoints keep the participant's DDS entities
+  // alive, so they may outlive this object.
+  template <typename T>
+  Result<std::unique_ptr<Writer<T>>> createWriter();
+  template <typename T>
+  Result<std::unique_ptr<Reader<T>>> createReader();
+
+  // Blocks until any reader of this participant has data, wake() is called, or the timeout.
+  WaitResult waitForData(std::chrono::nanoseconds timeout);
+  // Wakes every waitForData() and Reader::wait() of this participant (not async-signal-safe).
+  void wake();
+
+  // Remote FLIP participants of this domain currently alive (discovered, not lost).
+  uint32_t discoveredParticipants() const;
+  std::vector<uint32_t> discoveredIndices() const;  // their participant indices, ascending
+
+  NetworkCounters networkCounters() const;  // emulated network, this process's receive side
+  RejectionCounts rejections() const;       // validation, summed over this participant's readers
+  NetworkStats networkStats() const;        // both, in the compact form trajectories carry
+
+  // Replaces the impairment at run time (e.g. a partition at sim time t); link states restart.
+  Status setEmulation(const NetworkEmulation& emulation);
+
+  const ParticipantConfig& config() const;
+  GuidPrefix guidPrefix() const;
+
+ private:
+  explicit Participant(std::shared_ptr<detail::ParticipantCore> core);
+  std::shared_ptr<detail::ParticipantCore> core_;
+};
+
+}  // namespace flip::transport

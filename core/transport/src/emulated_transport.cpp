@@ -1,0 +1,161 @@
+// Emulated network transport: verdicts per datagram from the NetworkEmulator, immediate
+// delivery on Fast DDS's receive thread, delayed delivery of a copy from a delay-queue thread.
+#include "emulated_transport.hpp"
+
+#include "flip/transport/sender.hpp"
+
+#include <algorithm>
+
+namespace flip::transport::detail {
+
+namespace rtps = eprosima::fastdds::rtps;
+namespace frtps = eprosima::fastrtps::rtps;
+
+EmulatorHub::EmulatorHub(NetworkEmulation emulation, uint32_t self_index)
+    : emulator_(std::move(emulation), self_index) {}
+
+void EmulatorHub::setMetatrafficPorts(std::vector<uint32_t> ports) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  metatraffic_ports_ = std::move(ports);
+}
+
+Verdict EmulatorHub::decide(const uint8_t* data, uint32_t size, uint32_t local_port) {
+  std::optional<uint32_t> sender;
+  if (std::optional<SenderId> id = datagramSender(data, size)) {
+    sender = id->index;
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  const bool meta = std::find(metatraffic_ports_.begin(), metatraffic_ports_.end(), local_port) !=
+                    metatraffic_ports_.end();
+  return emulator_.onDatagram(sender, meta ? Channel::kMetatraffic : Channel::kUserData);
+}
+
+void EmulatorHub::reset(NetworkEmulation emulation) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  emulator_.reset(std::move(emulation));
+}
+
+NetworkCounters EmulatorHub::counters() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  NetworkCounters counters = emulator_.counters();
+  counters.queued = static_cast<uint64_t>(std::max<int64_t>(0, queued_.load()));
+  return counters;
+}
+
+EmulatedTransportDescriptor::EmulatedTransportDescriptor(
+    std::shared_ptr<rtps::TransportDescriptorInterface> low_level,
+    std::shared_ptr<EmulatorHub> emulator_hub)
+    : rtps::ChainingTransportDescriptor(std::move(low_level)), hub(std::move(emulator_hub)) {}
+
+rtps::TransportInterface* EmulatedTransportDescriptor::create_transport() const {
+  return new EmulatedTransport(*this);
+}
+
+EmulatedTransport::EmulatedTransport(const EmulatedTransportDescriptor& descriptor)
+    : rtps::ChainingTransport(descriptor), descriptor_(descriptor), hub_(descriptor.hub) {}
+
+EmulatedTransport::~EmulatedTransport() {
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    stop_ = true;
+    hub_->addQueued(-static_cast<int64_t>(queue_.size()));
+    queue_ = {};
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) {
+    thread_.join();
+  }
+}
+
+bool EmulatedTransport::send(frtps::SenderResource* low_sender_resource, const frtps::octet* send_buffer,
+                             uint32_t send_buffer_size, frtps::LocatorsIterator* destination_locators_begin,
+                             frtps::LocatorsIterator* destination_locators_end,
+                             const std::chrono::steady_clock::time_point& timeout) {
+  return low_sender_resource->send(send_buffer, send_buffer_size, destination_locators_begin,
+                                   destination_locators_end, timeout);
+}
+
+void EmulatedTransport::receive(rtps::TransportReceiverInterface* next_receiver,
+                                const frtps::octet* receive_buffer, uint32_t receive_buffer_size,
+                                const frtps::Locator_t& local_locator,
+                                const frtps::Locator_t& remote_locator) {
+  const Verdict verdict = hub_->decide(receive_buffer, receive_buffer_size, local_locator.port);
+  if (verdict.drop) {
+    return;
+  }
+  if (verdict.delay_s <= 0.0) {
+    next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
+    return;
+  }
+  Pending pending;
+  pending.release = std::chrono::steady_clock::now() +
+                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                        std::chrono::duration<double>(verdict.delay_s));
+  pending.receiver = next_receiver;
+  pending.local = local_locator;
+  pending.remote = remote_locator;
+  pending.data.assign(receive_buffer, receive_buffer + receive_buffer_size);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (stop_) {
+      return;
+    }
+    pending.order = next_order_++;
+    queue_.push(std::move(pending));
+    hub_->addQueued(1);
+    if (!thread_.joinable()) {
+      thread_ = std::thread([this] { deliverLoop(); });
+    }
+  }
+  wake_.notify_one();
+}
+
+void EmulatedTransport::deliverLoop() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  while (!stop_) {
+    if (queue_.empty()) {
+      wake_.wait(lock);
+      continue;
+    }
+    const auto release = queue_.top().release;
+    if (std::chrono::steady_clock::now() < release) {
+      wake_.wait_until(lock, release);
+      continue;
+    }
+    Pending pending = std::move(const_cast<Pending&>(queue_.top()));
+    queue_.pop();
+    hub_->addQueued(-1);
+    delivering_ = true;
+    delivering_local_ = pending.local;
+    lock.unlock();
+    pending.receiver->OnDataReceived(pending.data.data(), static_cast<uint32_t>(pending.data.size()),
+                                     pending.local, pending.remote);
+    lock.lock();
+    delivering_ = false;
+    idle_.notify_all();
+  }
+}
+
+bool EmulatedTransport::CloseInputChannel(const frtps::Locator_t& locator) {
+  const bool closed = low_level_transport_->CloseInputChannel(locator);
+  std::unique_lock<std::mutex> lock(mutex_);
+  std::vector<Pending> keep;
+  size_t dropped = 0;
+  while (!queue_.empty()) {
+    Pending& top = const_cast<Pending&>(queue_.top());
+    if (top.local == locator) {
+      ++dropped;
+    } else {
+      keep.push_back(std::move(top));
+    }
+    queue_.pop();
+  }
+  for (Pending& p : keep) {
+    queue_.push(std::move(p));
+  }
+  hub_->addQueued(-static_cast<int64_t>(dropped));
+  idle_.wait(lock, [&] { return !delivering_ || !(delivering_local_ == locator); });
+  return closed;
+}
+
+}  // namespace flip::transport::detail

@@ -1,0 +1,104 @@
+// The emulated network inside Fast DDS: a ChainingTransport decorator over UDPv4 that runs every
+// received datagram through the process's NetworkEmulator and delays datagrams on its own thread.
+#pragma once
+
+#include "flip/transport/link_model.hpp"
+
+#include <fastdds/rtps/transport/ChainingTransport.h>
+#include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
+
+#include <atomic>
+#include <chrono>
+#include <condition_variable>
+#include <memory>
+#include <mutex>
+#include <queue>
+#include <thread>
+#include <vector>
+
+namespace flip::transport::detail {
+
+// State shared by the participant (counters, reconfiguration) and its transport instances.
+class EmulatorHub {
+ public:
+  EmulatorHub(NetworkEmulation emulation, uint32_t self_index);
+
+  // Local ports on which metatraffic (discovery, heartbeats) arrives; the rest is user data.
+  void setMetatrafficPorts(std::vector<uint32_t> ports);
+  Verdict decide(const uint8_t* data, uint32_t size, uint32_t local_port);
+  void reset(NetworkEmulation emulation);
+  NetworkCounters counters() const;
+  void addQueued(int64_t delta) { queued_.fetch_add(delta, std::memory_order_relaxed); }
+
+ private:
+  mutable std::mutex mutex_;
+  NetworkEmulator emulator_;
+  std::vector<uint32_t> metatraffic_ports_;
+  std::atomic<int64_t> queued_{0};
+};
+
+struct EmulatedTransportDescriptor : public eprosima::fastdds::rtps::ChainingTransportDescriptor {
+  EmulatedTransportDescriptor(
+      std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> low_level,
+      std::shared_ptr<EmulatorHub> emulator_hub);
+
+  eprosima::fastdds::rtps::TransportInterface* create_transport() const override;
+
+  std::shared_ptr<EmulatorHub> hub;
+};
+
+class EmulatedTransport : public eprosima::fastdds::rtps::ChainingTransport {
+ public:
+  explicit EmulatedTransport(const EmulatedTransportDescriptor& descriptor);
+  ~EmulatedTransport() override;
+
+  eprosima::fastdds::rtps::TransportDescriptorInterface* get_configuration() override {
+    return &descriptor_;
+  }
+
+  bool send(eprosima::fastrtps::rtps::SenderResource* low_sender_resource,
+            const eprosima::fastrtps::rtps::octet* send_buffer, uint32_t send_buffer_size,
+            eprosima::fastrtps::rtps::LocatorsIterator* destination_locators_begin,
+            eprosima::fastrtps::rtps::LocatorsIterator* destination_locators_end,
+            const std::chrono::steady_clock::time_point& timeout) override;
+
+  void receive(eprosima::fastdds::rtps::TransportReceiverInterface* next_receiver,
+               const eprosima::fastrtps::rtps::octet* receive_buffer, uint32_t receive_buffer_size,
+               const eprosima::fastrtps::rtps::Locator_t& local_locator,
+               const eprosima::fastrtps::rtps::Locator_t& remote_locator) override;
+
+  // Closes the channel, then forgets its queued datagrams and waits for one being delivered, so
+  // the delay thread never calls a receiver that Fast DDS is about to destroy.
+  bool CloseInputChannel(const eprosima::fastrtps::rtps::Locator_t& locator) override;
+
+ private:
+  struct Pending {
+    std::chrono::steady_clock::time_point release;
+    uint64_t order = 0;
+    eprosima::fastdds::rtps::TransportReceiverInterface* receiver = nullptr;
+    eprosima::fastrtps::rtps::Locator_t local;
+    eprosima::fastrtps::rtps::Locator_t remote;
+    std::vector<eprosima::fastrtps::rtps::octet> data;
+  };
+  struct Later {
+    bool operator()(const Pending& a, const Pending& b) const {
+      return a.release != b.release ? a.release > b.release : a.order > b.order;
+    }
+  };
+
+  void deliverLoop();
+
+  EmulatedTransportDescriptor descriptor_;
+  std::shared_ptr<EmulatorHub> hub_;
+  std::mutex mutex_;
+  std::condition_variable wake_;
+  std::condition_variable idle_;
+  std::priority_queue<Pending, std::vector<Pending>, Later> queue_;
+  uint64_t next_order_ = 0;
+  bool stop_ = false;
+  bool delivering_ = false;
+  eprosima::fastrtps::rtps::Locator_t delivering_local_;
+  std::thread thread_;  // started on the first delayed datagram
+};
+
+}  // namespace flip::transport::detail

@@ -1,0 +1,285 @@
+// Typed writers and readers: encode and write; take every sample, keep valid_data, check the
+// sender, decode and validate, enforce newer sequences per writer, count and log the drops.
+#include "participant_core.hpp"
+#include "topic_traits.hpp"
+
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
+
+#include <limits>
+#include <type_traits>
+
+namespace flip::transport {
+namespace detail {
+namespace {
+
+int64_t wallNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+// FNV-1a over the writer GUID (prefix and entity id).
+uint64_t writerKey(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  uint64_t h = 0xCBF29CE484222325ull;
+  auto mix = [&h](const uint8_t* bytes, size_t n) {
+    for (size_t i = 0; i < n; ++i) {
+      h = (h ^ bytes[i]) * 0x100000001B3ull;
+    }
+  };
+  mix(guid.guidPrefix.value, sizeof(guid.guidPrefix.value));
+  mix(guid.entityId.value, sizeof(guid.entityId.value));
+  return h;
+}
+
+template <typename Wire>
+std::string describe(const std::optional<SenderId>& sender, const Wire& sample) {
+  std::string text = sender ? "from participant " + std::to_string(sender->index) : "from a foreign participant";
+  if constexpr (std::is_same_v<Wire, wire::Trajectory_>) {
+    text += ", agent_id " + std::to_string(sample.agent_id()) + ", seq " + std::to_string(sample.seq());
+  }
+  return text;
+}
+
+}  // namespace
+
+template <typename T>
+struct WriterImpl {
+  using Traits = TopicTraits<T>;
+  std::shared_ptr<ParticipantCore> core;
+  dds::DataWriter* writer = nullptr;
+  std::string topic = Traits::kTopic;
+  std::mutex mutex;
+  typename Traits::Wire scratch;
+
+  ~WriterImpl() {
+    if (writer != nullptr) {
+      std::lock_guard<std::mutex> lock(core->mutex);
+      core->publisher->delete_datawriter(writer);
+    }
+  }
+};
+
+template <typename T>
+struct ReaderImpl {
+  using Traits = TopicTraits<T>;
+  std::shared_ptr<ParticipantCore> core;
+  dds::DataReader* reader = nullptr;
+  std::string topic = Traits::kTopic;
+  dds::WaitSet waitset;  // this reader's condition plus the participant's wake condition
+  std::mutex mutex;      // take() is serialised: scratch sample and sequence tracker
+  typename Traits::Wire scratch;
+  SequenceTracker sequences;
+  std::atomic<double> now{std::numeric_limits<double>::quiet_NaN()};
+  AtomicCounts counts;
+
+  ~ReaderImpl() {
+    waitset.detach_condition(core->wake_condition);
+    if (reader != nullptr) {
+      waitset.detach_condition(reader->get_statuscondition());
+      std::lock_guard<std::mutex> lock(core->mutex);
+      core->waitset.detach_condition(reader->get_statuscondition());
+      core->subscriber->delete_datareader(reader);
+    }
+  }
+};
+
+}  // namespace detail
+
+template <typename T>
+Writer<T>::Writer(std::unique_ptr<detail::WriterImpl<T>> impl) : impl_(std::move(impl)) {}
+
+template <typename T>
+Writer<T>::~Writer() = default;
+
+template <typename T>
+Status Writer<T>::publish(const T& sample) {
+  detail::WriterImpl<T>& d = *impl_;
+  std::lock_guard<std::mutex> lock(d.mutex);
+  detail::encode(sample, d.scratch);
+  d.scratch.wall_stamp_ns(detail::wallNowNs());
+  if constexpr (std::is_same_v<T, AgentTrajectory>) {
+    detail::encode(d.core->networkStats(), d.scratch.network());
+  }
+  const ReturnCode_t rc = d.writer->write(&d.scratch);
+  if (rc != ReturnCode_t::RETCODE_OK) {
+    return Error{d.topic + ": write failed (DDS return code " + std::to_string(rc()) + ")"};
+  }
+  return Status::success();
+}
+
+template <typename T>
+uint32_t Writer<T>::matchedReaders() const {
+  detail::dds::PublicationMatchedStatus status;
+  impl_->writer->get_publication_matched_status(status);
+  return static_cast<uint32_t>(std::max(0, status.current_count));
+}
+
+template <typename T>
+const std::string& Writer<T>::topic() const {
+  return impl_->topic;
+}
+
+template <typename T>
+Reader<T>::Reader(std::unique_ptr<detail::ReaderImpl<T>> impl) : impl_(std::move(impl)) {}
+
+template <typename T>
+Reader<T>::~Reader() = default;
+
+template <typename T>
+size_t Reader<T>::take(std::vector<T>& out, std::vector<ReceiveInfo>* infos) {
+  detail::ReaderImpl<T>& d = *impl_;
+  std::lock_guard<std::mutex> lock(d.mutex);
+  size_t appended = 0;
+  detail::dds::SampleInfo info;
+  while (d.reader->take_next_sample(&d.scratch, &info) == ReturnCode_t::RETCODE_OK) {
+    if (!info.valid_data) {
+      continue;
+    }
+    const auto& guid = info.sample_identity.writer_guid();
+    const std::optional<SenderId> sender = parseGuidPrefix(guid.guidPrefix.value);
+    SampleCheck check = checkSender(sender, detail::TopicTraits<T>::kAgentsOnly, d.core->validation);
+    T value;
+    if (check == SampleCheck::kOk) {
+      const detail::DecodeContext ctx{d.core->validation, *sender, d.now.load(std::memory_order_relaxed)};
+      check = detail::decode(d.scratch, ctx, value);
+    }
+    if (check == SampleCheck::kOk) {
+      check = d.sequences.admit(detail::writerKey(guid), detail::sequenceOf(value));
+    }
+    d.counts.add(check);
+    d.core->counts.add(check);
+    if (check != SampleCheck::kOk) {
+      d.core->log.report(d.topic + ": " + toString(check), detail::describe(sender, d.scratch));
+      continue;
+    }
+    if (infos != nullptr) {
+      infos->push_back(ReceiveInfo{*sender, info.source_timestamp.to_ns(), detail::wallNowNs()});
+    }
+    out.push_back(std::move(value));
+    ++appended;
+  }
+  return appended;
+}
+
+template <typename T>
+WaitResult Reader<T>::wait(std::chrono::nanoseconds timeout) {
+  detail::dds::ConditionSeq active;
+  if (impl_->waitset.wait(active, detail::toDuration(timeout)) != ReturnCode_t::RETCODE_OK) {
+    return WaitResult::kTimeout;
+  }
+  return impl_->core->wake_condition.get_trigger_value() ? WaitResult::kWoken : WaitResult::kData;
+}
+
+template <typename T>
+void Reader<T>::setSimTime(double now) {
+  impl_->now.store(now, std::memory_order_relaxed);
+}
+
+template <typename T>
+RejectionCounts Reader<T>::counts() const {
+  return impl_->counts.snapshot();
+}
+
+template <typename T>
+uint32_t Reader<T>::matchedWriters() const {
+  detail::dds::SubscriptionMatchedStatus status;
+  impl_->reader->get_subscription_matched_status(status);
+  return static_cast<uint32_t>(std::max(0, status.current_count));
+}
+
+template <typename T>
+const std::string& Reader<T>::topic() const {
+  return impl_->topic;
+}
+
+template <typename T>
+Result<std::unique_ptr<Writer<T>>> Participant::createWriter() {
+  using Traits = detail::TopicTraits<T>;
+  auto impl = std::make_unique<detail::WriterImpl<T>>();
+  impl->core = core_;
+  std::lock_guard<std::mutex> lock(core_->mutex);
+  Result<detail::dds::Topic*> topic =
+      core_->topic(Traits::kTopic, detail::dds::TypeSupport(new typename Traits::PubSub()));
+  if (!topic) {
+    return topic.error();
+  }
+  detail::dds::DataWriterQos qos;
+  if (core_->publisher->get_datawriter_qos_from_profile(Traits::kProfile, qos) != ReturnCode_t::RETCODE_OK) {
+    return Error{std::string(Traits::kTopic) + ": no data_writer profile '" + Traits::kProfile + "'"};
+  }
+  impl->writer = core_->publisher->create_datawriter(*topic, qos);
+  if (impl->writer == nullptr) {
+    return Error{std::string(Traits::kTopic) + ": could not create the data writer (inconsistent QoS?)"};
+  }
+  return std::make_unique<Writer<T>>(std::move(impl));
+}
+
+template <typename T>
+Result<std::unique_ptr<Reader<T>>> Participant::createReader() {
+  using Traits = detail::TopicTraits<T>;
+  auto impl = std::make_unique<detail::ReaderImpl<T>>();
+  impl->core = core_;
+  impl->waitset.attach_condition(core_->wake_condition);
+  std::lock_guard<std::mutex> lock(core_->mutex);
+  Result<detail::dds::Topic*> topic =
+      core_->topic(Traits::kTopic, detail::dds::TypeSupport(new typename Traits::PubSub()));
+  if (!topic) {
+    return topic.error();
+  }
+  detail::dds::DataReaderQos qos;
+  if (core_->subscriber->get_datareader_qos_from_profile(Traits::kProfile, qos) != ReturnCode_t::RETCODE_OK) {
+    return Error{std::string(Traits::kTopic) + ": no data_reader profile '" + Traits::kProfile + "'"};
+  }
+  impl->reader = core_->subscriber->create_datareader(*topic, qos);
+  if (impl->reader == nullptr) {
+    return Error{std::string(Traits::kTopic) + ": could not create the data reader (inconsistent QoS?)"};
+  }
+  detail::dds::StatusCondition& condition = impl->reader->get_statuscondition();
+  condition.set_enabled_statuses(detail::dds::StatusMask::data_available());
+  impl->waitset.attach_condition(condition);
+  core_->waitset.attach_condition(condition);
+  return std::make_unique<Reader<T>>(std::move(impl));
+}
+
+const char* toString(WaitResult result) {
+  switch (result) {
+    case WaitResult::kData: return "data";
+    case WaitResult::kTimeout: return "timeout";
+    case WaitResult::kWoken: return "woken";
+  }
+  return "unknown";
+}
+
+template class Writer<AgentTrajectory>;
+template class Writer<RawTrajectory>;
+template class Writer<ClockTick>;
+template class Writer<GroundTruth>;
+template class Writer<ObstacleMap>;
+template class Writer<Event>;
+template class Writer<Command>;
+template class Reader<AgentTrajectory>;
+template class Reader<ClockTick>;
+template class Reader<GroundTruth>;
+template class Reader<ObstacleMap>;
+template class Reader<Event>;
+template class Reader<Command>;
+
+template Result<std::unique_ptr<Writer<AgentTrajectory>>> Participant::createWriter();
+template Result<std::unique_ptr<Writer<RawTrajectory>>> Participant::createWriter();
+template Result<std::unique_ptr<Writer<ClockTick>>> Participant::createWriter();
+template Result<std::unique_ptr<Writer<GroundTruth>>> Participant::createWriter();
+template Result<std::unique_ptr<Writer<ObstacleMap>>> Participant::createWriter();
+template Result<std::unique_ptr<Writer<Event>>> Participant::createWriter();
+template Result<std::unique_ptr<Writer<Command>>> Participant::createWriter();
+template Result<std::unique_ptr<Reader<AgentTrajectory>>> Participant::createReader();
+template Result<std::unique_ptr<Reader<ClockTick>>> Participant::createReader();
+template Result<std::unique_ptr<Reader<GroundTruth>>> Participant::createReader();
+template Result<std::unique_ptr<Reader<ObstacleMap>>> Participant::createReader();
+template Result<std::unique_ptr<Reader<Event>>> Participant::createReader();
+template Result<std::unique_ptr<Reader<Command>>> Participant::createReader();
+
+}  // namespace flip::transport

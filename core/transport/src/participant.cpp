@@ -1,0 +1,262 @@
+// Participant factory: XML profiles (user first, built-in last), run identity (participant id,
+// GUID prefix), unicast peers without multicast, port-range checks, and the emulated UDPv4.
+#include "participant_core.hpp"
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+
+#include <arpa/inet.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <regex>
+#include <set>
+#include <sstream>
+
+namespace flip::transport {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+namespace rtps = eprosima::fastdds::rtps;
+namespace frtps = eprosima::fastrtps::rtps;
+
+bool isIpv4(const std::string& address) {
+  in_addr parsed{};
+  return inet_pton(AF_INET, address.c_str(), &parsed) == 1;
+}
+
+// Loads ./DEFAULT_FASTRTPS_PROFILES.xml and $FASTRTPS_DEFAULT_PROFILES_FILE (Fast DDS's own
+// rules), then `file`, then the built-in profile: the first profile of a name wins, so users
+// override ours. Duplicate-name errors of the built-in load are expected and muted.
+Status loadProfiles(const std::string& file) {
+  static std::mutex mutex;
+  static bool builtin_loaded = false;
+  static std::set<std::string> files;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  if (!builtin_loaded) {
+    factory->load_profiles();
+  }
+  if (!file.empty() && files.insert(file).second &&
+      factory->load_XML_profiles_file(file) != ReturnCode_t::RETCODE_OK) {
+    return Error{"profile_file: " + file + ": Fast DDS could not load this XML profile file"};
+  }
+  if (!builtin_loaded) {
+    dds::Log::SetCategoryFilter(std::regex("^(?!XMLPARSER)"));
+    const std::string xml = detail::kBuiltinProfileXml;
+    const bool ok = factory->load_XML_profiles_string(xml.c_str(), xml.size()) == ReturnCode_t::RETCODE_OK;
+    dds::Log::Flush();
+    dds::Log::SetCategoryFilter(std::regex(".*"));
+    if (!ok) {
+      return Error{"built-in Fast DDS profile: could not be parsed"};
+    }
+    builtin_loaded = true;
+  }
+  return Status::success();
+}
+
+uint32_t deriveIncarnation() {
+  const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
+  uint64_t x = (static_cast<uint64_t>(getpid()) << 32) ^ static_cast<uint64_t>(now);
+  x ^= x >> 33;
+  x *= 0xFF51AFD7ED558CCDull;
+  x ^= x >> 33;
+  const auto value = static_cast<uint32_t>(x);
+  return value == 0 ? 1 : value;
+}
+
+frtps::Locator_t udpLocator(const std::string& address, uint32_t port) {
+  frtps::Locator_t locator;
+  locator.kind = LOCATOR_KIND_UDPv4;
+  frtps::IPLocator::setIPv4(locator, address);
+  locator.port = port;
+  return locator;
+}
+
+// Highest port the run uses in its domain must stay inside the domain's range and below 65536.
+Status checkPorts(const frtps::PortParameters& port, uint32_t domain, uint32_t count) {
+  const uint64_t base = port.portBase + uint64_t{port.domainIDGain} * domain;
+  const uint64_t top_offset = std::max(port.offsetd1, port.offsetd3);
+  const uint64_t highest = base + top_offset + uint64_t{port.participantIDGain} * (count - 1);
+  std::ostringstream why;
+  if (highest >= base + port.domainIDGain) {
+    const uint64_t fit = (port.domainIDGain - top_offset - 1) / port.participantIDGain + 1;
+    why << "participant_count: " << count << " participants overflow domain " << domain
+        << "'s ports into the next domain's (domainIDGain " << port.domainIDGain << " fits " << fit
+        << "); raise domainIDGain in the profile";
+    return Error{why.str()};
+  }
+  if (highest > 65535) {
+    why << "domain_id: " << domain << " with " << count << " participants needs port " << highest
+        << " > 65535; use a smaller domain id";
+    return Error{why.str()};
+  }
+  return Status::success();
+}
+
+// Wraps every UDPv4 descriptor in the emulated transport and applies an interface override.
+Status prepareTransports(dds::DomainParticipantQos& qos, const ParticipantConfig& config,
+                         const std::shared_ptr<detail::EmulatorHub>& hub, std::string& self_address) {
+  auto& transports = qos.transport().user_transports;
+  bool has_udp = false;
+  for (auto& descriptor : transports) {
+    auto udp = std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(descriptor);
+    if (!udp) {
+      if (config.emulation.enabled) {
+        return Error{"profile: the emulated network needs UDPv4 user transports only (found another kind)"};
+      }
+      continue;
+    }
+    has_udp = true;
+    auto copy = std::make_shared<rtps::UDPv4TransportDescriptor>(*udp);
+    if (!config.interfaces.empty()) {
+      copy->interfaceWhiteList = config.interfaces;
+    }
+    if (self_address.empty()) {
+      self_address = copy->interfaceWhiteList.empty() ? "0.0.0.0" : copy->interfaceWhiteList.front();
+    }
+    descriptor = std::make_shared<detail::EmulatedTransportDescriptor>(copy, hub);
+  }
+  if (config.emulation.enabled && (!has_udp || qos.transport().use_builtin_transports)) {
+    return Error{"profile: the emulated network needs useBuiltinTransports=false and a UDPv4 transport"};
+  }
+  if (self_address.empty()) {
+    self_address = config.interfaces.empty() ? "127.0.0.1" : config.interfaces.front();
+  }
+  return Status::success();
+}
+
+}  // namespace
+
+Status checkParticipantConfig(const ParticipantConfig& config) {
+  std::ostringstream why;
+  if (config.participant_count == 0) {
+    return Error{"participant_count: must be at least 1"};
+  }
+  if (config.participant_index >= config.participant_count) {
+    why << "participant_index: " << config.participant_index << " is not below participant_count "
+        << config.participant_count;
+    return Error{why.str()};
+  }
+  if (config.agent_count > config.participant_count) {
+    why << "agent_count: " << config.agent_count << " exceeds participant_count " << config.participant_count;
+    return Error{why.str()};
+  }
+  if (config.name.empty()) {
+    return Error{"name: must not be empty"};
+  }
+  if (config.peer_hosts.empty()) {
+    return Error{"peer_hosts: needs at least one IPv4 address (127.0.0.1 for one host)"};
+  }
+  for (const auto& [field, list] : {std::pair{"peer_hosts", &config.peer_hosts},
+                                    std::pair{"interfaces", &config.interfaces}}) {
+    for (const std::string& address : *list) {
+      if (!isIpv4(address)) {
+        return Error{std::string(field) + ": '" + address + "' is not an IPv4 address"};
+      }
+    }
+  }
+  if (Status s = checkNetworkEmulation(config.emulation); !s) {
+    return Error{"emulation." + s.error().message};
+  }
+  return Status::success();
+}
+
+Result<std::unique_ptr<Participant>> Participant::create(const ParticipantConfig& config) {
+  if (Status s = checkParticipantConfig(config); !s) {
+    return s.error();
+  }
+  if (Status s = loadProfiles(config.profile_file); !s) {
+    return s.error();
+  }
+  auto* factory = dds::DomainParticipantFactory::get_instance();
+  dds::DomainParticipantQos qos;
+  if (factory->get_participant_qos_from_profile(config.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
+    return Error{"participant_profile: no Fast DDS participant profile named '" + config.participant_profile + "'"};
+  }
+  const uint32_t domain = config.domain_id;
+  const frtps::PortParameters& port = qos.wire_protocol().port;
+  if (Status s = checkPorts(port, domain, config.participant_count); !s) {
+    return s.error();
+  }
+  auto core = std::make_shared<detail::ParticipantCore>(
+      config, config.incarnation != 0 ? config.incarnation : deriveIncarnation());
+  std::string self_address;
+  if (Status s = prepareTransports(qos, config, core->hub, self_address); !s) {
+    return s.error();
+  }
+  qos.name(config.name);
+  auto& wire = qos.wire_protocol();
+  wire.participant_id = static_cast<int32_t>(config.participant_index);
+  std::copy(core->prefix.begin(), core->prefix.end(), wire.prefix.value);
+  auto& builtin = wire.builtin;
+  const uint32_t meta_port = port.getUnicastPort(domain, config.participant_index);
+  if (builtin.metatrafficUnicastLocatorList.empty() && builtin.metatrafficMulticastLocatorList.empty()) {
+    builtin.metatrafficUnicastLocatorList.push_back(udpLocator(self_address, meta_port));
+  }
+  if (builtin.initialPeersList.empty()) {
+    for (const std::string& host : config.peer_hosts) {
+      for (uint32_t i = 0; i < config.participant_count; ++i) {
+        if (i != config.participant_index) {
+          builtin.initialPeersList.push_back(udpLocator(host, port.getUnicastPort(domain, i)));
+        }
+      }
+    }
+  }
+  core->hub->setMetatrafficPorts({meta_port, port.getMulticastPort(domain)});
+  core->participant = factory->create_participant(domain, qos, &core->listener, dds::StatusMask::none());
+  std::ostringstream where;
+  where << "participant " << config.participant_index << " in domain " << domain;
+  if (core->participant == nullptr) {
+    return Error{where.str() + ": Fast DDS could not create it (ports in use by another run?)"};
+  }
+  core->publisher = core->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+  core->subscriber = core->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+  if (core->publisher == nullptr || core->subscriber == nullptr) {
+    return Error{where.str() + ": could not create its publisher or subscriber"};
+  }
+  return std::unique_ptr<Participant>(new Participant(std::move(core)));
+}
+
+Participant::Participant(std::shared_ptr<detail::ParticipantCore> core) : core_(std::move(core)) {}
+
+Participant::~Participant() = default;
+
+WaitResult Participant::waitForData(std::chrono::nanoseconds timeout) {
+  dds::ConditionSeq active;
+  if (core_->waitset.wait(active, detail::toDuration(timeout)) != ReturnCode_t::RETCODE_OK) {
+    return WaitResult::kTimeout;
+  }
+  return core_->wake_condition.get_trigger_value() ? WaitResult::kWoken : WaitResult::kData;
+}
+
+void Participant::wake() { core_->wake_condition.set_trigger_value(true); }
+
+uint32_t Participant::discoveredParticipants() const {
+  return static_cast<uint32_t>(core_->listener.alive().size());
+}
+
+std::vector<uint32_t> Participant::discoveredIndices() const { return core_->listener.alive(); }
+
+NetworkCounters Participant::networkCounters() const { return core_->hub->counters(); }
+
+RejectionCounts Participant::rejections() const { return core_->counts.snapshot(); }
+
+NetworkStats Participant::networkStats() const { return core_->networkStats(); }
+
+Status Participant::setEmulation(const NetworkEmulation& emulation) {
+  if (Status s = checkNetworkEmulation(emulation); !s) {
+    return Error{"emulation." + s.error().message};
+  }
+  core_->hub->reset(emulation);
+  return Status::success();
+}
+
+const ParticipantConfig& Participant::config() const { return core_->config; }
+
+GuidPrefix Participant::guidPrefix() const { return core_->prefix; }
+
+}  // namespace flip::transport

@@ -1,0 +1,87 @@
+// The DDS state of one participant, shared by the Participant handle and its endpoints so that
+// entities are deleted only when the last user is gone.
+#pragma once
+
+#include "emulated_transport.hpp"
+#include "log_limiter.hpp"
+
+#include "flip/common/result.hpp"
+#include "flip/transport/participant.hpp"
+
+#include <fastdds/dds/core/condition/GuardCondition.hpp>
+#include <fastdds/dds/core/condition/WaitSet.hpp>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <atomic>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+
+namespace flip::transport::detail {
+
+namespace dds = eprosima::fastdds::dds;
+
+// Tracks which FLIP participants of the domain are alive.
+class DiscoveryListener : public dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(dds::DomainParticipant* participant,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  std::vector<uint32_t> alive() const;
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<GuidPrefix, uint32_t> alive_;  // prefix -> participant index
+};
+
+// Accepted / rejected sample counters that many threads update.
+struct AtomicCounts {
+  std::atomic<uint64_t> accepted{0};
+  std::array<std::atomic<uint64_t>, kSampleCheckCount> by_reason{};
+
+  void add(SampleCheck check);
+  RejectionCounts snapshot() const;
+};
+
+struct ParticipantCore {
+  ParticipantCore(const ParticipantConfig& cfg, uint32_t incarnation);
+  ~ParticipantCore();
+
+  // The topic of `name`, created (and its type registered) on first use. Caller holds `mutex`.
+  Result<dds::Topic*> topic(const std::string& name, dds::TypeSupport type);
+  NetworkStats networkStats() const;
+
+  ParticipantConfig config;
+  ValidationParams validation;
+  GuidPrefix prefix;
+  std::shared_ptr<EmulatorHub> hub;
+  LogLimiter log;
+  AtomicCounts counts;  // all readers, including deleted ones
+  DiscoveryListener listener;
+  dds::GuardCondition wake_condition;
+  dds::WaitSet waitset;  // every reader's data-available condition plus wake_condition
+  std::mutex mutex;      // entity creation and deletion
+  dds::DomainParticipant* participant = nullptr;
+  dds::Publisher* publisher = nullptr;
+  dds::Subscriber* subscriber = nullptr;
+  std::map<std::string, dds::Topic*> topics;
+};
+
+inline eprosima::fastrtps::Duration_t toDuration(std::chrono::nanoseconds timeout) {
+  timeout = std::max(timeout, std::chrono::nanoseconds(0));
+  const auto secs = std::chrono::duration_cast<std::chrono::seconds>(timeout);
+  return {static_cast<int32_t>(secs.count()), static_cast<uint32_t>((timeout - secs).count())};
+}
+
+// The built-in profile (idl/flip_dds_profile.xml, embedded at build time).
+extern const char kBuiltinProfileXml[];
+
+}  // namespace flip::transport::detail

@@ -1,0 +1,69 @@
+// Per message type: its wire type, topic name (ROS 2 style "rt/" prefix) and XML QoS profile.
+// The DDS type names (flip_msgs::msg::dds_::<Type>_) come from the IDL module path.
+#pragma once
+
+#include "codec.hpp"
+
+namespace flip::transport::detail {
+
+template <typename T>
+struct TopicTraits;
+
+template <>
+struct TopicTraits<AgentTrajectory> {
+  using Wire = wire::Trajectory_;
+  using PubSub = wire::Trajectory_PubSubType;
+  static constexpr const char* kTopic = "rt/flip/trajectory";
+  static constexpr const char* kProfile = "flip_trajectory";
+  static constexpr bool kAgentsOnly = true;  // only agents publish trajectories
+};
+
+template <>
+struct TopicTraits<RawTrajectory> : TopicTraits<AgentTrajectory> {};
+
+template <>
+struct TopicTraits<ClockTick> {
+  using Wire = wire::Clock_;
+  using PubSub = wire::Clock_PubSubType;
+  static constexpr const char* kTopic = "rt/flip/clock";
+  static constexpr const char* kProfile = "flip_clock";
+  static constexpr bool kAgentsOnly = false;
+};
+
+template <>
+struct TopicTraits<GroundTruth> {
+  using Wire = wire::GroundTruth_;
+  using PubSub = wire::GroundTruth_PubSubType;
+  static constexpr const char* kTopic = "rt/flip/ground_truth";
+  static constexpr const char* kProfile = "flip_ground_truth";
+  static constexpr bool kAgentsOnly = false;
+};
+
+template <>
+struct TopicTraits<ObstacleMap> {
+  using Wire = wire::ObstacleMap_;
+  using PubSub = wire::ObstacleMap_PubSubType;
+  static constexpr const char* kTopic = "rt/flip/map";
+  static constexpr const char* kProfile = "flip_map";
+  static constexpr bool kAgentsOnly = false;
+};
+
+template <>
+struct TopicTraits<Event> {
+  using Wire = wire::Event_;
+  using PubSub = wire::Event_PubSubType;
+  static constexpr const char* kTopic = "rt/flip/events";
+  static constexpr const char* kProfile = "flip_events";
+  static constexpr bool kAgentsOnly = false;
+};
+
+template <>
+struct TopicTraits<Command> {
+  using Wire = wire::Command_;
+  using PubSub = wire::Command_PubSubType;
+  static constexpr const char* kTopic = "rt/flip/commands";
+  static constexpr const char* kProfile = "flip_commands";
+  static constexpr bool kAgentsOnly = false;
+};
+
+}  // namespace flip::transport::detail
