@@ -1,14 +1,14 @@
 // Tests of the FCL sphere checks against a known wall and of the agent-pair sweep.
 #include "flip/world/collision.hpp"
-#include "flip/world/forest.hpp"
-
-#include "flip_test/gradient_check.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <limits>
 #include <vector>
+
+#include "flip/world/forest.hpp"
+#include "flip_test/gradient_check.hpp"
 
 namespace flip::world {
 namespace {
@@ -48,6 +48,19 @@ TEST(CollisionTest, SphereOverlappingTheWallCollides) {
     EXPECT_TRUE(world.sphereCollides(Eigen::Vector3d(x, 0.3, 0.0), 0.2));
   }
   EXPECT_FALSE(world.sphereCollides(Eigen::Vector3d(2.35, 0.3, 0.0), 0.2));
+}
+
+TEST(CollisionTest, ClearanceStopsAtTheCap) {
+  const CollisionWorld world(wall());
+  const Eigen::Vector3d centre(0.0, 0.0, 0.0);  // 1.8 m from the wall
+  const SphereClearance capped = world.sphereClearance(centre, 0.2, 1.0);
+  EXPECT_TRUE(capped.beyond_cap);
+  EXPECT_FALSE(capped.colliding);
+  EXPECT_DOUBLE_EQ(capped.clearance_m, 1.0);
+  const SphereClearance found = world.sphereClearance(centre, 0.2, 3.0);
+  EXPECT_FALSE(found.beyond_cap);
+  EXPECT_NEAR(found.clearance_m, 1.8, 1e-6);
+  EXPECT_TRUE(std::isnan(world.sphereClearance(centre, 0.2, 0.0).clearance_m));
 }
 
 TEST(CollisionTest, EmptyMapHasInfiniteClearance) {
@@ -100,8 +113,8 @@ TEST(CollisionTest, AgentPairsMatchBruteForce) {
 
 TEST(CollisionTest, AgentPairsNeedTwoFiniteAgents) {
   EXPECT_EQ(checkAgentPairs({Eigen::Vector3d::Zero()}, 0.2).closest.first, -1);
-  const AgentPairCheck check =
-      checkAgentPairs({Eigen::Vector3d::Zero(), Eigen::Vector3d(NAN, 0, 0), Eigen::Vector3d(0.3, 0, 0)}, 0.2);
+  const AgentPairCheck check = checkAgentPairs(
+      {Eigen::Vector3d::Zero(), Eigen::Vector3d(NAN, 0, 0), Eigen::Vector3d(0.3, 0, 0)}, 0.2);
   ASSERT_EQ(check.colliding.size(), 1u);
   EXPECT_EQ(check.colliding[0].first, 0);
   EXPECT_EQ(check.colliding[0].second, 2);
@@ -129,7 +142,7 @@ TEST(CollisionTest, SwarmCheckReportsPairsWallHitsAndClearances) {
   ASSERT_EQ(check.obstacle_collisions, std::vector<int>{2});
   ASSERT_EQ(check.obstacle_clearance_m.size(), positions.size());
   EXPECT_NEAR(check.obstacle_clearance_m[0], 1.85, 1e-6);
-  EXPECT_NEAR(check.obstacle_clearance_m[4], 4.85, 1e-6);
+  EXPECT_DOUBLE_EQ(check.obstacle_clearance_m[4], params.max_clearance_m);  // 4.85 m, capped
   EXPECT_LE(check.obstacle_clearance_m[2], 0.0);
   EXPECT_TRUE(std::isnan(check.obstacle_clearance_m[3]));
   EXPECT_EQ(check.min_clearance_agent, 2);
@@ -140,12 +153,16 @@ TEST(CollisionTest, SwarmCheckReportsPairsWallHitsAndClearances) {
   EXPECT_TRUE(std::isinf(fast.obstacle_clearance_m[0]));
 }
 
-TEST(CollisionTest, SwarmCheckRejectsABadRadius) {
+TEST(CollisionTest, SwarmCheckRejectsBadParams) {
   const CollisionWorld world(wall());
   SwarmCheckParams params;
   params.agent_radius_m = 0.0;
-  const SwarmCheck check = world.checkSwarm({Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, params);
-  EXPECT_EQ(check.status, CollisionStatus::kInvalidRadius);
+  EXPECT_EQ(world.checkSwarm({}, params).status, CollisionStatus::kInvalidParams);
+  params.agent_radius_m = 0.15;
+  params.max_clearance_m = -1.0;
+  const SwarmCheck check =
+      world.checkSwarm({Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()}, params);
+  EXPECT_EQ(check.status, CollisionStatus::kInvalidParams);
   EXPECT_TRUE(check.colliding_pairs.empty());
 }
 

@@ -1,9 +1,6 @@
 // Tests of the signed ESDF: the 1D transform, distances against brute force, sign inside
 // obstacles, the analytic gradient against finite differences, floor, ceiling and clamping.
 #include "flip/world/esdf.hpp"
-#include "flip/world/forest.hpp"
-
-#include "flip_test/gradient_check.hpp"
 
 #include <gtest/gtest.h>
 
@@ -13,6 +10,9 @@
 #include <limits>
 #include <random>
 #include <vector>
+
+#include "flip/world/forest.hpp"
+#include "flip_test/gradient_check.hpp"
 
 namespace flip::world {
 namespace {
@@ -147,7 +147,8 @@ TEST(EsdfTest, IsNegativeInsideObstaclesWithGradientOutward) {
       faces[2 * a] = {p[a], -Eigen::Vector3d::Unit(a)};
       faces[2 * a + 1] = {2.0 - p[a], Eigen::Vector3d::Unit(a)};
     }
-    std::sort(faces.begin(), faces.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
+    std::sort(faces.begin(), faces.end(),
+              [](const auto& x, const auto& y) { return x.first < y.first; });
     Eigen::Vector3d grad;
     const double d = build.map->distance(p, &grad);
     EXPECT_LT(d, 0.0);
@@ -174,7 +175,8 @@ TEST(EsdfTest, GradientMatchesFiniteDifferencesAwayFromCellFaces) {
   int checked = 0;
   while (checked < 300) {
     const Eigen::Vector3d p = randomPoint(rng, f.params.bounds.inflated(-0.2));
-    const Eigen::Vector3d u = (p - map.origin()) / map.resolution() - Eigen::Vector3d::Constant(0.5);
+    const Eigen::Vector3d u =
+        (p - map.origin()) / map.resolution() - Eigen::Vector3d::Constant(0.5);
     const Eigen::Vector3d frac = u - u.array().floor().matrix();
     if ((frac.array() < 1e-3).any() || (frac.array() > 1.0 - 1e-3).any()) continue;
     const flip_test::GradientCheck check = flip_test::checkGradient(field, p, 1e-6, 1.0);

@@ -1,13 +1,14 @@
 // Tests of the seeded forest generator and the obstacle rasterizer.
 #include "flip/world/forest.hpp"
-#include "flip/world/map_io.hpp"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+
+#include "flip/world/map_io.hpp"
 
 namespace flip::world {
 namespace {
@@ -150,7 +151,8 @@ TEST(ForestTest, ThinRingsHaveNoHoles) {
   for (int i = 0; i < 720; ++i) {
     const double a = 6.283185307179586 * i / 720.0 + 0.001;
     const Eigen::Vector3d p =
-        ring.center + rotation * Eigen::Vector3d(0.0, ring.half_width * std::cos(a), ring.half_height * std::sin(a));
+        ring.center + rotation * Eigen::Vector3d(0.0, ring.half_width * std::cos(a),
+                                                 ring.half_height * std::sin(a));
     // The leaf at p, or one within 1e-3 m (p may sit on a face the polyline crosses next door).
     bool hit = occupiedAt(*tree, p);
     for (int axis = 0; axis < 3 && !hit; ++axis) {

@@ -1,9 +1,7 @@
 // Tests of OctoMap .bt files and byte strings: round trips and clear errors on bad input.
-#include "flip/world/forest.hpp"
 #include "flip/world/map_io.hpp"
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cstdlib>
@@ -12,6 +10,8 @@
 #include <set>
 #include <string>
 #include <tuple>
+
+#include "flip/world/forest.hpp"
 
 namespace flip::world {
 namespace {
@@ -95,13 +95,15 @@ TEST_F(MapIoTest, EmptyFileIsAnError) {
 
 TEST_F(MapIoTest, TruncatedBytesAreAnError) {
   const std::string bytes = serializeOctree(*sampleTree());
-  const auto parsed = deserializeOctree(std::string_view(bytes).substr(0, bytes.size() / 2), "map message");
+  const auto parsed =
+      deserializeOctree(std::string_view(bytes).substr(0, bytes.size() / 2), "map message");
   ASSERT_FALSE(parsed.ok());
   EXPECT_EQ(parsed.error().message.rfind("map message: ", 0), 0u);
 }
 
 TEST_F(MapIoTest, HeaderWithoutBodyIsAnError) {
-  const auto parsed = deserializeOctree("# Octomap OcTree binary file\nid OcTree\nsize 5\nres 0.1\ndata\n", "test");
+  const auto parsed =
+      deserializeOctree("# Octomap OcTree binary file\nid OcTree\nsize 5\nres 0.1\ndata\n", "test");
   EXPECT_FALSE(parsed.ok());
 }
 

@@ -14,6 +14,8 @@
 namespace flip::world {
 namespace {
 
+constexpr double kFirstReach = 0.25;  // m, the first clearance search radius
+
 bool radiusValid(double r) { return std::isfinite(r) && r > 0.0; }
 
 fcl::CollisionObjectd sphereObject(const Eigen::Vector3d& center, double radius) {
@@ -47,13 +49,32 @@ struct CollisionWorld::Impl {
     return depth;
   }
 
-  SphereClearance clearance(const Eigen::Vector3d& center, double radius) const {
+  // One distance query that only looks at obstacles closer than `cap` (infinite: everything).
+  // FCL's octree traversal visits children in a fixed order and prunes only nodes farther than
+  // the best distance so far; a DistanceResult constructed with the cap prunes beyond it at once.
+  fcl::DistanceResultd distanceWithin(const fcl::CollisionObjectd& sphere, double cap) const {
+    fcl::DistanceRequestd request(true);
+    request.gjk_solver_type = fcl::GST_INDEP;  // closed-form sphere-box distance per leaf
+    fcl::DistanceResultd result(std::isfinite(cap) ? cap : std::numeric_limits<double>::max());
+    fcl::distance(&sphere, octree_object.get(), request, result);
+    return result;
+  }
+
+  SphereClearance clearance(const Eigen::Vector3d& center, double radius, double cap) const {
     SphereClearance out;
     if (octree_object == nullptr) return out;
     const fcl::CollisionObjectd sphere = sphereObject(center, radius);
-    fcl::DistanceRequestd request(true);
+    // Growing caps: a near obstacle is found by a cheap small search.
     fcl::DistanceResultd result;
-    fcl::distance(&sphere, octree_object.get(), request, result);
+    for (double reach = std::min(kFirstReach, cap);; reach = std::min(2.0 * reach, cap)) {
+      result = distanceWithin(sphere, reach);
+      if (result.o1 != nullptr || result.o2 != nullptr || reach >= cap) break;
+    }
+    if (result.o1 == nullptr && result.o2 == nullptr) {  // nothing within the cap
+      out.clearance_m = cap;
+      out.beyond_cap = true;
+      return out;
+    }
     // FCL 0.7 reports -1 for intersecting objects (no signed distance): ask collide for the depth.
     if (result.min_distance <= 0.0 && collides(sphere)) {
       out.colliding = true;
@@ -65,7 +86,8 @@ struct CollisionWorld::Impl {
     // the sphere's point lies at distance `radius` from the centre.
     const Eigen::Vector3d a = result.nearest_points[0];
     const Eigen::Vector3d b = result.nearest_points[1];
-    const bool a_on_sphere = std::abs((a - center).norm() - radius) <= std::abs((b - center).norm() - radius);
+    const bool a_on_sphere =
+        std::abs((a - center).norm() - radius) <= std::abs((b - center).norm() - radius);
     out.sphere_point = a_on_sphere ? a : b;
     out.obstacle_point = a_on_sphere ? b : a;
     return out;
@@ -74,9 +96,12 @@ struct CollisionWorld::Impl {
 
 const char* toString(CollisionStatus status) {
   switch (status) {
-    case CollisionStatus::kOk: return "ok";
-    case CollisionStatus::kInvalidRadius: return "invalid_radius";
-    case CollisionStatus::kSkippedNonFinite: return "skipped_non_finite";
+    case CollisionStatus::kOk:
+      return "ok";
+    case CollisionStatus::kInvalidParams:
+      return "invalid_params";
+    case CollisionStatus::kSkippedNonFinite:
+      return "skipped_non_finite";
   }
   return "unknown";
 }
@@ -97,7 +122,8 @@ AgentPairCheck checkAgentPairs(const std::vector<Eigen::Vector3d>& positions, do
   int axis = 0;
   (hi - lo).maxCoeff(&axis);
   std::sort(order.begin(), order.end(), [&](int a, int b) {
-    return positions[a][axis] < positions[b][axis] || (positions[a][axis] == positions[b][axis] && a < b);
+    return positions[a][axis] < positions[b][axis] ||
+           (positions[a][axis] == positions[b][axis] && a < b);
   });
 
   const double contact = 2.0 * radius_m;
@@ -123,7 +149,8 @@ AgentPairCheck checkAgentPairs(const std::vector<Eigen::Vector3d>& positions, do
   return out;
 }
 
-CollisionWorld::CollisionWorld(std::shared_ptr<const octomap::OcTree> tree) : impl_(std::make_unique<Impl>()) {
+CollisionWorld::CollisionWorld(std::shared_ptr<const octomap::OcTree> tree)
+    : impl_(std::make_unique<Impl>()) {
   impl_->tree = std::move(tree);
   if (impl_->tree != nullptr && impl_->tree->getRoot() != nullptr) {
     auto geometry = std::make_shared<fcl::OcTree<double>>(impl_->tree);
@@ -138,24 +165,29 @@ CollisionWorld& CollisionWorld::operator=(CollisionWorld&&) noexcept = default;
 bool CollisionWorld::hasObstacles() const { return impl_->octree_object != nullptr; }
 
 bool CollisionWorld::sphereCollides(const Eigen::Vector3d& center, double radius_m) const {
-  if (!center.allFinite() || !radiusValid(radius_m) || impl_->octree_object == nullptr) return false;
+  if (!center.allFinite() || !radiusValid(radius_m) || impl_->octree_object == nullptr) {
+    return false;
+  }
   return impl_->collides(sphereObject(center, radius_m));
 }
 
-SphereClearance CollisionWorld::sphereClearance(const Eigen::Vector3d& center, double radius_m) const {
-  if (!center.allFinite() || !radiusValid(radius_m)) {
+SphereClearance CollisionWorld::sphereClearance(const Eigen::Vector3d& center, double radius_m,
+                                                double max_clearance_m) const {
+  if (!center.allFinite() || !radiusValid(radius_m) || std::isnan(max_clearance_m) ||
+      max_clearance_m <= 0.0) {
     SphereClearance out;
     out.clearance_m = std::numeric_limits<double>::quiet_NaN();
     return out;
   }
-  return impl_->clearance(center, radius_m);
+  return impl_->clearance(center, radius_m, max_clearance_m);
 }
 
 SwarmCheck CollisionWorld::checkSwarm(const std::vector<Eigen::Vector3d>& positions,
                                       const SwarmCheckParams& params) const {
   SwarmCheck out;
-  if (!radiusValid(params.agent_radius_m)) {
-    out.status = CollisionStatus::kInvalidRadius;
+  if (!radiusValid(params.agent_radius_m) || std::isnan(params.max_clearance_m) ||
+      params.max_clearance_m <= 0.0) {
+    out.status = CollisionStatus::kInvalidParams;
     return out;
   }
   const AgentPairCheck pairs = checkAgentPairs(positions, params.agent_radius_m);
@@ -171,7 +203,8 @@ SwarmCheck CollisionWorld::checkSwarm(const std::vector<Eigen::Vector3d>& positi
     }
     bool colliding = false;
     if (params.compute_clearance) {
-      const SphereClearance c = impl_->clearance(positions[i], params.agent_radius_m);
+      const SphereClearance c =
+          impl_->clearance(positions[i], params.agent_radius_m, params.max_clearance_m);
       colliding = c.colliding;
       out.obstacle_clearance_m[i] = c.clearance_m;
       if (c.clearance_m < out.min_obstacle_clearance_m) {

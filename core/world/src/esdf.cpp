@@ -57,24 +57,25 @@ struct Workspace {
 
 // One separable pass of the squared EDT along `axis`, in place.
 void transformAxis(std::vector<float>& grid, const Eigen::Vector3i& size, int axis, Workspace& ws) {
-  const std::size_t nx = static_cast<std::size_t>(size.x());
-  const std::size_t nxy = nx * static_cast<std::size_t>(size.y());
-  const std::size_t strides[3] = {1, nx, nxy};
+  using Index = std::size_t;
+  const Index strides[3] = {1, Index(size.x()), Index(size.x()) * Index(size.y())};
+  const Index stride = strides[axis];
   const int n = size[axis];
   const int a1 = (axis + 1) % 3;
   const int a2 = (axis + 2) % 3;
   for (int l2 = 0; l2 < size[a2]; ++l2) {
     for (int l1 = 0; l1 < size[a1]; ++l1) {
-      const std::size_t base = strides[a1] * static_cast<std::size_t>(l1) + strides[a2] * static_cast<std::size_t>(l2);
-      const std::size_t stride = strides[axis];
+      const Index base = strides[a1] * Index(l1) + strides[a2] * Index(l2);
       bool any_site = false;
       for (int q = 0; q < n; ++q) {
-        ws.f[q] = grid[base + stride * static_cast<std::size_t>(q)];
+        ws.f[q] = grid[base + stride * Index(q)];
         any_site = any_site || std::isfinite(ws.f[q]);
       }
       if (!any_site) continue;
       squaredDistanceTransform1d(ws.f.data(), n, ws.out.data(), ws.v.data(), ws.z.data());
-      for (int q = 0; q < n; ++q) grid[base + stride * static_cast<std::size_t>(q)] = static_cast<float>(ws.out[q]);
+      for (int q = 0; q < n; ++q) {
+        grid[base + stride * Index(q)] = static_cast<float>(ws.out[q]);
+      }
     }
   }
 }
@@ -96,14 +97,18 @@ void markLeaves(const octomap::OcTree& tree, const Grid& g, double res, std::vec
     if ((hi.array() <= g.origin.array()).any() || (lo.array() >= grid_max.array()).any()) continue;
     Eigen::Vector3i first, last;
     for (int a = 0; a < 3; ++a) {
-      first[a] = std::max(0, static_cast<int>(std::floor((lo[a] - g.origin[a]) / res - 1.0 + kOverlapEps)) + 1);
-      last[a] = std::min(g.size[a] - 1, static_cast<int>(std::ceil((hi[a] - g.origin[a]) / res - kOverlapEps)) - 1);
+      const double lo_cells = (lo[a] - g.origin[a]) / res;
+      const double hi_cells = (hi[a] - g.origin[a]) / res;
+      first[a] = std::max(0, static_cast<int>(std::floor(lo_cells - 1.0 + kOverlapEps)) + 1);
+      last[a] = std::min(g.size[a] - 1, static_cast<int>(std::ceil(hi_cells - kOverlapEps)) - 1);
     }
+    const std::size_t nx = static_cast<std::size_t>(g.size.x());
+    const std::size_t ny = static_cast<std::size_t>(g.size.y());
     for (int k = first.z(); k <= last.z(); ++k) {
       for (int j = first.y(); j <= last.y(); ++j) {
-        const std::size_t row = static_cast<std::size_t>(g.size.x()) *
-                                (static_cast<std::size_t>(j) + static_cast<std::size_t>(g.size.y()) * static_cast<std::size_t>(k));
-        for (int i = first.x(); i <= last.x(); ++i) grid[row + static_cast<std::size_t>(i)] = 0.0f;
+        const std::size_t row = nx * (std::size_t(j) + ny * std::size_t(k));
+        std::fill(grid.begin() + std::ptrdiff_t(row) + first.x(),
+                  grid.begin() + std::ptrdiff_t(row) + last.x() + 1, 0.0f);
       }
     }
   }
@@ -111,13 +116,13 @@ void markLeaves(const octomap::OcTree& tree, const Grid& g, double res, std::vec
 
 // Floor and ceiling: whole layers of cells whose centres lie beyond the plane.
 void markPlanes(const EsdfParams& p, const Grid& g, std::vector<float>& grid) {
-  const std::size_t layer = static_cast<std::size_t>(g.size.x()) * static_cast<std::size_t>(g.size.y());
+  const std::size_t layer = std::size_t(g.size.x()) * std::size_t(g.size.y());
   for (int k = 0; k < g.size.z(); ++k) {
     const double z = g.origin.z() + (k + 0.5) * p.resolution_m;
     const bool below = p.floor_enabled && z < p.floor_z_m;
     const bool above = p.ceiling_enabled && z > p.ceiling_z_m;
     if (below || above) {
-      std::fill_n(grid.begin() + static_cast<std::ptrdiff_t>(layer * static_cast<std::size_t>(k)), layer, 0.0f);
+      std::fill_n(grid.begin() + std::ptrdiff_t(layer * std::size_t(k)), layer, 0.0f);
     }
   }
 }
@@ -126,9 +131,12 @@ void markPlanes(const EsdfParams& p, const Grid& g, std::vector<float>& grid) {
 
 const char* toString(EsdfStatus status) {
   switch (status) {
-    case EsdfStatus::kOk: return "ok";
-    case EsdfStatus::kInvalidParams: return "invalid_params";
-    case EsdfStatus::kTooLarge: return "too_large";
+    case EsdfStatus::kOk:
+      return "ok";
+    case EsdfStatus::kInvalidParams:
+      return "invalid_params";
+    case EsdfStatus::kTooLarge:
+      return "too_large";
   }
   return "unknown";
 }

@@ -2,7 +2,6 @@
 #include "flip/world/forest.hpp"
 
 #include <Eigen/Geometry>
-
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -12,7 +11,9 @@ namespace {
 
 constexpr double kTwoPi = 6.283185307179586;
 
-bool finiteRange(double lo, double hi) { return std::isfinite(lo) && std::isfinite(hi) && lo <= hi; }
+bool finiteRange(double lo, double hi) {
+  return std::isfinite(lo) && std::isfinite(hi) && lo <= hi;
+}
 
 bool paramsValid(const ForestParams& p) {
   const bool ranges = finiteRange(p.radius_min_m, p.radius_max_m) && p.radius_min_m > 0.0 &&
@@ -21,13 +22,14 @@ bool paramsValid(const ForestParams& p) {
                       p.ring_radius_min_m > 0.0 &&
                       finiteRange(p.ring_center_z_min_m, p.ring_center_z_max_m);
   const bool scalars = std::isfinite(p.resolution_m) && p.resolution_m > 0.0 &&
-                       std::isfinite(p.cylinder_density_per_m2) && p.cylinder_density_per_m2 >= 0.0 &&
-                       std::isfinite(p.min_center_distance_m) && p.min_center_distance_m >= 0.0 &&
-                       std::isfinite(p.ring_yaw_max_rad) && std::isfinite(p.ring_tilt_max_rad) &&
-                       std::isfinite(p.ring_tube_radius_m) && p.ring_tube_radius_m >= 0.0;
+                       std::isfinite(p.cylinder_density_per_m2) &&
+                       p.cylinder_density_per_m2 >= 0.0 && std::isfinite(p.min_center_distance_m) &&
+                       p.min_center_distance_m >= 0.0 && std::isfinite(p.ring_yaw_max_rad) &&
+                       std::isfinite(p.ring_tilt_max_rad) && std::isfinite(p.ring_tube_radius_m) &&
+                       p.ring_tube_radius_m >= 0.0;
   const bool counts = p.cylinder_count >= 0 && p.ring_count >= 0 && p.max_attempts_per_obstacle > 0;
-  const bool keep_out = std::all_of(p.keep_out.begin(), p.keep_out.end(),
-                                    [](const Aabb& b) { return b.valid(); });
+  const bool keep_out =
+      std::all_of(p.keep_out.begin(), p.keep_out.end(), [](const Aabb& b) { return b.valid(); });
   return ranges && scalars && counts && keep_out && p.region.valid() &&
          p.region.extent().minCoeff() > 0.0;
 }
@@ -50,13 +52,15 @@ Eigen::Matrix3d ringRotation(const Ring& ring) {
 // Centre-line samples of a hoop, spaced at most a quarter cell apart.
 std::vector<Eigen::Vector3d> ringSamples(const Ring& ring, double resolution) {
   const double longest = std::max(ring.half_width, ring.half_height);
-  const int count = std::max(16, static_cast<int>(std::ceil(kTwoPi * longest / (0.25 * resolution))));
+  const int count =
+      std::max(16, static_cast<int>(std::ceil(kTwoPi * longest / (0.25 * resolution))));
   const Eigen::Matrix3d rotation = ringRotation(ring);
   std::vector<Eigen::Vector3d> samples;
   samples.reserve(static_cast<std::size_t>(count));
   for (int i = 0; i < count; ++i) {
     const double angle = kTwoPi * i / count;
-    const Eigen::Vector3d local(0.0, ring.half_width * std::cos(angle), ring.half_height * std::sin(angle));
+    const Eigen::Vector3d local(0.0, ring.half_width * std::cos(angle),
+                                ring.half_height * std::sin(angle));
     samples.push_back(ring.center + rotation * local);
   }
   return samples;
@@ -82,7 +86,8 @@ bool touchesKeepOut(const Aabb& bounds, const ForestParams& p) {
                      [&](const Aabb& k) { return grown.intersects(k); });
 }
 
-bool spaced(const Eigen::Vector2d& xy, const std::vector<Eigen::Vector2d>& centres, double min_distance) {
+bool spaced(const Eigen::Vector2d& xy, const std::vector<Eigen::Vector2d>& centres,
+            double min_distance) {
   return std::all_of(centres.begin(), centres.end(), [&](const Eigen::Vector2d& c) {
     return (c - xy).squaredNorm() >= min_distance * min_distance;
   });
@@ -144,7 +149,8 @@ void markLeaves(octomap::OcTree& tree, const Aabb& clip, Eigen::Vector3d lo, Eig
   if ((lo.array() > hi.array()).any()) return;
   octomap::OcTreeKey k_lo, k_hi;
   for (int axis = 0; axis < 3; ++axis) {
-    if (!tree.coordToKeyChecked(lo[axis], k_lo[axis]) || !tree.coordToKeyChecked(hi[axis], k_hi[axis])) {
+    if (!tree.coordToKeyChecked(lo[axis], k_lo[axis]) ||
+        !tree.coordToKeyChecked(hi[axis], k_hi[axis])) {
       return;
     }
   }
@@ -153,9 +159,11 @@ void markLeaves(octomap::OcTree& tree, const Aabb& clip, Eigen::Vector3d lo, Eig
   for (unsigned kx = k_lo[0]; kx <= k_hi[0]; ++kx) {
     for (unsigned ky = k_lo[1]; ky <= k_hi[1]; ++ky) {
       for (unsigned kz = k_lo[2]; kz <= k_hi[2]; ++kz) {
-        key = octomap::OcTreeKey(static_cast<octomap::key_type>(kx), static_cast<octomap::key_type>(ky),
+        key = octomap::OcTreeKey(static_cast<octomap::key_type>(kx),
+                                 static_cast<octomap::key_type>(ky),
                                  static_cast<octomap::key_type>(kz));
-        const Eigen::Vector3d c(tree.keyToCoord(key[0]), tree.keyToCoord(key[1]), tree.keyToCoord(key[2]));
+        const Eigen::Vector3d c(tree.keyToCoord(key[0]), tree.keyToCoord(key[1]),
+                                tree.keyToCoord(key[2]));
         if (clip.contains(c) && inside(c)) tree.setNodeValue(key, occupied, true);
       }
     }
@@ -207,8 +215,8 @@ void markRing(octomap::OcTree& tree, const Aabb& clip, const Ring& ring, double 
 }
 
 bool cylinderUsable(const Cylinder& c) {
-  return c.center.allFinite() && std::isfinite(c.radius) && c.radius > 0.0 && std::isfinite(c.z_min) &&
-         std::isfinite(c.z_max) && c.z_min <= c.z_max;
+  return c.center.allFinite() && std::isfinite(c.radius) && c.radius > 0.0 &&
+         std::isfinite(c.z_min) && std::isfinite(c.z_max) && c.z_min <= c.z_max;
 }
 
 bool ringUsable(const Ring& r) {
@@ -221,9 +229,12 @@ bool ringUsable(const Ring& r) {
 
 const char* toString(ForestStatus status) {
   switch (status) {
-    case ForestStatus::kOk: return "ok";
-    case ForestStatus::kIncomplete: return "incomplete";
-    case ForestStatus::kInvalidParams: return "invalid_params";
+    case ForestStatus::kOk:
+      return "ok";
+    case ForestStatus::kIncomplete:
+      return "incomplete";
+    case ForestStatus::kInvalidParams:
+      return "invalid_params";
   }
   return "unknown";
 }
@@ -241,7 +252,8 @@ std::shared_ptr<octomap::OcTree> rasterize(const ObstacleSet& obstacles, double 
     if (ringUsable(r)) markRing(*tree, clip, r, resolution_m);
   }
   for (const Aabb& b : obstacles.boxes) {
-    if (b.valid()) markLeaves(*tree, clip, b.min, b.max, [&](const Eigen::Vector3d& p) { return b.contains(p); });
+    if (!b.valid()) continue;
+    markLeaves(*tree, clip, b.min, b.max, [&](const Eigen::Vector3d& p) { return b.contains(p); });
   }
   tree->updateInnerOccupancy();
   tree->prune();
@@ -261,8 +273,9 @@ Forest generateForest(const ForestParams& params) {
   placeRings(params, sampler, centres, forest.obstacles);
 
   forest.tree = rasterize(forest.obstacles, params.resolution_m, params.region);
-  const bool complete = static_cast<int>(forest.obstacles.cylinders.size()) == forest.requested_cylinders &&
-                        static_cast<int>(forest.obstacles.rings.size()) == forest.requested_rings;
+  const bool complete =
+      static_cast<int>(forest.obstacles.cylinders.size()) == forest.requested_cylinders &&
+      static_cast<int>(forest.obstacles.rings.size()) == forest.requested_rings;
   forest.status = complete ? ForestStatus::kOk : ForestStatus::kIncomplete;
   return forest;
 }

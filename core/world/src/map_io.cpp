@@ -17,17 +17,21 @@ Error sourceError(std::string_view source, std::string_view reason) {
 
 }  // namespace
 
-Result<std::shared_ptr<octomap::OcTree>> deserializeOctree(std::string_view bytes, std::string_view source) {
+Result<std::shared_ptr<octomap::OcTree>> deserializeOctree(std::string_view bytes,
+                                                           std::string_view source) {
   if (bytes.empty()) return sourceError(source, "empty OctoMap data");
   // octomap accepts a legacy header too, but reports failures only on stderr: check ours first so
   // the common mistake (a .ot file, a text file) gets a clear message.
   if (bytes.substr(0, kBinaryHeader.size()) != kBinaryHeader) {
-    return sourceError(source, "not an OctoMap binary OcTree (.bt): missing '# Octomap OcTree binary file' header");
+    return sourceError(
+        source,
+        "not an OctoMap binary OcTree (.bt): missing '# Octomap OcTree binary file' header");
   }
   std::istringstream in(std::string(bytes), std::ios::in | std::ios::binary);
   auto tree = std::make_shared<octomap::OcTree>(0.1);
   if (!tree->readBinary(in)) {
-    return sourceError(source, "corrupt or truncated OctoMap binary data (wrong tree id, size or body)");
+    return sourceError(source,
+                       "corrupt or truncated OctoMap binary data (wrong tree id, size or body)");
   }
   if (!std::isfinite(tree->getResolution()) || tree->getResolution() <= 0.0) {
     return sourceError(source, "OctoMap resolution is not a positive number");

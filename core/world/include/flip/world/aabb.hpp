@@ -2,7 +2,6 @@
 #pragma once
 
 #include <Eigen/Core>
-
 #include <algorithm>
 
 namespace flip::world {
@@ -12,7 +11,9 @@ struct Aabb {
   Eigen::Vector3d max = Eigen::Vector3d::Zero();
 
   // True when min <= max on every axis and every bound is finite.
-  bool valid() const { return min.allFinite() && max.allFinite() && (min.array() <= max.array()).all(); }
+  bool valid() const {
+    return min.allFinite() && max.allFinite() && (min.array() <= max.array()).all();
+  }
   bool contains(const Eigen::Vector3d& p) const {
     return (p.array() >= min.array()).all() && (p.array() <= max.array()).all();
   }
@@ -20,9 +21,7 @@ struct Aabb {
   bool intersects(const Aabb& other) const {
     return (min.array() < other.max.array()).all() && (other.min.array() < max.array()).all();
   }
-  Aabb inflated(double margin) const {
-    return Aabb{min.array() - margin, max.array() + margin};
-  }
+  Aabb inflated(double margin) const { return Aabb{min.array() - margin, max.array() + margin}; }
   Eigen::Vector3d extent() const { return max - min; }
   // Euclidean distance from p to the box (0 inside).
   double distance(const Eigen::Vector3d& p) const {

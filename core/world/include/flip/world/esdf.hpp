@@ -2,15 +2,15 @@
 // occupied cells (Felzenszwalb-Huttenlocher 1D passes), trilinear distance and analytic gradient.
 #pragma once
 
-#include "flip/planning/distance_field.hpp"
-#include "flip/world/aabb.hpp"
-
-#include <Eigen/Core>
 #include <octomap/OcTree.h>
 
+#include <Eigen/Core>
 #include <cstddef>
 #include <memory>
 #include <vector>
+
+#include "flip/planning/distance_field.hpp"
+#include "flip/world/aabb.hpp"
 
 namespace flip::world {
 
@@ -23,7 +23,7 @@ struct EsdfParams {
   // costs 8x more. Use a multiple of the octree leaf size; coarser cells inflate obstacles by up
   // to one cell (conservative), never shrink them.
   double resolution_m = 0.2;
-  bool floor_enabled = true;   // everything below floor_z_m is an obstacle
+  bool floor_enabled = true;  // everything below floor_z_m is an obstacle
   double floor_z_m = 0.0;
   bool ceiling_enabled = false;  // everything above ceiling_z_m is an obstacle
   double ceiling_z_m = 5.0;
@@ -83,9 +83,8 @@ class EsdfMap final : public planning::DistanceField {
  private:
   EsdfMap() = default;
   std::size_t index(int i, int j, int k) const {
-    return static_cast<std::size_t>(i) +
-           static_cast<std::size_t>(size_.x()) * (static_cast<std::size_t>(j) +
-                                                  static_cast<std::size_t>(size_.y()) * static_cast<std::size_t>(k));
+    using Index = std::size_t;
+    return Index(i) + Index(size_.x()) * (Index(j) + Index(size_.y()) * Index(k));
   }
 
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();

@@ -2,14 +2,14 @@
 // (the anchors' random_forest map, algorithms.md 1.8), rasterized into an octomap::OcTree.
 #pragma once
 
-#include "flip/world/aabb.hpp"
-
-#include <Eigen/Core>
 #include <octomap/OcTree.h>
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <memory>
 #include <vector>
+
+#include "flip/world/aabb.hpp"
 
 namespace flip::world {
 
@@ -42,7 +42,8 @@ struct ObstacleSet {
 
 struct ForestParams {
   // Obstacle region (m). Cylinder axes and ring centres are drawn inside its x-y extent; min.z is
-  // the floor and max.z the ceiling; occupied cells are clipped to it. Default: the anchors' 34x15 m.
+  // the floor and max.z the ceiling; occupied cells are clipped to it. Default: the anchors' 34x15
+  // m.
   Aabb region{Eigen::Vector3d(-17.0, -7.5, 0.0), Eigen::Vector3d(17.0, 7.5, 3.0)};
   // Number of cylinders; ignored when cylinder_density_per_m2 > 0.
   int cylinder_count = 60;
@@ -51,21 +52,21 @@ struct ForestParams {
   double cylinder_density_per_m2 = 0.0;
   double radius_min_m = 0.125;  // cylinder radius range (anchor: diameter 0.25-0.75 m)
   double radius_max_m = 0.375;
-  double height_min_m = 2.0;    // cylinder height range above region.min.z (anchor: 2-3 m)
+  double height_min_m = 2.0;  // cylinder height range above region.min.z (anchor: 2-3 m)
   double height_max_m = 3.0;
   bool floor_to_ceiling = false;  // true: every cylinder spans region.min.z..region.max.z
   // Minimum horizontal distance between obstacle centres (cylinders and rings), m. Keep it above
   // twice the largest radius plus the drone's size if the forest must stay passable.
   double min_center_distance_m = 0.8;
 
-  int ring_count = 0;                  // hoops (anchor: 20); 0 disables them
-  double ring_radius_min_m = 1.0;      // semi-axis range, drawn independently for width and height
+  int ring_count = 0;              // hoops (anchor: 20); 0 disables them
+  double ring_radius_min_m = 1.0;  // semi-axis range, drawn independently for width and height
   double ring_radius_max_m = 1.2;
-  double ring_center_z_min_m = 0.7;    // hoop centre height range (m)
+  double ring_center_z_min_m = 0.7;  // hoop centre height range (m)
   double ring_center_z_max_m = 3.0;
-  double ring_yaw_max_rad = 0.5;       // yaw drawn in [-max, max] about +x facing
-  double ring_tilt_max_rad = 0.0;      // tilt drawn in [-max, max]; 0 keeps hoops upright
-  double ring_tube_radius_m = 0.1;     // hoop thickness / 2; at least half a cell is always marked
+  double ring_yaw_max_rad = 0.5;    // yaw drawn in [-max, max] about +x facing
+  double ring_tilt_max_rad = 0.0;   // tilt drawn in [-max, max]; 0 keeps hoops upright
+  double ring_tube_radius_m = 0.1;  // hoop thickness / 2; at least half a cell is always marked
 
   // Boxes that stay free (start and goal areas): no obstacle whose bounding box, inflated by one
   // cell, touches a keep-out box is placed, so no occupied leaf overlaps one.
@@ -78,9 +79,9 @@ struct ForestParams {
 };
 
 enum class ForestStatus {
-  kOk,              // every requested obstacle was placed
-  kIncomplete,      // fewer obstacles fit than requested (spacing or keep-out); the map is valid
-  kInvalidParams,   // a range is empty or non-finite, a count is negative, or resolution <= 0
+  kOk,             // every requested obstacle was placed
+  kIncomplete,     // fewer obstacles fit than requested (spacing or keep-out); the map is valid
+  kInvalidParams,  // a range is empty or non-finite, a count is negative, or resolution <= 0
 };
 const char* toString(ForestStatus status);
 

@@ -1,14 +1,15 @@
-// OctoMap binary (.bt) files and byte strings: loading, saving, and the bytes carried by the DDS map
-// message. Only occupancy survives (the binary format stores max-likelihood free/occupied bits).
+// OctoMap binary (.bt) files and byte strings: loading, saving, and the bytes carried by the DDS
+// map message. Only occupancy survives (the binary format stores max-likelihood free/occupied
+// bits).
 #pragma once
-
-#include "flip/common/result.hpp"
 
 #include <octomap/OcTree.h>
 
 #include <memory>
 #include <string>
 #include <string_view>
+
+#include "flip/common/result.hpp"
 
 namespace flip::world {
 
@@ -23,6 +24,7 @@ Status saveOctree(const octomap::OcTree& tree, const std::string& path);
 std::string serializeOctree(const octomap::OcTree& tree);
 
 // Parses bytes made by serializeOctree; `source` names them in errors (e.g. "map message").
-Result<std::shared_ptr<octomap::OcTree>> deserializeOctree(std::string_view bytes, std::string_view source);
+Result<std::shared_ptr<octomap::OcTree>> deserializeOctree(std::string_view bytes,
+                                                           std::string_view source);
 
 }  // namespace flip::world
