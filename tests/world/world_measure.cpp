@@ -2,8 +2,9 @@
 //   world_measure esdf --resolution R [--seed S]       forest + ESDF build on a 40 x 20 x 5 m map
 //   world_measure agent-map --resolution R             an agent's share: bytes -> tree -> ESDF
 //     (both take --length L --width W --height H, default 40 20 5)
-//   world_measure collision --agents N [--ticks K]    CollisionWorld::checkSwarm cost per tick
-// Each prints one JSON line. Collision costs are thread CPU time; build times are wall time.
+//   world_measure collision --agents N [--ticks K] [--max-clearance M]   checkSwarm cost per tick
+// Each prints one JSON line. Times are this thread's CPU time (the 2 cores are shared, so wall
+// time mostly measures the neighbours); esdf_build_ms is also given as wall time.
 #include <malloc.h>
 
 #include <algorithm>
@@ -93,17 +94,19 @@ flip::world::EsdfParams esdfParams(const MapSize& size, double resolution) {
 
 int measureEsdf(const MapSize& size, double resolution, std::uint64_t seed) {
   const long rss_start = procStatusKib("VmRSS:");
-  auto t0 = Clock::now();
+  const double forest_cpu0 = threadCpuUs();
   const flip::world::Forest forest = flip::world::generateForest(measureForest(size, seed));
-  const double forest_ms = msSince(t0);
+  const double forest_ms = (threadCpuUs() - forest_cpu0) * 1e-3;
   if (forest.tree == nullptr) return 1;
   const std::size_t bt_bytes = flip::world::serializeOctree(*forest.tree).size();
   const long rss_tree = procStatusKib("VmRSS:");
 
-  t0 = Clock::now();
+  const auto t0 = Clock::now();
+  const double cpu0 = threadCpuUs();
   const flip::world::EsdfBuild build =
       flip::world::EsdfMap::build(*forest.tree, esdfParams(size, resolution));
   const double esdf_ms = msSince(t0);
+  const double esdf_cpu_ms = (threadCpuUs() - cpu0) * 1e-3;
   if (build.status != flip::world::EsdfStatus::kOk) {
     std::printf("{\"error\":\"%s\"}\n", flip::world::toString(build.status));
     return 1;
@@ -119,19 +122,20 @@ int measureEsdf(const MapSize& size, double resolution, std::uint64_t seed) {
   }
   Eigen::Vector3d grad;
   double sink = 0.0;
-  t0 = Clock::now();
+  const double query_cpu0 = threadCpuUs();
   for (const auto& q : queries) sink += build.map->distance(q, &grad) + grad.x();
-  const double query_ns = msSince(t0) * 1e6 / static_cast<double>(queries.size());
+  const double query_ns = (threadCpuUs() - query_cpu0) * 1e3 / static_cast<double>(queries.size());
 
   const Eigen::Vector3i n = build.map->size();
   std::printf(
-      "{\"resolution_m\":%.3f,\"cells\":[%d,%d,%d],\"esdf_bytes\":%zu,\"esdf_mib\":%.2f,\"esdf_"
-      "build_ms\":%.1f,"
-      "\"query_ns\":%.1f,\"forest_ms\":%.1f,\"cylinders\":%zu,\"rings\":%zu,\"octree_leaves\":%zu,"
+      "{\"resolution_m\":%.3f,\"cells\":[%d,%d,%d],\"esdf_bytes\":%zu,\"esdf_mib\":%.2f,"
+      "\"esdf_build_ms\":%.1f,\"esdf_build_cpu_ms\":%.1f,"
+      "\"query_cpu_ns\":%.1f,\"forest_cpu_ms\":%.1f,\"cylinders\":%zu,\"rings\":%zu,\"octree_"
+      "leaves\":%zu,"
       "\"octree_bytes\":%zu,\"bt_bytes\":%zu,\"rss_start_kib\":%ld,\"rss_with_tree_kib\":%ld,"
       "\"rss_with_esdf_kib\":%ld,\"peak_rss_kib\":%ld,\"checksum\":%.3f}\n",
       resolution, n.x(), n.y(), n.z(), build.map->memoryBytes(),
-      build.map->memoryBytes() / 1048576.0, esdf_ms, query_ns, forest_ms,
+      build.map->memoryBytes() / 1048576.0, esdf_ms, esdf_cpu_ms, query_ns, forest_ms,
       forest.obstacles.cylinders.size(), forest.obstacles.rings.size(),
       forest.tree->getNumLeafNodes(), forest.tree->memoryUsage(), bt_bytes, rss_start, rss_tree,
       rss_esdf, procStatusKib("VmHWM:"), sink);
@@ -144,19 +148,20 @@ int measureAgentMap(const MapSize& size, double resolution, std::uint64_t seed) 
       flip::world::serializeOctree(*flip::world::generateForest(measureForest(size, seed)).tree);
   malloc_trim(0);
   const long rss_before = procStatusKib("VmRSS:");
-  const auto t0 = Clock::now();
+  const double cpu0 = threadCpuUs();
   auto tree = flip::world::deserializeOctree(bytes, "map bytes");
   if (!tree.ok()) return 1;
   const flip::world::EsdfBuild build =
       flip::world::EsdfMap::build(**tree, esdfParams(size, resolution));
-  const double ms = msSince(t0);
+  const double ms = (threadCpuUs() - cpu0) * 1e-3;
   if (build.status != flip::world::EsdfStatus::kOk) return 1;
   tree.value().reset();
   malloc_trim(0);
   const long rss_after = procStatusKib("VmRSS:");
   std::printf(
       "{\"map_m\":[%.1f,%.1f,%.1f],\"resolution_m\":%.3f,\"bt_bytes\":%zu,\"esdf_bytes\":%zu,"
-      "\"esdf_mib\":%.2f,\"receive_and_build_ms\":%.1f,\"rss_before_kib\":%ld,\"rss_after_kib\":%"
+      "\"esdf_mib\":%.2f,\"receive_and_build_cpu_ms\":%.1f,\"rss_before_kib\":%ld,\"rss_after_"
+      "kib\":%"
       "ld,"
       "\"rss_growth_kib\":%ld,\"peak_rss_kib\":%ld}\n",
       size.length, size.width, size.height, resolution, bytes.size(), build.map->memoryBytes(),
@@ -165,7 +170,7 @@ int measureAgentMap(const MapSize& size, double resolution, std::uint64_t seed) 
   return 0;
 }
 
-int measureCollision(int agents, int ticks, std::uint64_t seed) {
+int measureCollision(int agents, int ticks, double max_clearance, std::uint64_t seed) {
   const flip::world::Forest forest = flip::world::generateForest(measureForest(MapSize{}, seed));
   const flip::world::CollisionWorld world(forest.tree);
   // A swarm in a 1 m lattice block flying along +x through the forest, 0.05 m per tick.
@@ -176,6 +181,7 @@ int measureCollision(int agents, int ticks, std::uint64_t seed) {
                       1.0 + 0.8 * (i / (side * side)));
   }
   flip::world::SwarmCheckParams params;
+  params.max_clearance_m = max_clearance;
   std::vector<double> full_us, pairs_us, collide_only_us;
   std::size_t hits = 0;
   for (int t = 0; t < ticks; ++t) {
@@ -204,12 +210,17 @@ int measureCollision(int agents, int ticks, std::uint64_t seed) {
   const auto max = [](const std::vector<double>& v) {
     return *std::max_element(v.begin(), v.end());
   };
+  const auto argmax = [](const std::vector<double>& v) {
+    return static_cast<int>(std::max_element(v.begin(), v.end()) - v.begin());
+  };
   std::printf(
-      "{\"agents\":%d,\"ticks\":%d,\"check_swarm_mean_us\":%.1f,\"check_swarm_max_us\":%.1f,"
-      "\"pairs_only_mean_us\":%.2f,\"collide_only_mean_us\":%.1f,\"collide_only_max_us\":%.1f,"
+      "{\"agents\":%d,\"ticks\":%d,\"max_clearance_m\":%g,\"check_swarm_mean_us\":%.1f,\"check_"
+      "swarm_max_us\":%.1f,"
+      "\"check_swarm_max_tick\":%d,\"pairs_only_mean_us\":%.2f,\"collide_only_mean_us\":%.1f,"
+      "\"collide_only_max_us\":%.1f,"
       "\"hits\":%zu}\n",
-      agents, ticks, mean(full_us), max(full_us), mean(pairs_us), mean(collide_only_us),
-      max(collide_only_us), hits);
+      agents, ticks, max_clearance, mean(full_us), max(full_us), argmax(full_us), mean(pairs_us),
+      mean(collide_only_us), max(collide_only_us), hits);
   return 0;
 }
 
@@ -217,10 +228,11 @@ int measureCollision(int agents, int ticks, std::uint64_t seed) {
 
 int main(int argc, char** argv) {
   if (argc < 2) {
-    std::fprintf(stderr,
-                 "usage: world_measure esdf|agent-map [--resolution R] [--length L --width W "
-                 "--height H] [--seed S]\n"
-                 "       world_measure collision --agents N [--ticks K] [--seed S]\n");
+    std::fprintf(
+        stderr,
+        "usage: world_measure esdf|agent-map [--resolution R] [--length L --width W "
+        "--height H] [--seed S]\n"
+        "       world_measure collision --agents N [--ticks K] [--max-clearance M] [--seed S]\n");
     return 2;
   }
   const auto seed = static_cast<std::uint64_t>(argDouble(argc, argv, "--seed", 1.0));
@@ -233,7 +245,8 @@ int main(int argc, char** argv) {
   if (std::strcmp(argv[1], "agent-map") == 0) return measureAgentMap(size, resolution, seed);
   if (std::strcmp(argv[1], "collision") == 0) {
     return measureCollision(static_cast<int>(argDouble(argc, argv, "--agents", 20)),
-                            static_cast<int>(argDouble(argc, argv, "--ticks", 200)), seed);
+                            static_cast<int>(argDouble(argc, argv, "--ticks", 200)),
+                            argDouble(argc, argv, "--max-clearance", 2.0), seed);
   }
   std::fprintf(stderr, "world_measure: unknown command '%s'\n", argv[1]);
   return 2;

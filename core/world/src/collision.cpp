@@ -64,7 +64,9 @@ struct CollisionWorld::Impl {
     SphereClearance out;
     if (octree_object == nullptr) return out;
     const fcl::CollisionObjectd sphere = sphereObject(center, radius);
-    // Growing caps: a near obstacle is found by a cheap small search.
+    // Growing reach (0.25, 0.5, 1, ... m up to the cap): a near obstacle is found by a small,
+    // cheap search. With the 2 m cap this is 4-6x cheaper than one plain query in a forest
+    // (docs/world.md).
     fcl::DistanceResultd result;
     for (double reach = std::min(kFirstReach, cap);; reach = std::min(2.0 * reach, cap)) {
       result = distanceWithin(sphere, reach);
