@@ -6,6 +6,7 @@
 #include <Eigen/SVD>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -38,6 +39,8 @@ struct Moments {
   Eigen::Vector3d mean_x = Eigen::Vector3d::Zero();
   Eigen::Vector3d mean_y = Eigen::Vector3d::Zero();
   Eigen::Matrix3d sxy = Eigen::Matrix3d::Zero();  // sum (y - my)(x - mx)^T
+  double sum_xx = 0.0;                            // sum |x - mx|^2
+  // Only for the degeneracy test (filled by computeMoments, not by the RANSAC refit).
   Eigen::Matrix3d sxx = Eigen::Matrix3d::Zero();  // sum (x - mx)(x - mx)^T
   Eigen::Matrix3d syy = Eigen::Matrix3d::Zero();  // sum (y - my)(y - my)^T
 };
@@ -60,6 +63,7 @@ Moments computeMoments(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
     m.sxx.noalias() += x * x.transpose();
     m.syy.noalias() += y * y.transpose();
   }
+  m.sum_xx = m.sxx.trace();
   return m;
 }
 
@@ -74,7 +78,7 @@ bool isDegenerateCloud(const Eigen::Matrix3d& scatter, int n) {
 // Closed-form solution from the moments. With check_degenerate, reports kDegenerate but still
 // writes a least-squares minimiser (not unique then).
 Sim3Status solveMoments(const Moments& m, bool with_scale, bool check_degenerate, Sim3& out) {
-  const double sum_xx = m.sxx.trace();
+  const double sum_xx = m.sum_xx;
   if (sum_xx / m.n <= kMinVariance) {
     // All src points coincide: any rotation and scale fit equally well; keep the simplest.
     out.scale = 1.0;
@@ -98,59 +102,132 @@ Sim3Status solveMoments(const Moments& m, bool with_scale, bool check_degenerate
   return Sim3Status::kOk;
 }
 
-Sim3Status checkInput(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst) {
+Sim3Status checkSizes(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst) {
   if (src.cols() != dst.cols()) return Sim3Status::kSizeMismatch;
   if (src.cols() < 3) return Sim3Status::kTooFewPoints;
+  return Sim3Status::kOk;
+}
+
+Sim3Status checkInput(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst) {
+  const Sim3Status sizes = checkSizes(src, dst);
+  if (sizes != Sim3Status::kOk) return sizes;
   if (!src.allFinite() || !dst.allFinite()) return Sim3Status::kNonFinite;
   return Sim3Status::kOk;
 }
 
-// Inlier count and MSAC cost sum_j min(r_j^2, tau^2) of one hypothesis.
-struct Score {
-  int inliers = -1;
-  double cost = std::numeric_limits<double>::infinity();
+// Transposes m into out[0..n) = x, [n..2n) = y, [2n..3n) = z; false if any entry is not finite
+// (all exponent bits set), tested in the same pass.
+bool copyFinite(const Eigen::Matrix3Xd& m, double* out) {
+  constexpr std::uint64_t kExponent = 0x7ff0000000000000ULL;
+  const auto n = static_cast<int>(m.cols());
+  const double* in = m.data();
+  std::uint64_t bad = 0;
+  for (int j = 0; j < n; ++j) {
+    for (int c = 0; c < 3; ++c) {
+      const double v = in[3 * j + c];
+      out[c * n + j] = v;
+      bad |= (std::bit_cast<std::uint64_t>(v) & kExponent) == kExponent ? 1 : 0;
+    }
+  }
+  return bad == 0;
+}
+
+// Structure-of-arrays view of the correspondences: coordinate c of point j is s[c][j], d[c][j].
+// Plain loops over it auto-vectorise; Matrix3Xd columns (x, y, z interleaved) do not.
+struct Soa {
+  const double* s[3];
+  const double* d[3];
+  int n;
 };
 
-bool better(const Score& a, const Score& b) {
-  return a.inliers > b.inliers || (a.inliers == b.inliers && a.cost < b.cost);
+// r2[j] = |d_j - (A s_j + t)|^2 for j in [begin, end); returns how many are below tau2.
+int residuals(const Soa& p, const Eigen::Matrix3d& a, const Eigen::Vector3d& t, double tau2, int begin,
+              int end, double* r2) {
+  const double a00 = a(0, 0), a01 = a(0, 1), a02 = a(0, 2), a10 = a(1, 0), a11 = a(1, 1);
+  const double a12 = a(1, 2), a20 = a(2, 0), a21 = a(2, 1), a22 = a(2, 2);
+  const double tx = t.x(), ty = t.y(), tz = t.z();
+  const double *sx = p.s[0], *sy = p.s[1], *sz = p.s[2];
+  const double *dx = p.d[0], *dy = p.d[1], *dz = p.d[2];
+  std::uint64_t inliers = 0;
+  for (int j = begin; j < end; ++j) {
+    const double ex = dx[j] - (a00 * sx[j] + a01 * sy[j] + a02 * sz[j] + tx);
+    const double ey = dy[j] - (a10 * sx[j] + a11 * sy[j] + a12 * sz[j] + ty);
+    const double ez = dz[j] - (a20 * sx[j] + a21 * sy[j] + a22 * sz[j] + tz);
+    const double e = ex * ex + ey * ey + ez * ez;
+    r2[j] = e;
+    // Sign bit of e - tau2, i.e. e < tau2 for finite e: unlike a bool, this keeps the loop
+    // vectorisable (GCC 12 does not vectorise a compare-and-count on doubles).
+    inliers += std::bit_cast<std::uint64_t>(e - tau2) >> 63;
+  }
+  return static_cast<int>(inliers);
 }
 
-// Scores t on all correspondences; gives up (returns false) as soon as more than max_outliers
-// points are outliers, because the hypothesis can then no longer win.
-bool scoreHypothesis(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, const Sim3& t,
-                     double tau2, int max_outliers, Score& out) {
+// Scores t on all points in chunks, writing r2; gives up (returns -1) as soon as more than
+// max_outliers points are outliers, because the hypothesis can then no longer win.
+int countInliers(const Soa& p, const Sim3& t, double tau2, int max_outliers, double* r2) {
+  constexpr int kChunk = 256;
   const Eigen::Matrix3d a = t.scale * t.rotation;
-  const int n = static_cast<int>(src.cols());
   int outliers = 0;
-  double cost = 0.0;
-  for (int j = 0; j < n; ++j) {
-    const double r2 = (dst.col(j) - a * src.col(j) - t.translation).squaredNorm();
-    if (r2 < tau2) {
-      cost += r2;
-    } else {
-      cost += tau2;
-      if (++outliers > max_outliers) return false;
-    }
+  for (int begin = 0; begin < p.n; begin += kChunk) {
+    const int end = std::min(p.n, begin + kChunk);
+    outliers += (end - begin) - residuals(p, a, t.translation, tau2, begin, end, r2);
+    if (outliers > max_outliers) return -1;
   }
-  out.inliers = n - outliers;
-  out.cost = cost;
-  return true;
+  return p.n - outliers;
 }
 
-// Writes the inlier indices of t (capacity reserved by the caller); returns their sum of r^2.
-double classify(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, const Sim3& t,
-                double tau2, std::vector<int>& inliers) {
-  const Eigen::Matrix3d a = t.scale * t.rotation;
-  inliers.clear();
-  double sum = 0.0;
-  for (int j = 0; j < static_cast<int>(src.cols()); ++j) {
-    const double r2 = (dst.col(j) - a * src.col(j) - t.translation).squaredNorm();
-    if (r2 < tau2) {
-      inliers.push_back(j);
-      sum += r2;
-    }
+// MSAC cost sum_j min(r2_j, tau2), only needed to break ties in the inlier count.
+double msacCost(const double* r2, int n, double tau2) {
+  double acc[4] = {0.0, 0.0, 0.0, 0.0};
+  int j = 0;
+  for (; j + 4 <= n; j += 4) {
+    for (int k = 0; k < 4; ++k) acc[k] += std::min(r2[j + k], tau2);
   }
+  for (; j < n; ++j) acc[0] += std::min(r2[j], tau2);
+  return (acc[0] + acc[1]) + (acc[2] + acc[3]);
+}
+
+// Indices with r2 < tau2 into inliers (capacity reserved); returns their sum of r2.
+double collectInliers(const double* r2, int n, double tau2, std::vector<int>& inliers) {
+  inliers.resize(n);
+  int count = 0;
+  double sum = 0.0;
+  for (int j = 0; j < n; ++j) {
+    inliers[count] = j;
+    const bool in = r2[j] < tau2;
+    sum += in ? r2[j] : 0.0;
+    count += in ? 1 : 0;
+  }
+  inliers.resize(count);
   return sum;
+}
+
+// Moments over an index set in one pass, about the first listed point (keeps the sums small).
+Moments indexedMoments(const Soa& p, const std::vector<int>& idx) {
+  Moments m;
+  m.n = static_cast<int>(idx.size());
+  const int r = idx[0];
+  const Eigen::Vector3d rx(p.s[0][r], p.s[1][r], p.s[2][r]);
+  const Eigen::Vector3d ry(p.d[0][r], p.d[1][r], p.d[2][r]);
+  Eigen::Vector3d sx = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sy = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sxy = Eigen::Matrix3d::Zero();
+  double sxx = 0.0;
+  for (const int j : idx) {
+    const Eigen::Vector3d x = Eigen::Vector3d(p.s[0][j], p.s[1][j], p.s[2][j]) - rx;
+    const Eigen::Vector3d y = Eigen::Vector3d(p.d[0][j], p.d[1][j], p.d[2][j]) - ry;
+    sx += x;
+    sy += y;
+    sxy.noalias() += y * x.transpose();
+    sxx += x.squaredNorm();
+  }
+  const Eigen::Vector3d mx = sx / m.n;
+  const Eigen::Vector3d my = sy / m.n;
+  m.mean_x = rx + mx;
+  m.mean_y = ry + my;
+  m.sxy = sxy - m.n * (my * mx.transpose());
+  m.sum_xx = sxx - m.n * mx.squaredNorm();
+  return m;
 }
 
 bool sampleIsDegenerate(const Eigen::Matrix3Xd& c, const int (&idx)[3], double d2, double area) {
@@ -216,14 +293,14 @@ Sim3Estimate ransacSim3(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst
 }
 
 const Sim3Estimate& Sim3Ransac::estimate(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
-                                         const Sim3* warm_start) {
+                                         const Sim3* warm_start, bool reseed) {
   Sim3Estimate& r = result_;
   r.transform = Sim3{};
   r.inliers.clear();
   r.iterations = 0;
   r.degenerate_samples = 0;
   r.rms_inlier_residual_m = 0.0;
-  r.status = checkInput(src, dst);
+  r.status = checkSizes(src, dst);
   if (r.status != Sim3Status::kOk) return r;
   if (!isValid(params_)) {
     r.status = Sim3Status::kInvalidParameters;
@@ -234,31 +311,51 @@ const Sim3Estimate& Sim3Ransac::estimate(const Eigen::Matrix3Xd& src, const Eige
   const double d2 = params_.min_sample_distance_m * params_.min_sample_distance_m;
   r.inliers.reserve(n);
   scratch_.reserve(n);
+  soa_.resize(6 * static_cast<std::size_t>(n));
+  r2_.resize(n);
+  r2_best_.resize(n);
+  if (!copyFinite(src, soa_.data()) || !copyFinite(dst, soa_.data() + 3 * n)) {
+    r.status = Sim3Status::kNonFinite;
+    return r;
+  }
+  const double* base = soa_.data();
+  const Soa p{{base, base + n, base + 2 * n}, {base + 3 * n, base + 4 * n, base + 5 * n}, n};
 
-  // Steps 2-5 of algorithms.md 5.2: hypotheses, scoring, adaptive iteration count.
-  Score best;
+  // Steps 2-5 of algorithms.md 5.2: hypotheses, scoring, adaptive iteration count. The residuals
+  // of the best hypothesis are kept (r2_best_) for the tie-break and the first classification.
+  int best_inliers = -1;
+  double best_cost = std::numeric_limits<double>::quiet_NaN();  // computed on a tie only
   Sim3 best_model;
   bool any_sample = false;  // a non-degenerate sample (or a warm start) was drawn
   double needed = params_.max_iterations;
   const auto consider = [&](const Sim3& h) {
     any_sample = true;
     if (!usableHypothesis(h, params_)) return;
-    const int max_outliers = best.inliers >= 0 ? n - best.inliers : n;
-    Score s;
-    if (!scoreHypothesis(src, dst, h, tau2, max_outliers, s) || !better(s, best)) return;
-    if (s.inliers > best.inliers) needed = requiredIterations(s.inliers, n, params_.confidence);
-    best = s;
+    const int max_outliers = best_inliers >= 0 ? n - best_inliers : n;
+    const int inliers = countInliers(p, h, tau2, max_outliers, r2_.data());
+    if (inliers < 0) return;  // strictly fewer inliers than the best
+    if (inliers == best_inliers) {
+      if (std::isnan(best_cost)) best_cost = msacCost(r2_best_.data(), n, tau2);
+      const double cost = msacCost(r2_.data(), n, tau2);
+      if (!(cost < best_cost)) return;
+      best_cost = cost;
+    } else {
+      needed = requiredIterations(inliers, n, params_.confidence);
+      best_cost = std::numeric_limits<double>::quiet_NaN();
+    }
+    best_inliers = inliers;
     best_model = h;
+    std::swap(r2_, r2_best_);
   };
   if (warm_start != nullptr) {
     ++r.iterations;
     consider(*warm_start);
   }
-  std::mt19937_64 rng(params_.seed);
+  if (reseed) rng_.seed(params_.seed);
   int idx[3];
   while (r.iterations < params_.max_iterations && r.iterations < needed) {
     ++r.iterations;
-    drawSample(rng, n, idx);
+    drawSample(rng_, n, idx);
     if (sampleIsDegenerate(src, idx, d2, params_.min_sample_area_m2) ||
         sampleIsDegenerate(dst, idx, d2, params_.min_sample_area_m2)) {
       ++r.degenerate_samples;
@@ -269,22 +366,21 @@ const Sim3Estimate& Sim3Ransac::estimate(const Eigen::Matrix3Xd& src, const Eige
     solveMoments(m, true, false, h);
     consider(h);
   }
-  if (best.inliers < params_.min_inliers) {
+  if (best_inliers < params_.min_inliers) {
     r.status = any_sample ? Sim3Status::kNoConsensus : Sim3Status::kDegenerate;
-    if (best.inliers >= 0) r.transform = best_model;
+    if (best_inliers >= 0) r.transform = best_model;
     return r;
   }
 
   // Step 6: least-squares refit on the inliers, then re-classify and refit until stable.
   Sim3 model = best_model;
-  double sum_r2 = classify(src, dst, model, tau2, scratch_);
+  double sum_r2 = collectInliers(r2_best_.data(), n, tau2, scratch_);
   for (int pass = 0; pass <= params_.refine_iterations; ++pass) {
-    const int count = static_cast<int>(scratch_.size());
-    const Moments m = computeMoments(src, dst, count, [this](int k) { return scratch_[k]; });
     Sim3 fit;
-    solveMoments(m, true, false, fit);
+    solveMoments(indexedMoments(p, scratch_), true, false, fit);
     if (!usableHypothesis(fit, params_)) break;
-    const double fit_r2 = classify(src, dst, fit, tau2, r.inliers);
+    countInliers(p, fit, tau2, n, r2_.data());
+    const double fit_r2 = collectInliers(r2_.data(), n, tau2, r.inliers);
     if (static_cast<int>(r.inliers.size()) < params_.min_inliers) break;
     model = fit;
     sum_r2 = fit_r2;

@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 
 #include <cstdint>
+#include <random>
 #include <vector>
 
 namespace flip::planning {
@@ -78,8 +79,7 @@ Sim3Estimate ransacSim3(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst
                         const Sim3RansacParams& params, const Sim3* warm_start = nullptr);
 
 // The same estimator with its buffers kept between calls, for repeated registrations (OFPS runs
-// one per time stamp): after the first calls of a given size, estimate() does not allocate. The
-// RNG is re-seeded from params.seed on every call, so each call is deterministic on its own.
+// one per time stamp): after the first calls of a given size, estimate() does not allocate.
 class Sim3Ransac {
  public:
   explicit Sim3Ransac(const Sim3RansacParams& params = {}) : params_(params) {}
@@ -87,14 +87,21 @@ class Sim3Ransac {
   void setParams(const Sim3RansacParams& params) { params_ = params; }
   void setSeed(std::uint64_t seed) { params_.seed = seed; }
 
-  // Result valid until the next call.
+  // Same contract as ransacSim3(); the result is valid until the next call. With reseed (the
+  // default) the RNG restarts from params.seed, so the call is deterministic on its own; without,
+  // it continues the previous call's stream (a sequence of calls is deterministic as a whole, and
+  // the 2.5 KB mt19937_64 state is not rebuilt per call).
   const Sim3Estimate& estimate(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
-                               const Sim3* warm_start = nullptr);
+                               const Sim3* warm_start = nullptr, bool reseed = true);
 
  private:
   Sim3RansacParams params_;
   Sim3Estimate result_;
-  std::vector<int> scratch_;  // inlier indices of the current candidate
+  std::vector<int> scratch_;     // inlier indices of the current model
+  std::vector<double> soa_;      // src x, y, z then dst x, y, z, each contiguous (6 n)
+  std::vector<double> r2_;       // squared residuals of the hypothesis being scored
+  std::vector<double> r2_best_;  // squared residuals of the best hypothesis so far
+  std::mt19937_64 rng_;
 };
 
 }  // namespace flip::planning
