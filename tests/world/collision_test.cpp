@@ -63,6 +63,16 @@ TEST(CollisionTest, ClearanceStopsAtTheCap) {
   EXPECT_TRUE(std::isnan(world.sphereClearance(centre, 0.2, 0.0).clearance_m));
 }
 
+TEST(CollisionTest, MapWithOnlyFreeLeavesHasNoObstacleInReach) {
+  auto tree = std::make_shared<octomap::OcTree>(0.1);
+  tree->updateNode(octomap::point3d(1.0f, 0.0f, 0.0f), false);
+  const CollisionWorld world(tree);
+  const SphereClearance c = world.sphereClearance(Eigen::Vector3d::Zero(), 0.2);
+  EXPECT_FALSE(c.colliding);
+  EXPECT_TRUE(c.beyond_cap);
+  EXPECT_TRUE(std::isinf(c.clearance_m));
+}
+
 TEST(CollisionTest, EmptyMapHasInfiniteClearance) {
   const CollisionWorld world(nullptr);
   EXPECT_FALSE(world.hasObstacles());

@@ -14,7 +14,8 @@
 namespace flip::world {
 namespace {
 
-constexpr double kFirstReach = 0.25;  // m, the first clearance search radius
+constexpr double kFirstReach = 0.25;       // m, the first clearance search radius
+constexpr double kLastGrowingReach = 8.0;  // m; beyond it, one search up to the cap
 
 bool radiusValid(double r) { return std::isfinite(r) && r > 0.0; }
 
@@ -68,9 +69,10 @@ struct CollisionWorld::Impl {
     // cheap search. With the 2 m cap this is 4-6x cheaper than one plain query in a forest
     // (docs/world.md).
     fcl::DistanceResultd result;
-    for (double reach = std::min(kFirstReach, cap);; reach = std::min(2.0 * reach, cap)) {
+    for (double reach = std::min(kFirstReach, cap);;) {
       result = distanceWithin(sphere, reach);
       if (result.o1 != nullptr || result.o2 != nullptr || reach >= cap) break;
+      reach = reach >= kLastGrowingReach ? cap : std::min(2.0 * reach, cap);
     }
     if (result.o1 == nullptr && result.o2 == nullptr) {  // nothing within the cap
       out.clearance_m = cap;
