@@ -1,0 +1,85 @@
+// Domain leases: concurrent leases differ, a released domain is reused, exact requests fail when
+// taken, and large runs reserve the next domain whose ports theirs reach.
+#include "flip/launch/domain_lease.hpp"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+namespace flip::launch {
+namespace {
+
+class DomainLeaseTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    params_.lock_dir = std::filesystem::temp_directory_path() /
+                       ("flip_domain_lease_" + std::to_string(getpid()));
+    std::filesystem::remove_all(params_.lock_dir);
+  }
+  void TearDown() override { std::filesystem::remove_all(params_.lock_dir); }
+  DomainLeaseParams params_;
+};
+
+TEST_F(DomainLeaseTest, SpanCoversEveryParticipantPort) {
+  EXPECT_EQ(domainSpan(1), 1);
+  EXPECT_EQ(domainSpan(22), 1);
+  EXPECT_EQ(domainSpan(120), 1);  // last user unicast offset 11 + 2 * 119 = 249 < 250
+  EXPECT_EQ(domainSpan(121), 2);
+  EXPECT_EQ(domainSpan(122), 2);
+  EXPECT_EQ(domainSpan(400), 4);
+}
+
+TEST_F(DomainLeaseTest, ConcurrentLeasesGetDifferentDomains) {
+  auto a = DomainLease::acquire(params_);
+  auto b = DomainLease::acquire(params_);
+  ASSERT_TRUE(a.ok() && b.ok());
+  EXPECT_EQ(a->domain(), params_.first_domain);
+  EXPECT_EQ(b->domain(), params_.first_domain + 1);
+}
+
+TEST_F(DomainLeaseTest, ReleasedDomainsAreReused) {
+  int first = -1;
+  {
+    auto a = DomainLease::acquire(params_);
+    ASSERT_TRUE(a.ok());
+    first = a->domain();
+  }
+  auto again = DomainLease::acquire(params_);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(again->domain(), first);
+}
+
+TEST_F(DomainLeaseTest, ExactRequestFailsWhileTaken) {
+  auto a = DomainLease::acquireExactly(params_, 42);
+  ASSERT_TRUE(a.ok());
+  const auto b = DomainLease::acquireExactly(params_, 42);
+  ASSERT_FALSE(b.ok());
+  EXPECT_NE(b.error().message.find("domain 42"), std::string::npos);
+  auto moved = std::move(*a);
+  EXPECT_FALSE(DomainLease::acquireExactly(params_, 42).ok()) << "a moved lease still holds";
+}
+
+TEST_F(DomainLeaseTest, LargeRunsReserveTheNextDomainToo) {
+  params_.participants = 122;
+  auto big = DomainLease::acquire(params_);
+  ASSERT_TRUE(big.ok());
+  EXPECT_EQ(big->span(), 2);
+  params_.participants = 5;
+  auto small = DomainLease::acquire(params_);
+  ASSERT_TRUE(small.ok());
+  EXPECT_EQ(small->domain(), big->domain() + 2);
+}
+
+TEST_F(DomainLeaseTest, ReportsWhenEveryDomainIsTaken) {
+  params_.first_domain = 3;
+  params_.last_domain = 4;
+  auto a = DomainLease::acquire(params_);
+  auto b = DomainLease::acquire(params_);
+  ASSERT_TRUE(a.ok() && b.ok());
+  const auto c = DomainLease::acquire(params_);
+  ASSERT_FALSE(c.ok());
+  EXPECT_NE(c.error().message.find("every DDS domain id in 3..4"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace flip::launch

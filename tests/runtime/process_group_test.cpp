@@ -1,0 +1,117 @@
+// ProcessGroup with /bin/sh children: how endings are classified, logs, group membership, and a
+// final kill that also finds descendants which left the group.
+#include "flip/launch/process_group.hpp"
+
+#include <gtest/gtest.h>
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <fstream>
+#include <sstream>
+#include <thread>
+
+namespace flip::launch {
+namespace {
+
+bool alive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const std::size_t close = line.rfind(')');
+  return close != std::string::npos && line[close + 2] != 'Z';
+}
+
+class ProcessGroupTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() / ("flip_group_" + std::to_string(getpid()));
+    std::filesystem::create_directories(dir_);
+    ASSERT_TRUE(group_.open().ok());
+  }
+  void TearDown() override {
+    group_.killAll(5.0);
+    std::filesystem::remove_all(dir_);
+  }
+  std::size_t sh(const std::string& name, const std::string& script) {
+    const auto index = group_.spawn({name, "/bin/sh", {"-c", script}, dir_ / (name + ".log")});
+    EXPECT_TRUE(index.ok()) << index.error().message;
+    return index.ok() ? *index : 0;
+  }
+  void reapUntil(const std::vector<std::size_t>& indices, double seconds) {
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    for (;;) {
+      group_.reap();
+      bool done = true;
+      for (std::size_t i : indices) done = done && !group_.running(i);
+      if (done || std::chrono::steady_clock::now() > until) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
+  std::filesystem::path dir_;
+  ProcessGroup group_;
+};
+
+TEST_F(ProcessGroupTest, ClassifiesHowChildrenEnd) {
+  const auto ok = sh("ok", "exit 0");
+  const auto failed = sh("failed", "exit 3");
+  const auto segv = sh("segv", "kill -SEGV $$");
+  const auto sleeper = sh("sleeper", "exec sleep 30");
+  const auto stubborn = sh("stubborn", "trap '' TERM; echo ready; sleep 30");
+  reapUntil({ok, failed, segv}, 5.0);
+  for (int i = 0; i < 500 && std::filesystem::file_size(dir_ / "stubborn.log") == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // the trap is set once it echoes
+  }
+  group_.terminate(sleeper);
+  group_.terminate(stubborn);
+  reapUntil({sleeper}, 5.0);
+  EXPECT_TRUE(group_.running(stubborn));
+  EXPECT_TRUE(group_.killAll(5.0));
+  const auto& r = group_.records();
+  EXPECT_EQ(r[ok].state, ProcessState::kExited);
+  EXPECT_EQ(r[failed].state, ProcessState::kCrashed);
+  EXPECT_EQ(r[failed].exit_code, 3);
+  EXPECT_EQ(r[segv].state, ProcessState::kCrashed);
+  EXPECT_EQ(r[segv].signal, SIGSEGV);
+  EXPECT_EQ(r[sleeper].state, ProcessState::kStopped);
+  EXPECT_EQ(r[stubborn].state, ProcessState::kKilled);
+  EXPECT_FALSE(isFailure(r[sleeper].state));
+  EXPECT_TRUE(isFailure(r[stubborn].state));
+}
+
+TEST_F(ProcessGroupTest, WritesOutputToTheLogAndJoinsTheGroup) {
+  const auto child = sh("talker", "echo out; echo err >&2; sleep 30");
+  EXPECT_EQ(getpgid(group_.records()[child].pid), group_.pgid());
+  EXPECT_NE(group_.pgid(), getpgrp());
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::ifstream log(dir_ / "talker.log");
+  std::stringstream text;
+  text << log.rdbuf();
+  EXPECT_EQ(text.str(), "out\nerr\n");
+}
+
+TEST_F(ProcessGroupTest, KillAllFindsDescendantsThatLeftTheGroup) {
+  const std::string pid_file = (dir_ / "escaped.pid").string();
+  sh("parent", "setsid sleep 30 & echo $! > " + pid_file + "; sleep 30 & wait");
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  std::ifstream in(pid_file);
+  pid_t escaped = -1;
+  in >> escaped;
+  ASSERT_GT(escaped, 0);
+  ASSERT_TRUE(alive(escaped));
+  EXPECT_NE(getpgid(escaped), group_.pgid());
+  EXPECT_TRUE(group_.killAll(5.0));
+  EXPECT_FALSE(alive(escaped));
+  EXPECT_FALSE(group_.anyRunning());
+}
+
+TEST_F(ProcessGroupTest, ReportsABinaryThatCannotStart) {
+  const auto spawned = group_.spawn({"ghost", dir_ / "no-such-binary", {}, dir_ / "ghost.log"});
+  ASSERT_FALSE(spawned.ok());
+  EXPECT_NE(spawned.error().message.find("cannot start"), std::string::npos);
+  EXPECT_TRUE(group_.records().empty());
+}
+
+}  // namespace
+}  // namespace flip::launch

@@ -1,0 +1,317 @@
+// flip_launch end to end with stand-in children (fake_process.cpp): a clean run, a crash, the
+// timeout, SIGINT and SIGKILL to the launcher, concurrent runs, and bad input. Every test checks
+// by PID afterwards that no process of the run (grandchildren included) survived.
+#include <nlohmann/json.hpp>
+
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <set>
+#include <sstream>
+#include <thread>
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+extern "C" char** environ;
+
+bool alive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  if (!std::getline(stat, line)) return false;
+  const std::size_t close = line.rfind(')');
+  return close != std::string::npos && close + 2 < line.size() && line[close + 2] != 'Z' &&
+         line[close + 2] != 'X';
+}
+
+std::string slurp(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+nlohmann::json readJson(const fs::path& path) {
+  return nlohmann::json::parse(slurp(path), nullptr, false);
+}
+
+bool waitUntil(const std::function<bool()>& done, double seconds) {
+  const auto until = Clock::now() + std::chrono::duration<double>(seconds);
+  while (!done()) {
+    if (Clock::now() > until) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return true;
+}
+
+class SupervisorTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    static int counter = 0;
+    dir_ = fs::temp_directory_path() /
+           ("flip_supervisor_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    scenario_ = dir_ / "fake.yaml";
+    std::ofstream(scenario_) << "name: fake\nduration_s: 5\nagents: {count: 4}\n"
+                                "world: {map: {kind: empty}}\n";
+  }
+
+  void TearDown() override {
+    // Last line of defence: kill what a failed test left behind, by the groups and PIDs it
+    // recorded (a group only while its anchor lives, so the id cannot have been reused).
+    for (const auto& run : runs_) {
+      const auto processes = readJson(run / "processes.json");
+      if (processes.is_object() && processes["pgid"].is_number()) {
+        const auto pgid = processes["pgid"].get<pid_t>();
+        if (alive(pgid)) killpg(pgid, SIGKILL);
+      }
+    }
+    for (pid_t pid : survivors()) kill(pid, SIGKILL);
+    fs::remove_all(dir_);
+  }
+
+  // Starts flip_launch with the fake children and `env` added; output goes to <run>.out.
+  pid_t start(const std::string& run, std::vector<std::string> args,
+              const std::map<std::string, std::string>& env = {}) {
+    const fs::path run_dir = dir_ / run;
+    runs_.push_back(run_dir);
+    std::vector<std::string> argv = {FLIP_LAUNCH_BIN, "run", scenario_.string(), "--out",
+                                     run_dir.string(), "--lock-dir", (dir_ / "locks").string(),
+                                     "--world-bin", FLIP_FAKE_BIN, "--recorder-bin", FLIP_FAKE_BIN,
+                                     "--agent-bin", FLIP_FAKE_BIN, "--grace", "1"};
+    argv.insert(argv.end(), args.begin(), args.end());
+    return spawn(argv, env, dir_ / (run + ".out"));
+  }
+
+  pid_t spawn(const std::vector<std::string>& args, const std::map<std::string, std::string>& env,
+              const fs::path& output) {
+    std::vector<std::string> env_text;
+    for (char** e = environ; *e != nullptr; ++e) {
+      if (std::string(*e).rfind("FLIP_FAKE_", 0) != 0) env_text.emplace_back(*e);
+    }
+    for (const auto& [k, v] : env) env_text.push_back(k + "=" + v);
+    std::vector<char*> argv, envp;
+    std::vector<std::string> args_copy = args;
+    for (auto& a : args_copy) argv.push_back(a.data());
+    for (auto& e : env_text) envp.push_back(e.data());
+    argv.push_back(nullptr);
+    envp.push_back(nullptr);
+    const pid_t pid = fork();
+    if (pid == 0) {
+      const int fd = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(fd, 1);
+      dup2(fd, 2);
+      execve(argv[0], argv.data(), envp.data());
+      _exit(127);
+    }
+    return pid;
+  }
+
+  // Exit status of the launcher, or -1 (and it is killed) when it takes longer than `seconds`.
+  static int finish(pid_t pid, double seconds) {
+    int status = 0;
+    const bool done = waitUntil([&] { return waitpid(pid, &status, WNOHANG) == pid; }, seconds);
+    if (!done) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return -1;
+    }
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+
+  // Every PID a run recorded (processes.json, the group anchor, the fakes' own pid files).
+  std::set<pid_t> recordedPids() const {
+    std::set<pid_t> pids;
+    for (const auto& run : runs_) {
+      const auto processes = readJson(run / "processes.json");
+      if (processes.is_object()) {
+        pids.insert(processes["pgid"].get<pid_t>());
+        for (const auto& p : processes["processes"]) pids.insert(p["pid"].get<pid_t>());
+      }
+      std::error_code ec;
+      for (const auto& f : fs::directory_iterator(run / "pids", ec)) {
+        pids.insert(std::stoi(slurp(f.path())));
+      }
+    }
+    return pids;
+  }
+
+  std::vector<pid_t> survivors() const {
+    std::vector<pid_t> out;
+    for (pid_t pid : recordedPids()) {
+      if (pid > 0 && alive(pid)) out.push_back(pid);
+    }
+    return out;
+  }
+
+  // Waits briefly for reparented zombies to be reaped by init, then lists the live ones.
+  std::vector<pid_t> settledSurvivors() const {
+    waitUntil([this] { return survivors().empty(); }, 2.0);
+    return survivors();
+  }
+
+  std::string output(const std::string& run) const { return slurp(dir_ / (run + ".out")); }
+
+  std::map<std::string, nlohmann::json> processesByName(const std::string& run) const {
+    std::map<std::string, nlohmann::json> out;
+    const auto processes = readJson(dir_ / run / "processes.json");
+    if (!processes.is_object()) return out;
+    for (const auto& p : processes["processes"]) {
+      out[p["name"].get<std::string>()] = p;
+    }
+    return out;
+  }
+
+  fs::path dir_;
+  fs::path scenario_;
+  std::vector<fs::path> runs_;
+};
+
+TEST_F(SupervisorTest, CompletesARunAndLeavesNoSurvivors) {
+  const int code = finish(start("ok", {"--agents", "3"}), 20.0);
+  EXPECT_EQ(code, 0) << output("ok");
+  const auto procs = processesByName("ok");
+  ASSERT_EQ(procs.size(), 5u);
+  EXPECT_EQ(procs.at("world")["state"], "exited");
+  for (const auto& [name, p] : procs) {
+    EXPECT_EQ(p["exit_code"], 0) << name;
+    EXPECT_TRUE(fs::exists(dir_ / "ok" / "logs" / (name + ".log"))) << name;
+  }
+  EXPECT_TRUE(procs.count("agent_002") == 1 && procs.count("agent_003") == 0);
+  EXPECT_EQ(readJson(dir_ / "ok" / "processes.json")["outcome"], "completed");
+  EXPECT_EQ(readJson(dir_ / "ok" / "summary.json")["processes_crashed"], 0);
+  const std::string out = output("ok");
+  EXPECT_NE(out.find("ready after"), std::string::npos) << out;
+  EXPECT_NE(out.find("agents_reached_goal"), std::string::npos) << out;
+  EXPECT_NE(slurp(dir_ / "ok" / "scenario.yaml").find("count: 3"), std::string::npos);
+  EXPECT_TRUE(settledSurvivors().empty());
+}
+
+TEST_F(SupervisorTest, ReportsACrashedAgentAndExitsNonZero) {
+  const int code = finish(start("crash", {}, {{"FLIP_FAKE_CRASH", "agent_001"}}), 20.0);
+  EXPECT_EQ(code, 1) << output("crash");
+  const auto procs = processesByName("crash");
+  EXPECT_EQ(procs.at("agent_001")["state"], "crashed");
+  EXPECT_EQ(procs.at("agent_001")["signal"], SIGABRT);
+  EXPECT_EQ(procs.at("agent_000")["state"], "exited");
+  EXPECT_EQ(readJson(dir_ / "crash" / "summary.json")["processes_crashed"], 1);
+  EXPECT_NE(output("crash").find("agent_001 crashed: killed by signal 6 (SIGABRT)"),
+            std::string::npos)
+      << output("crash");
+  EXPECT_TRUE(settledSurvivors().empty());
+}
+
+TEST_F(SupervisorTest, FailsTheRunWhenTheWorldCrashesBeforeReady) {
+  const auto start_time = Clock::now();
+  const int code = finish(start("world", {}, {{"FLIP_FAKE_CRASH", "world"},
+                                              {"FLIP_FAKE_CRASH_HOW", "exit"},
+                                              {"FLIP_FAKE_CRASH_AFTER_S", "0"},
+                                              {"FLIP_FAKE_READY_DELAY_S", "5"}}),
+                          20.0);
+  EXPECT_EQ(code, 1) << output("world");
+  EXPECT_LT(std::chrono::duration<double>(Clock::now() - start_time).count(), 4.0);
+  EXPECT_EQ(processesByName("world").at("world")["exit_code"], 3);
+  EXPECT_NE(output("world").find("world crashed: exit code 3"), std::string::npos);
+  EXPECT_TRUE(settledSurvivors().empty());
+}
+
+TEST_F(SupervisorTest, EnforcesTheTimeoutEvenWhenChildrenIgnoreSigterm) {
+  const auto start_time = Clock::now();
+  const int code = finish(start("timeout", {"--timeout", "1", "--grace", "0.5"},
+                                {{"FLIP_FAKE_IGNORE_TERM", "*"}, {"FLIP_FAKE_WORLD_RUN_S", "60"}}),
+                          20.0);
+  const double took = std::chrono::duration<double>(Clock::now() - start_time).count();
+  EXPECT_EQ(code, 3) << output("timeout");
+  EXPECT_GT(took, 1.0);
+  EXPECT_LT(took, 5.0);
+  for (const auto& [name, p] : processesByName("timeout")) EXPECT_EQ(p["state"], "killed") << name;
+  EXPECT_NE(output("timeout").find("wall timeout of 1 s reached"), std::string::npos);
+  EXPECT_TRUE(settledSurvivors().empty());
+}
+
+TEST_F(SupervisorTest, KillsAndReportsAnAgentThatDoesNotStop) {
+  const int code = finish(start("hung", {"--grace", "0.5"}, {{"FLIP_FAKE_IGNORE_TERM", "agent_002"}}),
+                          20.0);
+  EXPECT_EQ(code, 1) << output("hung");
+  EXPECT_EQ(processesByName("hung").at("agent_002")["state"], "killed");
+  EXPECT_EQ(processesByName("hung").at("agent_001")["state"], "exited");
+  EXPECT_NE(output("hung").find("agent_002 did not stop within the grace period"),
+            std::string::npos);
+  EXPECT_TRUE(settledSurvivors().empty());
+}
+
+TEST_F(SupervisorTest, SigintToTheLauncherTearsDownTheWholeGroup) {
+  const pid_t launcher = start("sigint", {}, {{"FLIP_FAKE_GRANDCHILD", "1"},
+                                              {"FLIP_FAKE_WORLD_RUN_S", "60"}});
+  const fs::path run = dir_ / "sigint";
+  ASSERT_TRUE(waitUntil([&] { return fs::exists(run / "ready.json") &&
+                                     fs::exists(run / "pids" / "agent_003_child.pid"); },
+                        10.0));
+  const std::vector<pid_t> before = survivors();
+  EXPECT_EQ(before.size(), 1u + 6u + 4u) << "anchor, 6 fakes, 4 grandchildren";
+  kill(launcher, SIGINT);
+  EXPECT_EQ(finish(launcher, 10.0), 128 + SIGINT) << output("sigint");
+  EXPECT_EQ(readJson(run / "processes.json")["outcome"], "interrupted");
+  EXPECT_TRUE(settledSurvivors().empty());
+}
+
+TEST_F(SupervisorTest, ChildrenDieWhenTheLauncherIsKilled) {
+  const pid_t launcher = start("sigkill", {}, {{"FLIP_FAKE_WORLD_RUN_S", "60"}});
+  const fs::path run = dir_ / "sigkill";
+  ASSERT_TRUE(waitUntil([&] { return fs::exists(run / "ready.json"); }, 10.0));
+  ASSERT_EQ(survivors().size(), 7u);
+  kill(launcher, SIGKILL);
+  finish(launcher, 5.0);
+  EXPECT_TRUE(settledSurvivors().empty()) << "PR_SET_PDEATHSIG should have killed every child";
+}
+
+TEST_F(SupervisorTest, ConcurrentRunsGetDifferentDomains) {
+  const pid_t a = start("a", {});
+  const pid_t b = start("b", {});
+  EXPECT_EQ(finish(a, 20.0), 0) << output("a");
+  EXPECT_EQ(finish(b, 20.0), 0) << output("b");
+  const int domain_a = readJson(dir_ / "a" / "processes.json")["domain_id"];
+  const int domain_b = readJson(dir_ / "b" / "processes.json")["domain_id"];
+  EXPECT_NE(domain_a, domain_b);
+  EXPECT_NE(slurp(dir_ / "a" / "logs" / "agent_000.log").find("domain " + std::to_string(domain_a)),
+            std::string::npos);
+  EXPECT_TRUE(settledSurvivors().empty());
+}
+
+TEST_F(SupervisorTest, CheckListsEveryProblemWithExitCode2) {
+  const fs::path bad = dir_ / "bad.yaml";
+  std::ofstream(bad) << "agents: {count: -3, radius: 1}\nrecorder: {rate_hz: 0}\n";
+  const pid_t pid = spawn({FLIP_LAUNCH_BIN, "check", bad.string(), "--set", "seed=x"}, {},
+                          dir_ / "check.out");
+  EXPECT_EQ(finish(pid, 10.0), 2);
+  const std::string out = slurp(dir_ / "check.out");
+  EXPECT_NE(out.find(bad.string() + ": agents.count: expected an integer in [1, 1000], got -3"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find(bad.string() + ": agents.radius: unknown key (did you mean 'radius_m'?)"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find(bad.string() + ": recorder.rate_hz: expected a number in (0, 1000], got 0"),
+            std::string::npos) << out;
+  EXPECT_NE(out.find("--set seed=x: seed: expected an integer in [0, 2^64), got 'x'"),
+            std::string::npos) << out;
+}
+
+TEST_F(SupervisorTest, RefusesToStartWithoutItsBinaries) {
+  const int code = finish(start("nobin", {"--agent-bin", (dir_ / "missing").string()}), 10.0);
+  EXPECT_EQ(code, 1);
+  EXPECT_NE(output("nobin").find("missing is missing or not executable"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir_ / "nobin"));
+}
+
+}  // namespace

@@ -1,0 +1,23 @@
+// flip_launch's commands: `check` (validate and list every problem) and `run` (validate, reserve a
+// domain, create the run directory, supervise the processes, print the summary).
+#pragma once
+
+#include "flip/launch/options.hpp"
+
+#include <ostream>
+
+namespace flip::launch {
+
+// Child binaries next to flip_launch in the build tree: <dir>/../sim_world/flip_world,
+// <dir>/flip_recorder, <dir>/../agent/flip_agent, where <dir> holds the running executable.
+struct ChildBinaries {
+  std::filesystem::path world;
+  std::filesystem::path recorder;
+  std::filesystem::path agent;
+};
+ChildBinaries resolveBinaries(const LaunchOptions& options);
+
+// Executes options.command; returns the process exit status (see usage()).
+int runLauncher(const LaunchOptions& options, std::ostream& out, std::ostream& err);
+
+}  // namespace flip::launch

@@ -1,0 +1,39 @@
+// Command line of flip_launch: `run SCENARIO [options]` and `check SCENARIO [options]`.
+#pragma once
+
+#include "flip/common/result.hpp"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace flip::launch {
+
+enum class Command { kRun, kCheck, kHelp };
+
+struct LaunchOptions {
+  Command command = Command::kHelp;
+  std::filesystem::path scenario;            // the YAML file as given
+  std::vector<std::string> sets;             // --set key=value, in order
+  std::optional<int> agents;                 // --agents N (same as --set agents.count=N)
+  std::optional<std::filesystem::path> out;  // --out DIR; default runs/<name>-<timestamp>
+  std::optional<double> timeout_s;           // --timeout S (wall); default the scenario's timeout_s
+  double grace_s = 5.0;            // --grace S: SIGTERM -> SIGKILL wait at teardown, wall seconds
+  std::optional<int> domain;       // --domain D: use this DDS domain id (still locked); else picked
+  std::filesystem::path lock_dir = "/tmp/flip-domains";  // --lock-dir: domain id lock files
+  // Child binaries (--world-bin, --recorder-bin, --agent-bin); empty = next to flip_launch:
+  // ../sim_world/flip_world, flip_recorder, ../agent/flip_agent.
+  std::filesystem::path world_bin;
+  std::filesystem::path recorder_bin;
+  std::filesystem::path agent_bin;
+  bool quiet = false;  // --quiet: no progress line, only events and the summary
+};
+
+// Parses argv (without the program name). Errors read "flip_launch: --agents: expected ...".
+Result<LaunchOptions> parseCommandLine(const std::vector<std::string>& args);
+
+// The usage text printed by `flip_launch help` and on usage errors.
+std::string usage();
+
+}  // namespace flip::launch

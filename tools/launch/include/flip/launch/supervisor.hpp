@@ -1,0 +1,65 @@
+// The supervisor of one run: starts world, recorder and agents in one process group, waits for
+// the world's ready.json, shows progress, enforces the wall timeout, handles SIGINT/SIGTERM/SIGHUP,
+// tears everything down (SIGTERM, grace, SIGKILL, reap) and reports how each process ended.
+#pragma once
+
+#include "flip/launch/process_group.hpp"
+#include "flip/launch/run_files.hpp"
+
+#include <filesystem>
+#include <ostream>
+#include <string>
+#include <vector>
+
+namespace flip::launch {
+
+struct SupervisorParams {
+  RunPaths paths;            // run directory; paths.scenario() is the copy the children read
+  std::string scenario_name;
+  int agents = 1;            // number of agent processes (the copied scenario's agents.count)
+  int domain = 0;            // DDS domain id, passed as --domain
+  double duration_s = 60.0;  // the scenario's sim duration, for the progress line only
+  double timeout_s = 600.0;  // wall seconds from the start until the run is aborted
+  double grace_s = 5.0;      // wall seconds between SIGTERM and SIGKILL at teardown
+  double progress_period_s = 1.0;  // status line refresh, wall seconds
+  bool quiet = false;        // no status line
+  bool tty = false;          // status line rewritten in place (\r) rather than printed every 10 s
+  std::filesystem::path world_bin;
+  std::filesystem::path recorder_bin;
+  std::filesystem::path agent_bin;
+};
+
+enum class RunOutcome {
+  kCompleted,      // the world finished the flight and every process stopped cleanly
+  kProcessFailed,  // a process crashed or had to be killed (the run may still have finished)
+  kTimedOut,       // the wall timeout expired
+  kInterrupted,    // the launcher got SIGINT, SIGTERM or SIGHUP
+  kStartFailed,    // a process could not be started
+};
+const char* toString(RunOutcome outcome);
+
+struct RunReport {
+  RunOutcome outcome = RunOutcome::kStartFailed;
+  int signal = 0;              // kInterrupted: the signal received
+  bool ready = false;          // ready.json appeared
+  double ready_after_s = 0.0;  // wall seconds from the start to ready.json
+  double wall_s = 0.0;
+  bool all_reaped = false;     // no descendant was left after teardown
+  int crashed = 0;             // records in kCrashed
+  int killed = 0;              // records in kKilled
+  std::string detail;          // why a start failed
+  std::vector<ProcessRecord> processes;
+};
+
+// Exit status of flip_launch for a report: 0, 1 (failed), 3 (timeout), 128 + signal.
+int exitCode(const RunReport& report);
+
+// The children of a run, in start order: world (--index 0), recorder (1), agent i (2 + i).
+std::vector<ChildSpec> childSpecs(const SupervisorParams& params);
+
+// Runs the whole life cycle. Blocks SIGINT, SIGTERM, SIGHUP and SIGCHLD while it runs (they are
+// waited for with sigtimedwait) and restores the mask afterwards. Writes processes.json as
+// processes end and sets summary.json's processes_crashed at the end.
+RunReport supervise(const SupervisorParams& params, std::ostream& out);
+
+}  // namespace flip::launch

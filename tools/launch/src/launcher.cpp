@@ -1,0 +1,147 @@
+// flip_launch commands: validation, domain lease, run directory, supervision and the summary.
+#include "flip/launch/launcher.hpp"
+
+#include "flip/launch/domain_lease.hpp"
+#include "flip/launch/shm_cleaner.hpp"
+#include "flip/launch/supervisor.hpp"
+#include "flip/scenario/loader.hpp"
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <ctime>
+
+namespace flip::launch {
+namespace {
+
+constexpr int kExitFailed = 1;
+constexpr int kExitInvalid = 2;
+
+std::filesystem::path ownDirectory() {
+  std::error_code ec;
+  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  return ec ? std::filesystem::current_path() : exe.parent_path();
+}
+
+std::filesystem::path orDefault(const std::filesystem::path& given,
+                                const std::filesystem::path& fallback) {
+  return given.empty() ? fallback : std::filesystem::absolute(given);
+}
+
+Result<scenario::Scenario> load(const LaunchOptions& o) {
+  std::vector<scenario::Override> overrides;
+  std::string problems;
+  for (const auto& set : o.sets) {
+    if (auto parsed = scenario::parseOverride(set)) {
+      overrides.push_back(*parsed);
+    } else {
+      problems += parsed.error().message + "\n";
+    }
+  }
+  if (o.agents) overrides.push_back({"agents.count=" + std::to_string(*o.agents), "agents.count",
+                                     std::to_string(*o.agents)});
+  auto loaded = scenario::loadScenario(o.scenario, overrides);
+  if (!loaded) problems += loaded.error().message + "\n";
+  if (!problems.empty()) return Error{problems};
+  return loaded;
+}
+
+void cleanShm(std::ostream& out) {
+  const ShmCleanReport report = cleanStaleShm();
+  if (report.removed > 0) {
+    out << "removed " << report.removed << " stale Fast DDS file(s) from /dev/shm\n";
+  }
+  for (const auto& e : report.errors) out << "flip_launch: cannot remove " << e << "\n";
+}
+
+void printSummary(const RunPaths& paths, const RunReport& report, std::ostream& out) {
+  char head[160];
+  std::snprintf(head, sizeof(head), "run %s: %s after %.1f s (wall)", paths.dir.c_str(),
+                toString(report.outcome), report.wall_s);
+  out << head << "\n";
+  for (const auto& r : report.processes) {
+    if (isFailure(r.state)) out << "  " << describeEnd(r) << "; log: " << r.spec.log.string() << "\n";
+  }
+  if (const auto summary = readJson(paths.summary())) {
+    out << summaryTable(*summary);
+  } else {
+    out << "  no summary.json (the recorder did not write one)\n";
+  }
+}
+
+}  // namespace
+
+ChildBinaries resolveBinaries(const LaunchOptions& o) {
+  const std::filesystem::path dir = ownDirectory();
+  return {orDefault(o.world_bin, (dir / "../sim_world/flip_world").lexically_normal()),
+          orDefault(o.recorder_bin, dir / "flip_recorder"),
+          orDefault(o.agent_bin, (dir / "../agent/flip_agent").lexically_normal())};
+}
+
+int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
+  if (o.command == Command::kHelp) {
+    out << usage();
+    return 0;
+  }
+  const auto scenario = load(o);
+  if (!scenario) {
+    err << scenario.error().message;
+    return kExitInvalid;
+  }
+  const scenario::Scenario& s = *scenario;
+  if (o.command == Command::kCheck) {
+    out << o.scenario.string() << ": ok (" << s.name << ", " << s.agents.count << " agents, "
+        << toString(s.agents.formation.shape) << ", " << s.duration_s << " s)\n";
+    return 0;
+  }
+  const ChildBinaries bins = resolveBinaries(o);
+  for (const auto& bin : {bins.world, bins.recorder, bins.agent}) {
+    if (access(bin.c_str(), X_OK) != 0) {
+      err << "flip_launch: " << bin.string() << " is missing or not executable (./flip build)\n";
+      return kExitFailed;
+    }
+  }
+  DomainLeaseParams lease_params;
+  lease_params.lock_dir = o.lock_dir;
+  lease_params.participants = s.agents.count + 2;
+  auto lease = o.domain ? DomainLease::acquireExactly(lease_params, *o.domain)
+                        : DomainLease::acquire(lease_params);
+  if (!lease) {
+    err << lease.error().message << "\n";
+    return kExitFailed;
+  }
+  const auto paths = createRunDir(o.out, s.name, std::time(nullptr));
+  if (!paths) {
+    err << paths.error().message << "\n";
+    return kExitFailed;
+  }
+  if (const auto written = writeFileAtomically(paths->scenario(), scenario::toYaml(s)); !written) {
+    err << written.error().message << "\n";
+    return kExitFailed;
+  }
+  cleanShm(out);
+
+  SupervisorParams params;
+  params.paths = *paths;
+  params.scenario_name = s.name;
+  params.agents = s.agents.count;
+  params.domain = lease->domain();
+  params.duration_s = s.duration_s;
+  params.timeout_s = o.timeout_s.value_or(s.timeout_s);
+  params.grace_s = o.grace_s;
+  params.quiet = o.quiet;
+  params.tty = isatty(STDOUT_FILENO) == 1;
+  params.world_bin = bins.world;
+  params.recorder_bin = bins.recorder;
+  params.agent_bin = bins.agent;
+  out << "flip run " << s.name << ": " << s.agents.count << " agents, run directory "
+      << paths->dir.string() << "\n";
+  const RunReport report = supervise(params, out);
+  cleanShm(out);
+  printSummary(*paths, report, out);
+  const int code = exitCode(report);
+  if (code == 0 && !std::filesystem::exists(paths->summary())) return kExitFailed;
+  return code;
+}
+
+}  // namespace flip::launch

@@ -1,0 +1,242 @@
+// Process group ownership: anchor, spawn (fork + exec with logs and a parent-death signal), reap,
+// signal and the final kill that leaves no descendant.
+#include "flip/launch/process_group.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <thread>
+
+namespace flip::launch {
+namespace {
+
+// Runs in a forked child before exec: default signal handling and an empty mask, so that the
+// launcher's blocked set (it waits with sigtimedwait) does not leak into the children.
+void resetSignals() {
+  sigset_t none;
+  sigemptyset(&none);
+  sigprocmask(SIG_SETMASK, &none, nullptr);
+  for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGCHLD, SIGPIPE, SIGQUIT}) signal(sig, SIG_DFL);
+}
+
+// Dies with the launcher; _exit when the launcher already died between fork and prctl.
+void dieWithParent(pid_t parent) {
+  prctl(PR_SET_PDEATHSIG, SIGKILL);
+  if (getppid() != parent) _exit(1);
+}
+
+// PIDs whose parent is this process (the launcher), from /proc; zombies excluded.
+std::vector<pid_t> ownChildren() {
+  std::vector<pid_t> out;
+  const pid_t self = getpid();
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string line;
+    std::getline(stat, line);
+    const std::size_t close = line.rfind(')');
+    if (close == std::string::npos || close + 4 >= line.size()) continue;
+    char state = line[close + 2];
+    const long ppid = std::strtol(line.c_str() + close + 4, nullptr, 10);
+    if (ppid == self && state != 'Z') out.push_back(static_cast<pid_t>(std::stol(name)));
+  }
+  return out;
+}
+
+}  // namespace
+
+const char* toString(ProcessState state) {
+  switch (state) {
+    case ProcessState::kRunning: return "running";
+    case ProcessState::kExited: return "exited";
+    case ProcessState::kCrashed: return "crashed";
+    case ProcessState::kStopped: return "stopped";
+    case ProcessState::kKilled: return "killed";
+  }
+  return "unknown";
+}
+
+bool isFailure(ProcessState state) {
+  return state == ProcessState::kCrashed || state == ProcessState::kKilled;
+}
+
+ProcessGroup::~ProcessGroup() {
+  if (pgid_ > 0 && !closed_) killAll(5.0);
+}
+
+Status ProcessGroup::open() {
+  opened_ = std::chrono::steady_clock::now();
+  if (prctl(PR_SET_CHILD_SUBREAPER, 1) != 0) {
+    return Error{std::string("flip_launch: PR_SET_CHILD_SUBREAPER: ") + std::strerror(errno)};
+  }
+  const pid_t parent = getpid();
+  const pid_t anchor = fork();
+  if (anchor < 0) return Error{std::string("flip_launch: fork: ") + std::strerror(errno)};
+  if (anchor == 0) {
+    setpgid(0, 0);
+    dieWithParent(parent);
+    const int null_fd = ::open("/dev/null", O_RDWR);
+    for (int fd = 0; fd < 3; ++fd) dup2(null_fd, fd);
+    close_range(3, ~0U, 0);  // no inherited lock files or pipes
+    resetSignals();
+    for (int sig : {SIGINT, SIGTERM, SIGHUP}) signal(sig, SIG_IGN);
+    for (;;) pause();
+  }
+  setpgid(anchor, anchor);  // also done by the anchor: whichever runs first wins the race
+  pgid_ = anchor;
+  anchor_alive_ = true;
+  return {};
+}
+
+Result<std::size_t> ProcessGroup::spawn(const ChildSpec& spec) {
+  const int log_fd = ::open(spec.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (log_fd < 0) return Error{"flip_launch: " + spec.log.string() + ": " + std::strerror(errno)};
+  int report[2];
+  if (pipe2(report, O_CLOEXEC) != 0) {
+    ::close(log_fd);
+    return Error{std::string("flip_launch: pipe: ") + std::strerror(errno)};
+  }
+  std::vector<std::string> argv_text{spec.binary.string()};
+  argv_text.insert(argv_text.end(), spec.args.begin(), spec.args.end());
+  std::vector<char*> argv;
+  for (auto& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  const pid_t parent = getpid();
+  const pid_t pid = fork();
+  if (pid == 0) {
+    setpgid(0, pgid_);
+    dieWithParent(parent);
+    resetSignals();
+    const int null_fd = ::open("/dev/null", O_RDONLY);
+    dup2(null_fd, 0);
+    dup2(log_fd, 1);
+    dup2(log_fd, 2);
+    execv(argv[0], argv.data());
+    const int error = errno;
+    [[maybe_unused]] const ssize_t n = write(report[1], &error, sizeof(error));
+    _exit(127);
+  }
+  ::close(log_fd);
+  ::close(report[1]);
+  if (pid < 0) {
+    ::close(report[0]);
+    return Error{std::string("flip_launch: fork: ") + std::strerror(errno)};
+  }
+  setpgid(pid, pgid_);
+  int exec_error = 0;
+  const ssize_t got = read(report[0], &exec_error, sizeof(exec_error));
+  ::close(report[0]);
+  if (got == static_cast<ssize_t>(sizeof(exec_error))) {
+    waitpid(pid, nullptr, 0);
+    return Error{"flip_launch: cannot start " + spec.binary.string() + ": " +
+                 std::strerror(exec_error)};
+  }
+  ProcessRecord record;
+  record.spec = spec;
+  record.pid = pid;
+  records_.push_back(record);
+  return records_.size() - 1;
+}
+
+bool ProcessGroup::reapOne(bool& reaped, std::vector<std::size_t>& ended) {
+  int status = 0;
+  const pid_t pid = waitpid(-1, &status, WNOHANG);
+  reaped = pid > 0;
+  if (pid < 0) return errno != ECHILD;
+  if (pid == 0) return true;
+  if (pid == pgid_) anchor_alive_ = false;
+  for (std::size_t i = 0; i < records_.size(); ++i) {
+    ProcessRecord& r = records_[i];
+    if (r.pid != pid || r.state != ProcessState::kRunning) continue;
+    r.ended_after_s = elapsed();
+    if (WIFEXITED(status)) {
+      r.exit_code = WEXITSTATUS(status);
+      r.state = r.exit_code == 0 ? ProcessState::kExited : ProcessState::kCrashed;
+    } else if (WIFSIGNALED(status)) {
+      r.signal = WTERMSIG(status);
+      if (r.signal == SIGTERM && r.sent_term) {
+        r.state = ProcessState::kStopped;
+      } else if (r.signal == SIGKILL && r.sent_kill) {
+        r.state = ProcessState::kKilled;
+      } else {
+        r.state = ProcessState::kCrashed;
+      }
+    }
+    ended.push_back(i);
+  }
+  return true;
+}
+
+std::vector<std::size_t> ProcessGroup::reap() {
+  std::vector<std::size_t> ended;
+  bool reaped = true;
+  while (reaped && reapOne(reaped, ended)) {
+  }
+  return ended;
+}
+
+void ProcessGroup::terminate(std::size_t index) {
+  ProcessRecord& r = records_[index];
+  if (r.state != ProcessState::kRunning) return;
+  r.sent_term = true;
+  kill(r.pid, SIGTERM);
+}
+
+void ProcessGroup::terminateAll() {
+  if (pgid_ <= 0 || !anchor_alive_) return;
+  for (auto& r : records_) {
+    if (r.state == ProcessState::kRunning) r.sent_term = true;
+  }
+  killpg(pgid_, SIGTERM);
+}
+
+bool ProcessGroup::killAll(double wait_s) {
+  if (pgid_ <= 0) return true;
+  for (auto& r : records_) {
+    if (r.state == ProcessState::kRunning) r.sent_kill = true;
+  }
+  // The anchor is alive (or a zombie) until reaped below, so the group id cannot have been reused.
+  killpg(pgid_, SIGKILL);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
+  auto next_scan = std::chrono::steady_clock::now();
+  for (;;) {
+    std::vector<std::size_t> ended;
+    bool reaped = true;
+    bool any_left = true;
+    while (reaped && (any_left = reapOne(reaped, ended))) {
+    }
+    if (!any_left) break;
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return false;
+    if (now >= next_scan) {
+      // Descendants that escaped the group (setsid) came back to us as orphans: kill them by PID.
+      for (pid_t stray : ownChildren()) kill(stray, SIGKILL);
+      next_scan = now + std::chrono::milliseconds(100);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  closed_ = true;
+  return true;
+}
+
+bool ProcessGroup::anyRunning() const {
+  for (const auto& r : records_) {
+    if (r.state == ProcessState::kRunning) return true;
+  }
+  return false;
+}
+
+double ProcessGroup::elapsed() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - opened_).count();
+}
+
+}  // namespace flip::launch

@@ -1,0 +1,315 @@
+// Supervisor life cycle: spawn, wait for ready, progress, timeout, signals, staged teardown.
+#include "flip/launch/supervisor.hpp"
+
+#include <signal.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+
+namespace flip::launch {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+constexpr double kPipeProgressPeriodS = 10.0;  // status line period when stdout is not a TTY
+
+// Blocks the signals the supervisor waits for; restores the previous mask when destroyed.
+class BlockedSignals {
+ public:
+  BlockedSignals() {
+    sigemptyset(&set_);
+    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGCHLD}) sigaddset(&set_, sig);
+    sigprocmask(SIG_BLOCK, &set_, &previous_);
+  }
+  ~BlockedSignals() {
+    // Drop what is still pending (late SIGCHLDs) before unblocking, so nothing fires afterwards.
+    timespec zero{0, 0};
+    while (sigtimedwait(&set_, nullptr, &zero) > 0) {
+    }
+    sigprocmask(SIG_SETMASK, &previous_, nullptr);
+  }
+  BlockedSignals(const BlockedSignals&) = delete;
+  BlockedSignals& operator=(const BlockedSignals&) = delete;
+
+  // Waits up to `seconds`; returns the signal number, or 0 on timeout.
+  int wait(double seconds) const {
+    timespec t{static_cast<time_t>(seconds), static_cast<long>((seconds - static_cast<time_t>(seconds)) * 1e9)};
+    const int sig = sigtimedwait(&set_, nullptr, &t);
+    return sig > 0 ? sig : 0;
+  }
+
+ private:
+  sigset_t set_;
+  sigset_t previous_;
+};
+
+bool isStopSignal(int sig) { return sig == SIGINT || sig == SIGTERM || sig == SIGHUP; }
+
+class Run {
+ public:
+  Run(const SupervisorParams& params, std::ostream& out) : p_(params), out_(out) {}
+
+  RunReport execute();
+
+ private:
+  double elapsed() const { return std::chrono::duration<double>(Clock::now() - start_).count(); }
+  void event(const std::string& line);
+  void status();
+  void writeProcesses();
+  void countFailures();  // recounts crashed and killed records into report_
+  // Reaps and reports ended processes; returns true when the run must end (world or recorder).
+  bool handleEnded();
+  // Waits until `done()` or `seconds` pass; a stop signal ends the wait early (and is recorded).
+  template <typename Done>
+  void waitFor(Done done, double seconds);
+  void teardown(bool orderly);
+  void finish();
+
+  const SupervisorParams& p_;
+  std::ostream& out_;
+  BlockedSignals signals_;
+  ProcessGroup group_;
+  RunReport report_;
+  RunInfo info_;
+  Clock::time_point start_ = Clock::now();
+  double last_status_ = -1e9;
+  bool status_shown_ = false;
+  bool world_finished_ = false;
+};
+
+void Run::event(const std::string& line) {
+  if (p_.tty && status_shown_) out_ << "\r\033[K";
+  out_ << line << "\n" << std::flush;
+  status_shown_ = false;
+}
+
+void Run::status() {
+  if (p_.quiet) return;
+  const double period = p_.tty ? p_.progress_period_s : kPipeProgressPeriodS;
+  if (elapsed() - last_status_ < period) return;
+  last_status_ = elapsed();
+  const std::string line = statusLine(report_.ready, readJson(p_.paths.progress()), elapsed(),
+                                      p_.duration_s, report_.crashed + report_.killed);
+  if (p_.tty) {
+    out_ << "\r\033[K" << line << std::flush;
+    status_shown_ = true;
+  } else {
+    out_ << line << "\n" << std::flush;
+  }
+}
+
+void Run::writeProcesses() {
+  info_.outcome = toString(report_.outcome);
+  info_.interrupted_by = report_.signal;
+  const auto written = writeFileAtomically(p_.paths.processes(),
+                                           processesJson(info_, group_.records()).dump(2) + "\n");
+  if (!written) event(written.error().message);
+}
+
+bool Run::handleEnded() {
+  bool end = false;
+  const std::vector<std::size_t> ended = group_.reap();
+  countFailures();
+  for (std::size_t i : ended) {
+    const ProcessRecord& r = group_.records()[i];
+    if (isFailure(r.state)) {
+      event(describeEnd(r) + "; log: " + r.spec.log.string());
+    } else if (!r.sent_term && i != 0) {
+      event(describeEnd(r) + " before the end of the run");
+    }
+    if (i == 0 && !r.sent_term) {
+      world_finished_ = r.state == ProcessState::kExited;
+      if (world_finished_) {
+        char line[96];
+        std::snprintf(line, sizeof(line), "the world finished the flight after %.1f s", elapsed());
+        event(line);
+      }
+      end = true;
+    }
+    if (i == 1 && !r.sent_term && !world_finished_) {
+      report_.detail = "the recorder ended before the flight did";
+      end = true;
+    }
+  }
+  writeProcesses();
+  return end;
+}
+
+template <typename Done>
+void Run::waitFor(Done done, double seconds) {
+  const double until = elapsed() + seconds;
+  while (!done() && elapsed() < until) {
+    const int sig = signals_.wait(0.05);
+    if (isStopSignal(sig)) {
+      if (report_.signal == 0) report_.signal = sig;
+      event("flip_launch: got SIG" + std::string(sigabbrev_np(sig)) + " during teardown: killing");
+      return;
+    }
+    handleEnded();
+  }
+}
+
+void Run::teardown(bool orderly) {
+  const auto agentsDone = [this] {
+    for (std::size_t i = 2; i < group_.records().size(); ++i) {
+      if (group_.running(i)) return false;
+    }
+    return true;
+  };
+  if (orderly && report_.signal == 0) {
+    // Agents first, then the recorder, so the recorder's summary sees the whole flight.
+    for (std::size_t i = 2; i < group_.records().size(); ++i) group_.terminate(i);
+    waitFor(agentsDone, p_.grace_s);
+    if (report_.signal == 0 && group_.records().size() > 1) {
+      group_.terminate(1);
+      waitFor([this] { return !group_.running(1); }, p_.grace_s);
+    }
+  }
+  if (report_.signal == 0 || !orderly) {
+    group_.terminateAll();
+    waitFor([this] { return !group_.anyRunning(); }, orderly ? 0.5 : p_.grace_s);
+  }
+  report_.all_reaped = group_.killAll(5.0);
+  handleEnded();
+  if (!report_.all_reaped) event("flip_launch: some descendants could not be reaped within 5 s");
+}
+
+void Run::countFailures() {
+  report_.crashed = 0;
+  report_.killed = 0;
+  for (const auto& r : group_.records()) {
+    report_.crashed += r.state == ProcessState::kCrashed ? 1 : 0;
+    report_.killed += r.state == ProcessState::kKilled ? 1 : 0;
+  }
+}
+
+void Run::finish() {
+  if (p_.tty && status_shown_) out_ << "\r\033[K" << std::flush;
+  countFailures();
+  report_.wall_s = elapsed();
+  report_.processes = group_.records();
+  if (report_.outcome == RunOutcome::kCompleted && (report_.crashed + report_.killed) > 0) {
+    report_.outcome = RunOutcome::kProcessFailed;
+  }
+  if (report_.signal != 0 && report_.outcome != RunOutcome::kStartFailed) {
+    report_.outcome = RunOutcome::kInterrupted;
+  }
+  writeProcesses();
+  if (auto summary = readJson(p_.paths.summary()); summary && summary->is_object()) {
+    (*summary)["processes_crashed"] = report_.crashed + report_.killed;
+    if (auto s = writeFileAtomically(p_.paths.summary(), summary->dump(2) + "\n"); !s) {
+      event(s.error().message);
+    }
+  }
+}
+
+RunReport Run::execute() {
+  info_ = RunInfo{p_.scenario_name, p_.domain, -1, getpid()};
+  report_.outcome = RunOutcome::kCompleted;
+  if (const Status opened = group_.open(); !opened) {
+    report_.outcome = RunOutcome::kStartFailed;
+    report_.detail = opened.error().message;
+    finish();
+    return report_;
+  }
+  info_.pgid = group_.pgid();
+  for (const ChildSpec& spec : childSpecs(p_)) {
+    if (const auto spawned = group_.spawn(spec); !spawned) {
+      report_.outcome = RunOutcome::kStartFailed;
+      report_.detail = spawned.error().message;
+      event(report_.detail);
+      teardown(false);
+      finish();
+      return report_;
+    }
+  }
+  writeProcesses();
+  event("started " + std::to_string(group_.records().size()) + " processes in group " +
+        std::to_string(group_.pgid()) + " on DDS domain " + std::to_string(p_.domain) +
+        "; logs in " + p_.paths.logs().string());
+
+  bool orderly = false;
+  for (;;) {
+    const int sig = signals_.wait(0.1);
+    if (isStopSignal(sig)) {
+      report_.signal = sig;
+      event("flip_launch: got SIG" + std::string(sigabbrev_np(sig)) + ": stopping the run");
+      break;
+    }
+    if (handleEnded()) {
+      orderly = world_finished_;
+      if (!world_finished_) report_.outcome = RunOutcome::kProcessFailed;
+      break;
+    }
+    if (!report_.ready && std::filesystem::exists(p_.paths.ready())) {
+      report_.ready = true;
+      report_.ready_after_s = elapsed();
+      char line[96];
+      std::snprintf(line, sizeof(line), "ready after %.1f s: flying", report_.ready_after_s);
+      event(line);
+    }
+    if (elapsed() >= p_.timeout_s) {
+      report_.outcome = RunOutcome::kTimedOut;
+      char line[96];
+      std::snprintf(line, sizeof(line), "flip_launch: wall timeout of %.0f s reached: stopping",
+                    p_.timeout_s);
+      event(line);
+      break;
+    }
+    status();
+  }
+  teardown(orderly);
+  finish();
+  return report_;
+}
+
+}  // namespace
+
+const char* toString(RunOutcome outcome) {
+  switch (outcome) {
+    case RunOutcome::kCompleted: return "completed";
+    case RunOutcome::kProcessFailed: return "process_failed";
+    case RunOutcome::kTimedOut: return "timed_out";
+    case RunOutcome::kInterrupted: return "interrupted";
+    case RunOutcome::kStartFailed: return "start_failed";
+  }
+  return "unknown";
+}
+
+int exitCode(const RunReport& report) {
+  switch (report.outcome) {
+    case RunOutcome::kCompleted: return 0;
+    case RunOutcome::kTimedOut: return 3;
+    case RunOutcome::kInterrupted: return 128 + report.signal;
+    case RunOutcome::kProcessFailed:
+    case RunOutcome::kStartFailed: break;
+  }
+  return 1;
+}
+
+std::vector<ChildSpec> childSpecs(const SupervisorParams& p) {
+  const auto common = [&p](int index) {
+    return std::vector<std::string>{"--scenario", p.paths.scenario().string(), "--domain",
+                                    std::to_string(p.domain), "--index", std::to_string(index),
+                                    "--run-dir", p.paths.dir.string()};
+  };
+  std::vector<ChildSpec> specs;
+  specs.push_back({"world", p.world_bin, common(0), p.paths.log("world")});
+  specs.push_back({"recorder", p.recorder_bin, common(1), p.paths.log("recorder")});
+  for (int i = 0; i < p.agents; ++i) {
+    char name[32];
+    std::snprintf(name, sizeof(name), "agent_%03d", i);
+    std::vector<std::string> args = common(2 + i);
+    args.insert(args.end(), {"--agent-id", std::to_string(i)});
+    specs.push_back({name, p.agent_bin, args, p.paths.log(name)});
+  }
+  return specs;
+}
+
+RunReport supervise(const SupervisorParams& params, std::ostream& out) {
+  Run run(params, out);
+  return run.execute();
+}
+
+}  // namespace flip::launch
