@@ -27,11 +27,14 @@ TEST(PredictionTest, ExtrapolatesThenHolds) {
   EXPECT_NEAR(predictVelocity(movingX(), 7.0, rule).x(), 0.0, 1e-12);
 }
 
-TEST(PredictionTest, DropsStaleTrajectories) {
+TEST(PredictionTest, JudgesFreshnessAtThePlanningTime) {
   PredictionRule rule;
   rule.max_age_s = 3.0;
-  EXPECT_TRUE(predictPosition(movingX(), 7.9, rule).has_value());
-  EXPECT_FALSE(predictPosition(movingX(), 8.1, rule).has_value());
+  EXPECT_TRUE(isFresh(movingX(), 7.9, rule));
+  EXPECT_FALSE(isFresh(movingX(), 8.1, rule));
+  EXPECT_FALSE(isFresh(Trajectory(), 5.0, rule));
+  // A fresh trajectory is predicted over the whole horizon, however far ahead.
+  EXPECT_TRUE(predictPosition(movingX(), 20.0, rule).has_value());
   EXPECT_FALSE(predictPosition(Trajectory(), 5.0, rule).has_value());
 }
 

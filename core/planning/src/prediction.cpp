@@ -7,15 +7,18 @@
 namespace flip::planning {
 
 namespace {
-bool isStale(const Trajectory& trajectory, double t_abs, const PredictionRule& rule) {
-  return trajectory.empty() || !std::isfinite(t_abs) ||
-         t_abs - trajectory.startTime() > rule.max_age_s;
+bool unusable(const Trajectory& trajectory, double t_abs) {
+  return trajectory.empty() || !std::isfinite(t_abs);
 }
 }  // namespace
 
+bool isFresh(const Trajectory& trajectory, double now, const PredictionRule& rule) {
+  return !trajectory.empty() && std::isfinite(now) && now - trajectory.startTime() <= rule.max_age_s;
+}
+
 std::optional<Eigen::Vector3d> predictPosition(const Trajectory& trajectory, double t_abs,
                                                const PredictionRule& rule) {
-  if (isStale(trajectory, t_abs, rule)) return std::nullopt;
+  if (unusable(trajectory, t_abs)) return std::nullopt;
   const double t_rel = t_abs - trajectory.startTime();
   if (t_rel <= trajectory.duration()) return trajectory.position(t_rel);
   const double beyond = std::min(t_rel - trajectory.duration(), rule.max_extrapolation_s);
@@ -24,7 +27,7 @@ std::optional<Eigen::Vector3d> predictPosition(const Trajectory& trajectory, dou
 }
 
 Eigen::Vector3d predictVelocity(const Trajectory& trajectory, double t_abs, const PredictionRule& rule) {
-  if (isStale(trajectory, t_abs, rule)) return Eigen::Vector3d::Zero();
+  if (unusable(trajectory, t_abs)) return Eigen::Vector3d::Zero();
   const double t_rel = t_abs - trajectory.startTime();
   if (t_rel <= trajectory.duration()) return trajectory.velocity(t_rel);
   if (t_rel - trajectory.duration() < rule.max_extrapolation_s) {

@@ -18,6 +18,7 @@ void SwarmPredictor::build(const std::vector<Neighbor>& neighbors, double t_begi
   const Eigen::Vector3d nan = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
   for (const Neighbor& nb : neighbors) {
     if (nb.trajectory == nullptr || nb.trajectory->check() != TrajectoryCheck::kOk) continue;
+    if (!isFresh(*nb.trajectory, t_begin, rule)) continue;  // silent at the planning time
     Agent a;
     a.slot = nb.slot;
     a.trajectory = nb.trajectory;

@@ -16,8 +16,8 @@ class SwarmPredictor {
     double table_dt_s = 0.1;  // spacing of the coarse position table used for culling, s
   };
 
-  // Tabulates every usable neighbour over [t_begin, t_end] (absolute, s). Neighbours with a null,
-  // invalid or entirely stale trajectory are skipped.
+  // Tabulates every usable neighbour over [t_begin, t_end] (absolute, s); t_begin is the planning
+  // time. Neighbours with a null or invalid trajectory, or one not fresh at t_begin, are skipped.
   void build(const std::vector<Neighbor>& neighbors, double t_begin, double t_end,
              const PredictionRule& rule, const Params& params);
   void build(const std::vector<Neighbor>& neighbors, double t_begin, double t_end,

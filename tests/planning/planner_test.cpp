@@ -1,0 +1,200 @@
+#include "flip/planning/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <chrono>
+#include <cmath>
+
+namespace flip::planning {
+namespace {
+
+// Vertical cylinders plus a floor at z = 0, exact signed distance.
+class PillarField final : public DistanceField {
+ public:
+  void add(double x, double y, double r) { pillars_.push_back({x, y, r}); }
+  double distance(const Eigen::Vector3d& p, Eigen::Vector3d* grad) const override {
+    double best = p.z();
+    Eigen::Vector3d g(0, 0, 1);
+    for (const auto& c : pillars_) {
+      const Eigen::Vector2d d(p.x() - c[0], p.y() - c[1]);
+      const double dist = d.norm() - c[2];
+      if (dist < best) {
+        best = dist;
+        g << d / std::max(d.norm(), 1e-9), 0.0;
+      }
+    }
+    if (grad) *grad = g;
+    return best;
+  }
+
+ private:
+  std::vector<std::array<double, 3>> pillars_;
+};
+
+double steadySeconds() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+Eigen::Matrix3d stateAt(const Eigen::Vector3d& p) {
+  Eigen::Matrix3d s = Eigen::Matrix3d::Zero();
+  s.col(0) = p;
+  return s;
+}
+
+TEST(PlannerTest, TakesOneAgentAroundAPillarToItsGoalWithinLimits) {
+  PillarField field;
+  field.add(5.0, 0.1, 0.6);
+  field.add(10.0, -0.3, 0.6);
+  PlannerParams params;
+  Planner planner(params, &steadySeconds);
+  const Eigen::Vector3d goal(16.0, 0.0, 1.5);
+  Eigen::Matrix3d state = stateAt({0.0, 0.0, 1.5});
+  double t = 0.0;
+  Trajectory committed;
+  double min_clearance = 1e9, max_speed = 0.0;
+  bool reached = false;
+  for (int cycle = 0; cycle < 40 && !reached; ++cycle) {
+    PlannerInput in;
+    in.start_time = t;
+    in.start_state = state;
+    in.goal = goal;
+    in.field = &field;
+    const PlanResult r = planner.plan(in);
+    if (isUsable(r.status)) committed = r.trajectory;
+    ASSERT_FALSE(committed.empty()) << toString(r.status);
+    // Fly the committed trajectory for one replanning period (1 s), checking it finely.
+    const double period = 1.0;
+    for (double s = 0.0; s <= period; s += 0.01) {
+      const double tr = t + s - committed.startTime();
+      min_clearance = std::min(min_clearance, field.distance(committed.position(tr), nullptr));
+      max_speed = std::max(max_speed, committed.velocity(tr).norm());
+    }
+    t += period;
+    state = committed.stateAt(t - committed.startTime());
+    reached = (state.col(0) - goal).norm() < 0.3 && state.col(1).norm() < 0.2;
+  }
+  EXPECT_TRUE(reached) << "final position " << state.col(0).transpose();
+  EXPECT_GT(min_clearance, params.agent_radius);
+  EXPECT_LT(max_speed, params.max_vel * (1.0 + params.limit_tolerance));
+}
+
+TEST(PlannerTest, AvoidsAnotherAgentFlyingHeadOn) {
+  // The other agent flies from x = 8 to x = 0, 0.2 m beside our straight line, at 1.5 m/s.
+  // (An exactly collinear encounter has no lateral gradient to break the symmetry.)
+  Coefficients c = Coefficients::Zero(6, 3);
+  c(0, 0) = 8.0;
+  c(1, 0) = -1.5;
+  c(0, 1) = 0.2;
+  c(0, 2) = 1.5;
+  const Trajectory other(0.0, Eigen::VectorXd::Constant(1, 8.0 / 1.5), c);
+  PlannerParams params;
+  Planner planner(params);
+  PlannerInput in;
+  in.start_time = 0.0;
+  in.start_state = stateAt({0.0, 0.0, 1.5});
+  in.goal = Eigen::Vector3d(8.0, 0.0, 1.5);
+  in.neighbors = {Neighbor{1, &other}};
+  const PlanResult r = planner.plan(in);
+  ASSERT_TRUE(isUsable(r.status)) << toString(r.status);
+  double min_sep = 1e9;
+  for (double t = 0.0; t <= r.trajectory.duration(); t += 0.01) {
+    min_sep = std::min(min_sep, (r.trajectory.position(t) - other.positionAt(t)).norm());
+  }
+  EXPECT_GT(min_sep, 2.0 * params.agent_radius);
+  EXPECT_GE(r.diagnostics.min_agent_distance, 2.0 * params.agent_radius);
+}
+
+TEST(PlannerTest, FollowsItsOptimalFormationPosition) {
+  // Three neighbours hover in a triangle; the desired formation puts us at the fourth corner of a
+  // square. Our own goal is elsewhere, so only the formation term pulls us towards the corner.
+  Eigen::Matrix3Xd desired(3, 5);
+  desired << 0, 2, 0, 2, 1,
+             0, 0, 2, 2, 1,
+             0, 0, 0, 0, 1;
+  std::vector<Trajectory> hover;
+  for (int k = 0; k < 5; ++k) {
+    if (k == 3) continue;
+    Coefficients c = Coefficients::Zero(6, 3);
+    c.row(0) = (desired.col(k) + Eigen::Vector3d(10, 0, 1)).transpose();
+    hover.emplace_back(0.0, Eigen::VectorXd::Constant(1, 20.0), c);
+  }
+  std::vector<Neighbor> neighbors;
+  int slot = 0;
+  for (int k = 0; k < 5; ++k) {
+    if (k == 3) continue;
+    neighbors.push_back({k, &hover[slot++]});
+  }
+  PlannerParams params;
+  Planner planner(params);
+  PlannerInput in;
+  in.start_time = 0.0;
+  in.start_state = stateAt({12.0, 2.0, 2.5});
+  in.goal = Eigen::Vector3d(12.0, 2.0, 2.5);  // on the spot, but not holding: we start moving
+  in.start_state(0, 1) = 0.5;
+  in.desired_formation = &desired;
+  in.self_slot = 3;
+  in.neighbors = neighbors;
+  const PlanResult r = planner.plan(in);
+  ASSERT_TRUE(isUsable(r.status)) << toString(r.status);
+  ASSERT_GT(r.diagnostics.ofps_valid_stamps, 0);
+  const Eigen::Vector3d expected(12.0, 2.0, 1.0);
+  for (const OfpsStamp& s : r.ofps.stamps) {
+    if (s.valid) {
+      EXPECT_LT((s.ofp - expected).norm(), 1e-6);
+    }
+  }
+  // The trajectory bends towards the formation position compared with the same plan without J_f.
+  auto meanDistanceToOfp = [&](const Trajectory& traj) {
+    double sum = 0.0;
+    for (const OfpsStamp& s : r.ofps.stamps) sum += (traj.positionAt(s.time) - expected).norm();
+    return sum / r.ofps.stamps.size();
+  };
+  PlannerParams no_formation = params;
+  no_formation.formation_enabled = false;
+  Planner baseline(no_formation);
+  const PlanResult b = baseline.plan(in);
+  ASSERT_TRUE(isUsable(b.status)) << toString(b.status);
+  EXPECT_LT(meanDistanceToOfp(r.trajectory), 0.8 * meanDistanceToOfp(b.trajectory));
+}
+
+TEST(PlannerTest, HoldsAtTheGoal) {
+  Planner planner;
+  PlannerInput in;
+  in.start_time = 3.0;
+  in.start_state = stateAt({1.0, 2.0, 1.5});
+  in.goal = Eigen::Vector3d(1.1, 2.0, 1.5);
+  const PlanResult r = planner.plan(in);
+  EXPECT_EQ(r.status, PlanStatus::kHolding);
+  EXPECT_LT((r.trajectory.position(r.trajectory.duration()) - in.goal).norm(), 1e-9);
+  EXPECT_DOUBLE_EQ(r.trajectory.startTime(), 3.0);
+}
+
+TEST(PlannerTest, RejectsBadInput) {
+  Planner planner;
+  PlannerInput in;
+  in.start_state = stateAt({0, 0, 1});
+  in.goal = Eigen::Vector3d(NAN, 0, 1);
+  EXPECT_EQ(planner.plan(in).status, PlanStatus::kInvalidInput);
+  in.goal = Eigen::Vector3d(5, 0, 1);
+  Eigen::Matrix3Xd desired = Eigen::Matrix3Xd::Zero(3, 4);
+  in.desired_formation = &desired;
+  in.self_slot = 7;
+  EXPECT_EQ(planner.plan(in).status, PlanStatus::kInvalidInput);
+}
+
+TEST(PlannerParamsTest, ListsEveryBadParameter) {
+  PlannerParams p;
+  p.max_vel = -1.0;
+  p.w_swarm = NAN;
+  p.max_pieces = 1;
+  const Status s = validateParams(p);
+  ASSERT_FALSE(s.ok());
+  EXPECT_NE(s.error().message.find("planner.max_vel"), std::string::npos);
+  EXPECT_NE(s.error().message.find("planner.w_swarm"), std::string::npos);
+  EXPECT_NE(s.error().message.find("planner.max_pieces"), std::string::npos);
+  EXPECT_TRUE(validateParams(PlannerParams{}).ok());
+}
+
+}  // namespace
+}  // namespace flip::planning
