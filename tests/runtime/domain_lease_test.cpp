@@ -21,12 +21,14 @@ class DomainLeaseTest : public ::testing::Test {
 };
 
 TEST_F(DomainLeaseTest, SpanCoversEveryParticipantPort) {
-  EXPECT_EQ(domainSpan(1), 1);
-  EXPECT_EQ(domainSpan(22), 1);
-  EXPECT_EQ(domainSpan(120), 1);  // last user unicast offset 11 + 2 * 119 = 249 < 250
-  EXPECT_EQ(domainSpan(121), 2);
-  EXPECT_EQ(domainSpan(122), 2);
-  EXPECT_EQ(domainSpan(400), 4);
+  EXPECT_EQ(domainSpan(1, 250), 1);
+  EXPECT_EQ(domainSpan(120, 250), 1);  // last user unicast offset 11 + 2 * 119 = 249 < 250
+  EXPECT_EQ(domainSpan(121, 250), 2);
+  EXPECT_EQ(domainSpan(122, 250), 2);
+  EXPECT_EQ(domainSpan(123), 1);  // the shipped profile's gain of 500
+  EXPECT_EQ(domainSpan(245), 1);
+  EXPECT_EQ(domainSpan(246), 2);
+  EXPECT_EQ(domainSpan(1000), 5);
 }
 
 TEST_F(DomainLeaseTest, ConcurrentLeasesGetDifferentDomains) {
@@ -60,7 +62,7 @@ TEST_F(DomainLeaseTest, ExactRequestFailsWhileTaken) {
 }
 
 TEST_F(DomainLeaseTest, LargeRunsReserveTheNextDomainToo) {
-  params_.participants = 122;
+  params_.participants = 300;
   auto big = DomainLease::acquire(params_);
   ASSERT_TRUE(big.ok());
   EXPECT_EQ(big->span(), 2);

@@ -58,14 +58,16 @@ int main(int argc, char** argv) {
     else return 64;
   }
   if (argc % 2 != 1 || scenario_path.empty() || run_dir.empty() || domain < 0 || index < 0) return 64;
-  const bool is_agent = index >= 2;
-  if (is_agent != (agent_id >= 0) || (is_agent && agent_id != index - 2)) return 64;
   const auto scenario = flip::scenario::loadScenario(scenario_path);
-  if (!scenario || agent_id >= scenario->agents.count) return 65;
+  if (!scenario) return 65;
+  // Indices of transport::RunLayout: agents 0..N-1, world N, recorder N + 1.
+  const int n = scenario->agents.count;
+  const bool is_agent = index < n;
+  if (index > n + 1 || is_agent != (agent_id >= 0) || (is_agent && agent_id != index)) return 64;
 
   char name[32];
   if (is_agent) std::snprintf(name, sizeof(name), "agent_%03d", agent_id);
-  const std::string who = index == 0 ? "world" : index == 1 ? "recorder" : name;
+  const std::string who = index == n ? "world" : index == n + 1 ? "recorder" : name;
   const std::filesystem::path dir(run_dir);
   std::filesystem::create_directories(dir / "pids");
   std::ofstream(dir / "pids" / (who + ".pid")) << getpid() << "\n";

@@ -53,7 +53,7 @@ TEST(OptionsTest, RejectsMistakesWithAMessage) {
   EXPECT_EQ(message({"run", "s.yaml", "--timeout", "-1"}),
             "flip_launch: --timeout: expected seconds > 0, got -1");
   EXPECT_EQ(message({"run", "s.yaml", "--domain", "300"}),
-            "flip_launch: --domain: expected 0..232, got 300");
+            "flip_launch: --domain: expected 0..115, got 300");
   EXPECT_EQ(message({"run", "s.yaml", "--set"}), "flip_launch: --set: expected a value");
   EXPECT_EQ(message({"run", "s.yaml", "--fast", "1"}), "flip_launch: unknown option '--fast'");
 }

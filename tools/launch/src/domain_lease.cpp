@@ -6,13 +6,13 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
 namespace flip::launch {
 namespace {
 
-constexpr int kDomainGain = 250;
 constexpr int kParticipantGain = 2;
 constexpr int kUserUnicastOffset = 11;
 
@@ -57,14 +57,14 @@ std::vector<int> lockSpan(const std::filesystem::path& dir, int domain, int span
 
 }  // namespace
 
-int domainSpan(int participants) {
+int domainSpan(int participants, int domain_id_gain) {
   const int last_port_offset = kUserUnicastOffset + kParticipantGain * std::max(0, participants - 1);
-  return 1 + last_port_offset / kDomainGain;
+  return 1 + last_port_offset / std::max(1, domain_id_gain);
 }
 
 Result<DomainLease> DomainLease::acquire(const DomainLeaseParams& params) {
   if (const Status s = prepareDir(params.lock_dir); !s) return s.error();
-  const int span = domainSpan(params.participants);
+  const int span = domainSpan(params.participants, params.domain_id_gain);
   std::string error;
   for (int d = params.first_domain; d + span - 1 <= params.last_domain; ++d) {
     std::vector<int> fds = lockSpan(params.lock_dir, d, span, error);
@@ -79,7 +79,7 @@ Result<DomainLease> DomainLease::acquire(const DomainLeaseParams& params) {
 Result<DomainLease> DomainLease::acquireExactly(const DomainLeaseParams& params, int domain) {
   if (const Status s = prepareDir(params.lock_dir); !s) return s.error();
   std::string error;
-  std::vector<int> fds = lockSpan(params.lock_dir, domain, domainSpan(params.participants), error);
+  std::vector<int> fds = lockSpan(params.lock_dir, domain, domainSpan(params.participants, params.domain_id_gain), error);
   if (!fds.empty()) return DomainLease(domain, std::move(fds));
   if (!error.empty()) return Error{"flip_launch: cannot lock domain " + std::to_string(domain) + ": " + error};
   return Error{"flip_launch: DDS domain " + std::to_string(domain) +

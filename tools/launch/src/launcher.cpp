@@ -16,6 +16,7 @@ namespace {
 
 constexpr int kExitFailed = 1;
 constexpr int kExitInvalid = 2;
+constexpr int kToolSlots = 1;  // participant indices after the recorder (transport::RunLayout)
 
 std::filesystem::path ownDirectory() {
   std::error_code ec;
@@ -103,7 +104,7 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
   }
   DomainLeaseParams lease_params;
   lease_params.lock_dir = o.lock_dir;
-  lease_params.participants = s.agents.count + 2;
+  lease_params.participants = s.agents.count + 2 + kToolSlots;
   auto lease = o.domain ? DomainLease::acquireExactly(lease_params, *o.domain)
                         : DomainLease::acquire(lease_params);
   if (!lease) {

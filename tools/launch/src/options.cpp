@@ -44,7 +44,7 @@ std::string usage() {
          "--out DIR         run directory (default runs/<name>-<YYYYmmdd-HHMMSS>)\n"
          "--timeout S       wall-clock limit in seconds (default: the scenario's timeout_s)\n"
          "--grace S         seconds between SIGTERM and SIGKILL at teardown (default 5)\n"
-         "--domain D        DDS domain id to use (default: the first free one, locked)\n"
+         "--domain D        DDS domain id 0..115 (default: the first free one in 1..19, locked)\n"
          "--lock-dir DIR    where domain locks live (default /tmp/flip-domains)\n"
          "--world-bin P, --recorder-bin P, --agent-bin P   child binaries (default: the build tree)\n"
          "--quiet           no progress line\n";
@@ -92,7 +92,7 @@ Result<LaunchOptions> parseCommandLine(const std::vector<std::string>& args) {
       }
     } else if (a == "--domain") {
       const auto d = toInt(value());
-      if (!d || *d < 0 || *d > 232) return usageError("--domain: expected 0..232, got " + args[i]);
+      if (!d || *d < 0 || *d > 115) return usageError("--domain: expected 0..115, got " + args[i]);
       o.domain = d;
     } else if (a == "--lock-dir") {
       o.lock_dir = value();

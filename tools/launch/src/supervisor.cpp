@@ -294,13 +294,14 @@ std::vector<ChildSpec> childSpecs(const SupervisorParams& p) {
                                     std::to_string(p.domain), "--index", std::to_string(index),
                                     "--run-dir", p.paths.dir.string()};
   };
+  // Spawn order world, recorder, agents; DDS indices follow transport::RunLayout (agents first).
   std::vector<ChildSpec> specs;
-  specs.push_back({"world", p.world_bin, common(0), p.paths.log("world")});
-  specs.push_back({"recorder", p.recorder_bin, common(1), p.paths.log("recorder")});
+  specs.push_back({"world", p.world_bin, common(p.agents), p.paths.log("world")});
+  specs.push_back({"recorder", p.recorder_bin, common(p.agents + 1), p.paths.log("recorder")});
   for (int i = 0; i < p.agents; ++i) {
     char name[32];
     std::snprintf(name, sizeof(name), "agent_%03d", i);
-    std::vector<std::string> args = common(2 + i);
+    std::vector<std::string> args = common(i);
     args.insert(args.end(), {"--agent-id", std::to_string(i)});
     specs.push_back({name, p.agent_bin, args, p.paths.log(name)});
   }

@@ -12,15 +12,20 @@ namespace flip::launch {
 
 struct DomainLeaseParams {
   std::filesystem::path lock_dir = "/tmp/flip-domains";  // shared by every flip run on the host
-  int participants = 22;  // DDS participants of the run (world, recorder, agents); sets the span
-  int first_domain = 10;  // candidates first_domain..last_domain; the range keeps every RTPS port
-  int last_domain = 100;  // (7400 + 250 d + ...) below Linux's ephemeral range (32768)
+  int participants = 23;  // DDS participants of the run (agents, world, recorder, tools)
+  // RTPS port mapping of idl/flip_dds_profile.xml: port = 7400 + gain * domain + offset; the
+  // profile raises the domain gain from 250 to 500 (room for 244 participants per domain).
+  int domain_id_gain = 500;
+  // Candidate domains. 1..19 keeps every port far below Linux's ephemeral range (32768) and clear
+  // of domain 0 (other DDS users) and of 20..109 (the transport's loopback tests pick from those).
+  int first_domain = 1;
+  int last_domain = 19;
 };
 
-// Domains a run needs with the default RTPS port mapping (domain gain 250, participant gain 2,
-// unicast offsets 10 and 11): participant p uses ports 7400 + 250 d + 11 + 2 p, so more than
-// about 120 participants spill into the next domain's ports, which must be reserved too.
-int domainSpan(int participants);
+// Domains a run needs: participant p uses ports up to 7400 + gain * d + 11 + 2 p (unicast user
+// traffic, participant gain 2), so a run with more participants than one domain's ports hold
+// spills into the next domain's ports, which must then be reserved too.
+int domainSpan(int participants, int domain_id_gain = 500);
 
 class DomainLease {
  public:

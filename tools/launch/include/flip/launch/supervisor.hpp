@@ -54,7 +54,9 @@ struct RunReport {
 // Exit status of flip_launch for a report: 0, 1 (failed), 3 (timeout), 128 + signal.
 int exitCode(const RunReport& report);
 
-// The children of a run, in start order: world (--index 0), recorder (1), agent i (2 + i).
+// The children of a run, in start order: world, recorder, agents. Their --index is the DDS
+// participant index of flip::transport::RunLayout: agent i -> i, world -> N, recorder -> N + 1
+// (N + 2 onwards belong to tools such as the hostile publisher).
 std::vector<ChildSpec> childSpecs(const SupervisorParams& params);
 
 // Runs the whole life cycle. Blocks SIGINT, SIGTERM, SIGHUP and SIGCHLD while it runs (they are
