@@ -31,7 +31,8 @@ Sim3 motion(double t) {
 }
 
 // Quintic piece on [0, T] matching position, velocity, acceleration at both ends.
-Eigen::Matrix<double, 6, 3> hermitePiece(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b, double T) {
+Eigen::Matrix<double, 6, 3> hermitePiece(const Eigen::Matrix3d& a, const Eigen::Matrix3d& b,
+                                         double T) {
   Eigen::Matrix<double, 6, 3> c;
   c.row(0) = a.col(0).transpose();
   c.row(1) = a.col(1).transpose();
@@ -86,7 +87,8 @@ struct Swarm {
   std::deque<Trajectory> storage;
   std::vector<Neighbor> neighbors;
 
-  Swarm(int n, int self_slot, std::uint64_t seed) : desired(randomFormation(n, seed)), self(self_slot) {
+  Swarm(int n, int self_slot, std::uint64_t seed)
+      : desired(randomFormation(n, seed)), self(self_slot) {
     for (int j = 0; j < n; ++j) {
       if (j == self) continue;
       const Eigen::Vector3d x = desired.col(j);
@@ -218,16 +220,18 @@ TEST(OfpsTest, NoNeighboursGiveNoTarget) {
 
 TEST(OfpsTest, StaleNeighboursAreExcluded) {
   Swarm s(15, 7, 6);
-  // Slot 2 broadcast long ago (older than max_age at every stamp) from a wrong place; slot 9's
-  // last trajectory starts 2.5 s before the stamps, so it expires after kT0 + 0.5 s.
+  // Slot 2 broadcast long ago (older than max_age at the planning time, the first stamp) from a
+  // wrong place: left out of the whole cycle. Slot 9's last trajectory starts 2.5 s before the
+  // planning time: still fresh, so it is predicted (held at its end) over the whole horizon and
+  // RANSAC has to reject it as an outlier.
   s.replace(2, hovering(Eigen::Vector3d(50.0, 0.0, 0.0), kT0 - 10.0));
   s.replace(9, hovering(Eigen::Vector3d(-50.0, 0.0, 0.0), kT0 - 2.5, 1.0));
   const OfpsResult r = run(s, stampTimes(9, 0.25));
   ASSERT_EQ(r.status, OfpsStatus::kOk);
   EXPECT_EQ(r.usable_agents, 13);
+  EXPECT_EQ(r.screening.stale, 1);
   for (const OfpsStamp& st : r.stamps) {
-    const bool slot9_alive = st.time - (kT0 - 2.5) <= PredictionRule{}.max_age_s;
-    EXPECT_EQ(st.usable, slot9_alive ? 13 : 12) << "t = " << st.time;
+    EXPECT_EQ(st.usable, 13) << "t = " << st.time;
     EXPECT_EQ(st.inliers, 12);
     EXPECT_LT((st.ofp - s.truth(st.time)).norm(), 1e-6);
   }
@@ -235,11 +239,11 @@ TEST(OfpsTest, StaleNeighboursAreExcluded) {
 
 TEST(OfpsTest, IgnoresAndCountsBadNeighbourEntries) {
   Swarm s(12, 5, 7);
-  s.add(5, hovering(Eigen::Vector3d(9.0, 9.0, 9.0)));                 // own slot
-  s.add(12, hovering(Eigen::Vector3d(9.0, 9.0, 9.0)));                // outside the formation
-  s.add(-1, hovering(Eigen::Vector3d(9.0, 9.0, 9.0)));                // outside the formation
-  s.add(3, hovering(Eigen::Vector3d(9.0, 9.0, 9.0)));                 // duplicate of slot 3
-  s.neighbors.push_back({6, nullptr});                                 // duplicate, null
+  s.add(5, hovering(Eigen::Vector3d(9.0, 9.0, 9.0)));   // own slot
+  s.add(12, hovering(Eigen::Vector3d(9.0, 9.0, 9.0)));  // outside the formation
+  s.add(-1, hovering(Eigen::Vector3d(9.0, 9.0, 9.0)));  // outside the formation
+  s.add(3, hovering(Eigen::Vector3d(9.0, 9.0, 9.0)));   // duplicate of slot 3
+  s.neighbors.push_back({6, nullptr});                  // duplicate, null
   Coefficients nan_coeffs = Coefficients::Zero(6, 3);
   nan_coeffs(0, 0) = std::numeric_limits<double>::quiet_NaN();
   Swarm broken(12, 5, 7);
@@ -252,15 +256,19 @@ TEST(OfpsTest, IgnoresAndCountsBadNeighbourEntries) {
   EXPECT_EQ(r.screening.candidates, 11);
   for (const OfpsStamp& st : r.stamps) EXPECT_LT((st.ofp - s.truth(st.time)).norm(), 1e-6);
 
+  // By default a NaN coefficient is caught where it matters: the prediction is dropped.
   const OfpsResult b = run(broken, stampTimes(4, 0.5));
-  EXPECT_EQ(b.screening.invalid, 1);
+  EXPECT_EQ(b.screening.invalid, 0);
   EXPECT_EQ(b.usable_agents, 10);
-  OfpsParams unchecked;
-  unchecked.validate_trajectories = false;  // the NaN prediction is still dropped at each stamp
-  const OfpsResult u = run(broken, stampTimes(4, 0.5), unchecked);
-  EXPECT_EQ(u.screening.invalid, 0);
-  EXPECT_EQ(u.usable_agents, 10);
-  for (const OfpsStamp& st : u.stamps) EXPECT_LT((st.ofp - broken.truth(st.time)).norm(), 1e-6);
+  for (const OfpsStamp& st : b.stamps) EXPECT_LT((st.ofp - broken.truth(st.time)).norm(), 1e-6);
+  OfpsParams checked;
+  checked.validate_trajectories = true;  // full Trajectory::check() at screening
+  const OfpsResult c = run(broken, stampTimes(4, 0.5), checked);
+  EXPECT_EQ(c.screening.invalid, 1);
+  EXPECT_EQ(c.usable_agents, 10);
+  // A trajectory whose coefficient rows do not match its pieces is always rejected.
+  broken.replace(9, Trajectory(kT0, Eigen::VectorXd::Ones(2), Coefficients::Zero(6, 3)));
+  EXPECT_EQ(run(broken, stampTimes(4, 0.5)).screening.invalid, 1);
 }
 
 TEST(OfpsTest, FirstStampIsWarmStartedFromThePreviousCycle) {
@@ -308,7 +316,8 @@ TEST(OfpsTest, IsDeterministic) {
   Swarm s(40, 0, 10);
   std::mt19937_64 rng(3);
   std::uniform_real_distribution<double> u(-20.0, 20.0);
-  for (int slot = 1; slot <= 12; ++slot) s.replace(slot, hovering(Eigen::Vector3d(u(rng), u(rng), u(rng))));
+  for (int slot = 1; slot <= 12; ++slot)
+    s.replace(slot, hovering(Eigen::Vector3d(u(rng), u(rng), u(rng))));
   const OfpsResult a = run(s, stampTimes(8, 0.25));
   const OfpsResult b = run(s, stampTimes(8, 0.25));
   ASSERT_EQ(a.stamps.size(), b.stamps.size());
@@ -326,11 +335,14 @@ TEST(OfpsTest, RejectsBadInputWithAStatus) {
   const PredictionRule rule;
   Eigen::Matrix3Xd bad = s.desired;
   bad(0, 2) = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(computeOfps(bad, 1, s.neighbors, stamps, rule, {}).status, OfpsStatus::kNonFiniteDesired);
+  EXPECT_EQ(computeOfps(bad, 1, s.neighbors, stamps, rule, {}).status,
+            OfpsStatus::kNonFiniteDesired);
   EXPECT_EQ(computeOfps(Eigen::Matrix3Xd(3, 0), 0, s.neighbors, stamps, rule, {}).status,
             OfpsStatus::kEmptyFormation);
-  EXPECT_EQ(computeOfps(s.desired, 6, s.neighbors, stamps, rule, {}).status, OfpsStatus::kBadSelfSlot);
-  EXPECT_EQ(computeOfps(s.desired, -1, s.neighbors, stamps, rule, {}).status, OfpsStatus::kBadSelfSlot);
+  EXPECT_EQ(computeOfps(s.desired, 6, s.neighbors, stamps, rule, {}).status,
+            OfpsStatus::kBadSelfSlot);
+  EXPECT_EQ(computeOfps(s.desired, -1, s.neighbors, stamps, rule, {}).status,
+            OfpsStatus::kBadSelfSlot);
   std::vector<double> nan_stamps = stamps;
   nan_stamps[1] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(computeOfps(s.desired, 1, s.neighbors, nan_stamps, rule, {}).status,
@@ -349,19 +361,29 @@ TEST(OfpsTest, RejectsBadInputWithAStatus) {
 
 TEST(OfpsTest, PredictionStepListsUsableNeighboursPerStamp) {
   Swarm s(8, 0, 12);
-  s.replace(4, hovering(Eigen::Vector3d::Zero(), kT0 - 2.8, 1.0));  // stale after kT0 + 0.2
+  s.replace(5, hovering(Eigen::Vector3d::Zero(), kT0 - 3.5));  // not fresh at the planning time
+  // Slot 4: fine on its first piece, NaN on its second: predicted at kT0 only.
+  Coefficients c = Coefficients::Zero(12, 3);
+  c.row(0) = motion(kT0).apply(Eigen::Vector3d(s.desired.col(4))).transpose();
+  c(6, 1) = std::numeric_limits<double>::quiet_NaN();
+  s.replace(4, Trajectory(kT0, Eigen::VectorXd::Constant(2, 0.4), c));
   PredictedNeighbors out;
   const std::vector<double> stamps = {kT0, kT0 + 0.5};
-  predictNeighbors(s.neighbors, stamps, PredictionRule{}, NeighborFilter{8, 0, true}, out);
+  const PredictionRule rule;
+  NeighborFilter filter{8, 0, false, kT0, &rule};
+  predictNeighbors(s.neighbors, stamps, rule, filter, out);
+  EXPECT_EQ(out.screening.stale, 1);
+  EXPECT_EQ(out.usable_agents, 6);
   ASSERT_EQ(out.stamps.size(), 2u);
-  EXPECT_EQ(out.stamps[0].slots.size(), 7u);
-  EXPECT_EQ(out.stamps[1].slots.size(), 6u);
-  EXPECT_EQ(out.stamps[1].positions.cols(), 6);
+  EXPECT_EQ(out.stamps[0].slots.size(), 6u);
+  EXPECT_EQ(out.stamps[1].slots.size(), 5u);
+  EXPECT_EQ(out.stamps[1].positions.cols(), 5);
   for (std::size_t m = 0; m < stamps.size(); ++m) {
     for (std::size_t k = 0; k < out.stamps[m].slots.size(); ++k) {
       const int slot = out.stamps[m].slots[k];
-      if (slot == 4) continue;
-      const Eigen::Vector3d expected = motion(stamps[m]).apply(Eigen::Vector3d(s.desired.col(slot)));
+      EXPECT_NE(slot, 5);
+      const double t = slot == 4 ? kT0 : stamps[m];  // slot 4 hovers where it should be at kT0
+      const Eigen::Vector3d expected = motion(t).apply(Eigen::Vector3d(s.desired.col(slot)));
       EXPECT_LT((out.stamps[m].positions.col(k) - expected).norm(), 1e-9);
     }
   }

@@ -186,7 +186,8 @@ TEST_P(RansacOutlierTest, RecoversKnownSim3AndExactlyTheTrueInliers) {
     EXPECT_NEAR(e.transform.scale, p.truth.scale, 5e-3);
     EXPECT_LT(rotationErrorRad(e.transform.rotation, p.truth.rotation), 5e-3);
     // Compare where the estimate puts the formation, in metres.
-    const double max_err = (e.transform.apply(p.src) - p.truth.apply(p.src)).colwise().norm().maxCoeff();
+    const double max_err =
+        (e.transform.apply(p.src) - p.truth.apply(p.src)).colwise().norm().maxCoeff();
     EXPECT_LT(max_err, 0.03) << "seed " << seed;
     const std::set<int> found(e.inliers.begin(), e.inliers.end());
     EXPECT_EQ(found, p.true_inliers) << "seed " << seed;
@@ -312,7 +313,8 @@ TEST(RansacTest, RejectsTooFewPointsBadSizesNonFiniteInputAndBadParameters) {
     edit(params);
     return ransacSim3(p.src, p.dst, params).status;
   };
-  EXPECT_EQ(statusWith([](auto& q) { q.inlier_threshold_m = 0.0; }), Sim3Status::kInvalidParameters);
+  EXPECT_EQ(statusWith([](auto& q) { q.inlier_threshold_m = 0.0; }),
+            Sim3Status::kInvalidParameters);
   EXPECT_EQ(statusWith([](auto& q) { q.confidence = 1.0; }), Sim3Status::kInvalidParameters);
   EXPECT_EQ(statusWith([](auto& q) { q.max_iterations = 0; }), Sim3Status::kInvalidParameters);
   EXPECT_EQ(statusWith([](auto& q) { q.min_inliers = 2; }), Sim3Status::kInvalidParameters);

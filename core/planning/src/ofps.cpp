@@ -2,6 +2,7 @@
 // starts from the previous stamp and cycle, and the documented fallbacks for too few agents.
 #include "flip/planning/ofps.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -53,6 +54,14 @@ const Sim3* OfpsState::nearestModel(double t) const {
 
 namespace {
 
+// Constant-time shape test that keeps every evaluation inside the coefficient matrix; the full
+// Trajectory::check() (all coefficients finite, durations in range) is optional.
+bool wellShaped(const Trajectory& t) {
+  return t.pieceCount() > 0 && t.pieceCount() <= Trajectory::kMaxPieces &&
+         t.coeffs().rows() == Trajectory::kCoeffsPerPiece * t.pieceCount() &&
+         std::isfinite(t.startTime()) && std::isfinite(t.duration());
+}
+
 void screenNeighbors(const std::vector<Neighbor>& neighbors, const NeighborFilter& filter,
                      PredictedNeighbors& out) {
   NeighborScreening& s = out.screening;
@@ -67,9 +76,11 @@ void screenNeighbors(const std::vector<Neighbor>& neighbors, const NeighborFilte
       ++s.bad_slot;
     } else if (out.scratch[nb.slot] != 0) {
       ++s.duplicate;
-    } else if (nb.trajectory == nullptr ||
+    } else if (nb.trajectory == nullptr || !wellShaped(*nb.trajectory) ||
                (filter.validate_trajectories && nb.trajectory->check() != TrajectoryCheck::kOk)) {
       ++s.invalid;
+    } else if (filter.rule != nullptr && !isFresh(*nb.trajectory, filter.now, *filter.rule)) {
+      ++s.stale;
     } else {
       out.scratch[nb.slot] = 1;
       out.candidates.push_back(i);
@@ -77,6 +88,41 @@ void screenNeighbors(const std::vector<Neighbor>& neighbors, const NeighborFilte
   }
   s.candidates = static_cast<int>(out.candidates.size());
 }
+
+// Evaluates a trajectory at absolute times inside [start, end], remembering the piece so that
+// ascending stamps cost one polynomial each (the value of Trajectory::positionAt up to rounding).
+// Times outside return false: those go through the shared predictPosition() rule.
+class PieceCursor {
+ public:
+  explicit PieceCursor(const Trajectory& t) : t_(t) {}
+  bool position(double t_abs, double* p) {
+    const double t_rel = t_abs - t_.startTime();
+    if (!(t_rel >= 0.0 && t_rel <= t_.duration())) return false;
+    const Eigen::VectorXd& durations = t_.durations();
+    if (t_rel < begin_) {
+      piece_ = 0;
+      begin_ = 0.0;
+    }
+    while (piece_ < t_.pieceCount() - 1 && t_rel > begin_ + durations[piece_])
+      begin_ += durations[piece_++];
+    // Ascending-power quintic of the piece (trajectory.hpp), Estrin's scheme for a short chain.
+    const double s = std::min(t_rel - begin_, durations[piece_]);
+    const double s2 = s * s;
+    const double s4 = s2 * s2;
+    const Coefficients& c = t_.coeffs();
+    const int r = Trajectory::kCoeffsPerPiece * piece_;
+    for (int d = 0; d < 3; ++d) {
+      p[d] = (c(r, d) + c(r + 1, d) * s) + s2 * (c(r + 2, d) + c(r + 3, d) * s) +
+             s4 * (c(r + 4, d) + c(r + 5, d) * s);
+    }
+    return true;
+  }
+
+ private:
+  const Trajectory& t_;
+  int piece_ = 0;
+  double begin_ = 0.0;  // relative start time of piece_
+};
 
 bool validParams(const OfpsParams& p) {
   return p.min_agents >= 3 && p.min_inlier_fraction >= 0.0 && p.min_inlier_fraction <= 1.0 &&
@@ -110,11 +156,6 @@ void applyFallback(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, con
   }
 }
 
-// Different but reproducible sample sequences per stamp.
-std::uint64_t stampSeed(std::uint64_t seed, int stamp) {
-  return seed ^ (0x9E3779B97F4A7C15ULL * static_cast<std::uint64_t>(stamp + 1));
-}
-
 }  // namespace
 
 void predictNeighbors(const std::vector<Neighbor>& neighbors, const std::vector<double>& stamps,
@@ -122,27 +163,43 @@ void predictNeighbors(const std::vector<Neighbor>& neighbors, const std::vector<
                       PredictedNeighbors& out) {
   screenNeighbors(neighbors, filter, out);
   const int n = static_cast<int>(out.candidates.size());
-  out.scratch.assign(n, 0);  // now: candidate k was usable at some stamp
-  out.stamps.resize(stamps.size());
-  for (std::size_t m = 0; m < stamps.size(); ++m) {
+  const int stamp_count = static_cast<int>(stamps.size());
+  out.stamps.resize(stamp_count);
+  for (int m = 0; m < stamp_count; ++m) {
     StampPositions& sp = out.stamps[m];
     sp.time = stamps[m];
     sp.slots.clear();
     sp.slots.reserve(n);
     if (sp.positions.cols() != n) sp.positions.resize(3, n);
-    int count = 0;
-    for (int k = 0; k < n; ++k) {
-      const Neighbor& nb = neighbors[out.candidates[k]];
-      const std::optional<Eigen::Vector3d> p = predictPosition(*nb.trajectory, stamps[m], rule);
-      if (!p.has_value() || !p->allFinite()) continue;
-      sp.positions.col(count++) = *p;
-      sp.slots.push_back(nb.slot);
-      out.scratch[k] = 1;
-    }
-    if (count != n) sp.positions.conservativeResize(3, count);
   }
+  // Neighbour-major, so each trajectory's coefficients are read while they are in cache.
   out.usable_agents = 0;
-  for (const unsigned char used : out.scratch) out.usable_agents += used;
+  for (int k = 0; k < n; ++k) {
+    const Neighbor& nb = neighbors[out.candidates[k]];
+    PieceCursor cursor(*nb.trajectory);
+    bool used = false;
+    for (int m = 0; m < stamp_count; ++m) {
+      // Written straight into the next free column (kept only if finite): going through an
+      // Eigen::Vector3d temporary costs a store-forwarding stall per evaluation.
+      StampPositions& sp = out.stamps[m];
+      double* p = sp.positions.data() + 3 * sp.slots.size();
+      if (!cursor.position(stamps[m], p)) {
+        const std::optional<Eigen::Vector3d> q = predictPosition(*nb.trajectory, stamps[m], rule);
+        if (!q.has_value()) continue;
+        p[0] = q->x();
+        p[1] = q->y();
+        p[2] = q->z();
+      }
+      if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) continue;
+      sp.slots.push_back(nb.slot);
+      used = true;
+    }
+    out.usable_agents += used ? 1 : 0;
+  }
+  for (StampPositions& sp : out.stamps) {
+    const auto count = static_cast<Eigen::Index>(sp.slots.size());
+    if (count != sp.positions.cols()) sp.positions.conservativeResize(3, count);
+  }
 }
 
 OfpsResult computeOfps(const Eigen::Matrix3Xd& desired, int self_slot,
@@ -156,7 +213,8 @@ OfpsResult computeOfps(const Eigen::Matrix3Xd& desired, int self_slot,
 
   // Eq. 7-8: the other agents' positions at every stamp.
   const NeighborFilter filter{static_cast<int>(desired.cols()), self_slot,
-                              params.validate_trajectories};
+                              params.validate_trajectories, stamps.empty() ? 0.0 : stamps.front(),
+                              &rule};
   predictNeighbors(neighbors, stamps, rule, filter, st.prediction);
   result.screening = st.prediction.screening;
   result.usable_agents = st.prediction.usable_agents;
@@ -167,6 +225,7 @@ OfpsResult computeOfps(const Eigen::Matrix3Xd& desired, int self_slot,
   result.stamps.resize(stamps.size());
   Sim3 prior;
   bool have_prior = false;
+  bool seeded = false;
   for (int m = 0; m < static_cast<int>(stamps.size()); ++m) {
     const StampPositions& sp = st.prediction.stamps[m];
     OfpsStamp& out = result.stamps[m];
@@ -182,8 +241,10 @@ OfpsResult computeOfps(const Eigen::Matrix3Xd& desired, int self_slot,
 
     bool registered = false;
     if (n >= params.min_agents) {
-      st.ransac.setSeed(stampSeed(params.ransac.seed, m));
-      const Sim3Estimate& e = st.ransac.estimate(st.src, sp.positions, have_prior ? &prior : nullptr);
+      // One RNG stream over the whole call: seeded at the first registration, then continued.
+      const Sim3Estimate& e =
+          st.ransac.estimate(st.src, sp.positions, have_prior ? &prior : nullptr, !seeded);
+      seeded = true;
       out.iterations = e.iterations;
       result.iterations += e.iterations;
       const int inliers = static_cast<int>(e.inliers.size());
@@ -194,7 +255,8 @@ OfpsResult computeOfps(const Eigen::Matrix3Xd& desired, int self_slot,
         registered = true;
       }
     }
-    if (!registered) applyFallback(st.src, sp.positions, have_prior ? &prior : nullptr, params.fallback, out);
+    if (!registered)
+      applyFallback(st.src, sp.positions, have_prior ? &prior : nullptr, params.fallback, out);
     if (out.status == OfpsStampStatus::kNoTarget) continue;
     out.valid = true;
     out.ofp = out.transform.apply(own_desired);

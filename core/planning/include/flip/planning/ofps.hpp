@@ -1,4 +1,4 @@
-// OFPS, the optimal formation position sequence of one agent (FLIP paper Eq. 6-10): the other agents'
+// OFPS, the optimal formation position sequence of one agent (FLIP paper Eq. 6-10): the others'
 // predicted positions at each time stamp are registered to the desired formation by RANSAC Sim(3)
 // (desired -> world) and the own desired position is mapped through it; the own agent is excluded.
 #pragma once
@@ -24,7 +24,8 @@ enum class OfpsFallback {
 const char* toString(OfpsFallback fallback);
 
 struct OfpsParams {
-  Sim3RansacParams ransac;  // Table I: 0.15 m, 0.99, 1000 iterations; seed mixed with the stamp index
+  // Table I defaults (0.15 m, 0.99, 1000 iterations); the seed starts one RNG stream per call.
+  Sim3RansacParams ransac;
   // Fewer usable neighbours than this at a stamp -> fallback. At least 3 (a Sim(3) needs 3 points);
   // raise it to distrust tiny consensus sets in large swarms.
   int min_agents = 3;
@@ -32,9 +33,10 @@ struct OfpsParams {
   // (algorithms.md 5.4: "< ~50 % inliers -> fall back"); 0 accepts any consensus of min_inliers.
   double min_inlier_fraction = 0.3;
   OfpsFallback fallback = OfpsFallback::kTranslate;
-  // Run Trajectory::check() on every neighbour's trajectory. Turn off only when the caller has
-  // already validated them (the transport does); non-finite predictions are dropped either way.
-  bool validate_trajectories = true;
+  // Run the full Trajectory::check() on every neighbour's trajectory (about 0.1 us each, 10 % of an
+  // OFPS call with 1000 agents). Off by default: the transport validates received trajectories,
+  // a constant-time shape test always runs, and non-finite predictions are dropped at each stamp.
+  bool validate_trajectories = false;
 };
 
 enum class OfpsStatus {
@@ -57,13 +59,13 @@ const char* toString(OfpsStampStatus status);
 
 // One time stamp m of the sequence.
 struct OfpsStamp {
-  double time = 0.0;                            // absolute, s (the caller's stamp)
+  double time = 0.0;                              // absolute, s (the caller's stamp)
   Eigen::Vector3d ofp = Eigen::Vector3d::Zero();  // p#_i(m), world metres; meaningful when valid
-  bool valid = false;                           // a formation target exists at this stamp
-  Sim3 transform;                               // desired -> world at this stamp
-  int usable = 0;                               // neighbours with a prediction at this stamp
-  int inliers = 0;                              // RANSAC inliers (0 for fallbacks)
-  int iterations = 0;                           // RANSAC hypotheses at this stamp
+  bool valid = false;                             // a formation target exists at this stamp
+  Sim3 transform;                                 // desired -> world at this stamp
+  int usable = 0;                                 // neighbours with a prediction at this stamp
+  int inliers = 0;                                // RANSAC inliers (0 for fallbacks)
+  int iterations = 0;                             // RANSAC hypotheses at this stamp
   OfpsStampStatus status = OfpsStampStatus::kNoTarget;
 };
 
@@ -73,7 +75,8 @@ struct NeighborScreening {
   int self = 0;        // entries with the own slot
   int bad_slot = 0;    // slot outside [0, formation size)
   int duplicate = 0;   // slot already taken by an earlier entry (the first one is kept)
-  int invalid = 0;     // null trajectory, or one that fails Trajectory::check()
+  int invalid = 0;     // null or malformed trajectory (or failing check() when validating)
+  int stale = 0;       // not fresh at the planning time (PredictionRule::max_age_s)
 };
 
 // Usable neighbours at one stamp: column k of positions is the prediction for slots[k].
@@ -88,13 +91,17 @@ struct PredictedNeighbors {
   NeighborScreening screening;
   std::vector<int> candidates;         // indices into the neighbour list that passed screening
   int usable_agents = 0;               // candidates with a prediction at one stamp at least
-  std::vector<unsigned char> scratch;  // reused by predictNeighbors
+  std::vector<unsigned char> scratch;  // reused by the screening (slots taken)
 };
 
 struct NeighborFilter {
-  int formation_size = 0;               // slots are valid in [0, formation_size)
-  int self_slot = -1;                   // excluded (paper Eq. 6)
-  bool validate_trajectories = true;    // as OfpsParams::validate_trajectories
+  int formation_size = 0;              // slots are valid in [0, formation_size)
+  int self_slot = -1;                  // excluded (paper Eq. 6)
+  bool validate_trajectories = false;  // as OfpsParams::validate_trajectories
+  // Planning time: neighbours whose trajectory is not isFresh() at `now` are left out. computeOfps
+  // uses the first stamp, which is the planning cycle's start time.
+  double now = 0.0;
+  const PredictionRule* rule = nullptr;  // freshness rule; null disables the freshness screen
 };
 
 // The prediction step of OFPS on its own (Eq. 7-8): screens the neighbours, then predicts every
@@ -133,7 +140,8 @@ struct OfpsState {
   }
 };
 
-// OFPS for the agent in self_slot at every absolute time in stamps. desired: one column per slot,
+// OFPS for the agent in self_slot at every absolute time in stamps; stamps[0] is the planning time
+// (neighbours are screened for freshness there). desired: one column per slot,
 // metres. state may be null (cold start, buffers allocated per call); otherwise its models warm
 // start the first stamp and are replaced by this cycle's (kept when no stamp had a target).
 OfpsResult computeOfps(const Eigen::Matrix3Xd& desired, int self_slot,

@@ -17,7 +17,9 @@ struct Sim3 {
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
 
-  Eigen::Vector3d apply(const Eigen::Vector3d& x) const { return scale * (rotation * x) + translation; }
+  Eigen::Vector3d apply(const Eigen::Vector3d& x) const {
+    return scale * (rotation * x) + translation;
+  }
   Eigen::Matrix3Xd apply(const Eigen::Matrix3Xd& x) const {
     return (scale * rotation * x).colwise() + translation;
   }
@@ -25,11 +27,11 @@ struct Sim3 {
 
 enum class Sim3Status {
   kOk,
-  kTooFewPoints,     // fewer than 3 correspondences
-  kSizeMismatch,     // src and dst have different column counts
-  kNonFinite,        // NaN or infinity in the input
-  kDegenerate,       // points (nearly) coincident or collinear in src or dst: rotation undetermined
-  kNoConsensus,      // RANSAC found no hypothesis with at least min_inliers inliers
+  kTooFewPoints,  // fewer than 3 correspondences
+  kSizeMismatch,  // src and dst have different column counts
+  kNonFinite,     // NaN or infinity in the input
+  kDegenerate,    // points (nearly) coincident or collinear in src or dst: rotation undetermined
+  kNoConsensus,   // RANSAC found no hypothesis with at least min_inliers inliers
   kInvalidParameters,  // a Sim3RansacParams field is out of range (see its comment)
 };
 const char* toString(Sim3Status status);
@@ -41,21 +43,34 @@ struct UmeyamaResult {
 
 // Least-squares Sim(3) mapping src columns onto dst columns: min sum ||dst_j - (s R src_j + t)||^2.
 // Reflection-safe (det(U) det(V) correction). With with_scale = false, s = 1.
-// kDegenerate (coincident or collinear src or dst) still carries a least-squares minimiser, which is
-// not unique then: coincident src gives s = 1, R = I, t = centroid(dst) - centroid(src).
-UmeyamaResult umeyama(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, bool with_scale = true);
+// kDegenerate (coincident or collinear src or dst) still carries a least-squares minimiser, which
+// is not unique then: coincident src gives s = 1, R = I, t = centroid(dst) - centroid(src).
+UmeyamaResult umeyama(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
+                      bool with_scale = true);
 
 struct Sim3RansacParams {
-  double inlier_threshold_m = 0.15;  // tau_ran (Table I): residual below this is an inlier, metres
-  double confidence = 0.99;          // p_ran (Table I): probability of drawing one all-inlier sample
-  int max_iterations = 1000;         // k_ran (Table I): hard cap on hypotheses
-  int min_inliers = 3;               // a consensus needs at least this many inliers
-  double min_scale = 0.2;            // hypotheses with s outside [min_scale, max_scale] are rejected
+  // tau_ran (Table I): a residual below this is an inlier, metres (world, desired -> current).
+  // Raise it with noisy tracking; it must stay below the smallest outlier offset to reject.
+  double inlier_threshold_m = 0.15;
+  // p_ran (Table I): wanted probability of drawing at least one all-inlier sample.
+  double confidence = 0.99;
+  // k_ran (Table I): hard cap on hypotheses per call (bounds the time with many outliers).
+  int max_iterations = 1000;
+  // A consensus needs at least this many inliers (>= 3); raise it to distrust tiny groups.
+  int min_inliers = 3;
+  // Hypotheses with a scale outside [min_scale, max_scale] are rejected; widen for formations
+  // that are meant to shrink or grow a lot.
+  double min_scale = 0.2;
   double max_scale = 5.0;
-  double min_sample_distance_m = 1e-3;  // degenerate-sample test: pairwise distance, both clouds
-  double min_sample_area_m2 = 1e-4;     // degenerate-sample test: triangle area, both clouds
-  int refine_iterations = 2;  // re-classify + refit passes after the final refit; 0 = one refit only
-  std::uint64_t seed = 0;            // deterministic sampling: same inputs + seed -> same result
+  // Degenerate-sample test, applied in both clouds: every pairwise distance (m) and the triangle
+  // area (m^2) must exceed these. Raise them for formations with very close agents.
+  double min_sample_distance_m = 1e-3;
+  double min_sample_area_m2 = 1e-4;
+  // Re-classify + refit passes after the first refit on the best hypothesis' inliers (stops early
+  // when the inlier set is stable); 0 = one refit only.
+  int refine_iterations = 2;
+  // Deterministic sampling: the same inputs and seed give the same result.
+  std::uint64_t seed = 0;
 };
 
 struct Sim3Estimate {
