@@ -41,8 +41,8 @@ TEST_F(RunFilesTest, NamesDefaultRunDirectoriesByScenarioAndTime) {
   const auto first = createRunDir(std::nullopt, "smoke20", when);
   const auto second = createRunDir(std::nullopt, "smoke20", when);
   ASSERT_TRUE(first.ok() && second.ok());
-  EXPECT_EQ(first->dir, std::filesystem::path("runs/smoke20-20250304-050607"));
-  EXPECT_EQ(second->dir, std::filesystem::path("runs/smoke20-20250304-050607-2"));
+  EXPECT_EQ(first->dir, std::filesystem::current_path() / "runs/smoke20-20250304-050607");
+  EXPECT_EQ(second->dir, std::filesystem::current_path() / "runs/smoke20-20250304-050607-2");
   EXPECT_TRUE(std::filesystem::is_directory(first->logs()));
 }
 

@@ -53,7 +53,7 @@ Result<RunPaths> createRunDir(const std::optional<std::filesystem::path>& out,
     dir = base;
     for (int k = 2; std::filesystem::exists(dir, ec); ++k) dir = base.string() + "-" + std::to_string(k);
   }
-  RunPaths paths{dir};
+  RunPaths paths{std::filesystem::absolute(dir).lexically_normal()};
   std::filesystem::create_directories(paths.logs(), ec);
   if (ec) return Error{"flip_launch: cannot create " + paths.logs().string() + ": " + ec.message()};
   return paths;

@@ -27,7 +27,8 @@ struct RunPaths {
 };
 
 // `out` when given (it must not exist or be empty), else runs/<name>-<YYYYmmdd-HHMMSS> (local
-// time of `now`, with -2, -3, ... when taken). Creates the directory and logs/.
+// time of `now`, with -2, -3, ... when taken). Creates the directory and logs/; the returned
+// path is absolute, so children may change directory.
 Result<RunPaths> createRunDir(const std::optional<std::filesystem::path>& out,
                               const std::string& name, std::time_t now);
 
