@@ -39,14 +39,14 @@ TEST(ScenarioTest, EndpointsMatchConcreteProcesses) {
   EXPECT_EQ(toString(kAny), "*");
 }
 
-TEST(ScenarioTest, LinkForPrefersTheLastMatchingOverride) {
+TEST(ScenarioTest, LinkForUsesTheFirstMatchingOverride) {
   NetworkSpec network;
   network.default_link.latency_ms = 5.0;
   LinkSpec slow;
   slow.latency_ms = 200.0;
   LinkSpec lossy;
   lossy.loss = 0.5;
-  network.links = {{agent(1), kAny, slow}, {agent(1), kWorld, lossy}};
+  network.links = {{agent(1), kWorld, lossy}, {agent(1), kAny, slow}};
   EXPECT_DOUBLE_EQ(linkFor(network, agent(1), agent(2)).latency_ms, 200.0);
   EXPECT_DOUBLE_EQ(linkFor(network, agent(1), kWorld).loss, 0.5);
   EXPECT_DOUBLE_EQ(linkFor(network, agent(2), agent(1)).latency_ms, 5.0);

@@ -104,8 +104,8 @@ std::string toString(const Endpoint& endpoint) {
 }
 
 LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to) {
-  for (auto it = network.links.rbegin(); it != network.links.rend(); ++it) {
-    if (it->from.matches(from) && it->to.matches(to)) return it->link;
+  for (const LinkOverride& link : network.links) {
+    if (link.from.matches(from) && link.to.matches(to)) return link.link;
   }
   return network.default_link;
 }

@@ -96,14 +96,14 @@ const std::vector<std::string>& plannerParameterNames();
 struct GilbertElliottSpec {
   double p_good_to_bad = 0.0;  // per-packet probability of entering the bad state
   double p_bad_to_good = 1.0;  // per-packet probability of leaving it
-  double loss_in_bad = 1.0;    // loss probability in the bad state (good state: LinkSpec::loss)
+  double loss_in_bad = 1.0;    // loss probability in the bad state (on top of LinkSpec::loss)
   bool operator==(const GilbertElliottSpec&) const = default;
 };
 
 struct LinkSpec {
   double latency_ms = 0.0;  // mean one-way delay added to every packet, milliseconds
   double jitter_ms = 0.0;   // std dev of the added delay (normal, clipped at 0), milliseconds
-  double loss = 0.0;        // independent loss probability in [0, 1] (the good state with GE)
+  double loss = 0.0;        // independent loss probability in [0, 1], in either GE state
   std::optional<GilbertElliottSpec> gilbert_elliott;  // bursty loss; none = independent loss
   bool operator==(const LinkSpec&) const = default;
 };
@@ -127,12 +127,13 @@ struct LinkOverride {
 
 struct NetworkSpec {
   LinkSpec default_link;              // every sender -> receiver pair without an override
-  std::vector<LinkOverride> links;    // later entries win over earlier ones
+  std::vector<LinkOverride> links;    // the first entry that matches a link wins
   std::uint64_t seed = 1;             // impairment seed; defaults to the scenario seed
   bool operator==(const NetworkSpec&) const = default;
 };
 
-// The link model for packets from `from` to `to` (both concrete, never kAny).
+// The link model for packets from `from` to `to` (both concrete, never kAny): the first matching
+// override, else the default (the order flip::transport::NetworkEmulation::rules uses too).
 LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to);
 
 enum class FaultType { kHover, kDrift, kWander, kIgnoreFormation, kCrash, kSilent };
