@@ -19,7 +19,8 @@ void EmulatorHub::setMetatrafficPorts(std::vector<uint32_t> ports) {
   metatraffic_ports_ = std::move(ports);
 }
 
-Verdict EmulatorHub::decide(const uint8_t* data, uint32_t size, uint32_t local_port) {
+EmulatorHub::Admission EmulatorHub::decide(const uint8_t* data, uint32_t size, uint32_t local_port,
+                                           std::chrono::steady_clock::time_point now) {
   std::optional<uint32_t> sender;
   if (std::optional<SenderId> id = datagramSender(data, size)) {
     sender = id->index;
@@ -27,12 +28,29 @@ Verdict EmulatorHub::decide(const uint8_t* data, uint32_t size, uint32_t local_p
   std::lock_guard<std::mutex> lock(mutex_);
   const bool meta = std::find(metatraffic_ports_.begin(), metatraffic_ports_.end(), local_port) !=
                     metatraffic_ports_.end();
-  return emulator_.onDatagram(sender, meta ? Channel::kMetatraffic : Channel::kUserData);
+  const Channel channel = meta ? Channel::kMetatraffic : Channel::kUserData;
+  const Verdict verdict = emulator_.onDatagram(sender, channel);
+  Admission admission;
+  admission.drop = verdict.drop;
+  if (verdict.drop) {
+    return admission;
+  }
+  admission.release = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                std::chrono::duration<double>(verdict.delay_s));
+  if (verdict.keep_order) {
+    const uint64_t link = (uint64_t{sender.value_or(kAnyParticipant)} << 1) | static_cast<uint64_t>(channel);
+    auto& last = last_release_[link];
+    admission.release = std::max(admission.release, last);
+    last = admission.release;
+  }
+  admission.delay = admission.release > now;
+  return admission;
 }
 
 void EmulatorHub::reset(NetworkEmulation emulation) {
   std::lock_guard<std::mutex> lock(mutex_);
   emulator_.reset(std::move(emulation));
+  last_release_.clear();
 }
 
 NetworkCounters EmulatorHub::counters() const {
@@ -79,18 +97,17 @@ void EmulatedTransport::receive(rtps::TransportReceiverInterface* next_receiver,
                                 const frtps::octet* receive_buffer, uint32_t receive_buffer_size,
                                 const frtps::Locator_t& local_locator,
                                 const frtps::Locator_t& remote_locator) {
-  const Verdict verdict = hub_->decide(receive_buffer, receive_buffer_size, local_locator.port);
-  if (verdict.drop) {
+  const EmulatorHub::Admission admission =
+      hub_->decide(receive_buffer, receive_buffer_size, local_locator.port, std::chrono::steady_clock::now());
+  if (admission.drop) {
     return;
   }
-  if (verdict.delay_s <= 0.0) {
+  if (!admission.delay) {
     next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
     return;
   }
   Pending pending;
-  pending.release = std::chrono::steady_clock::now() +
-                    std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                        std::chrono::duration<double>(verdict.delay_s));
+  pending.release = admission.release;
   pending.receiver = next_receiver;
   pending.local = local_locator;
   pending.remote = remote_locator;

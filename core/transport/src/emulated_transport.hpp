@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <queue>
@@ -23,9 +24,16 @@ class EmulatorHub {
  public:
   EmulatorHub(NetworkEmulation emulation, uint32_t self_index);
 
+  struct Admission {
+    bool drop = false;
+    bool delay = false;                             // hold until `release`
+    std::chrono::steady_clock::time_point release;  // never before an earlier datagram of the link
+  };                                                // when the link keeps order
+
   // Local ports on which metatraffic (discovery, heartbeats) arrives; the rest is user data.
   void setMetatrafficPorts(std::vector<uint32_t> ports);
-  Verdict decide(const uint8_t* data, uint32_t size, uint32_t local_port);
+  Admission decide(const uint8_t* data, uint32_t size, uint32_t local_port,
+                   std::chrono::steady_clock::time_point now);
   void reset(NetworkEmulation emulation);
   NetworkCounters counters() const;
   void addQueued(int64_t delta) { queued_.fetch_add(delta, std::memory_order_relaxed); }
@@ -34,6 +42,7 @@ class EmulatorHub {
   mutable std::mutex mutex_;
   NetworkEmulator emulator_;
   std::vector<uint32_t> metatraffic_ports_;
+  std::map<uint64_t, std::chrono::steady_clock::time_point> last_release_;  // per link and channel
   std::atomic<int64_t> queued_{0};
 };
 

@@ -104,7 +104,7 @@ Status Writer<T>::publish(const T& sample) {
   if constexpr (std::is_same_v<T, AgentTrajectory>) {
     detail::encode(d.core->networkStats(), d.scratch.network());
   }
-  const ReturnCode_t rc = d.writer->write(&d.scratch);
+  const ReturnCode_t rc = d.writer->write(&d.scratch, detail::dds::HANDLE_NIL);
   if (rc != ReturnCode_t::RETCODE_OK) {
     return Error{d.topic + ": write failed (DDS return code " + std::to_string(rc()) + ")"};
   }

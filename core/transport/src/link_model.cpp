@@ -131,6 +131,7 @@ double LinkModel::normal() {
 
 Verdict LinkModel::next() {
   Verdict verdict;
+  verdict.keep_order = params_.keep_order;
   if (params_.burst_enter > 0.0) {
     const double u = uniform();
     bad_ = bad_ ? (u >= params_.burst_exit) : (u < params_.burst_enter);

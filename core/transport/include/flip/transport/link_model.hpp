@@ -27,6 +27,10 @@ struct LinkParams {
   double burst_exit = 1.0;
   // Loss probability while in the bad state (1 = every datagram of a burst is lost).
   double burst_loss = 1.0;
+  // true: a datagram never overtakes an earlier one of the same link (jitter only delays, as on
+  // a real link, and a CPU stall that bunches datagrams cannot reorder them); false: netem-like
+  // reordering when the jitter exceeds the gap (DDS then drops the older best-effort sample).
+  bool keep_order = true;
 
   bool impaired() const;
   // Long-run fraction of datagrams lost, from the parameters.
@@ -62,6 +66,7 @@ struct Verdict {
   bool drop = false;     // the datagram is lost
   bool burst = false;    // lost in a Gilbert-Elliott burst (else independently)
   double delay_s = 0.0;  // s to hold it back before delivery (0 = deliver now)
+  bool keep_order = true; // LinkParams::keep_order of its link
 };
 
 // One direction of one link on one channel. Two models with the same arguments give the same

@@ -1,0 +1,238 @@
+// Loopback DDS tests of the participant: every message type round-trips between two real
+// participants, discovery is counted, domains are isolated, and bad configurations are refused.
+#include "dds_test_support.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace flip::transport {
+namespace {
+
+using testing::config;
+using testing::make;
+using testing::testDomain;
+using testing::waitUntil;
+
+AgentTrajectory sampleTrajectory(std::mt19937& rng) {
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  const int pieces = 4;
+  Eigen::VectorXd durations(pieces);
+  for (int i = 0; i < pieces; ++i) {
+    durations(i) = 0.3 + 0.1 * i;
+  }
+  planning::Coefficients c(6 * pieces, 3);
+  for (Eigen::Index i = 0; i < c.size(); ++i) {
+    c.data()[i] = u(rng);
+  }
+  AgentTrajectory t;
+  t.agent_id = 0;
+  t.seq = 1;
+  t.stamp = 2.5;
+  t.trajectory = planning::Trajectory(2.75, durations, c);
+  t.planner = PlannerStats{3, 42, 12.5, 1.25, 7, 9};
+  return t;
+}
+
+// Publishes `sample` every 50 ms (best-effort topics may lose the first) until one arrives.
+template <typename T, typename Bump>
+std::vector<T> exchange(Writer<T>& writer, Reader<T>& reader, T sample, Bump bump) {
+  std::vector<T> got;
+  for (int attempt = 0; attempt < 100 && got.empty(); ++attempt) {
+    EXPECT_TRUE(writer.publish(sample).ok());
+    reader.wait(std::chrono::milliseconds(50));
+    reader.take(got);
+    bump(sample);
+  }
+  return got;
+}
+
+class ParticipantTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    a_ = make(config(testDomain(), 0, 2, 1));
+    b_ = make(config(testDomain(), 1, 2, 1));
+    ASSERT_TRUE(a_ && b_);
+  }
+  template <typename T>
+  std::pair<std::unique_ptr<Writer<T>>, std::unique_ptr<Reader<T>>> pair() {
+    auto w = a_->createWriter<T>();
+    auto r = b_->createReader<T>();
+    EXPECT_TRUE(w.ok() && r.ok());
+    if (!w.ok() || !r.ok()) {
+      return {};
+    }
+    auto writer = std::move(w).value();
+    auto reader = std::move(r).value();
+    EXPECT_TRUE(waitUntil([&] { return writer->matchedReaders() == 1 && reader->matchedWriters() == 1; }));
+    return {std::move(writer), std::move(reader)};
+  }
+  std::unique_ptr<Participant> a_;
+  std::unique_ptr<Participant> b_;
+};
+
+TEST_F(ParticipantTest, RoundTripsATrajectoryExactly) {
+  auto [writer, reader] = pair<AgentTrajectory>();
+  ASSERT_TRUE(writer && reader);
+  std::mt19937 rng(17);
+  const AgentTrajectory sent = sampleTrajectory(rng);
+  const auto got = exchange(*writer, *reader, sent, [](AgentTrajectory& t) { ++t.seq; });
+  ASSERT_EQ(got.size(), 1u);
+  const AgentTrajectory& r = got[0];
+  EXPECT_EQ(r.agent_id, 0u);
+  EXPECT_EQ(r.stamp, sent.stamp);
+  EXPECT_GT(r.wall_stamp_ns, 0);
+  EXPECT_EQ(r.trajectory.startTime(), sent.trajectory.startTime());
+  EXPECT_EQ(r.trajectory.durations(), sent.trajectory.durations());
+  EXPECT_EQ(r.trajectory.coeffs(), sent.trajectory.coeffs());
+  EXPECT_EQ(r.trajectory.positionAt(3.3), sent.trajectory.positionAt(3.3));
+  EXPECT_EQ(r.planner.iterations, 42u);
+  EXPECT_EQ(r.planner.ofps_time_ms, 1.25);
+  EXPECT_EQ(r.planner.neighbours, 9u);
+  EXPECT_GT(r.network.datagrams_received, 0u);  // the sender's own counters ride along
+}
+
+TEST_F(ParticipantTest, RoundTripsClockAndGroundTruth) {
+  auto [clock_w, clock_r] = pair<ClockTick>();
+  ASSERT_TRUE(clock_w && clock_r);
+  ClockTick tick{12.5, 1250, 0.01, 0.5, true, true, 0};
+  const auto ticks = exchange(*clock_w, *clock_r, tick, [](ClockTick& t) { ++t.tick; });
+  ASSERT_EQ(ticks.size(), 1u);
+  EXPECT_EQ(ticks[0].sim_time, 12.5);
+  EXPECT_EQ(ticks[0].step, 0.01);
+  EXPECT_EQ(ticks[0].rate, 0.5);
+  EXPECT_TRUE(ticks[0].running && ticks[0].lockstep);
+
+  auto [gt_w, gt_r] = pair<GroundTruth>();
+  ASSERT_TRUE(gt_w && gt_r);
+  GroundTruth gt;
+  gt.sim_time = 3.0;
+  gt.tick = 300;
+  gt.agents.push_back({0, {1, 2, 3}, {0.1, 0.2, 0.3}, kAgentAbnormal | kAgentColliding});
+  const auto truths = exchange(*gt_w, *gt_r, gt, [](GroundTruth& g) { ++g.tick; });
+  ASSERT_EQ(truths.size(), 1u);
+  ASSERT_EQ(truths[0].agents.size(), 1u);
+  EXPECT_EQ(truths[0].agents[0].position, Eigen::Vector3d(1, 2, 3));
+  EXPECT_EQ(truths[0].agents[0].velocity, Eigen::Vector3d(0.1, 0.2, 0.3));
+  EXPECT_TRUE(truths[0].agents[0].abnormal());
+  EXPECT_EQ(truths[0].agents[0].flags, kAgentAbnormal | kAgentColliding);
+}
+
+TEST_F(ParticipantTest, RoundTripsMapEventsAndCommands) {
+  auto [map_w, map_r] = pair<ObstacleMap>();
+  ASSERT_TRUE(map_w && map_r);
+  ObstacleMap map;
+  map.seed = 99;
+  map.resolution = 0.2;
+  map.bounds_min = {-5, -5, 0};
+  map.bounds_max = {40, 5, 6};
+  map.source = "generated:forest";
+  map.octomap_binary.resize(300000);  // several UDP fragments
+  std::mt19937 rng(3);
+  for (uint8_t& byte : map.octomap_binary) {
+    byte = static_cast<uint8_t>(rng());
+  }
+  const auto maps = exchange(*map_w, *map_r, map, [](ObstacleMap& m) { ++m.version; });
+  ASSERT_EQ(maps.size(), 1u);
+  EXPECT_EQ(maps[0].octomap_binary, map.octomap_binary);
+  EXPECT_EQ(maps[0].bounds_max, map.bounds_max);
+  EXPECT_EQ(maps[0].source, map.source);
+  EXPECT_EQ(maps[0].seed, 99u);
+
+  auto [ev_w, ev_r] = pair<Event>();
+  ASSERT_TRUE(ev_w && ev_r);
+  Event ev;
+  ev.kind = EventKind::kFaultStart;
+  ev.sim_time = 5.0;
+  ev.end_time = 5.0;
+  ev.fault_type = FaultType::kDrift;
+  ev.position = {1, 1, 2};
+  ev.detail = "drift 0.5 m/s";
+  const auto events = exchange(*ev_w, *ev_r, ev, [](Event& e) { ++e.seq; });
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, EventKind::kFaultStart);
+  EXPECT_EQ(events[0].fault_type, FaultType::kDrift);
+  EXPECT_EQ(events[0].detail, ev.detail);
+
+  auto [cmd_w, cmd_r] = pair<Command>();
+  ASSERT_TRUE(cmd_w && cmd_r);
+  Command cmd;
+  cmd.kind = CommandKind::kFormationChange;
+  cmd.sim_time = 8.0;
+  cmd.formation = {{1, 0, 0}};
+  const auto commands = exchange(*cmd_w, *cmd_r, cmd, [](Command& c) { ++c.seq; });
+  ASSERT_EQ(commands.size(), 1u);
+  EXPECT_EQ(commands[0].kind, CommandKind::kFormationChange);
+  ASSERT_EQ(commands[0].formation.size(), 1u);
+  EXPECT_EQ(commands[0].formation[0], Eigen::Vector3d(1, 0, 0));
+}
+
+TEST_F(ParticipantTest, CountsDiscoveredParticipants) {
+  EXPECT_TRUE(waitUntil([&] { return a_->discoveredParticipants() == 1 && b_->discoveredParticipants() == 1; }));
+  EXPECT_EQ(a_->discoveredIndices(), std::vector<uint32_t>{1});
+  EXPECT_EQ(b_->discoveredIndices(), std::vector<uint32_t>{0});
+  b_.reset();
+  EXPECT_TRUE(waitUntil([&] { return a_->discoveredParticipants() == 0; }));
+}
+
+TEST(ParticipantIsolationTest, DifferentDomainsDoNotSeeEachOther) {
+  const uint32_t d = testDomain(31);
+  // One process cannot hold two participants with the same id, even in different domains.
+  auto a = make(config(d, 0, 3, 1));
+  auto same = make(config(d, 1, 3, 1));
+  auto other = make(config(d + 1, 2, 3, 1));
+  ASSERT_TRUE(a && same && other);
+  auto writer = std::move(a->createWriter<ClockTick>()).value();
+  auto reader_same = std::move(same->createReader<ClockTick>()).value();
+  auto reader_other = std::move(other->createReader<ClockTick>()).value();
+  EXPECT_TRUE(waitUntil([&] { return writer->matchedReaders() == 1; }));
+  std::vector<ClockTick> got_same;
+  std::vector<ClockTick> got_other;
+  for (uint64_t tick = 0; tick < 40; ++tick) {
+    ASSERT_TRUE(writer->publish(ClockTick{0.01 * tick, tick, 0.01, 1.0, true, false, 0}).ok());
+    std::this_thread::sleep_for(std::chrono::milliseconds(25));
+    reader_same->take(got_same);
+    reader_other->take(got_other);
+  }
+  EXPECT_GT(got_same.size(), 30u);
+  EXPECT_TRUE(got_other.empty());
+  EXPECT_EQ(other->discoveredParticipants(), 0u);
+  EXPECT_EQ(writer->matchedReaders(), 1u);
+}
+
+TEST(ParticipantIsolationTest, AFullDomainStaysInsideItsPortRange) {
+  const uint32_t d = testDomain(47);
+  // 245 participants fit 500 ports per domain; the top index binds just below domain d+1's base.
+  auto top = make(config(d, 244, 245, 0));
+  auto next = make(config(d + 1, 0, 2, 0));
+  EXPECT_TRUE(top && next);
+  Result<std::unique_ptr<Participant>> too_many = Participant::create(config(d, 0, 246, 0));
+  ASSERT_FALSE(too_many.ok());
+  EXPECT_NE(too_many.error().message.find("domainIDGain"), std::string::npos) << too_many.error().message;
+}
+
+TEST(ParticipantConfigTest, RefusesInvalidConfigurationsWithTheField) {
+  auto expectError = [](ParticipantConfig c, const std::string& field) {
+    Result<std::unique_ptr<Participant>> p = Participant::create(c);
+    ASSERT_FALSE(p.ok()) << field;
+    EXPECT_EQ(p.error().message.rfind(field, 0), 0u) << p.error().message;
+  };
+  ParticipantConfig c = config(testDomain(), 3, 3, 0);
+  expectError(c, "participant_index");
+  c = config(testDomain(), 0, 3, 4);
+  expectError(c, "agent_count");
+  c = config(testDomain(), 0, 3, 0);
+  c.peer_hosts = {"localhost"};
+  expectError(c, "peer_hosts");
+  c = config(testDomain(), 0, 3, 0);
+  c.emulation.defaults.loss = 2.0;
+  expectError(c, "emulation.defaults.loss");
+  c = config(200, 0, 3, 0);  // past port 65535: Fast DDS itself would exit()
+  expectError(c, "domain_id");
+  c = config(testDomain(), 0, 3, 0);
+  c.participant_profile = "no_such_profile";
+  expectError(c, "participant_profile");
+}
+
+}  // namespace
+}  // namespace flip::transport
