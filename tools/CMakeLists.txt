@@ -1,7 +1,7 @@
 # Tools: each folder is added when present (owners add their folder to this list).
 # launch: flip_launch, the `./flip run` supervisor. recorder: flip_recorder. hostile: the
-# malformed-sample publisher. demo: flip_demo. Executables go to build/tools/.
-foreach(tool launch recorder hostile demo report)
+# malformed-sample publisher. harness: flip_demo (the in-process check). Executables go to build/tools/.
+foreach(tool launch recorder hostile harness report)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${tool}/CMakeLists.txt)
     add_subdirectory(${tool})
   endif()

@@ -66,12 +66,25 @@ TEST(FormationPenaltyTest, GradientMatchesFiniteDifferences) {
   for (int m = 0; m <= 20; ++m) {
     targets.push_back({2.0 + 0.2 * m, Eigen::Vector3d(0.2 * m, 0.3, -0.1 * m)});
   }
-  for (unsigned long long seed = 1; seed <= 5; ++seed) {
-    const auto r = checkTerm(
-        [&](const TrajectoryView& v, GradientSink g) { return formationPenalty(v, targets, 300.0, g); },
-        randomPoint(seed));
-    EXPECT_LT(r.max_rel_error, 1e-5) << r.describe();
+  for (const double huber : {0.0, 0.5}) {
+    for (unsigned long long seed = 1; seed <= 5; ++seed) {
+      const auto r = checkTerm(
+          [&](const TrajectoryView& v, GradientSink g) { return formationPenalty(v, targets, 300.0, huber, g); },
+          randomPoint(seed));
+      EXPECT_LT(r.max_rel_error, 1e-5) << "huber " << huber << ": " << r.describe();
+    }
   }
+}
+
+TEST(FormationPenaltyTest, HuberLossIsLinearFarFromTheTarget) {
+  Coefficients c = Coefficients::Zero(6, 3);
+  const Eigen::VectorXd T = Eigen::VectorXd::Constant(1, 2.0);
+  const std::vector<FormationTarget> near{{1.0, {0.5, 0, 0}}}, far{{1.0, {3.0, 0, 0}}};
+  Coefficients gc = Coefficients::Zero(6, 3);
+  Eigen::VectorXd gT = Eigen::VectorXd::Zero(1);
+  EXPECT_NEAR(formationPenalty({c, T, 0.0}, near, 1.0, 1.0, {gc, gT}), 0.25, 1e-12);
+  EXPECT_NEAR(formationPenalty({c, T, 0.0}, far, 1.0, 1.0, {gc, gT}), 2.0 * 3.0 - 1.0, 1e-12);
+  EXPECT_NEAR(formationPenalty({c, T, 0.0}, far, 1.0, 0.0, {gc, gT}), 9.0, 1e-12);
 }
 
 TEST(FormationPenaltyTest, IsZeroOnTheTargets) {
@@ -81,10 +94,10 @@ TEST(FormationPenaltyTest, IsZeroOnTheTargets) {
   std::vector<FormationTarget> targets{{1.5, {0.5, 0, 0}}, {2.5, {1.5, 0, 0}}};
   Coefficients gc = Coefficients::Zero(6, 3);
   Eigen::VectorXd gT = Eigen::VectorXd::Zero(1);
-  EXPECT_NEAR(formationPenalty({c, T, 1.0}, targets, 300.0, {gc, gT}), 0.0, 1e-20);
+  EXPECT_NEAR(formationPenalty({c, T, 1.0}, targets, 300.0, 0.0, {gc, gT}), 0.0, 1e-20);
   // A stamp past the end is compared with the end point.
   targets.push_back({10.0, {2.0, 1.0, 0}});
-  EXPECT_NEAR(formationPenalty({c, T, 1.0}, targets, 1.0, {gc, gT}), 1.0, 1e-12);
+  EXPECT_NEAR(formationPenalty({c, T, 1.0}, targets, 1.0, 0.0, {gc, gT}), 1.0, 1e-12);
 }
 
 TEST(ObstaclePenaltyTest, GradientMatchesFiniteDifferences) {

@@ -35,7 +35,7 @@ inline double cubic(double x, double w, double* dcost_dx) {
 }  // namespace
 
 double formationPenalty(const TrajectoryView& traj, const std::vector<FormationTarget>& targets,
-                        double weight, GradientSink grad) {
+                        double weight, double huber_m, GradientSink grad) {
   const int m = static_cast<int>(traj.durations.size());
   if (m == 0 || weight == 0.0) return 0.0;
   const double total = traj.durations.sum();
@@ -60,8 +60,15 @@ double formationPenalty(const TrajectoryView& traj, const std::vector<FormationT
     const Eigen::Vector3d p = (basis.b[0] * c).transpose();
     const Eigen::Vector3d v = (basis.b[1] * c).transpose();
     const Eigen::Vector3d err = p - target.position;
-    cost += weight * err.squaredNorm();
-    const Eigen::Vector3d g = 2.0 * weight * err;
+    const double e = err.norm();
+    Eigen::Vector3d g;
+    if (huber_m <= 0.0 || e <= huber_m) {
+      cost += weight * e * e;
+      g = 2.0 * weight * err;
+    } else {
+      cost += weight * (2.0 * huber_m * e - huber_m * huber_m);
+      g = (2.0 * weight * huber_m / e) * err;
+    }
     grad.coeffs.middleRows<kN>(kN * piece) += basis.b[0].transpose() * g.transpose();
     if (past_end) {
       // p = p_M(T_M): only the last duration moves the end point (at fixed C).

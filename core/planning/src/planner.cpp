@@ -44,6 +44,7 @@ Status validateParams(const PlannerParams& p) {
   nonNegative("w_obstacle", p.w_obstacle);
   nonNegative("w_swarm", p.w_swarm);
   nonNegative("w_feasibility", p.w_feasibility);
+  nonNegative("formation_huber_m", p.formation_huber_m);
   nonNegative("obstacle_clearance", p.obstacle_clearance);
   nonNegative("swarm_clearance", p.swarm_clearance);
   positive("swarm_z_scale", p.swarm_z_scale);
@@ -167,7 +168,7 @@ double Planner::cost(const Eigen::VectorXd& x, Eigen::VectorXd& grad, Problem& p
   const TrajectoryView view{minco_.coeffs(), durations_, pb.t0};
   GradientSink sink{grad_c_, grad_t_};
   pb.last_penalties = integralPenalties(view, pb.integral, pb.field, pb.swarm, sink);
-  pb.last_formation = formationPenalty(view, pb.targets, pb.w_formation, sink);
+  pb.last_formation = formationPenalty(view, pb.targets, pb.w_formation, params_.formation_huber_m, sink);
   total += pb.last_penalties.total() + pb.last_formation;
 
   minco_.propagateGrad(grad_c_, grad_t_, grad_q_, grad_t_total_);

@@ -34,9 +34,12 @@ struct FormationTarget {
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
 };
 
-// J_f = weight * sum_m ||p(t_m - t0) - p#_m||^2. Stamps past the end use the end position.
+// J_f = weight * sum_m rho(||p(t_m - t0) - p#_m||), rho(e) = e^2 (the paper's squared distance)
+// up to huber_m and 2 huber_m e - huber_m^2 beyond, so an agent far from its formation position is
+// pulled with a bounded force rather than dragged through obstacles; huber_m <= 0 gives the plain
+// square everywhere. Stamps past the end use the end position.
 double formationPenalty(const TrajectoryView& traj, const std::vector<FormationTarget>& targets,
-                        double weight, GradientSink grad);
+                        double weight, double huber_m, GradientSink grad);
 
 struct IntegralPenaltyParams {
   int samples_per_piece = 8;        // kappa: constraint samples per piece (trapezoidal rule)

@@ -40,6 +40,9 @@ struct PlannerParams {
   double w_obstacle = 1e4;             // mu_c
   double w_swarm = 1e4;                // mu_s
   double w_feasibility = 100.0;        // mu_d
+  // Formation loss is squared up to this distance from the OFP and linear beyond (0: squared
+  // everywhere, as in the paper). Keeps a lagging agent's pull bounded (see docs/planner.md).
+  double formation_huber_m = 1.0;
   // Clearances.
   double obstacle_clearance = 0.5;     // m: obstacle penalty active below this signed distance
   double swarm_clearance = 0.75;       // m: swarm penalty ellipsoid radius (horizontal)
