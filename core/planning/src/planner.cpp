@@ -55,6 +55,8 @@ Status validateParams(const PlannerParams& p) {
   nonNegative("limit_tolerance", p.limit_tolerance);
   positive("goal_tolerance_m", p.goal_tolerance_m);
   positive("hold_duration_s", p.hold_duration_s);
+  positive("replan_period_s", p.replan_period_s);
+  nonNegative("replan_lead_s", p.replan_lead_s);
   if (!(p.ofps.ransac.inlier_threshold_m > 0.0)) errors << "planner.ransac_threshold: must be > 0, got " << p.ofps.ransac.inlier_threshold_m << "\n";
   if (!(p.ofps.ransac.confidence > 0.0 && p.ofps.ransac.confidence < 1.0)) errors << "planner.ransac_confidence: must be in (0, 1), got " << p.ofps.ransac.confidence << "\n";
   if (p.ofps.ransac.max_iterations < 1) errors << "planner.ransac_max_iterations: must be >= 1, got " << p.ofps.ransac.max_iterations << "\n";

@@ -29,6 +29,7 @@ const std::vector<Entry>& table() {
       FLIP_D(formation_huber_m), FLIP_D(obstacle_clearance), FLIP_D(swarm_clearance), FLIP_D(swarm_z_scale),
       FLIP_D(agent_radius), FLIP_B(formation_enabled), FLIP_I(formation_stamps), FLIP_D(formation_stamp_dt),
       FLIP_D(validation_dt), FLIP_D(limit_tolerance), FLIP_D(goal_tolerance_m), FLIP_D(hold_duration_s),
+      FLIP_D(replan_period_s), FLIP_D(replan_lead_s),
       Entry{"ransac_threshold", [](PlannerParams& p) -> double& { return p.ofps.ransac.inlier_threshold_m; }, nullptr, nullptr},
       Entry{"ransac_confidence", [](PlannerParams& p) -> double& { return p.ofps.ransac.confidence; }, nullptr, nullptr},
       Entry{"ransac_max_iterations", nullptr, [](PlannerParams& p) -> int& { return p.ofps.ransac.max_iterations; }, nullptr},

@@ -62,6 +62,9 @@ struct PlannerParams {
   double goal_tolerance_m = 0.3;       // closer than this to the goal and slow: hold position
   double hold_duration_s = 2.0;        // duration of a hold trajectory at the goal
   PathSearchParams path_search;
+  // Runtime cycle (used by the agent process and the world's lockstep, not by plan() itself).
+  double replan_period_s = 1.0;        // s of sim time between an agent's replans
+  double replan_lead_s = 0.1;          // s: a plan made at t starts at t + lead (real-time mode)
 
   static LbfgsParams defaultLbfgs() {
     LbfgsParams p;
