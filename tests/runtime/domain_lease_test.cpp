@@ -12,8 +12,8 @@ namespace {
 class DomainLeaseTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    params_.lock_dir = std::filesystem::temp_directory_path() /
-                       ("flip_domain_lease_" + std::to_string(getpid()));
+    params_.lock_dir =
+        std::filesystem::temp_directory_path() / ("flip_domain_lease_" + std::to_string(getpid()));
     std::filesystem::remove_all(params_.lock_dir);
   }
   void TearDown() override { std::filesystem::remove_all(params_.lock_dir); }

@@ -50,14 +50,23 @@ int main(int argc, char** argv) {
   int domain = -1, index = -1, agent_id = -1;
   for (int i = 1; i + 1 < argc; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
-    if (key == "--scenario") scenario_path = value;
-    else if (key == "--domain") domain = std::stoi(value);
-    else if (key == "--index") index = std::stoi(value);
-    else if (key == "--run-dir") run_dir = value;
-    else if (key == "--agent-id") agent_id = std::stoi(value);
-    else return 64;
+    if (key == "--scenario") {
+      scenario_path = value;
+    } else if (key == "--domain") {
+      domain = std::stoi(value);
+    } else if (key == "--index") {
+      index = std::stoi(value);
+    } else if (key == "--run-dir") {
+      run_dir = value;
+    } else if (key == "--agent-id") {
+      agent_id = std::stoi(value);
+    } else {
+      return 64;
+    }
   }
-  if (argc % 2 != 1 || scenario_path.empty() || run_dir.empty() || domain < 0 || index < 0) return 64;
+  if (argc % 2 != 1 || scenario_path.empty() || run_dir.empty() || domain < 0 || index < 0) {
+    return 64;
+  }
   const auto scenario = flip::scenario::loadScenario(scenario_path);
   if (!scenario) return 65;
   // Indices of transport::RunLayout: agents 0..N-1, world N, recorder N + 1.
@@ -89,7 +98,8 @@ int main(int argc, char** argv) {
   const auto start = std::chrono::steady_clock::now();
   bool ready = false;
   for (;;) {
-    const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const double t =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (crash && t >= crash_after) {
       if (env("FLIP_FAKE_CRASH_HOW") == "exit") return 3;
       const rlimit no_core{0, 0};
@@ -98,8 +108,8 @@ int main(int argc, char** argv) {
     }
     if (who == "world") {
       if (!ready && t >= ready_after) {
-        writeAtomically(dir / "ready.json", "{\"agents_matched\": " +
-                                                std::to_string(scenario->agents.count) + "}\n");
+        writeAtomically(dir / "ready.json",
+                        "{\"agents_matched\": " + std::to_string(scenario->agents.count) + "}\n");
         ready = true;
       }
       if (g_stop || t >= ready_after + world_run) return 0;

@@ -7,11 +7,19 @@ namespace flip::launch {
 namespace {
 
 TEST(OptionsTest, ParsesARunWithEveryOption) {
-  const auto o = parseCommandLine({"run", "s.yaml", "--agents", "40", "--out", "runs/x", "--set",
-                                   "network.default.loss=0.2", "--timeout", "90", "--set",
-                                   "seed=3", "--grace", "2.5", "--domain", "42", "--quiet",
-                                   "--agent-bin", "/a", "--world-bin", "/w", "--recorder-bin", "/r",
-                                   "--lock-dir", "/l"});
+  const auto o = parseCommandLine({"run",       "s.yaml",
+                                   "--agents",  "40",
+                                   "--out",     "runs/x",
+                                   "--set",     "network.default.loss=0.2",
+                                   "--timeout", "90",
+                                   "--set",     "seed=3",
+                                   "--grace",   "2.5",
+                                   "--domain",  "42",
+                                   "--quiet",   "--agent-bin",
+                                   "/a",        "--world-bin",
+                                   "/w",        "--recorder-bin",
+                                   "/r",        "--lock-dir",
+                                   "/l"});
   ASSERT_TRUE(o.ok()) << o.error().message;
   EXPECT_EQ(o->command, Command::kRun);
   EXPECT_EQ(o->scenario, "s.yaml");
@@ -43,7 +51,8 @@ TEST(OptionsTest, RejectsMistakesWithAMessage) {
     const auto o = parseCommandLine(args);
     return o.ok() ? std::string("accepted") : o.error().message;
   };
-  EXPECT_EQ(message({"fly", "s.yaml"}), "flip_launch: unknown command 'fly' (expected run or check)");
+  EXPECT_EQ(message({"fly", "s.yaml"}),
+            "flip_launch: unknown command 'fly' (expected run or check)");
   EXPECT_EQ(message({"run"}), "flip_launch: missing SCENARIO (a .yaml file)");
   EXPECT_EQ(message({"run", "a.yaml", "b.yaml"}), "flip_launch: unexpected argument 'b.yaml'");
   EXPECT_EQ(message({"run", "s.yaml", "--agents", "0"}),

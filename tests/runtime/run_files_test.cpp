@@ -66,8 +66,8 @@ TEST_F(RunFilesTest, ReadsOnlyCompleteJson) {
 
 TEST_F(RunFilesTest, StatusLineShowsProgressOrDiscovery) {
   EXPECT_EQ(statusLine(false, std::nullopt, 12.2, 45.0, 0), "discovering  wall 12 s");
-  const nlohmann::json progress = {{"sim_time_s", 12.34}, {"real_time_factor", 0.981},
-                                   {"e_dist", 0.4123}, {"collisions", 2}};
+  const nlohmann::json progress = {
+      {"sim_time_s", 12.34}, {"real_time_factor", 0.981}, {"e_dist", 0.4123}, {"collisions", 2}};
   EXPECT_EQ(statusLine(true, progress, 15.0, 45.0, 1),
             "flying  sim 12.3/45 s  rtf 0.98  e_dist 0.412  collisions 2  wall 15 s  FAILED 1");
   EXPECT_EQ(statusLine(true, nlohmann::json::object(), 1.0, 45.0, 0),
@@ -107,8 +107,8 @@ TEST_F(RunFilesTest, ProcessesJsonRecordsEveryProcess) {
 }
 
 TEST_F(RunFilesTest, SummaryTableListsKnownKeysFirst) {
-  const nlohmann::json summary = {{"zzz_extra", "yes"}, {"e_dist_mean", 0.12345},
-                                  {"agents", 20}, {"collisions_agent", 0}};
+  const nlohmann::json summary = {
+      {"zzz_extra", "yes"}, {"e_dist_mean", 0.12345}, {"agents", 20}, {"collisions_agent", 0}};
   EXPECT_EQ(summaryTable(summary),
             "  agents            20\n"
             "  collisions_agent  0\n"

@@ -87,10 +87,21 @@ class SupervisorTest : public ::testing::Test {
               const std::map<std::string, std::string>& env = {}) {
     const fs::path run_dir = dir_ / run;
     runs_.push_back(run_dir);
-    std::vector<std::string> argv = {FLIP_LAUNCH_BIN, "run", scenario_.string(), "--out",
-                                     run_dir.string(), "--lock-dir", (dir_ / "locks").string(),
-                                     "--world-bin", FLIP_FAKE_BIN, "--recorder-bin", FLIP_FAKE_BIN,
-                                     "--agent-bin", FLIP_FAKE_BIN, "--grace", "1"};
+    std::vector<std::string> argv = {FLIP_LAUNCH_BIN,
+                                     "run",
+                                     scenario_.string(),
+                                     "--out",
+                                     run_dir.string(),
+                                     "--lock-dir",
+                                     (dir_ / "locks").string(),
+                                     "--world-bin",
+                                     FLIP_FAKE_BIN,
+                                     "--recorder-bin",
+                                     FLIP_FAKE_BIN,
+                                     "--agent-bin",
+                                     FLIP_FAKE_BIN,
+                                     "--grace",
+                                     "1"};
     argv.insert(argv.end(), args.begin(), args.end());
     return spawn(argv, env, dir_ / (run + ".out"));
   }
@@ -215,10 +226,11 @@ TEST_F(SupervisorTest, ReportsACrashedAgentAndExitsNonZero) {
 
 TEST_F(SupervisorTest, FailsTheRunWhenTheWorldCrashesBeforeReady) {
   const auto start_time = Clock::now();
-  const int code = finish(start("world", {}, {{"FLIP_FAKE_CRASH", "world"},
-                                              {"FLIP_FAKE_CRASH_HOW", "exit"},
-                                              {"FLIP_FAKE_CRASH_AFTER_S", "0"},
-                                              {"FLIP_FAKE_READY_DELAY_S", "5"}}),
+  const int code = finish(start("world", {},
+                                {{"FLIP_FAKE_CRASH", "world"},
+                                 {"FLIP_FAKE_CRASH_HOW", "exit"},
+                                 {"FLIP_FAKE_CRASH_AFTER_S", "0"},
+                                 {"FLIP_FAKE_READY_DELAY_S", "5"}}),
                           20.0);
   EXPECT_EQ(code, 1) << output("world");
   EXPECT_LT(std::chrono::duration<double>(Clock::now() - start_time).count(), 4.0);
@@ -242,8 +254,8 @@ TEST_F(SupervisorTest, EnforcesTheTimeoutEvenWhenChildrenIgnoreSigterm) {
 }
 
 TEST_F(SupervisorTest, KillsAndReportsAnAgentThatDoesNotStop) {
-  const int code = finish(start("hung", {"--grace", "0.5"}, {{"FLIP_FAKE_IGNORE_TERM", "agent_002"}}),
-                          20.0);
+  const int code =
+      finish(start("hung", {"--grace", "0.5"}, {{"FLIP_FAKE_IGNORE_TERM", "agent_002"}}), 20.0);
   EXPECT_EQ(code, 1) << output("hung");
   EXPECT_EQ(processesByName("hung").at("agent_002")["state"], "killed");
   EXPECT_EQ(processesByName("hung").at("agent_001")["state"], "exited");
@@ -253,12 +265,14 @@ TEST_F(SupervisorTest, KillsAndReportsAnAgentThatDoesNotStop) {
 }
 
 TEST_F(SupervisorTest, SigintToTheLauncherTearsDownTheWholeGroup) {
-  const pid_t launcher = start("sigint", {}, {{"FLIP_FAKE_GRANDCHILD", "1"},
-                                              {"FLIP_FAKE_WORLD_RUN_S", "60"}});
+  const pid_t launcher =
+      start("sigint", {}, {{"FLIP_FAKE_GRANDCHILD", "1"}, {"FLIP_FAKE_WORLD_RUN_S", "60"}});
   const fs::path run = dir_ / "sigint";
-  ASSERT_TRUE(waitUntil([&] { return fs::exists(run / "ready.json") &&
-                                     fs::exists(run / "pids" / "agent_003_child.pid"); },
-                        10.0));
+  ASSERT_TRUE(waitUntil(
+      [&] {
+        return fs::exists(run / "ready.json") && fs::exists(run / "pids" / "agent_003_child.pid");
+      },
+      10.0));
   const std::vector<pid_t> before = survivors();
   EXPECT_EQ(before.size(), 1u + 6u + 4u) << "anchor, 6 fakes, 4 grandchildren";
   kill(launcher, SIGINT);
@@ -293,18 +307,22 @@ TEST_F(SupervisorTest, ConcurrentRunsGetDifferentDomains) {
 TEST_F(SupervisorTest, CheckListsEveryProblemWithExitCode2) {
   const fs::path bad = dir_ / "bad.yaml";
   std::ofstream(bad) << "agents: {count: -3, radius: 1}\nrecorder: {rate_hz: 0}\n";
-  const pid_t pid = spawn({FLIP_LAUNCH_BIN, "check", bad.string(), "--set", "seed=x"}, {},
-                          dir_ / "check.out");
+  const pid_t pid =
+      spawn({FLIP_LAUNCH_BIN, "check", bad.string(), "--set", "seed=x"}, {}, dir_ / "check.out");
   EXPECT_EQ(finish(pid, 10.0), 2);
   const std::string out = slurp(dir_ / "check.out");
   EXPECT_NE(out.find(bad.string() + ": agents.count: expected an integer in [1, 1000], got -3"),
-            std::string::npos) << out;
+            std::string::npos)
+      << out;
   EXPECT_NE(out.find(bad.string() + ": agents.radius: unknown key (did you mean 'radius_m'?)"),
-            std::string::npos) << out;
+            std::string::npos)
+      << out;
   EXPECT_NE(out.find(bad.string() + ": recorder.rate_hz: expected a number in (0, 1000], got 0"),
-            std::string::npos) << out;
+            std::string::npos)
+      << out;
   EXPECT_NE(out.find("--set seed=x: seed: expected an integer in [0, 2^64), got 'x'"),
-            std::string::npos) << out;
+            std::string::npos)
+      << out;
 }
 
 TEST_F(SupervisorTest, RefusesToStartWithoutItsBinaries) {

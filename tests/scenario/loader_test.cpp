@@ -4,10 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <unistd.h>
 
 namespace flip::scenario {
 namespace {
@@ -125,12 +125,15 @@ TEST(LoaderTest, ListsEveryProblemAtOnce) {
   EXPECT_EQ(outcome.problems.size(), 5u);
   EXPECT_TRUE(hasProblem(outcome, "x.yaml: agents.count: expected an integer in [1, 1000], got 0"));
   EXPECT_TRUE(hasProblem(outcome, "x.yaml: agents.radius_m: expected a number in (0, 5], got -1"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: world.clock.tick_hz: expected a number in (0, 1000], "
-                                  "got 0"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[0].type: expected one of hover, drift, wander, "
-                                  "ignore_formation, crash or silent, got 'teleport'"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: recorder.rate_hz: expected a number in (0, 1000], got "
-                                  "'fast'"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: world.clock.tick_hz: expected a number in (0, 1000], "
+                         "got 0"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: faults[0].type: expected one of hover, drift, wander, "
+                         "ignore_formation, crash or silent, got 'teleport'"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: recorder.rate_hz: expected a number in (0, 1000], got "
+                         "'fast'"));
 }
 
 TEST(LoaderTest, RejectsUnknownKeysWithASuggestion) {
@@ -141,13 +144,16 @@ TEST(LoaderTest, RejectsUnknownKeysWithASuggestion) {
       "network: {links: [{from: 1, to: '*', lossy: 0.1}]}\n");
   EXPECT_TRUE(hasProblem(outcome, "x.yaml: nmae: unknown key (did you mean 'name'?)"));
   EXPECT_TRUE(hasProblem(outcome, "x.yaml: agents.cout: unknown key (did you mean 'count'?)"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: agents.formation.spacnig_m: unknown key (did you mean "
-                                  "'spacing_m'?)"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: planner.w_formaton: unknown key (did you mean "
-                                  "'w_formation'?)"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: agents.formation.spacnig_m: unknown key (did you mean "
+                         "'spacing_m'?)"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: planner.w_formaton: unknown key (did you mean "
+                         "'w_formation'?)"));
   EXPECT_TRUE(hasProblem(outcome, "x.yaml: planner.zzz: unknown key"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: network.links[0].lossy: unknown key (did you mean "
-                                  "'loss'?)"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: network.links[0].lossy: unknown key (did you mean "
+                         "'loss'?)"));
   EXPECT_EQ(outcome.problems.size(), 7u) << "max_velocity is unknown too";
 }
 
@@ -173,12 +179,15 @@ TEST(LoaderTest, RequiresFaultAndCommandFields) {
       "faults: [{type: drift, at_s: 1}]\n"
       "commands: [{at_s: 3}, {goal_center: [1, 2, 3]}]\n");
   EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[0].agent: required (the abnormal agent's id)"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[0].params.velocity_mps: required ([vx, vy, vz] "
-                                  "in m/s for a drift fault)"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: commands[0].goal_center: a command needs goal_center, "
-                                  "formation or both"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: commands[1].at_s: required (sim time of the command, "
-                                  "seconds)"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: faults[0].params.velocity_mps: required ([vx, vy, vz] "
+                         "in m/s for a drift fault)"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: commands[0].goal_center: a command needs goal_center, "
+                         "formation or both"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: commands[1].at_s: required (sim time of the command, "
+                         "seconds)"));
 }
 
 TEST(LoaderTest, ChecksAcrossFields) {
@@ -193,21 +202,28 @@ TEST(LoaderTest, ChecksAcrossFields) {
       "  - {agent: 1, type: silent, at_s: 5}\n"
       "network: {links: [{from: 9, to: world}]}\n"
       "commands: [{at_s: 31, goal_center: [5, 5, 5]}]\n");
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: agents.goal_center: is 0.1 m from agents.start_center; "
-                                  "the goal must differ from the start by more than 2 * "
-                                  "agents.radius_m"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[0].agent: agent 5 does not exist (agents.count "
-                                  "is 5)"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[1].until_s: expected a time after at_s (8), got "
-                                  "4"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[2].at_s: expected a time before the end of the "
-                                  "run (duration_s 30), got 40"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[4]: overlaps faults[3] for agent 1; an agent "
-                                  "has one fault at a time"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: network.links[0].from: agent 9 does not exist "
-                                  "(agents.count is 5)"));
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: commands[0].at_s: expected a time before the end of "
-                                  "the run (duration_s 30), got 31"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: agents.goal_center: is 0.1 m from agents.start_center; "
+                         "the goal must differ from the start by more than 2 * "
+                         "agents.radius_m"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: faults[0].agent: agent 5 does not exist (agents.count "
+                         "is 5)"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: faults[1].until_s: expected a time after at_s (8), got "
+                         "4"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: faults[2].at_s: expected a time before the end of the "
+                         "run (duration_s 30), got 40"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: faults[4]: overlaps faults[3] for agent 1; an agent "
+                         "has one fault at a time"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: network.links[0].from: agent 9 does not exist "
+                         "(agents.count is 5)"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: commands[0].at_s: expected a time before the end of "
+                         "the run (duration_s 30), got 31"));
   EXPECT_EQ(outcome.problems.size(), 7u);
 }
 
@@ -227,8 +243,9 @@ TEST(LoaderTest, AsksThePlannerWhichCountsAShapeAllows) {
 TEST(LoaderTest, ChecksExplicitPoints) {
   const std::string head = "agents: {count: 3, formation: {shape: explicit, points: ";
   EXPECT_TRUE(parse(head + "[[0, 0, 0], [2, 0, 0], [0, 2, 0]]}}\n").scenario);
-  EXPECT_TRUE(hasProblem(parse(head + "[[0, 0, 0], [2, 0, 0]]}}\n"),
-                         "x.yaml: agents.formation.points: expected 3 points (agents.count), got 2"));
+  EXPECT_TRUE(
+      hasProblem(parse(head + "[[0, 0, 0], [2, 0, 0]]}}\n"),
+                 "x.yaml: agents.formation.points: expected 3 points (agents.count), got 2"));
   EXPECT_TRUE(hasProblem(parse(head + "[[0, 0, 0], [0.1, 0, 0], [0, 2, 0]]}}\n"),
                          "x.yaml: agents.formation.points: two points are 0.1 m apart, closer "
                          "than 2 * agents.radius_m (0.3)"));
@@ -246,9 +263,10 @@ TEST(LoaderTest, ResolvesTheForestAndTheOctomapPath) {
       "density_per_m2: 0.05}}}\n");
   ASSERT_TRUE(density.scenario);
   EXPECT_EQ(density.scenario->world.map.forest.obstacle_count, 10);
-  EXPECT_TRUE(hasProblem(parse("world: {map: {forest: {obstacle_count: 3, density_per_m2: 0.1}}}\n"),
-                         "x.yaml: world.map.forest.density_per_m2: give either obstacle_count or "
-                         "density_per_m2, not both"));
+  EXPECT_TRUE(
+      hasProblem(parse("world: {map: {forest: {obstacle_count: 3, density_per_m2: 0.1}}}\n"),
+                 "x.yaml: world.map.forest.density_per_m2: give either obstacle_count or "
+                 "density_per_m2, not both"));
   EXPECT_TRUE(hasProblem(parse("world: {map: {forest: {radius_m: [2, 1]}}}\n"),
                          "x.yaml: world.map.forest.radius_m: min 2 is greater than max 1"));
   const auto bt = parse("world: {map: {kind: octomap, octomap_file: maps/a.bt}}\n");
@@ -260,10 +278,12 @@ TEST(LoaderTest, ResolvesTheForestAndTheOctomapPath) {
 }
 
 TEST(LoaderTest, LoadScenarioNamesTheFileAndChecksTheOctomapExists) {
-  const auto dir = std::filesystem::temp_directory_path() / ("flip_loader_" + std::to_string(getpid()));
+  const auto dir =
+      std::filesystem::temp_directory_path() / ("flip_loader_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);
   const auto file = dir / "bad.yaml";
-  std::ofstream(file) << "agents: {count: -3}\nworld: {map: {kind: octomap, octomap_file: no.bt}}\n";
+  std::ofstream(file)
+      << "agents: {count: -3}\nworld: {map: {kind: octomap, octomap_file: no.bt}}\n";
   const auto loaded = loadScenario(file);
   ASSERT_FALSE(loaded.ok());
   EXPECT_EQ(loaded.error().message,

@@ -22,7 +22,9 @@ ParseOutcome parseWith(const std::vector<std::string>& sets, const std::string& 
 }
 
 std::string only(const ParseOutcome& outcome) {
-  if (outcome.problems.size() != 1) return "expected one problem, got " + std::to_string(outcome.problems.size());
+  if (outcome.problems.size() != 1) {
+    return "expected one problem, got " + std::to_string(outcome.problems.size());
+  }
   return outcome.problems[0].toString();
 }
 
@@ -38,10 +40,10 @@ TEST(OverrideTest, SplitsKeyAndValue) {
 }
 
 TEST(OverrideTest, AppliesValuesByDottedPathBeforeValidation) {
-  const auto outcome = parseWith({"agents.count=40", "network.default.loss=0.2",
-                                  "agents.start_center=[1, 2, 3]", "faults[0].at_s=5",
-                                  "agents.formation.shape=heart", "world.clock.lockstep=true",
-                                  "planner.max_vel=1.7", "name=renamed"});
+  const auto outcome =
+      parseWith({"agents.count=40", "network.default.loss=0.2", "agents.start_center=[1, 2, 3]",
+                 "faults[0].at_s=5", "agents.formation.shape=heart", "world.clock.lockstep=true",
+                 "planner.max_vel=1.7", "name=renamed"});
   ASSERT_TRUE(outcome.scenario) << only(outcome);
   const Scenario& s = *outcome.scenario;
   EXPECT_EQ(s.agents.count, 40);
@@ -81,22 +83,25 @@ TEST(OverrideTest, ReportsPathsThatDoNotFitTheDocument) {
   EXPECT_EQ(only(parseWith({"agents..count=1"})),
             "--set agents..count=1: expected a dotted path of names like agents.count, got "
             "'agents..count'");
-  EXPECT_EQ(only(parseWith({"faults[3].at_s=1"})),
-            "--set faults[3].at_s=1: faults[3].at_s: index 3 is out of range: faults has 1 entries");
+  EXPECT_EQ(
+      only(parseWith({"faults[3].at_s=1"})),
+      "--set faults[3].at_s=1: faults[3].at_s: index 3 is out of range: faults has 1 entries");
   EXPECT_EQ(only(parseWith({"agents.count.x=1"})),
             "--set agents.count.x=1: agents.count.x: cannot set 'x': agents.count is 4, not a map");
   EXPECT_EQ(only(parseWith({"agents[0]=1"})),
             "--set agents[0]=1: agents[0]: agents is a map, not a sequence");
   EXPECT_EQ(only(parseWith({"agents.count="})),
             "--set agents.count=: agents.count: expected a value after '='");
-  EXPECT_EQ(only(parseWith({"agents.count=[1"})).rfind("--set agents.count=[1: agents.count: "
-                                                       "cannot read the value as YAML", 0),
+  EXPECT_EQ(only(parseWith({"agents.count=[1"}))
+                .rfind("--set agents.count=[1: agents.count: "
+                       "cannot read the value as YAML",
+                       0),
             0u);
 }
 
 TEST(OverrideTest, ListsOverrideAndFileProblemsTogether) {
-  const auto outcome = parseWith({"agents.count=0", "recorder.rate_hz=-1"},
-                                 "agents: {count: 4, radius_m: 0}\n");
+  const auto outcome =
+      parseWith({"agents.count=0", "recorder.rate_hz=-1"}, "agents: {count: 4, radius_m: 0}\n");
   ASSERT_EQ(outcome.problems.size(), 3u);
   EXPECT_EQ(outcome.problems[0].source, "--set agents.count=0");
   EXPECT_EQ(outcome.problems[1].source, "x.yaml");

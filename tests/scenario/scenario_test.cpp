@@ -1,7 +1,7 @@
 // Scenario struct helpers: enum names, endpoint matching, per-link lookup, and the YAML writer
 // (a written scenario loads back equal, also for seeded random scenarios).
-#include "flip/scenario/loader.hpp"
 #include "flip/scenario/scenario.hpp"
+#include "flip/scenario/loader.hpp"
 
 #include <gtest/gtest.h>
 
@@ -53,12 +53,15 @@ TEST(ScenarioTest, LinkForUsesTheFirstMatchingOverride) {
 }
 
 TEST(ScenarioTest, LinkOverridesInheritTheDefaultLink) {
-  const auto outcome = parseScenario(ParseInput{
-      "agents: {count: 4}\n"
-      "network:\n"
-      "  default: {latency_ms: 20, loss: 0.1, gilbert_elliott: {p_good_to_bad: 0.05}}\n"
-      "  links: [{from: 2, to: '*', loss: 0.3, gilbert_elliott: {loss_in_bad: 0.5}}]\n",
-      "x.yaml", "/", "x", {}});
+  const auto outcome = parseScenario(
+      ParseInput{"agents: {count: 4}\n"
+                 "network:\n"
+                 "  default: {latency_ms: 20, loss: 0.1, gilbert_elliott: {p_good_to_bad: 0.05}}\n"
+                 "  links: [{from: 2, to: '*', loss: 0.3, gilbert_elliott: {loss_in_bad: 0.5}}]\n",
+                 "x.yaml",
+                 "/",
+                 "x",
+                 {}});
   ASSERT_TRUE(outcome.scenario);
   const LinkSpec link = linkFor(outcome.scenario->network, agent(2), kWorld);
   EXPECT_DOUBLE_EQ(link.latency_ms, 20.0);
@@ -87,15 +90,20 @@ Scenario randomScenario(std::mt19937_64& rng) {
   s.world.tracking_noise_m = 0.1 * u(rng);
   s.planner.method = PlannerMethod::kLaplacian;
   s.planner.overrides = {{"max_vel", 1.0 + u(rng)}, {"w_formation", 1e4 * u(rng)}};
-  s.network.default_link = {100.0 * u(rng), 10.0 * u(rng), u(rng), GilbertElliottSpec{u(rng), u(rng), u(rng)}};
-  s.network.links = {{agent(1), kWorld, {u(rng), 0.0, 0.2, std::nullopt}},
-                     {kAny, Endpoint{Endpoint::Kind::kRecorder, -1}, {0.0, 1.0, 0.0, std::nullopt}}};
-  FaultSpec drift{2, FaultType::kDrift, 5.0 * u(rng), 30.0, Eigen::Vector3d(u(rng), 0, 0), 3.0, 1.0};
-  FaultSpec wander{3, FaultType::kWander, 1.0, std::nullopt, Eigen::Vector3d::Zero(), 1 + u(rng), u(rng) + 0.1};
+  s.network.default_link = {100.0 * u(rng), 10.0 * u(rng), u(rng),
+                            GilbertElliottSpec{u(rng), u(rng), u(rng)}};
+  s.network.links = {
+      {agent(1), kWorld, {u(rng), 0.0, 0.2, std::nullopt}},
+      {kAny, Endpoint{Endpoint::Kind::kRecorder, -1}, {0.0, 1.0, 0.0, std::nullopt}}};
+  FaultSpec drift{2,  FaultType::kDrift, 5.0 * u(rng), 30.0, Eigen::Vector3d(u(rng), 0, 0), 3.0,
+                  1.0};
+  FaultSpec wander{3,          FaultType::kWander, 1.0, std::nullopt, Eigen::Vector3d::Zero(),
+                   1 + u(rng), u(rng) + 0.1};
   s.faults = {drift, wander};
   FormationSpec cube;
   cube.spacing_m = 2.0 + u(rng);
-  s.commands = {{10.0, Eigen::Vector3d(u(rng), 2.0, 3.0), std::nullopt}, {20.0, std::nullopt, cube}};
+  s.commands = {{10.0, Eigen::Vector3d(u(rng), 2.0, 3.0), std::nullopt},
+                {20.0, std::nullopt, cube}};
   s.recorder.rate_hz = 1.0 + 20.0 * u(rng);
   return s;
 }

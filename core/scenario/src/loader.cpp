@@ -19,17 +19,18 @@ namespace detail {
 namespace {
 
 bool isRunName(const std::string& name) {
-  return !name.empty() && name.front() != '.' &&
-         std::all_of(name.begin(), name.end(), [](char c) {
-           return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
-         });
+  return !name.empty() && name.front() != '.' && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+  });
 }
 
 void readTopLevel(MapReader& root, Scenario& s) {
   root.text("name", s.name);
   if (!isRunName(s.name)) {
-    root.diag().add("name", "expected letters, digits, '-', '_' or '.' (it names the run "
-                            "directory), got '" + s.name + "'");
+    root.diag().add("name",
+                    "expected letters, digits, '-', '_' or '.' (it names the run "
+                    "directory), got '" +
+                        s.name + "'");
   }
   root.seed("seed", s.seed);
   root.number("duration_s", s.duration_s, NumberRange::upTo(1e6));
@@ -46,8 +47,9 @@ ParseOutcome parseScenario(const ParseInput& input) {
   try {
     doc = YAML::Load(input.text);
   } catch (const YAML::Exception& e) {
-    diag.addForSource(input.source, "", "line " + std::to_string(e.mark.line + 1) + ", column " +
-                                            std::to_string(e.mark.column + 1) + ": " + e.msg);
+    diag.addForSource(input.source, "",
+                      "line " + std::to_string(e.mark.line + 1) + ", column " +
+                          std::to_string(e.mark.column + 1) + ": " + e.msg);
     return {std::nullopt, diag.take()};
   }
   if (!doc.IsDefined() || doc.IsNull()) {

@@ -28,7 +28,8 @@ std::optional<std::vector<Segment>> splitPath(const std::string& path, std::stri
   std::size_t i = 0;
   while (i <= path.size()) {
     Segment segment;
-    while (i < path.size() && (std::isalnum(static_cast<unsigned char>(path[i])) || path[i] == '_')) {
+    while (i < path.size() &&
+           (std::isalnum(static_cast<unsigned char>(path[i])) || path[i] == '_')) {
       segment.key += path[i++];
     }
     if (segment.key.empty()) {

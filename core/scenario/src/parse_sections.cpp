@@ -20,7 +20,8 @@ FormationSpec readFormation(const YAML::Node& node, const std::string& path, Dia
       diag.add(r.field("points"), "only used with shape: explicit (shape is " +
                                       std::string(toString(formation.shape)) + ")");
     } else if (!points.IsSequence() || points.size() == 0) {
-      diag.add(r.field("points"), "expected a sequence of [x, y, z] offsets, got " + describe(points));
+      diag.add(r.field("points"),
+               "expected a sequence of [x, y, z] offsets, got " + describe(points));
     } else {
       formation.points.clear();
       for (std::size_t i = 0; i < points.size(); ++i) {
@@ -42,8 +43,8 @@ void readAgents(MapReader& root, AgentsSpec& agents) {
   r.number("radius_m", agents.radius_m, NumberRange::upTo(5.0));
   r.vec3("start_center", agents.start_center);
   r.vec3("goal_center", agents.goal_center);
-  agents.formation = readFormation(r.take("formation"), r.field("formation"), r.diag(),
-                                   agents.formation);
+  agents.formation =
+      readFormation(r.take("formation"), r.field("formation"), r.diag(), agents.formation);
   r.finish();
 }
 

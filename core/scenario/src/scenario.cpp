@@ -70,16 +70,16 @@ std::optional<PlannerMethod> plannerMethodFromString(std::string_view name) {
 }
 
 const char* toString(FaultType type) { return nameOf(kFaults, type); }
-std::optional<FaultType> faultTypeFromString(std::string_view name) { return lookup(kFaults, name); }
+std::optional<FaultType> faultTypeFromString(std::string_view name) {
+  return lookup(kFaults, name);
+}
 
 const std::vector<std::string>& plannerParameterNames() {
   static const std::vector<std::string> kNames = {
-      "max_vel",           "max_acc",          "max_jerk",
-      "replan_period_s",   "horizon_m",        "w_formation",
-      "w_effort",          "w_time",           "w_obstacle",
-      "w_swarm",           "w_feasibility",    "obstacle_clearance",
-      "swarm_clearance",   "ransac_threshold", "ransac_confidence",
-      "ransac_max_iterations"};
+      "max_vel",         "max_acc",          "max_jerk",          "replan_period_s",
+      "horizon_m",       "w_formation",      "w_effort",          "w_time",
+      "w_obstacle",      "w_swarm",          "w_feasibility",     "obstacle_clearance",
+      "swarm_clearance", "ransac_threshold", "ransac_confidence", "ransac_max_iterations"};
   return kNames;
 }
 

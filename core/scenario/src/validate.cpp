@@ -38,7 +38,9 @@ void checkFormation(const FormationSpec& formation, const AgentsSpec& agents,
   spec.spacing_m = formation.spacing_m;
   spec.seed = formation.seed;
   spec.points.resize(3, points);
-  for (int i = 0; i < points; ++i) spec.points.col(i) = formation.points[static_cast<std::size_t>(i)];
+  for (int i = 0; i < points; ++i) {
+    spec.points.col(i) = formation.points[static_cast<std::size_t>(i)];
+  }
   const auto made = planning::makeFormation(spec);
   if (!made) {
     diag.add(path, made.error().message);
@@ -53,7 +55,8 @@ void checkFormation(const FormationSpec& formation, const AgentsSpec& agents,
   }
   if (closest < min_gap) {
     diag.add(path + ".points", "two points are " + num(closest) +
-                                   " m apart, closer than 2 * agents.radius_m (" + num(min_gap) + ")");
+                                   " m apart, closer than 2 * agents.radius_m (" + num(min_gap) +
+                                   ")");
   }
 }
 
@@ -69,7 +72,8 @@ void checkForest(const ForestSpec& forest, Diagnostics& diag) {
   const double room = forest.region_max.z() - forest.region_min.z();
   if (room > 0.0 && forest.height_max_m > room) {
     diag.add("world.map.forest.height_m", "the tallest cylinder (" + num(forest.height_max_m) +
-                                              " m) exceeds the region height (" + num(room) + " m)");
+                                              " m) exceeds the region height (" + num(room) +
+                                              " m)");
   }
 }
 
@@ -95,8 +99,8 @@ void checkFaults(const Scenario& s, Diagnostics& diag) {
     checkAgentId(f.agent, s.agents, path + ".agent", diag);
     checkTime(f.at_s, s.duration_s, path + ".at_s", diag);
     if (f.until_s && *f.until_s <= f.at_s) {
-      diag.add(path + ".until_s", "expected a time after at_s (" + num(f.at_s) + "), got " +
-                                      num(*f.until_s));
+      diag.add(path + ".until_s",
+               "expected a time after at_s (" + num(f.at_s) + "), got " + num(*f.until_s));
     }
     for (std::size_t j = 0; j < i; ++j) {
       const FaultSpec& g = s.faults[j];
@@ -128,7 +132,9 @@ void validateAcrossFields(const Scenario& s, Diagnostics& diag) {
     if (link.from.kind == Endpoint::Kind::kAgent) {
       checkAgentId(link.from.agent_id, agents, path + ".from", diag);
     }
-    if (link.to.kind == Endpoint::Kind::kAgent) checkAgentId(link.to.agent_id, agents, path + ".to", diag);
+    if (link.to.kind == Endpoint::Kind::kAgent) {
+      checkAgentId(link.to.agent_id, agents, path + ".to", diag);
+    }
   }
   for (std::size_t i = 0; i < s.commands.size(); ++i) {
     const CommandSpec& c = s.commands[i];

@@ -41,7 +41,7 @@ struct NumberRange {
   double max = 1e300;
   bool min_open = false;  // true: min itself is excluded
   bool max_open = false;
-  bool integer = false;   // whole numbers only
+  bool integer = false;  // whole numbers only
   std::string describe() const;
   bool contains(double value) const;
 
@@ -90,7 +90,8 @@ class MapReader {
   // Reads a name and maps it through `parse`; `choices` lists the accepted names for messages.
   // True when the key is present and valid.
   template <typename Enum, typename Parse>
-  bool choice(const std::string& key, Enum& out, Parse parse, const std::vector<std::string>& choices);
+  bool choice(const std::string& key, Enum& out, Parse parse,
+              const std::vector<std::string>& choices);
 
   // Reports every key that was never taken, with a did-you-mean against the taken ones.
   void finish();
@@ -125,7 +126,9 @@ bool MapReader::choice(const std::string& key, Enum& out, Parse parse,
 template <typename Enum>
 std::vector<std::string> enumNames(Enum last) {
   std::vector<std::string> names;
-  for (int i = 0; i <= static_cast<int>(last); ++i) names.emplace_back(toString(static_cast<Enum>(i)));
+  for (int i = 0; i <= static_cast<int>(last); ++i) {
+    names.emplace_back(toString(static_cast<Enum>(i)));
+  }
   return names;
 }
 

@@ -58,7 +58,8 @@ std::vector<int> lockSpan(const std::filesystem::path& dir, int domain, int span
 }  // namespace
 
 int domainSpan(int participants, int domain_id_gain) {
-  const int last_port_offset = kUserUnicastOffset + kParticipantGain * std::max(0, participants - 1);
+  const int last_port_offset =
+      kUserUnicastOffset + kParticipantGain * std::max(0, participants - 1);
   return 1 + last_port_offset / std::max(1, domain_id_gain);
 }
 
@@ -79,9 +80,12 @@ Result<DomainLease> DomainLease::acquire(const DomainLeaseParams& params) {
 Result<DomainLease> DomainLease::acquireExactly(const DomainLeaseParams& params, int domain) {
   if (const Status s = prepareDir(params.lock_dir); !s) return s.error();
   std::string error;
-  std::vector<int> fds = lockSpan(params.lock_dir, domain, domainSpan(params.participants, params.domain_id_gain), error);
+  std::vector<int> fds = lockSpan(params.lock_dir, domain,
+                                  domainSpan(params.participants, params.domain_id_gain), error);
   if (!fds.empty()) return DomainLease(domain, std::move(fds));
-  if (!error.empty()) return Error{"flip_launch: cannot lock domain " + std::to_string(domain) + ": " + error};
+  if (!error.empty()) {
+    return Error{"flip_launch: cannot lock domain " + std::to_string(domain) + ": " + error};
+  }
   return Error{"flip_launch: DDS domain " + std::to_string(domain) +
                " (or the next one its ports reach) is held by another run"};
 }

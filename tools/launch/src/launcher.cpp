@@ -39,8 +39,10 @@ Result<scenario::Scenario> load(const LaunchOptions& o) {
       problems += parsed.error().message + "\n";
     }
   }
-  if (o.agents) overrides.push_back({"agents.count=" + std::to_string(*o.agents), "agents.count",
-                                     std::to_string(*o.agents)});
+  if (o.agents) {
+    const std::string n = std::to_string(*o.agents);
+    overrides.push_back({"agents.count=" + n, "agents.count", n});
+  }
   auto loaded = scenario::loadScenario(o.scenario, overrides);
   if (!loaded) problems += loaded.error().message + "\n";
   if (!problems.empty()) return Error{problems};
@@ -61,7 +63,9 @@ void printSummary(const RunPaths& paths, const RunReport& report, std::ostream& 
                 toString(report.outcome), report.wall_s);
   out << head << "\n";
   for (const auto& r : report.processes) {
-    if (isFailure(r.state)) out << "  " << describeEnd(r) << "; log: " << r.spec.log.string() << "\n";
+    if (isFailure(r.state)) {
+      out << "  " << describeEnd(r) << "; log: " << r.spec.log.string() << "\n";
+    }
   }
   if (const auto summary = readJson(paths.summary())) {
     out << summaryTable(*summary);

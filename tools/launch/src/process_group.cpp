@@ -55,11 +55,16 @@ std::vector<pid_t> ownChildren() {
 
 const char* toString(ProcessState state) {
   switch (state) {
-    case ProcessState::kRunning: return "running";
-    case ProcessState::kExited: return "exited";
-    case ProcessState::kCrashed: return "crashed";
-    case ProcessState::kStopped: return "stopped";
-    case ProcessState::kKilled: return "killed";
+    case ProcessState::kRunning:
+      return "running";
+    case ProcessState::kExited:
+      return "exited";
+    case ProcessState::kCrashed:
+      return "crashed";
+    case ProcessState::kStopped:
+      return "stopped";
+    case ProcessState::kKilled:
+      return "killed";
   }
   return "unknown";
 }

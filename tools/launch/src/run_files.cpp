@@ -51,7 +51,9 @@ Result<RunPaths> createRunDir(const std::optional<std::filesystem::path>& out,
     std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", &local);
     const std::filesystem::path base = std::filesystem::path("runs") / (name + "-" + stamp);
     dir = base;
-    for (int k = 2; std::filesystem::exists(dir, ec); ++k) dir = base.string() + "-" + std::to_string(k);
+    for (int k = 2; std::filesystem::exists(dir, ec); ++k) {
+      dir = base.string() + "-" + std::to_string(k);
+    }
   }
   RunPaths paths{std::filesystem::absolute(dir).lexically_normal()};
   std::filesystem::create_directories(paths.logs(), ec);
@@ -85,12 +87,9 @@ std::optional<nlohmann::json> readJson(const std::filesystem::path& path) {
 nlohmann::json processesJson(const RunInfo& info, const std::vector<ProcessRecord>& records) {
   nlohmann::json list = nlohmann::json::array();
   for (const auto& r : records) {
-    nlohmann::json p = {{"name", r.spec.name},
-                        {"pid", r.pid},
-                        {"state", toString(r.state)},
-                        {"log", r.spec.log.string()},
-                        {"exit_code", nullptr},
-                        {"signal", nullptr},
+    nlohmann::json p = {{"name", r.spec.name},        {"pid", r.pid},
+                        {"state", toString(r.state)}, {"log", r.spec.log.string()},
+                        {"exit_code", nullptr},       {"signal", nullptr},
                         {"ended_after_s", nullptr}};
     if (r.state != ProcessState::kRunning) {
       if (r.signal != 0) {
@@ -127,12 +126,16 @@ std::string statusLine(bool ready, const std::optional<nlohmann::json>& progress
 
 std::string describeEnd(const ProcessRecord& r) {
   switch (r.state) {
-    case ProcessState::kRunning: return r.spec.name + " is running";
-    case ProcessState::kExited: return r.spec.name + " exited";
-    case ProcessState::kStopped: return r.spec.name + " stopped";
+    case ProcessState::kRunning:
+      return r.spec.name + " is running";
+    case ProcessState::kExited:
+      return r.spec.name + " exited";
+    case ProcessState::kStopped:
+      return r.spec.name + " stopped";
     case ProcessState::kKilled:
       return r.spec.name + " did not stop within the grace period and was killed";
-    case ProcessState::kCrashed: break;
+    case ProcessState::kCrashed:
+      break;
   }
   if (r.signal != 0) {
     const char* abbrev = sigabbrev_np(r.signal);
@@ -144,9 +147,9 @@ std::string describeEnd(const ProcessRecord& r) {
 
 std::string summaryTable(const nlohmann::json& summary) {
   static const std::vector<std::string> kOrder = {
-      "agents",          "agents_reached_goal", "collisions_obstacle", "collisions_agent",
-      "e_dist_mean",     "e_dist_normal_mean",  "e_dist_final",        "t_plan_mean_ms",
-      "t_plan_std_ms",   "sim_duration_s",      "wall_duration_s",     "real_time_factor",
+      "agents",           "agents_reached_goal", "collisions_obstacle", "collisions_agent",
+      "e_dist_mean",      "e_dist_normal_mean",  "e_dist_final",        "t_plan_mean_ms",
+      "t_plan_std_ms",    "sim_duration_s",      "wall_duration_s",     "real_time_factor",
       "messages_dropped", "processes_crashed"};
   if (!summary.is_object()) return "summary.json is not a JSON object\n";
   std::vector<std::pair<std::string, std::string>> rows;

@@ -27,7 +27,9 @@ std::set<std::string> pathsInUse(const std::filesystem::path& dir) {
       const std::size_t at = line.find(prefix);
       if (at == std::string::npos) continue;
       std::string path = line.substr(at);
-      if (const std::size_t del = path.find(" (deleted)"); del != std::string::npos) path.resize(del);
+      if (const std::size_t del = path.find(" (deleted)"); del != std::string::npos) {
+        path.resize(del);
+      }
       used.insert(path);
     }
     std::error_code fd_ec;

@@ -34,7 +34,8 @@ class BlockedSignals {
 
   // Waits up to `seconds`; returns the signal number, or 0 on timeout.
   int wait(double seconds) const {
-    timespec t{static_cast<time_t>(seconds), static_cast<long>((seconds - static_cast<time_t>(seconds)) * 1e9)};
+    timespec t{static_cast<time_t>(seconds),
+               static_cast<long>((seconds - static_cast<time_t>(seconds)) * 1e9)};
     const int sig = sigtimedwait(&set_, nullptr, &t);
     return sig > 0 ? sig : 0;
   }
@@ -268,31 +269,40 @@ RunReport Run::execute() {
 
 const char* toString(RunOutcome outcome) {
   switch (outcome) {
-    case RunOutcome::kCompleted: return "completed";
-    case RunOutcome::kProcessFailed: return "process_failed";
-    case RunOutcome::kTimedOut: return "timed_out";
-    case RunOutcome::kInterrupted: return "interrupted";
-    case RunOutcome::kStartFailed: return "start_failed";
+    case RunOutcome::kCompleted:
+      return "completed";
+    case RunOutcome::kProcessFailed:
+      return "process_failed";
+    case RunOutcome::kTimedOut:
+      return "timed_out";
+    case RunOutcome::kInterrupted:
+      return "interrupted";
+    case RunOutcome::kStartFailed:
+      return "start_failed";
   }
   return "unknown";
 }
 
 int exitCode(const RunReport& report) {
   switch (report.outcome) {
-    case RunOutcome::kCompleted: return 0;
-    case RunOutcome::kTimedOut: return 3;
-    case RunOutcome::kInterrupted: return 128 + report.signal;
+    case RunOutcome::kCompleted:
+      return 0;
+    case RunOutcome::kTimedOut:
+      return 3;
+    case RunOutcome::kInterrupted:
+      return 128 + report.signal;
     case RunOutcome::kProcessFailed:
-    case RunOutcome::kStartFailed: break;
+    case RunOutcome::kStartFailed:
+      break;
   }
   return 1;
 }
 
 std::vector<ChildSpec> childSpecs(const SupervisorParams& p) {
   const auto common = [&p](int index) {
-    return std::vector<std::string>{"--scenario", p.paths.scenario().string(), "--domain",
-                                    std::to_string(p.domain), "--index", std::to_string(index),
-                                    "--run-dir", p.paths.dir.string()};
+    return std::vector<std::string>{
+        "--scenario", p.paths.scenario().string(), "--domain",  std::to_string(p.domain),
+        "--index",    std::to_string(index),       "--run-dir", p.paths.dir.string()};
   };
   // Spawn order world, recorder, agents; DDS indices follow transport::RunLayout (agents first).
   std::vector<ChildSpec> specs;

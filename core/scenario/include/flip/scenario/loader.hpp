@@ -36,10 +36,10 @@ struct ParseOutcome {
 };
 
 struct ParseInput {
-  std::string text;         // YAML document
-  std::string source;       // name used in messages (the path as the user typed it)
-  std::filesystem::path base_dir;  // relative paths in the file (octomap_file) resolve against it
-  std::string default_name; // used when the file has no `name`
+  std::string text;                 // YAML document
+  std::string source;               // name used in messages (the path as the user typed it)
+  std::filesystem::path base_dir;   // relative paths in the file (octomap_file) resolve against it
+  std::string default_name;         // used when the file has no `name`
   std::vector<Override> overrides;  // applied in order, before validation
 };
 

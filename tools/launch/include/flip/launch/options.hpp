@@ -19,8 +19,8 @@ struct LaunchOptions {
   std::optional<int> agents;                 // --agents N (same as --set agents.count=N)
   std::optional<std::filesystem::path> out;  // --out DIR; default runs/<name>-<timestamp>
   std::optional<double> timeout_s;           // --timeout S (wall); default the scenario's timeout_s
-  double grace_s = 5.0;            // --grace S: SIGTERM -> SIGKILL wait at teardown, wall seconds
-  std::optional<int> domain;       // --domain D: use this DDS domain id (still locked); else picked
+  double grace_s = 5.0;       // --grace S: SIGTERM -> SIGKILL wait at teardown, wall seconds
+  std::optional<int> domain;  // --domain D: use this DDS domain id (still locked); else picked
   std::filesystem::path lock_dir = "/tmp/flip-domains";  // --lock-dir: domain id lock files
   // Child binaries (--world-bin, --recorder-bin, --agent-bin); empty = next to flip_launch:
   // ../sim_world/flip_world, flip_recorder, ../agent/flip_agent.

@@ -15,10 +15,10 @@
 namespace flip::launch {
 
 struct ChildSpec {
-  std::string name;                 // "world", "recorder", "agent_007": also the log name
-  std::filesystem::path binary;     // executable path
-  std::vector<std::string> args;    // argv[1..]
-  std::filesystem::path log;        // stdout and stderr go here (truncated)
+  std::string name;               // "world", "recorder", "agent_007": also the log name
+  std::filesystem::path binary;   // executable path
+  std::vector<std::string> args;  // argv[1..]
+  std::filesystem::path log;      // stdout and stderr go here (truncated)
 };
 
 enum class ProcessState {

@@ -14,16 +14,16 @@
 namespace flip::launch {
 
 struct SupervisorParams {
-  RunPaths paths;            // run directory; paths.scenario() is the copy the children read
+  RunPaths paths;  // run directory; paths.scenario() is the copy the children read
   std::string scenario_name;
-  int agents = 1;            // number of agent processes (the copied scenario's agents.count)
-  int domain = 0;            // DDS domain id, passed as --domain
-  double duration_s = 60.0;  // the scenario's sim duration, for the progress line only
-  double timeout_s = 600.0;  // wall seconds from the start until the run is aborted
-  double grace_s = 5.0;      // wall seconds between SIGTERM and SIGKILL at teardown
+  int agents = 1;                  // number of agent processes (the copied scenario's agents.count)
+  int domain = 0;                  // DDS domain id, passed as --domain
+  double duration_s = 60.0;        // the scenario's sim duration, for the progress line only
+  double timeout_s = 600.0;        // wall seconds from the start until the run is aborted
+  double grace_s = 5.0;            // wall seconds between SIGTERM and SIGKILL at teardown
   double progress_period_s = 1.0;  // status line refresh, wall seconds
-  bool quiet = false;        // no status line
-  bool tty = false;          // status line rewritten in place (\r) rather than printed every 10 s
+  bool quiet = false;              // no status line
+  bool tty = false;  // status line rewritten in place (\r) rather than printed every 10 s
   std::filesystem::path world_bin;
   std::filesystem::path recorder_bin;
   std::filesystem::path agent_bin;
@@ -44,10 +44,10 @@ struct RunReport {
   bool ready = false;          // ready.json appeared
   double ready_after_s = 0.0;  // wall seconds from the start to ready.json
   double wall_s = 0.0;
-  bool all_reaped = false;     // no descendant was left after teardown
-  int crashed = 0;             // records in kCrashed
-  int killed = 0;              // records in kKilled
-  std::string detail;          // why a start failed
+  bool all_reaped = false;  // no descendant was left after teardown
+  int crashed = 0;          // records in kCrashed
+  int killed = 0;           // records in kKilled
+  std::string detail;       // why a start failed
   std::vector<ProcessRecord> processes;
 };
 
