@@ -145,6 +145,9 @@ Status checkParticipantConfig(const ParticipantConfig& config) {
     why << "agent_count: " << config.agent_count << " exceeds participant_count " << config.participant_count;
     return Error{why.str()};
   }
+  if (config.claimed_index > 0xFFFFFFFFll) {
+    return Error{"claimed_index: must fit 32 bits"};
+  }
   if (config.name.empty()) {
     return Error{"name: must not be empty"};
   }
@@ -207,6 +210,7 @@ Result<std::unique_ptr<Participant>> Participant::create(const ParticipantConfig
     }
   }
   core->hub->setMetatrafficPorts({meta_port, port.getMulticastPort(domain)});
+  core->ports = port;
   core->participant = factory->create_participant(domain, qos, &core->listener, dds::StatusMask::none());
   std::ostringstream where;
   where << "participant " << config.participant_index << " in domain " << domain;
@@ -258,5 +262,11 @@ Status Participant::setEmulation(const NetworkEmulation& emulation) {
 const ParticipantConfig& Participant::config() const { return core_->config; }
 
 GuidPrefix Participant::guidPrefix() const { return core_->prefix; }
+
+ParticipantPorts Participant::portsOf(uint32_t index) const {
+  const frtps::PortParameters& p = core_->ports;
+  const uint32_t base = p.portBase + p.domainIDGain * core_->config.domain_id + p.participantIDGain * index;
+  return {base + p.offsetd1, base + p.offsetd3};
+}
 
 }  // namespace flip::transport

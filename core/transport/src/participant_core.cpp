@@ -61,7 +61,9 @@ RejectionCounts AtomicCounts::snapshot() const {
 ParticipantCore::ParticipantCore(const ParticipantConfig& cfg, uint32_t incarnation)
     : config(cfg),
       validation(cfg.validation),
-      prefix(makeGuidPrefix(cfg.participant_index, incarnation)),
+      prefix(makeGuidPrefix(cfg.claimed_index >= 0 ? static_cast<uint32_t>(cfg.claimed_index)
+                                                    : cfg.participant_index,
+                            incarnation)),
       hub(std::make_shared<EmulatorHub>(cfg.emulation, cfg.participant_index)),
       log(cfg.log) {
   config.incarnation = incarnation;

@@ -73,6 +73,7 @@ struct ParticipantCore {
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
   std::map<std::string, dds::Topic*> topics;
+  eprosima::fastrtps::rtps::PortParameters ports;  // of the profile in use
 };
 
 inline eprosima::fastrtps::Duration_t toDuration(std::chrono::nanoseconds timeout) {

@@ -45,6 +45,9 @@ struct ParticipantConfig {
   std::vector<std::string> interfaces;
   // GUID prefix nonce; 0 derives one from the pid and the clock (a restart is a new participant).
   uint32_t incarnation = 0;
+  // Test tools only (flip_hostile): the index the GUID prefix claims, to impersonate an agent.
+  // Negative (the default): participant_index.
+  int64_t claimed_index = -1;
   // Impairment of every datagram this process receives (off by default).
   NetworkEmulation emulation;
   // Sample checks of this process's readers; agent_count and participant_count are filled from
@@ -52,6 +55,13 @@ struct ParticipantConfig {
   ValidationParams validation;
   // Sink for the transport's rate-limited warnings (dropped samples); empty = stderr.
   std::function<void(std::string_view)> log;
+};
+
+// The well-known UDP ports of one participant index in a domain (from the profile's port
+// parameters): where its discovery and heartbeats, and its user data, arrive.
+struct ParticipantPorts {
+  uint32_t metatraffic = 0;
+  uint32_t user_data = 0;
 };
 
 // Errors name the field: "participant_index: 7 is not below participant_count 5".
@@ -80,7 +90,8 @@ class Participant {
 
   // Blocks until any reader of this participant has data, wake() is called, or the timeout.
   WaitResult waitForData(std::chrono::nanoseconds timeout);
-  // Wakes every waitForData() and Reader::wait() of this participant (not async-signal-safe).
+  // Wakes every waitForData() and Reader::wait() of this participant, now and from then on
+  // (sticky: meant for shutdown). Not async-signal-safe: call it from the main loop.
   void wake();
 
   // Remote FLIP participants of this domain currently alive (discovered, not lost).
@@ -96,6 +107,8 @@ class Participant {
 
   const ParticipantConfig& config() const;
   GuidPrefix guidPrefix() const;
+  // Ports of participant `index` of this participant's domain.
+  ParticipantPorts portsOf(uint32_t index) const;
 
  private:
   explicit Participant(std::shared_ptr<detail::ParticipantCore> core);
