@@ -157,6 +157,19 @@ TEST(LoaderTest, RejectsUnknownKeysWithASuggestion) {
   EXPECT_EQ(outcome.problems.size(), 7u) << "max_velocity is unknown too";
 }
 
+TEST(LoaderTest, ChecksPlannerValuesWithThePlannersOwnRules) {
+  const auto outcome = parse("planner: {max_vel: -1, max_pieces: 2.5, method: laplacian}\n");
+  EXPECT_TRUE(hasProblem(outcome, "x.yaml: planner.max_vel: must be a finite number > 0, got -1"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: planner.max_pieces: must be a whole number, got "
+                         "2.500000"));
+  const auto fine = parse("planner: {max_vel: 2.5, max_pieces: 6, replan_period_s: 0.4}\n");
+  ASSERT_TRUE(fine.scenario) << messages(fine).front();
+  EXPECT_EQ(fine.scenario->planner.overrides.size(), 3u);
+  EXPECT_DOUBLE_EQ(fine.scenario->planner.overrides.at("replan_period_s"), 0.4);
+  EXPECT_TRUE(fine.scenario->planner.method == PlannerMethod::kFlip);
+}
+
 TEST(LoaderTest, SuggestsTheClosestChoiceForABadName) {
   EXPECT_TRUE(hasProblem(parse("agents: {formation: {shape: hart}}\n"),
                          "x.yaml: agents.formation.shape: expected one of cube, heart, cone, "

@@ -89,7 +89,7 @@ Scenario randomScenario(std::mt19937_64& rng) {
   s.world.clock = {0.1 + u(rng), 10.0 + 90.0 * u(rng), true};
   s.world.tracking_noise_m = 0.1 * u(rng);
   s.planner.method = PlannerMethod::kLaplacian;
-  s.planner.overrides = {{"max_vel", 1.0 + u(rng)}, {"w_formation", 1e4 * u(rng)}};
+  s.planner.overrides = {{"max_vel", 1.5 + u(rng)}, {"w_formation", 1e4 * u(rng)}};
   s.network.default_link = {100.0 * u(rng), 10.0 * u(rng), u(rng),
                             GilbertElliottSpec{u(rng), u(rng), u(rng)}};
   s.network.links = {

@@ -1,9 +1,33 @@
 // Readers for the agents, world, planner and recorder sections of a scenario file.
 #include "sections.hpp"
 
+#include "flip/planning/planner.hpp"
+#include "flip/planning/planner_params.hpp"
+
 #include <cmath>
 
 namespace flip::scenario::detail {
+namespace {
+
+// The planner's messages read "planner.<name>: <reason>", one per line: the same field and reason
+// as ours, so they are reported as they are.
+void reportPlannerErrors(const std::string& text, Diagnostics& diag) {
+  std::size_t begin = 0;
+  while (begin < text.size()) {
+    std::size_t end = text.find('\n', begin);
+    if (end == std::string::npos) end = text.size();
+    const std::string line = text.substr(begin, end - begin);
+    const std::size_t colon = line.find(": ");
+    if (colon != std::string::npos) {
+      diag.add(line.substr(0, colon), line.substr(colon + 2));
+    } else if (!line.empty()) {
+      diag.add("planner", line);
+    }
+    begin = end + 1;
+  }
+}
+
+}  // namespace
 
 FormationSpec readFormation(const YAML::Node& node, const std::string& path, Diagnostics& diag,
                             const FormationSpec& base) {
@@ -109,11 +133,23 @@ void readWorld(MapReader& root, const std::filesystem::path& base_dir, WorldSpec
 void readPlanner(MapReader& root, PlannerSpec& planner) {
   MapReader r(root.take("planner"), "planner", root.diag());
   r.choice("method", planner.method, plannerMethodFromString, enumNames(PlannerMethod::kLaplacian));
+  // The planner's own name table decides which names exist, which must be whole numbers, and
+  // (validateParams, over its defaults) which values are in range.
+  planning::PlannerParams probe;
   for (const auto& name : plannerParameterNames()) {
     const YAML::Node node = r.take(name);
     if (!node.IsDefined()) continue;
-    if (const auto value = readNumber(node, r.field(name), NumberRange::any(), r.diag())) {
-      planner.overrides[name] = *value;
+    const auto value = readNumber(node, r.field(name), NumberRange::any(), r.diag());
+    if (!value) continue;
+    if (const Status set = planning::setPlannerParam(probe, name, *value); !set) {
+      reportPlannerErrors(set.error().message, r.diag());
+      continue;
+    }
+    planner.overrides[name] = *value;
+  }
+  if (!planner.overrides.empty()) {
+    if (const Status valid = planning::validateParams(probe); !valid) {
+      reportPlannerErrors(valid.error().message, r.diag());
     }
   }
   r.finish();

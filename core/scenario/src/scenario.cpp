@@ -1,6 +1,8 @@
 // Names of the scenario enums, endpoint matching and per-link lookup.
 #include "flip/scenario/scenario.hpp"
 
+#include "flip/planning/planner_params.hpp"
+
 #include <array>
 #include <utility>
 
@@ -74,14 +76,7 @@ std::optional<FaultType> faultTypeFromString(std::string_view name) {
   return lookup(kFaults, name);
 }
 
-const std::vector<std::string>& plannerParameterNames() {
-  static const std::vector<std::string> kNames = {
-      "max_vel",         "max_acc",          "max_jerk",          "replan_period_s",
-      "horizon_m",       "w_formation",      "w_effort",          "w_time",
-      "w_obstacle",      "w_swarm",          "w_feasibility",     "obstacle_clearance",
-      "swarm_clearance", "ransac_threshold", "ransac_confidence", "ransac_max_iterations"};
-  return kNames;
-}
+const std::vector<std::string>& plannerParameterNames() { return planning::plannerParamNames(); }
 
 bool Endpoint::matches(const Endpoint& concrete) const {
   if (kind == Kind::kAny) return true;

@@ -84,13 +84,15 @@ std::optional<PlannerMethod> plannerMethodFromString(std::string_view name);
 
 struct PlannerSpec {
   PlannerMethod method = PlannerMethod::kFlip;  // kLaplacian: the Quan et al. baseline
-  // Only the parameters the file sets, by name (see plannerParameterNames()); the planner applies
-  // them over its own defaults and checks their ranges.
+  // Only the parameters the file sets, by name (see plannerParameterNames()); apply them with
+  // flip::planning::setPlannerParam. The loader already checked them with the planner's
+  // validateParams over its defaults.
   std::map<std::string, double> overrides;
   bool operator==(const PlannerSpec&) const = default;
 };
 
-// The numeric planner parameter names a scenario may set (max_vel, w_formation, ...).
+// The planner parameter names a scenario may set (max_vel, w_formation, replan_period_s, ...):
+// flip::planning::plannerParamNames(), the planner's own table.
 const std::vector<std::string>& plannerParameterNames();
 
 // Packet loss as a two-state Markov chain (Gilbert-Elliott), evaluated per packet and per link.
