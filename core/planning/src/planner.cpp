@@ -7,6 +7,11 @@
 
 namespace flip::planning {
 
+namespace {
+// A neighbour predicted to move less than this over the formation horizon counts as static (m).
+constexpr double kStaticAgentTravel = 0.5;
+}  // namespace
+
 const char* toString(PlanStatus status) {
   switch (status) {
     case PlanStatus::kOk: return "ok";
@@ -117,10 +122,25 @@ PathStatus Planner::initialGuess(const PlannerInput& in, Problem& pb) {
   const Eigen::Vector3d dir = to_goal / std::max(dist, 1e-9);
   Eigen::Vector3d target = local ? Eigen::Vector3d(p0 + params_.horizon_m * dir) : in.goal;
 
+  // Neighbours that will not move out of the way (hovering, stuck, holding at their goal) are
+  // obstacles for the front end; moving ones are left to the swarm term.
+  std::vector<Eigen::Vector3d> static_agents;
+  const double look_ahead = params_.formation_stamps * params_.formation_stamp_dt;
+  for (const Neighbor& nb : in.neighbors) {
+    if (nb.trajectory == nullptr || !isFresh(*nb.trajectory, in.start_time, params_.prediction)) continue;
+    const auto a = predictPosition(*nb.trajectory, in.start_time, params_.prediction);
+    const auto b = predictPosition(*nb.trajectory, in.start_time + look_ahead, params_.prediction);
+    if (a && b && (*a - *b).norm() < kStaticAgentTravel && (*a - p0).norm() < params_.horizon_m + 2.0) {
+      static_agents.push_back(*a);
+    }
+  }
+  const bool any_static = !static_agents.empty();
+  const SpheresOverField guide(in.field, std::move(static_agents), params_.swarm_clearance);
+
   std::vector<Eigen::Vector3d> path{p0, target};
   PathStatus path_status = PathStatus::kStraightLine;
-  if (in.field != nullptr) {
-    const PathResult found = path_search_.search(*in.field, p0, target);
+  if (in.field != nullptr || any_static) {
+    const PathResult found = path_search_.search(guide, p0, target);
     path_status = found.status;
     if (found.status == PathStatus::kOk || found.status == PathStatus::kStraightLine) path = found.points;
   }

@@ -1,5 +1,5 @@
 // flip_demo: runs the in-process FLIP check and prints its report as one JSON line.
-// Usage: flip_demo [--agents N] [--faults K] [--seed S] [--set planner_param=value ...]
+// Usage: flip_demo [--agents N] [--faults K] [--seed S] [--obstacles K] [--obstacle-spacing M] [--set planner_param=value ...]
 #include "flip/harness/harness.hpp"
 #include "flip/planning/planner_params.hpp"
 
@@ -26,6 +26,10 @@ int main(int argc, char** argv) {
       faults = std::atoi(next());
     } else if (arg == "--seed") {
       cfg.forest.seed = std::strtoull(next(), nullptr, 10);
+    } else if (arg == "--obstacles") {
+      cfg.forest.cylinder_count = std::atoi(next());
+    } else if (arg == "--obstacle-spacing") {
+      cfg.forest.min_center_distance_m = std::strtod(next(), nullptr);
     } else if (arg == "--set") {
       const std::string kv = next();
       const auto eq = kv.find('=');
@@ -38,7 +42,7 @@ int main(int argc, char** argv) {
         return 2;
       }
     } else if (arg == "--help" || arg == "-h") {
-      std::printf("usage: flip_demo [--agents N] [--faults K] [--seed S] [--set planner_param=value ...]\n");
+      std::printf("usage: flip_demo [--agents N] [--faults K] [--seed S] [--obstacles K] [--obstacle-spacing M] [--set planner_param=value ...]\n");
       return 0;
     } else {
       std::fprintf(stderr, "flip_demo: unknown argument '%s'\n", arg.c_str());

@@ -39,11 +39,11 @@ planning::Trajectory driftFrom(const Eigen::Vector3d& p, const Eigen::Vector3d& 
 world::ForestParams HarnessConfig::defaultForest() {
   world::ForestParams f;
   f.region = world::Aabb{Eigen::Vector3d(-8.0, -7.0, 0.0), Eigen::Vector3d(8.0, 7.0, 6.0)};
-  f.cylinder_count = 18;
+  f.cylinder_count = 30;
   f.radius_min_m = 0.2;
   f.radius_max_m = 0.4;
   f.floor_to_ceiling = true;
-  f.min_center_distance_m = 2.5;
+  f.min_center_distance_m = 2.0;
   f.resolution_m = 0.1;
   f.seed = 7;
   return f;
@@ -55,6 +55,7 @@ std::string HarnessReport::toJson() const {
   os << "{\"agents\":" << agents << ",\"normal_agents\":" << normal_agents
      << ",\"reached_goal\":" << reached_goal << ",\"obstacle_collision_samples\":" << obstacle_collision_samples
      << ",\"agent_collision_samples\":" << agent_collision_samples
+     << ",\"abnormal_pair_collision_samples\":" << abnormal_pair_collision_samples
      << ",\"min_agent_distance_m\":" << min_agent_distance_m
      << ",\"min_obstacle_clearance_m\":" << min_obstacle_clearance_m << ",\"e_dist_mean\":" << e_dist_mean
      << ",\"e_dist_normal_mean\":" << e_dist_normal_mean << ",\"e_dist_normal_final\":" << e_dist_normal_final
@@ -131,18 +132,16 @@ HarnessReport runHarness(const HarnessConfig& cfg) {
   check.agent_radius_m = cfg.collision_radius_m;
   Eigen::Matrix3Xd positions(3, n);
   std::vector<Eigen::Vector3d> position_list(n);
-  std::vector<bool> fault_applied(cfg.faults.size(), false);
 
   double t = 0.0;
   bool done = false;
   while (!done && t < cfg.max_sim_time_s) {
-    // Faults that start now replace the agent's trajectory once; afterwards it never plans again.
-    for (size_t k = 0; k < cfg.faults.size(); ++k) {
-      const Fault& f = cfg.faults[k];
-      if (fault_applied[k] || t < f.at_s || f.agent < 0 || f.agent >= n) continue;
-      fault_applied[k] = true;
+    // An abnormal agent stops planning and broadcasts its faulty motion, republished every period
+    // like any agent's trajectory (so it never goes stale for the others).
+    for (const Fault& f : cfg.faults) {
+      if (t < f.at_s || f.agent < 0 || f.agent >= n) continue;
       const Eigen::Vector3d p = traj[f.agent].positionAt(t);
-      traj[f.agent] = f.type == FaultType::kFrozen ? hoverAt(p, t, 1e3) : driftFrom(p, f.drift_velocity, t, 1e3);
+      traj[f.agent] = f.type == FaultType::kFrozen ? hoverAt(p, t, 10.0) : driftFrom(p, f.drift_velocity, t, 10.0);
     }
     // Each normal agent plans in turn from its committed state, seeing the others' latest plans.
     for (int i = 0; i < n; ++i) {
@@ -185,7 +184,13 @@ HarnessReport runHarness(const HarnessConfig& cfg) {
       }
       const world::SwarmCheck c = collisions.checkSwarm(position_list, check);
       report.obstacle_collision_samples += static_cast<int>(c.obstacle_collisions.size());
-      report.agent_collision_samples += static_cast<int>(c.colliding_pairs.size());
+      for (const world::AgentPair& pair : c.colliding_pairs) {
+        if (normal[pair.first] || normal[pair.second]) {
+          ++report.agent_collision_samples;
+        } else {
+          ++report.abnormal_pair_collision_samples;
+        }
+      }
       report.min_agent_distance_m = std::min(report.min_agent_distance_m, c.closest_pair.distance_m);
       report.min_obstacle_clearance_m = std::min(report.min_obstacle_clearance_m, c.min_obstacle_clearance_m);
       e_all.add(planning::formationError(positions, desired));

@@ -51,7 +51,8 @@ struct HarnessReport {
   int normal_agents = 0;
   int reached_goal = 0;                 // normal agents within goal_tolerance at the end
   int obstacle_collision_samples = 0;   // (agent, sample) pairs in collision with the map
-  int agent_collision_samples = 0;      // (pair, sample) pairs overlapping
+  int agent_collision_samples = 0;      // (pair, sample) overlaps with at least one normal agent
+  int abnormal_pair_collision_samples = 0;  // overlaps between two abnormal agents (nobody steers)
   double min_agent_distance_m = 0.0;    // centre to centre, all agents
   double min_obstacle_clearance_m = 0.0;
   double e_dist_mean = 0.0;             // time average of e_dist over all agents
