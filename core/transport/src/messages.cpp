@@ -23,6 +23,8 @@ const char* toString(FaultType type) {
     case FaultType::kWander: return "wander";
     case FaultType::kIgnoreFormation: return "ignore_formation";
     case FaultType::kWrongTrajectory: return "wrong_trajectory";
+    case FaultType::kSilent: return "silent";
+    case FaultType::kCrash: return "crash";
   }
   return "unknown";
 }

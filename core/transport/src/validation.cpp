@@ -173,7 +173,7 @@ SampleCheck checkEvent(const Event& sample, const ValidationParams& params) {
   }
   const auto kind = static_cast<uint8_t>(sample.kind);
   const auto fault = static_cast<uint8_t>(sample.fault_type);
-  if (kind < 1 || kind > 6 || fault > 5 || !isAgent(sample.agent_id, params)) {
+  if (kind < 1 || kind > 6 || fault > kMaxFaultType || !isAgent(sample.agent_id, params)) {
     return SampleCheck::kBadValue;
   }
   if (sample.kind == EventKind::kCollisionAgent &&
@@ -215,7 +215,7 @@ SampleCheck checkCommand(const Command& sample, const ValidationParams& params) 
     return SampleCheck::kBadValue;
   }
   const auto fault = static_cast<uint8_t>(sample.fault_type);
-  if (sample.kind == CommandKind::kFault && (fault < 1 || fault > 5 || sample.fault_duration < 0.0)) {
+  if (sample.kind == CommandKind::kFault && (fault < 1 || fault > kMaxFaultType || sample.fault_duration < 0.0)) {
     return SampleCheck::kBadValue;
   }
   if (!simTimeInRange(sample.sim_time)) {

@@ -107,10 +107,13 @@ enum class FaultType : uint8_t {
   kNone = 0,
   kHover = 1,             // stays where it is
   kDrift = 2,             // moves at a constant velocity (fault_params: vx, vy, vz in m/s)
-  kWander = 3,            // random walk (fault_params: speed m/s, seed)
+  kWander = 3,            // random walk (fault_params: speed m/s, radius m, seed)
   kIgnoreFormation = 4,   // flies to its goal ignoring the formation cost
   kWrongTrajectory = 5,   // broadcasts a trajectory it does not fly
+  kSilent = 6,            // keeps flying its last trajectory but stops publishing
+  kCrash = 7,             // stops publishing and exits; the world holds it where it was
 };
+inline constexpr uint8_t kMaxFaultType = 7;  // largest valid FaultType value
 const char* toString(FaultType type);
 
 // rt/flip/events.
