@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   const std::string who = index == n ? "world" : index == n + 1 ? "recorder" : name;
   const std::filesystem::path dir(run_dir);
   std::filesystem::create_directories(dir / "pids");
-  std::ofstream(dir / "pids" / (who + ".pid")) << getpid() << "\n";
+  writeAtomically(dir / "pids" / (who + ".pid"), std::to_string(getpid()) + "\n");
   std::printf("%s: domain %d index %d\n", who.c_str(), domain, index);
   std::fflush(stdout);
 
@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
     if (child == 0) {
       for (;;) pause();
     }
-    std::ofstream(dir / "pids" / (who + "_child.pid")) << child << "\n";
+    writeAtomically(dir / "pids" / (who + "_child.pid"), std::to_string(child) + "\n");
   }
   const bool crash = listed("FLIP_FAKE_CRASH", who);
   const double crash_after = envSeconds("FLIP_FAKE_CRASH_AFTER_S", 0.2);

@@ -49,6 +49,14 @@ class ProcessGroupTest : public ::testing::Test {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
+  // Waits up to 5 s for `path` to hold at least `bytes` bytes (children write asynchronously).
+  static void waitForSize(const std::filesystem::path& path, std::uintmax_t bytes) {
+    for (int i = 0; i < 500; ++i) {
+      std::error_code ec;
+      if (std::filesystem::file_size(path, ec) >= bytes && !ec) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+  }
   std::filesystem::path dir_;
   ProcessGroup group_;
 };
@@ -60,9 +68,7 @@ TEST_F(ProcessGroupTest, ClassifiesHowChildrenEnd) {
   const auto sleeper = sh("sleeper", "exec sleep 30");
   const auto stubborn = sh("stubborn", "trap '' TERM; echo ready; sleep 30");
   reapUntil({ok, failed, segv}, 5.0);
-  for (int i = 0; i < 500 && std::filesystem::file_size(dir_ / "stubborn.log") == 0; ++i) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // the trap is set once it echoes
-  }
+  waitForSize(dir_ / "stubborn.log", 1);  // the trap is set once it echoes
   group_.terminate(sleeper);
   group_.terminate(stubborn);
   reapUntil({sleeper}, 5.0);
@@ -84,7 +90,7 @@ TEST_F(ProcessGroupTest, WritesOutputToTheLogAndJoinsTheGroup) {
   const auto child = sh("talker", "echo out; echo err >&2; sleep 30");
   EXPECT_EQ(getpgid(group_.records()[child].pid), group_.pgid());
   EXPECT_NE(group_.pgid(), getpgrp());
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  waitForSize(dir_ / "talker.log", 8);
   std::ifstream log(dir_ / "talker.log");
   std::stringstream text;
   text << log.rdbuf();
@@ -94,13 +100,16 @@ TEST_F(ProcessGroupTest, WritesOutputToTheLogAndJoinsTheGroup) {
 TEST_F(ProcessGroupTest, KillAllFindsDescendantsThatLeftTheGroup) {
   const std::string pid_file = (dir_ / "escaped.pid").string();
   sh("parent", "setsid sleep 30 & echo $! > " + pid_file + "; sleep 30 & wait");
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  waitForSize(pid_file, 2);
   std::ifstream in(pid_file);
   pid_t escaped = -1;
   in >> escaped;
   ASSERT_GT(escaped, 0);
   ASSERT_TRUE(alive(escaped));
-  EXPECT_NE(getpgid(escaped), group_.pgid());
+  for (int i = 0; i < 500 && getpgid(escaped) == group_.pgid(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));  // until setsid() has run
+  }
+  ASSERT_NE(getpgid(escaped), group_.pgid());
   EXPECT_TRUE(group_.killAll(5.0));
   EXPECT_FALSE(alive(escaped));
   EXPECT_FALSE(group_.anyRunning());

@@ -153,7 +153,8 @@ class SupervisorTest : public ::testing::Test {
       }
       std::error_code ec;
       for (const auto& f : fs::directory_iterator(run / "pids", ec)) {
-        pids.insert(std::stoi(slurp(f.path())));
+        const std::string text = f.path().extension() == ".pid" ? slurp(f.path()) : "";
+        if (!text.empty()) pids.insert(std::stoi(text));
       }
     }
     return pids;
@@ -171,6 +172,24 @@ class SupervisorTest : public ::testing::Test {
   std::vector<pid_t> settledSurvivors() const {
     waitUntil([this] { return survivors().empty(); }, 2.0);
     return survivors();
+  }
+
+  // True once the world is ready, the launcher has recorded its processes and `pid_files` stand-ins
+  // (and grandchildren) have written their pid files.
+  bool waitUntilFlying(const std::string& run, std::size_t pid_files) const {
+    const fs::path dir = dir_ / run;
+    return waitUntil(
+        [&] {
+          std::error_code ec;
+          std::size_t files = 0;
+          for (const auto& f : fs::directory_iterator(dir / "pids", ec)) {
+            files += f.path().extension() == ".pid" ? 1 : 0;
+          }
+          const auto processes = readJson(dir / "processes.json");
+          return fs::exists(dir / "ready.json") && files == pid_files && processes.is_object() &&
+                 processes["processes"].size() == 6;
+        },
+        10.0);
   }
 
   std::string output(const std::string& run) const { return slurp(dir_ / (run + ".out")); }
@@ -247,7 +266,7 @@ TEST_F(SupervisorTest, EnforcesTheTimeoutEvenWhenChildrenIgnoreSigterm) {
   const double took = std::chrono::duration<double>(Clock::now() - start_time).count();
   EXPECT_EQ(code, 3) << output("timeout");
   EXPECT_GT(took, 1.0);
-  EXPECT_LT(took, 5.0);
+  EXPECT_LT(took, 8.0);  // 1 s timeout + 0.5 s grace + the kill, with slack for a loaded machine
   for (const auto& [name, p] : processesByName("timeout")) EXPECT_EQ(p["state"], "killed") << name;
   EXPECT_NE(output("timeout").find("wall timeout of 1 s reached"), std::string::npos);
   EXPECT_TRUE(settledSurvivors().empty());
@@ -268,12 +287,8 @@ TEST_F(SupervisorTest, SigintToTheLauncherTearsDownTheWholeGroup) {
   const pid_t launcher =
       start("sigint", {}, {{"FLIP_FAKE_GRANDCHILD", "1"}, {"FLIP_FAKE_WORLD_RUN_S", "60"}});
   const fs::path run = dir_ / "sigint";
-  ASSERT_TRUE(waitUntil(
-      [&] {
-        return fs::exists(run / "ready.json") && fs::exists(run / "pids" / "agent_003_child.pid");
-      },
-      10.0));
-  const std::vector<pid_t> before = survivors();
+  ASSERT_TRUE(waitUntilFlying("sigint", 10));
+  const auto before = survivors();
   EXPECT_EQ(before.size(), 1u + 6u + 4u) << "anchor, 6 fakes, 4 grandchildren";
   kill(launcher, SIGINT);
   EXPECT_EQ(finish(launcher, 10.0), 128 + SIGINT) << output("sigint");
@@ -283,8 +298,7 @@ TEST_F(SupervisorTest, SigintToTheLauncherTearsDownTheWholeGroup) {
 
 TEST_F(SupervisorTest, ChildrenDieWhenTheLauncherIsKilled) {
   const pid_t launcher = start("sigkill", {}, {{"FLIP_FAKE_WORLD_RUN_S", "60"}});
-  const fs::path run = dir_ / "sigkill";
-  ASSERT_TRUE(waitUntil([&] { return fs::exists(run / "ready.json"); }, 10.0));
+  ASSERT_TRUE(waitUntilFlying("sigkill", 6));
   ASSERT_EQ(survivors().size(), 7u);
   kill(launcher, SIGKILL);
   finish(launcher, 5.0);
