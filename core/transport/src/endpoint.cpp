@@ -4,11 +4,14 @@
 #include "topic_traits.hpp"
 
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
 
+#include <algorithm>
 #include <limits>
 #include <type_traits>
 
@@ -35,6 +38,32 @@ uint64_t writerKey(const eprosima::fastrtps::rtps::GUID_t& guid) {
   return h;
 }
 
+// Counts matched endpoints of other participants (a participant's own reader matches its own
+// writer of the same topic). DataWriter::get_matched_subscriptions is unsupported in 2.9.
+class MatchCounter : public dds::DataWriterListener, public dds::DataReaderListener {
+ public:
+  explicit MatchCounter(const GuidPrefix& own) : own_(own) {}
+
+  void on_publication_matched(dds::DataWriter* /*writer*/, const dds::PublicationMatchedStatus& s) override {
+    update(s.last_subscription_handle, s.current_count_change);
+  }
+  void on_subscription_matched(dds::DataReader* /*reader*/, const dds::SubscriptionMatchedStatus& s) override {
+    update(s.last_publication_handle, s.current_count_change);
+  }
+  uint32_t remote() const { return static_cast<uint32_t>(std::max(0, remote_.load())); }
+
+ private:
+  void update(const eprosima::fastrtps::rtps::InstanceHandle_t& handle, int32_t change) {
+    const eprosima::fastrtps::rtps::GUID_t guid = eprosima::fastrtps::rtps::iHandle2GUID(handle);
+    if (!std::equal(own_.begin(), own_.end(), std::begin(guid.guidPrefix.value))) {
+      remote_ += change;
+    }
+  }
+
+  GuidPrefix own_;
+  std::atomic<int32_t> remote_{0};
+};
+
 template <typename Wire>
 std::string describe(const std::optional<SenderId>& sender, const Wire& sample) {
   std::string text = sender ? "from participant " + std::to_string(sender->index) : "from a foreign participant";
@@ -49,7 +78,10 @@ std::string describe(const std::optional<SenderId>& sender, const Wire& sample) 
 template <typename T>
 struct WriterImpl {
   using Traits = TopicTraits<T>;
+  explicit WriterImpl(std::shared_ptr<ParticipantCore> c) : core(std::move(c)), matches(core->prefix) {}
+
   std::shared_ptr<ParticipantCore> core;
+  MatchCounter matches;  // outlives `writer`
   dds::DataWriter* writer = nullptr;
   std::string topic = Traits::kTopic;
   std::mutex mutex;
@@ -66,7 +98,10 @@ struct WriterImpl {
 template <typename T>
 struct ReaderImpl {
   using Traits = TopicTraits<T>;
+  explicit ReaderImpl(std::shared_ptr<ParticipantCore> c) : core(std::move(c)), matches(core->prefix) {}
+
   std::shared_ptr<ParticipantCore> core;
+  MatchCounter matches;  // outlives `reader`
   dds::DataReader* reader = nullptr;
   std::string topic = Traits::kTopic;
   dds::WaitSet waitset;  // this reader's condition plus the participant's wake condition
@@ -113,9 +148,7 @@ Status Writer<T>::publish(const T& sample) {
 
 template <typename T>
 uint32_t Writer<T>::matchedReaders() const {
-  detail::dds::PublicationMatchedStatus status;
-  impl_->writer->get_publication_matched_status(status);
-  return static_cast<uint32_t>(std::max(0, status.current_count));
+  return impl_->matches.remote();
 }
 
 template <typename T>
@@ -140,6 +173,9 @@ size_t Reader<T>::take(std::vector<T>& out, std::vector<ReceiveInfo>* infos) {
       continue;
     }
     const auto& guid = info.sample_identity.writer_guid();
+    if (std::equal(d.core->prefix.begin(), d.core->prefix.end(), std::begin(guid.guidPrefix.value))) {
+      continue;  // this participant's own sample (its writer matches its reader)
+    }
     const std::optional<SenderId> sender = parseGuidPrefix(guid.guidPrefix.value);
     SampleCheck check = checkSender(sender, detail::TopicTraits<T>::kAgentsOnly, d.core->validation);
     T value;
@@ -186,9 +222,7 @@ RejectionCounts Reader<T>::counts() const {
 
 template <typename T>
 uint32_t Reader<T>::matchedWriters() const {
-  detail::dds::SubscriptionMatchedStatus status;
-  impl_->reader->get_subscription_matched_status(status);
-  return static_cast<uint32_t>(std::max(0, status.current_count));
+  return impl_->matches.remote();
 }
 
 template <typename T>
@@ -199,8 +233,7 @@ const std::string& Reader<T>::topic() const {
 template <typename T>
 Result<std::unique_ptr<Writer<T>>> Participant::createWriter() {
   using Traits = detail::TopicTraits<T>;
-  auto impl = std::make_unique<detail::WriterImpl<T>>();
-  impl->core = core_;
+  auto impl = std::make_unique<detail::WriterImpl<T>>(core_);
   std::lock_guard<std::mutex> lock(core_->mutex);
   Result<detail::dds::Topic*> topic =
       core_->topic(Traits::kTopic, detail::dds::TypeSupport(new typename Traits::PubSub()));
@@ -211,7 +244,8 @@ Result<std::unique_ptr<Writer<T>>> Participant::createWriter() {
   if (core_->publisher->get_datawriter_qos_from_profile(Traits::kProfile, qos) != ReturnCode_t::RETCODE_OK) {
     return Error{std::string(Traits::kTopic) + ": no data_writer profile '" + Traits::kProfile + "'"};
   }
-  impl->writer = core_->publisher->create_datawriter(*topic, qos);
+  impl->writer = core_->publisher->create_datawriter(*topic, qos, &impl->matches,
+                                                     detail::dds::StatusMask::publication_matched());
   if (impl->writer == nullptr) {
     return Error{std::string(Traits::kTopic) + ": could not create the data writer (inconsistent QoS?)"};
   }
@@ -221,8 +255,7 @@ Result<std::unique_ptr<Writer<T>>> Participant::createWriter() {
 template <typename T>
 Result<std::unique_ptr<Reader<T>>> Participant::createReader() {
   using Traits = detail::TopicTraits<T>;
-  auto impl = std::make_unique<detail::ReaderImpl<T>>();
-  impl->core = core_;
+  auto impl = std::make_unique<detail::ReaderImpl<T>>(core_);
   impl->waitset.attach_condition(core_->wake_condition);
   std::lock_guard<std::mutex> lock(core_->mutex);
   Result<detail::dds::Topic*> topic =
@@ -234,7 +267,8 @@ Result<std::unique_ptr<Reader<T>>> Participant::createReader() {
   if (core_->subscriber->get_datareader_qos_from_profile(Traits::kProfile, qos) != ReturnCode_t::RETCODE_OK) {
     return Error{std::string(Traits::kTopic) + ": no data_reader profile '" + Traits::kProfile + "'"};
   }
-  impl->reader = core_->subscriber->create_datareader(*topic, qos);
+  impl->reader = core_->subscriber->create_datareader(*topic, qos, &impl->matches,
+                                                       detail::dds::StatusMask::subscription_matched());
   if (impl->reader == nullptr) {
     return Error{std::string(Traits::kTopic) + ": could not create the data reader (inconsistent QoS?)"};
   }

@@ -47,7 +47,7 @@ class Writer {
   // participant's NetworkStats). Errors: "rt/flip/<topic>: write failed (<DDS return code>)".
   // Does not validate: a process publishes what it computed (readers validate).
   Status publish(const T& sample);
-  uint32_t matchedReaders() const;  // remote readers currently matched
+  uint32_t matchedReaders() const;  // readers of other participants currently matched
   const std::string& topic() const;
 
  private:
@@ -63,15 +63,15 @@ class Reader {
   Reader& operator=(const Reader&) = delete;
 
   // Takes every available sample and never blocks. Appends the accepted ones to `out` (and their
-  // metadata to `infos` if given); drops, counts and logs (rate-limited) the invalid ones.
-  // Returns the number appended.
+  // metadata to `infos` if given); drops, counts and logs (rate-limited) the invalid ones. Samples
+  // of this reader's own participant are skipped silently. Returns the number appended.
   size_t take(std::vector<T>& out, std::vector<ReceiveInfo>* infos = nullptr);
   // Blocks until this reader has data, Participant::wake() is called, or the timeout passes.
   WaitResult wait(std::chrono::nanoseconds timeout);
   // The receiver's sim time (s) for the trajectory start-time window; NaN (the default) skips it.
   void setSimTime(double now);
   RejectionCounts counts() const;   // accepted and dropped by reason, since creation
-  uint32_t matchedWriters() const;  // remote writers currently matched
+  uint32_t matchedWriters() const;  // writers of other participants currently matched
   const std::string& topic() const;
 
  private:
