@@ -1,0 +1,129 @@
+// The recorder without DDS: takes the run's messages as the node receives them, computes the
+// metric rows on the sim clock and writes the run directory's files (docs/runtime.md, Recorder).
+#pragma once
+
+#include "flip/common/result.hpp"
+#include "flip/recorder/goal_tracker.hpp"
+#include "flip/recorder/row_writer.hpp"
+#include "flip/recorder/run_statistics.hpp"
+#include "flip/recorder/sample_metrics.hpp"
+#include "flip/recorder/summary.hpp"
+#include "flip/transport/endpoint.hpp"
+#include "flip/transport/messages.hpp"
+
+#include <Eigen/Core>
+
+#include <deque>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <utility>
+#include <vector>
+
+namespace flip::recorder {
+
+struct RecorderParams {
+  // Existing directory the files go to (the launcher's --run-dir).
+  std::filesystem::path run_dir;
+  // Metric and position rows per sim second; the scenario's recorder.rate_hz.
+  double rate_hz = 10.0;
+  SampleMetricsParams metrics;
+  // m: a normal agent this close to its own goal at the end has reached it (docs/runtime.md).
+  double goal_tolerance_m = 0.5;
+  // Wall s between file flushes; at most 1 so that a crash loses at most the last second.
+  double flush_period_s = 0.5;
+  // Wall s between progress.json rewrites (the launcher's status line reads it).
+  double progress_period_s = 1.0;
+  // Wall s between interim summary.json rewrites; 0 writes it only in finish().
+  double summary_period_s = 10.0;
+  // Wall s of clock history behind the progress real-time factor.
+  double rtf_window_s = 5.0;
+  // false: no positions.csv rows (it is the largest file: N lines per row).
+  bool write_positions = true;
+};
+
+// Files in run_dir: metrics.csv, positions.csv, planning.csv, network.csv, events.jsonl
+// (appended and flushed on the flush period), progress.json, summary.json and agents.csv
+// (replaced atomically). Wall times are seconds on one monotonic clock of the caller's.
+class Recorder {
+ public:
+  // goal_center and desired (3 x N, centroid frame): the scenario's goal and formation.
+  // Errors: a bad parameter or formation, or a file that cannot be created.
+  static Result<std::unique_ptr<Recorder>> create(const RecorderParams& params,
+                                                  const Eigen::Vector3d& goal_center,
+                                                  const Eigen::Matrix3Xd& desired);
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+
+  void onClock(const transport::ClockTick& tick, double wall_s);
+  // Writes a metric row (and N position rows) when the sample reaches the next row time.
+  void onGroundTruth(const transport::GroundTruth& sample, double wall_s);
+  void onTrajectory(const transport::AgentTrajectory& trajectory,
+                    const transport::ReceiveInfo& info);
+  void onEvent(const transport::Event& event);
+  void onCommand(const transport::Command& command, double wall_s);
+  // Builds the obstacles for the clearance from the map's octree bytes. Errors name the map.
+  Status onMap(const transport::ObstacleMap& map);
+  // The recorder's own participant counters (counted once, like each agent's).
+  void setOwnNetwork(const transport::NetworkStats& stats) { own_network_ = stats; }
+
+  // Periodic work: flushes, network.csv rows, progress.json, interim summary.json. Call it at
+  // least a few times a wall second. Returns the first file error (the others still run).
+  Status tick(double wall_s);
+  // The final record: last sample's metrics, agents.csv, summary.json (final), all flushed.
+  Status finish(double wall_s);
+
+  RunSummary summary() const;
+  Progress progress(double wall_s) const;
+  bool started() const { return started_; }
+  double simTime() const { return sim_time_; }  // s, latest clock or ground truth; NaN before
+  int rows() const { return series_.rows(); }
+  const SampleMetrics& lastRow() const { return last_row_; }
+  const GoalTracker& goals() const { return goals_; }
+  const PlanningStatistics& planning() const { return planning_; }
+  const CollisionCounter& collisions() const { return collisions_; }
+
+ private:
+  Recorder(const RecorderParams& params, const Eigen::Vector3d& goal_center,
+           const Eigen::Matrix3Xd& desired);
+  Status openFiles();
+  void startAt(double sim_time);
+  void observeTime(double sim_time, double wall_s);
+  void writeRow(const transport::GroundTruth& sample, const SampleMetrics& m, double wall_s);
+  void writeNetworkRows();
+  Status writeAgentsFile() const;
+  Status flushAll();
+
+  RecorderParams params_;
+  SampleEvaluator evaluator_;
+  GoalTracker goals_;
+  PlanningStatistics planning_;
+  CollisionCounter collisions_;
+  TimeSeriesStats series_;
+  std::unique_ptr<RowWriter> metrics_;
+  std::unique_ptr<RowWriter> positions_;
+  std::unique_ptr<RowWriter> planning_rows_;
+  std::unique_ptr<RowWriter> network_rows_;
+  std::unique_ptr<RowWriter> events_;
+
+  bool started_ = false;
+  double start_sim_ = 0.0;
+  double sim_time_;
+  double next_row_sim_ = 0.0;
+  std::optional<std::pair<double, double>> anchor_;  // (wall, sim) of the first running time
+  std::pair<double, double> latest_{0.0, 0.0};        // (wall, sim) of the latest running time
+  std::deque<std::pair<double, double>> window_;      // (wall, sim) for the progress RTF
+  std::optional<transport::GroundTruth> last_sample_;
+  SampleMetrics last_row_;
+  std::optional<SampleMetrics> final_row_;
+  uint32_t map_version_ = 0;
+  std::optional<transport::NetworkStats> own_network_;
+  std::vector<uint64_t> network_written_;  // per agent: trajectories count at the last row
+  uint64_t own_network_written_ = ~uint64_t{0};
+  double last_flush_s_ = -1.0;
+  double last_progress_s_ = -1.0;
+  double last_summary_s_ = -1.0;
+};
+
+}  // namespace flip::recorder

@@ -1,0 +1,35 @@
+// Private to the recorder: the header and the text of each line of its files.
+#pragma once
+
+#include "flip/recorder/run_statistics.hpp"
+#include "flip/recorder/sample_metrics.hpp"
+#include "flip/transport/messages.hpp"
+
+#include <Eigen/Core>
+
+#include <string>
+
+namespace flip::recorder::detail {
+
+extern const char* const kMetricsHeader;
+std::string metricsLine(const SampleMetrics& m, double wall_s, const CollisionCounter& collisions,
+                        const Eigen::Vector3d& goal_center);
+
+extern const char* const kPositionsHeader;
+std::string positionLine(double sim_time, const transport::AgentState& agent);
+
+extern const char* const kPlanningHeader;
+std::string planningLine(double sim_time, const transport::AgentTrajectory& trajectory,
+                         const TrajectoryReceipt& receipt);
+
+extern const char* const kNetworkHeader;
+std::string networkLine(double sim_time, uint32_t participant, const transport::NetworkStats& s);
+
+// events.jsonl lines (one JSON object each, "type" first).
+std::string eventJson(const transport::Event& event, bool counted_start);
+std::string commandJson(const transport::Command& command, const char* outcome);
+std::string mapJson(const transport::ObstacleMap& map);
+
+extern const char* const kAgentsHeader;
+
+}  // namespace flip::recorder::detail

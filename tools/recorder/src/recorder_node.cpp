@@ -1,0 +1,134 @@
+// flip_recorder's participant and wait loop: clock first (the trajectory reader's sim time and
+// message ages use it), then map, commands, events, trajectories and ground truth.
+#include "recorder_node.hpp"
+
+#include "flip/recorder/network_emulation.hpp"
+#include "flip/scenario/loader.hpp"
+#include "flip/transport/sender.hpp"
+
+#include <chrono>
+#include <cstdio>
+
+namespace flip::recorder {
+namespace {
+
+double wallNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
+template <typename T>
+Status makeReader(transport::Participant& p, std::unique_ptr<transport::Reader<T>>& out) {
+  auto r = p.createReader<T>();
+  if (!r) return r.error();
+  out = std::move(r).value();
+  return Status::success();
+}
+
+}  // namespace
+
+Result<std::unique_ptr<RecorderNode>> RecorderNode::create(const Options& options) {
+  const Result<scenario::Scenario> loaded = scenario::loadScenario(options.scenario);
+  if (!loaded) return loaded.error();
+  const scenario::Scenario& s = *loaded;
+  const int n = s.agents.count;
+  const Result<Eigen::Matrix3Xd> desired = desiredFormation(s.agents.formation, n);
+  if (!desired) return desired.error();
+
+  std::unique_ptr<RecorderNode> node(new RecorderNode());
+  RecorderParams params;
+  params.run_dir = options.run_dir;
+  params.rate_hz = s.recorder.rate_hz;
+  params.metrics.agent_radius_m = s.agents.radius_m;
+  params.write_positions = options.positions;
+  auto recorder = Recorder::create(params, s.agents.goal_center, *desired);
+  if (!recorder) return recorder.error();
+  node->recorder_ = std::move(recorder).value();
+
+  const transport::RunLayout layout{static_cast<uint32_t>(n)};
+  transport::ParticipantConfig config;
+  config.domain_id = options.domain;
+  config.participant_index = options.index;
+  config.participant_count = std::max(layout.participantCount(), options.index + 1);
+  config.agent_count = layout.agent_count;
+  config.name = "flip_recorder";
+  config.emulation = networkEmulation(s);
+  auto participant = transport::Participant::create(config);
+  if (!participant) return participant.error();
+  node->participant_ = std::move(participant).value();
+
+  transport::Participant& p = *node->participant_;
+  for (const Status& st : {makeReader(p, node->clock_), makeReader(p, node->ground_truth_),
+                           makeReader(p, node->trajectories_), makeReader(p, node->events_),
+                           makeReader(p, node->commands_), makeReader(p, node->map_)}) {
+    if (!st) return st.error();
+  }
+  std::fprintf(stderr, "flip_recorder: %d agents, domain %u, index %u, emulation %s, writing %s\n",
+               n, options.domain, options.index, config.emulation.enabled ? "on" : "off",
+               options.run_dir.c_str());
+  return node;
+}
+
+void RecorderNode::logLimited(const std::string& message, double wall_s) {
+  if (message == last_log_ && wall_s - last_log_s_ < 10.0) return;
+  last_log_ = message;
+  last_log_s_ = wall_s;
+  std::fprintf(stderr, "flip_recorder: %s\n", message.c_str());
+}
+
+void RecorderNode::drain(double wall_s) {
+  std::vector<transport::ClockTick> ticks;
+  clock_->take(ticks);
+  for (const transport::ClockTick& t : ticks) recorder_->onClock(t, wall_s);
+  trajectories_->setSimTime(recorder_->simTime());
+
+  std::vector<transport::ObstacleMap> maps;
+  map_->take(maps);
+  for (const transport::ObstacleMap& m : maps) {
+    const Status s = recorder_->onMap(m);
+    logLimited(s ? "map v" + std::to_string(m.version) + " (" + m.source + ") received"
+                 : s.error().message,
+               wall_s);
+  }
+  std::vector<transport::Command> commands;
+  commands_->take(commands);
+  for (const transport::Command& c : commands) recorder_->onCommand(c, wall_s);
+  std::vector<transport::Event> events;
+  events_->take(events);
+  for (const transport::Event& e : events) recorder_->onEvent(e);
+
+  std::vector<transport::AgentTrajectory> trajectories;
+  std::vector<transport::ReceiveInfo> infos;
+  trajectories_->take(trajectories, &infos);
+  for (size_t i = 0; i < trajectories.size(); ++i) {
+    recorder_->onTrajectory(trajectories[i], infos[i]);
+  }
+  std::vector<transport::GroundTruth> samples;
+  ground_truth_->take(samples);
+  for (const transport::GroundTruth& g : samples) recorder_->onGroundTruth(g, wall_s);
+}
+
+Status RecorderNode::run(const std::atomic<bool>& stop) {
+  bool announced = false;
+  while (!stop.load()) {
+    participant_->waitForData(std::chrono::milliseconds(50));
+    const double now = wallNow();
+    drain(now);
+    if (!announced && recorder_->started()) {
+      announced = true;
+      logLimited("clock started", now);
+    }
+    recorder_->setOwnNetwork(participant_->networkStats());
+    const Status s = recorder_->tick(now);
+    if (!s) logLimited(s.error().message, now);
+  }
+  const double now = wallNow();
+  drain(now);
+  recorder_->setOwnNetwork(participant_->networkStats());
+  const Status s = recorder_->finish(now);
+  std::fprintf(stderr, "flip_recorder: stopped after %d rows, summary %s\n", recorder_->rows(),
+               s ? "written" : s.error().message.c_str());
+  return s;
+}
+
+}  // namespace flip::recorder
