@@ -11,6 +11,7 @@
 #include <cerrno>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <thread>
 
 namespace flip::launch {
@@ -101,7 +102,7 @@ Status ProcessGroup::open() {
   return {};
 }
 
-Result<std::size_t> ProcessGroup::spawn(const ChildSpec& spec) {
+Result<ProcessGroup::Pending> ProcessGroup::forkChild(const ChildSpec& spec) {
   const int log_fd = ::open(spec.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (log_fd < 0) return Error{"flip_launch: " + spec.log.string() + ": " + std::strerror(errno)};
   int report[2];
@@ -137,19 +138,48 @@ Result<std::size_t> ProcessGroup::spawn(const ChildSpec& spec) {
     return Error{std::string("flip_launch: fork: ") + std::strerror(errno)};
   }
   setpgid(pid, pgid_);
+  return Pending{spec, pid, report[0]};
+}
+
+Result<std::size_t> ProcessGroup::confirm(const Pending& pending) {
+  // The pipe closes on a successful exec (O_CLOEXEC); a failed exec writes its errno first.
   int exec_error = 0;
-  const ssize_t got = read(report[0], &exec_error, sizeof(exec_error));
-  ::close(report[0]);
+  const ssize_t got = read(pending.report_fd, &exec_error, sizeof(exec_error));
+  ::close(pending.report_fd);
   if (got == static_cast<ssize_t>(sizeof(exec_error))) {
-    waitpid(pid, nullptr, 0);
-    return Error{"flip_launch: cannot start " + spec.binary.string() + ": " +
+    waitpid(pending.pid, nullptr, 0);
+    return Error{"flip_launch: cannot start " + pending.spec.binary.string() + ": " +
                  std::strerror(exec_error)};
   }
   ProcessRecord record;
-  record.spec = spec;
-  record.pid = pid;
+  record.spec = pending.spec;
+  record.pid = pending.pid;
   records_.push_back(record);
   return records_.size() - 1;
+}
+
+Result<std::size_t> ProcessGroup::spawn(const ChildSpec& spec) {
+  auto pending = forkChild(spec);
+  if (!pending) return pending.error();
+  return confirm(*pending);
+}
+
+Status ProcessGroup::spawnAll(const std::vector<ChildSpec>& specs) {
+  std::vector<Pending> pending;
+  std::optional<Error> first_error;
+  for (const ChildSpec& spec : specs) {
+    auto forked = forkChild(spec);
+    if (!forked) {
+      first_error = forked.error();
+      break;
+    }
+    pending.push_back(*forked);
+  }
+  for (const Pending& p : pending) {
+    if (auto confirmed = confirm(p); !confirmed && !first_error) first_error = confirmed.error();
+  }
+  if (first_error) return *first_error;
+  return {};
 }
 
 bool ProcessGroup::reapOne(bool& reaped, std::vector<std::size_t>& ended) {

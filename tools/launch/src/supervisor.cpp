@@ -215,18 +215,18 @@ RunReport Run::execute() {
     return report_;
   }
   info_.pgid = group_.pgid();
-  for (const ChildSpec& spec : childSpecs(p_)) {
-    if (const auto spawned = group_.spawn(spec); !spawned) {
-      report_.outcome = RunOutcome::kStartFailed;
-      report_.detail = spawned.error().message;
-      event(report_.detail);
-      teardown(false);
-      finish();
-      return report_;
-    }
+  if (const Status spawned = group_.spawnAll(childSpecs(p_)); !spawned) {
+    report_.outcome = RunOutcome::kStartFailed;
+    report_.detail = spawned.error().message;
+    event(report_.detail);
+    teardown(false);
+    finish();
+    return report_;
   }
   writeProcesses();
-  event("started " + std::to_string(group_.records().size()) + " processes in group " +
+  char took[32];
+  std::snprintf(took, sizeof(took), " in %.2f s", elapsed());
+  event("started " + std::to_string(group_.records().size()) + " processes" + took + " in group " +
         std::to_string(group_.pgid()) + " on DDS domain " + std::to_string(p_.domain) +
         "; logs in " + p_.paths.logs().string());
 
@@ -238,17 +238,17 @@ RunReport Run::execute() {
       event("flip_launch: got SIG" + std::string(sigabbrev_np(sig)) + ": stopping the run");
       break;
     }
-    if (handleEnded()) {
-      orderly = world_finished_;
-      if (!world_finished_) report_.outcome = RunOutcome::kProcessFailed;
-      break;
-    }
     if (!report_.ready && std::filesystem::exists(p_.paths.ready())) {
       report_.ready = true;
       report_.ready_after_s = elapsed();
       char line[96];
       std::snprintf(line, sizeof(line), "ready after %.1f s: flying", report_.ready_after_s);
       event(line);
+    }
+    if (handleEnded()) {
+      orderly = world_finished_;
+      if (!world_finished_) report_.outcome = RunOutcome::kProcessFailed;
+      break;
     }
     if (elapsed() >= p_.timeout_s) {
       report_.outcome = RunOutcome::kTimedOut;

@@ -59,6 +59,9 @@ class ProcessGroup {
   // Forks, joins the group, redirects output to spec.log, sets PR_SET_PDEATHSIG = SIGKILL, execs.
   // Returns the record index; an exec failure is an error (and no record).
   Result<std::size_t> spawn(const ChildSpec& spec);
+  // As spawn() for each spec, in order, but forks them all before waiting for any exec, so they
+  // start together. Records are kept for every child that started; the error is the first one.
+  Status spawnAll(const std::vector<ChildSpec>& specs);
 
   // Reaps every ended child without blocking; returns the indices of records that ended now.
   std::vector<std::size_t> reap();
@@ -74,6 +77,13 @@ class ProcessGroup {
   const std::vector<ProcessRecord>& records() const { return records_; }
 
  private:
+  struct Pending {
+    ChildSpec spec;
+    pid_t pid = -1;
+    int report_fd = -1;  // read end of the exec-report pipe
+  };
+  Result<Pending> forkChild(const ChildSpec& spec);
+  Result<std::size_t> confirm(const Pending& pending);
   double elapsed() const;
   // Reaps one status; false when there are no children at all.
   bool reapOne(bool& reaped, std::vector<std::size_t>& ended);
