@@ -122,5 +122,19 @@ TEST_F(ProcessGroupTest, ReportsABinaryThatCannotStart) {
   EXPECT_TRUE(group_.records().empty());
 }
 
+TEST_F(ProcessGroupTest, SpawnAllKeepsTheChildrenThatStarted) {
+  const Status started = group_.spawnAll({{"a", "/bin/sleep", {"30"}, dir_ / "a.log"},
+                                          {"ghost", dir_ / "no-such-binary", {}, dir_ / "g.log"},
+                                          {"b", "/bin/sleep", {"30"}, dir_ / "b.log"}});
+  ASSERT_FALSE(started.ok());
+  EXPECT_NE(started.error().message.find("no-such-binary"), std::string::npos);
+  ASSERT_EQ(group_.records().size(), 2u);
+  EXPECT_EQ(group_.records()[0].spec.name, "a");
+  EXPECT_EQ(group_.records()[1].spec.name, "b");
+  EXPECT_TRUE(group_.anyRunning());
+  EXPECT_TRUE(group_.killAll(5.0));
+  EXPECT_FALSE(alive(group_.records()[0].pid) || alive(group_.records()[1].pid));
+}
+
 }  // namespace
 }  // namespace flip::launch
