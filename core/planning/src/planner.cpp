@@ -10,6 +10,9 @@ namespace flip::planning {
 namespace {
 // A neighbour predicted to move less than this over the formation horizon counts as static (m).
 constexpr double kStaticAgentTravel = 0.5;
+// How far the optimized trajectory is assumed to stray from its initial guess when neighbours are
+// culled for the swarm term (m); the final check sees every neighbour regardless.
+constexpr double kGuessDeviation = 2.5;
 }  // namespace
 
 const char* toString(PlanStatus status) {
@@ -216,10 +219,10 @@ PlanStatus Planner::validate(const Trajectory& traj, const Problem& pb, PlanDiag
     max_speed = std::max(max_speed, traj.velocity(t).norm());
     max_acc = std::max(max_acc, traj.acceleration(t).norm());
     if (pb.field != nullptr) min_obstacle = std::min(min_obstacle, pb.field->distance(p, nullptr));
-    pb.swarm->forEachNear(pb.t0 + t, p, 2.0 * params_.agent_radius + 1.0,
-                          [&](int, const Eigen::Vector3d& q, const Eigen::Vector3d&) {
-                            min_agent = std::min(min_agent, (p - q).norm());
-                          });
+    pb.swarm->forEachNear(
+        pb.t0 + t, p, 2.0 * params_.agent_radius + 1.0,
+        [&](int, const Eigen::Vector3d& q, const Eigen::Vector3d&) { min_agent = std::min(min_agent, (p - q).norm()); },
+        /*include_far=*/true);
   }
   diag.max_speed = max_speed;
   diag.min_obstacle_distance = min_obstacle;
@@ -268,7 +271,7 @@ PlanResult Planner::plan(const PlannerInput& in) {
   diag.pieces = pb.pieces;
 
   // 3. Others' predicted motion over a generous window around the new trajectory.
-  const double window = 2.5 * pb.T0.sum() + 2.0;
+  const double window = 1.5 * pb.T0.sum() + 1.0;  // the optimizer rarely stretches time beyond this
   swarm_.build(in.neighbors, in.start_time, in.start_time + window, params_.prediction);
   pb.swarm = &swarm_;
   diag.neighbors_usable = swarm_.usableCount();
@@ -298,6 +301,10 @@ PlanResult Planner::plan(const PlannerInput& in) {
   Eigen::VectorXd x(4 * m - 3);
   for (int i = 0; i < m - 1; ++i) x.segment<3>(3 * i) = pb.q0.col(i);
   for (int i = 0; i < m; ++i) x[3 * (m - 1) + i] = tauFromTime(pb.T0[i]);
+  // Only neighbours that come near the initial guess take part in the swarm term.
+  minco_.generate(pb.q0, pb.T0);
+  const double cull_radius = params_.swarm_clearance * params_.swarm_z_scale + kGuessDeviation;
+  swarm_.keepNear(minco_.trajectory(in.start_time), cull_radius);
 
   PlanStatus status = PlanStatus::kOptimizerFailed;
   for (int attempt = 0; attempt < 2; ++attempt) {
@@ -322,9 +329,11 @@ PlanResult Planner::plan(const PlannerInput& in) {
       pb.integral.obstacle_weight *= 4.0;
       pb.integral.samples_per_piece *= 3;
     } else if (status == PlanStatus::kAgentCollision) {
-      // Usually a close pass that fell between two samples of a stretched piece: sample densely.
+      // Usually a close pass that fell between two samples of a stretched piece: sample densely,
+      // and consider the neighbours near the failed trajectory too.
       pb.integral.swarm_weight *= 4.0;
       pb.integral.samples_per_piece *= 3;
+      swarm_.keepNear(result.trajectory, cull_radius);
     } else if (status == PlanStatus::kLimitsViolated) {
       pb.integral.feasibility_weight *= 10.0;
     } else {

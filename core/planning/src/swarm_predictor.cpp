@@ -10,6 +10,7 @@ namespace flip::planning {
 void SwarmPredictor::build(const std::vector<Neighbor>& neighbors, double t_begin, double t_end,
                            const PredictionRule& rule, const Params& params) {
   agents_.clear();
+  near_count_ = 0;
   rule_ = rule;
   t_begin_ = t_begin;
   dt_ = params.table_dt_s > 1e-3 ? params.table_dt_s : 0.1;
@@ -25,19 +26,39 @@ void SwarmPredictor::build(const std::vector<Neighbor>& neighbors, double t_begi
     a.table.resize(n);
     bool any = false;
     for (int k = 0; k < n; ++k) {
-      const auto pos = predictPosition(*nb.trajectory, t_begin + k * dt_, rule);
+      const double t = t_begin + k * dt_;
+      const auto pos = predictPosition(*nb.trajectory, t, rule);
       a.table[k] = pos ? *pos : nan;
       any = any || pos.has_value();
-      if (k > 0 && pos && a.table[k - 1].allFinite()) {
+      if (!pos) continue;
+      a.max_speed = std::max(a.max_speed, predictVelocity(*nb.trajectory, t, rule).norm());
+      if (k > 0 && a.table[k - 1].allFinite()) {
         a.max_speed = std::max(a.max_speed, (a.table[k] - a.table[k - 1]).norm() / dt_);
       }
     }
     if (!any) continue;
-    // The table's finite differences underestimate peak speed between entries; also bound it with
-    // the trajectory's own sampled maximum.
-    a.max_speed = std::max(a.max_speed, nb.trajectory->extremes(dt_).max_speed) * 1.05 + 1e-3;
+    // Speed sampled every dt can miss a peak in between: a relative and an absolute margin (the
+    // cull radius error is at most max_speed * dt / 2, a few centimetres).
+    a.max_speed = a.max_speed * 1.2 + 0.5;
     agents_.push_back(std::move(a));
   }
+  near_count_ = static_cast<int>(agents_.size());
+}
+
+void SwarmPredictor::keepNear(const Trajectory& guess, double radius) {
+  if (guess.empty()) return;
+  const double r2 = radius * radius;
+  const size_t n = agents_.empty() ? 0 : agents_.front().table.size();
+  guess_.resize(n);
+  for (size_t k = 0; k < n; ++k) guess_[k] = guess.positionAt(t_begin_ + k * dt_);
+  auto isNear = [&](const Agent& a) {
+    for (size_t k = 0; k < n; ++k) {
+      if (a.table[k].allFinite() && (guess_[k] - a.table[k]).squaredNorm() <= r2) return true;
+    }
+    return false;
+  };
+  const auto middle = std::stable_partition(agents_.begin(), agents_.end(), isNear);
+  near_count_ = static_cast<int>(middle - agents_.begin());
 }
 
 }  // namespace flip::planning

@@ -56,11 +56,16 @@ PieceTime Trajectory::locate(double t_rel) const {
 }
 
 Eigen::Matrix<double, 1, 6> basisRow(double t, int order) {
+  // Falling factorials k! / (k - order)! for k = 0..5 and order = 0..5.
+  static constexpr double kFactor[6][6] = {{1, 1, 1, 1, 1, 1},     {0, 1, 2, 3, 4, 5},
+                                           {0, 0, 2, 6, 12, 20},   {0, 0, 0, 6, 24, 60},
+                                           {0, 0, 0, 0, 24, 120},  {0, 0, 0, 0, 0, 120}};
   Eigen::Matrix<double, 1, 6> row = Eigen::Matrix<double, 1, 6>::Zero();
+  if (order < 0 || order > 5) return row;
+  double power = 1.0;  // t^(k - order)
   for (int k = order; k < 6; ++k) {
-    double factor = 1.0;
-    for (int j = 0; j < order; ++j) factor *= static_cast<double>(k - j);
-    row[k] = factor * std::pow(t, k - order);
+    row[k] = kFactor[order][k] * power;
+    power *= t;
   }
   return row;
 }

@@ -13,7 +13,7 @@ namespace flip::planning {
 class SwarmPredictor {
  public:
   struct Params {
-    double table_dt_s = 0.1;  // spacing of the coarse position table used for culling, s
+    double table_dt_s = 0.2;  // spacing of the coarse position table used for culling, s
   };
 
   // Tabulates every usable neighbour over [t_begin, t_end] (absolute, s); t_begin is the planning
@@ -26,11 +26,20 @@ class SwarmPredictor {
   }
 
   int usableCount() const { return static_cast<int>(agents_.size()); }
+  // Neighbours forEachNear visits (after keepNear; all usable ones before).
+  int nearCount() const { return near_count_; }
+
+  // Restricts forEachNear to the neighbours that come within `radius` of `guess` (an own
+  // trajectory, absolute times) at the same time somewhere in the table window; the others are
+  // visited only with include_far. The optimizer stays near its initial guess, and the final
+  // check includes everybody, so a neighbour culled wrongly cannot go unnoticed.
+  void keepNear(const Trajectory& guess, double radius);
 
   // Calls visit(slot, position, velocity) for every neighbour whose predicted position at t_abs
   // can lie within `radius` of p (exact polynomial evaluation for those only).
   template <typename Visitor>
-  void forEachNear(double t_abs, const Eigen::Vector3d& p, double radius, Visitor&& visit) const;
+  void forEachNear(double t_abs, const Eigen::Vector3d& p, double radius, Visitor&& visit,
+                   bool include_far = false) const;
 
  private:
   struct Agent {
@@ -39,7 +48,9 @@ class SwarmPredictor {
     std::vector<Eigen::Vector3d> table;  // positions at t_begin_ + k * dt_ (nullopt -> NaN)
     double max_speed = 0.0;              // bound on |dp/dt| inside the table window
   };
-  std::vector<Agent> agents_;
+  std::vector<Agent> agents_;  // the first near_count_ are near (see keepNear)
+  int near_count_ = 0;
+  std::vector<Eigen::Vector3d> guess_;  // keepNear's own positions at the table times (reused)
   PredictionRule rule_;
   double t_begin_ = 0.0;
   double dt_ = 0.1;
@@ -47,9 +58,11 @@ class SwarmPredictor {
 
 template <typename Visitor>
 void SwarmPredictor::forEachNear(double t_abs, const Eigen::Vector3d& p, double radius,
-                                 Visitor&& visit) const {
+                                 Visitor&& visit, bool include_far) const {
   const double u = (t_abs - t_begin_) / dt_;
-  for (const Agent& a : agents_) {
+  const size_t count = include_far ? agents_.size() : static_cast<size_t>(near_count_);
+  for (size_t i = 0; i < count; ++i) {
+    const Agent& a = agents_[i];
     const int n = static_cast<int>(a.table.size());
     int k = static_cast<int>(u + 0.5);
     k = k < 0 ? 0 : (k >= n ? n - 1 : k);
