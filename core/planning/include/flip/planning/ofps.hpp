@@ -122,7 +122,8 @@ struct OfpsResult {
 };
 
 // Kept by the caller between cycles: the last cycle's models (warm starts for temporal
-// consistency) and scratch buffers, so a steady-state call does not allocate.
+// consistency) and scratch buffers. With the same neighbour count, the per-stamp work then
+// allocates nothing; only the returned OfpsResult's vector is allocated per call.
 struct OfpsState {
   std::vector<double> model_times;  // stamps of the last cycle that had a target, s
   std::vector<Sim3> models;         // their desired -> world transforms
@@ -141,9 +142,10 @@ struct OfpsState {
 };
 
 // OFPS for the agent in self_slot at every absolute time in stamps; stamps[0] is the planning time
-// (neighbours are screened for freshness there). desired: one column per slot,
-// metres. state may be null (cold start, buffers allocated per call); otherwise its models warm
-// start the first stamp and are replaced by this cycle's (kept when no stamp had a target).
+// (neighbours are screened for freshness there). desired: one column per slot, metres. state may
+// be null (cold start, buffers allocated per call); otherwise its models warm start the first
+// stamp and are replaced by this cycle's (kept when no stamp had a target). Never throws on bad
+// data: see OfpsStatus (whole call) and OfpsStampStatus (per stamp).
 OfpsResult computeOfps(const Eigen::Matrix3Xd& desired, int self_slot,
                        const std::vector<Neighbor>& neighbors, const std::vector<double>& stamps,
                        const PredictionRule& rule, const OfpsParams& params,
