@@ -25,7 +25,7 @@ endif()
 # Each part is added when present; the order follows the dependency arrows (no target links upwards).
 foreach(part
     core/common core/planning core/world core/scenario
-    idl core/transport
+    idl core/transport core/scenario_network
     agent sim_world tools bench tests)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
     if(part STREQUAL "tests" AND NOT FLIP_BUILD_TESTS)

@@ -1,0 +1,110 @@
+// Ground truth of every agent (docs/runtime.md, World): its committed trajectory sampled at sim
+// time with the shared prediction rule, optional seeded tracking noise, liveness (up and down
+// events) and what each agent last reported (status, neighbours, stamp) for readiness and lockstep.
+#pragma once
+
+#include "flip/planning/prediction.hpp"
+#include "flip/planning/trajectory.hpp"
+#include "flip/transport/messages.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace flip::sim_world {
+
+struct TrackParams {
+  // Std dev of Gaussian noise added to each position coordinate at every tick (m); 0 = perfect
+  // tracking. The scenario's world.tracking_noise_m.
+  double tracking_noise_m = 0.0;
+  // Seed of the noise stream (the scenario seed): the same trajectories give the same noise.
+  uint64_t seed = 1;
+  // Past a trajectory's end: follow the end velocity this long, then hold (the planner's rule,
+  // so the world and the other agents agree on where a late agent is).
+  planning::PredictionRule prediction;
+  // Sim seconds after the start without a new trajectory before an agent counts as down.
+  double down_after_s = 3.0;
+};
+
+enum class TrackUpdate {
+  kAccepted,       // stored; sampled from its start time on
+  kUnknownAgent,   // agent_id is not below the agent count
+  kInvalid,        // the trajectory fails Trajectory::check() (empty, non-finite, bad sizes)
+  kStale,          // seq not newer than the agent's last accepted one
+  kIgnoredCrashed, // the agent has crashed: its trajectories no longer move it
+};
+const char* toString(TrackUpdate update);
+
+enum class Liveness {
+  kUnknown,  // not heard yet (and not yet overdue)
+  kUp,       // trajectories arrive
+  kDown,     // crashed, or nothing for down_after_s of sim time after the start
+};
+const char* toString(Liveness liveness);
+
+// What the world holds about one agent.
+struct AgentTrack {
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();  // m: where it stands before any trajectory
+  // The newest trajectory that has started, and one received ahead of its start time (a replan
+  // at t starts at t + lead; until then the agent still flies the committed one).
+  planning::Trajectory current;
+  planning::Trajectory pending;
+  bool heard = false;           // any trajectory accepted
+  uint32_t seq = 0;             // newest accepted seq
+  double stamp = -1.0;          // s: AgentTrajectory::stamp of the newest accepted one
+  uint8_t status = 0;           // PlannerStats::status of the newest (flip::AgentStatus codes)
+  uint32_t neighbours = 0;      // PlannerStats::neighbours of the newest
+  double last_heard_s = 0.0;    // sim time of the newest arrival
+  Liveness liveness = Liveness::kUnknown;
+  bool crashed = false;
+  Eigen::Vector3d hold = Eigen::Vector3d::Zero();   // m: crash position
+};
+
+// Counters of what the tracks dropped.
+struct TrackCounters {
+  uint64_t accepted = 0;
+  uint64_t unknown_agent = 0;
+  uint64_t invalid = 0;
+  uint64_t stale = 0;
+  uint64_t ignored_crashed = 0;
+  uint64_t dropped() const { return unknown_agent + invalid + stale + ignored_crashed; }
+};
+
+class AgentTracks {
+ public:
+  // One track per start position (agent ids 0..N-1).
+  AgentTracks(std::vector<Eigen::Vector3d> starts, const TrackParams& params);
+
+  // A trajectory taken at sim time `now`.
+  TrackUpdate update(const transport::AgentTrajectory& sample, double now);
+  // The agent stops where it is at `now` (position held, velocity zero) and stays down.
+  void crash(uint32_t agent, double now);
+  // Up and down transitions at `now`: kAgentUp when an agent is first heard (or heard again after
+  // being down); kAgentDown when it has crashed or, once `started`, nothing came for
+  // down_after_s (also if it was never heard). Appends events (seq 0; the publisher numbers
+  // them).
+  void updateLiveness(double now, bool started, std::vector<transport::Event>& events);
+  // Positions (noise included), velocities and the kAgentDown flag of every agent at `now`, into
+  // `out` (resized to N; ids set; the other flags cleared).
+  void sample(double now, std::vector<transport::AgentState>& out);
+
+  size_t size() const { return tracks_.size(); }
+  const AgentTrack& track(uint32_t agent) const { return tracks_[agent]; }
+  const TrackCounters& counters() const { return counters_; }
+  uint32_t upCount() const;
+
+ private:
+  Eigen::Vector3d positionAt(AgentTrack& t, double now, Eigen::Vector3d* velocity) const;
+
+  std::vector<AgentTrack> tracks_;
+  TrackParams params_;
+  TrackCounters counters_;
+  std::mt19937_64 rng_;
+};
+
+// Standard normal from two portable uniform draws (Box-Muller), so noise is the same everywhere.
+double standardNormal(std::mt19937_64& rng);
+
+}  // namespace flip::sim_world

@@ -1,0 +1,63 @@
+// Collision bookkeeping (docs/runtime.md, World): the contacts found at each tick become one event
+// when a contact starts (end_time = start) and a second one, with the real end time and the
+// deepest penetration, when it ends.
+#pragma once
+
+#include "flip/transport/messages.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <map>
+#include <tuple>
+#include <vector>
+
+namespace flip::sim_world {
+
+// One contact seen at one tick.
+struct Contact {
+  transport::EventKind kind = transport::EventKind::kCollisionObstacle;  // or kCollisionAgent
+  uint32_t agent = 0;
+  uint32_t other = transport::kNoAgent;  // kCollisionAgent: the second agent (agent < other)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m: the agent (the midpoint for pairs)
+  double penetration_m = 0.0;                           // m, >= 0
+};
+
+struct CollisionCounts {
+  uint64_t obstacle = 0;  // obstacle contacts started
+  uint64_t agent = 0;     // agent-agent contacts started
+};
+
+class CollisionTracker {
+ public:
+  // `contacts`: every contact of the tick at `now` (any order, no duplicates). Appends a start
+  // event (sim_time = end_time = now, value = penetration) for each new one and an end event
+  // (sim_time = its start, end_time = now, the first tick without it; value = the deepest
+  // penetration, position where it was deepest) for each that is gone.
+  void update(double now, const std::vector<Contact>& contacts,
+              std::vector<transport::Event>& events);
+  // Ends every open contact with end_time `end_s` (the run is over; pass the time of the tick
+  // that would have come next, so even a contact of the last tick has end_time > sim_time).
+  void closeAll(double end_s, std::vector<transport::Event>& events);
+
+  bool colliding(uint32_t agent) const;  // in an open contact (after the last update)
+  size_t open() const { return open_.size(); }
+  const CollisionCounts& counts() const { return counts_; }
+
+ private:
+  using Key = std::tuple<uint8_t, uint32_t, uint32_t>;
+  struct Open {
+    double start_s = 0.0;
+    double deepest_m = 0.0;
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    uint64_t seen = 0;  // update() generation that last saw it
+  };
+  static transport::Event eventOf(const Key& key, const Open& open, double end_s, bool ended);
+
+  std::map<Key, Open> open_;
+  std::vector<uint32_t> colliding_;  // per agent: open contacts
+  uint64_t generation_ = 0;
+  CollisionCounts counts_;
+};
+
+}  // namespace flip::sim_world

@@ -1,0 +1,115 @@
+// One world tick without DDS (docs/runtime.md, World): due commands and faults, liveness, ground
+// truth, FCL collision checks (collide only; penetration depth for agents that touch), collision
+// events and the finish condition. The world process feeds it trajectories and publishes its output.
+#pragma once
+
+#include "flip/common/result.hpp"
+#include "flip/planning/planner.hpp"
+#include "flip/scenario/scenario.hpp"
+#include "flip/sim_world/agent_tracks.hpp"
+#include "flip/sim_world/collision_tracker.hpp"
+#include "flip/sim_world/finish.hpp"
+#include "flip/sim_world/lockstep.hpp"
+#include "flip/sim_world/readiness.hpp"
+#include "flip/sim_world/schedule.hpp"
+#include "flip/transport/messages.hpp"
+#include "flip/world/collision.hpp"
+
+#include <octomap/OcTree.h>
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+namespace flip::sim_world {
+
+struct WorldSetup {
+  std::vector<Eigen::Vector3d> starts;  // m: agent i's start, start_center + desired[:, i]
+  Goals goals;                          // the initial goal centre and formation
+  Schedule schedule;
+  TrackParams tracks;
+  FinishParams finish;
+  double agent_radius_m = 0.15;  // m: collision sphere (agents.radius_m)
+  double tick_hz = 50.0;         // ticks per sim second (world.clock.tick_hz)
+  // m: obstacle penetration depths are searched up to this far (FCL distance cap); only agents
+  // already colliding pay for it.
+  double penetration_cap_m = 0.5;
+  std::shared_ptr<const octomap::OcTree> tree;  // the map; null = no obstacles
+};
+
+// The planner parameters with the scenario's overrides (replan period, prediction rule).
+Result<planning::PlannerParams> plannerParamsFor(const scenario::Scenario& scenario);
+
+// Everything WorldSim needs from the scenario and the map; errors name the field.
+Result<WorldSetup> setupFromScenario(const scenario::Scenario& scenario,
+                                     std::shared_ptr<const octomap::OcTree> tree);
+
+struct TickOutput {
+  transport::GroundTruth ground_truth;       // sim_time, tick and every agent's state
+  std::vector<transport::Event> events;      // seq 0: the publisher numbers them
+  std::vector<transport::Command> commands;  // due goal, formation and fault commands
+  FinishReason finish = FinishReason::kNotYet;
+};
+
+struct WorldCounters {
+  uint64_t ticks = 0;
+  uint64_t skipped_positions = 0;  // non-finite agent positions left out of collision checks
+  uint64_t events = 0;             // events produced
+  uint64_t commands = 0;           // scheduled commands issued
+};
+
+class WorldSim {
+ public:
+  explicit WorldSim(WorldSetup setup);
+
+  // A trajectory taken now (sim time of the last tick, 0 before the start).
+  TrackUpdate onTrajectory(const transport::AgentTrajectory& sample);
+  // Before the start: agents appearing (kAgentUp) into `events`.
+  void idle(std::vector<transport::Event>& events);
+  // Starts the clock: the next tick() is tick 0 at sim time 0.
+  void start();
+  // Runs the next tick at sim time tick / tick_hz (call start() first).
+  const TickOutput& tick();
+  // The run is over: closes open collisions (end_time = the next tick's time) into `events`.
+  void finish(std::vector<transport::Event>& events);
+
+  bool started() const { return started_; }
+  double now() const { return now_; }            // sim time of the last tick (0 before)
+  double step() const { return 1.0 / tick_hz_; } // sim s per tick
+  uint64_t nextTick() const { return next_tick_; }
+  ReadyCheck ready(bool recorder_matched) const { return checkReady(tracks_, recorder_matched); }
+  // The lockstep gate's view: up agents that are neither silent nor crashed are awaited.
+  std::vector<GateAgent> gateAgents() const;
+
+  const AgentTracks& tracks() const { return tracks_; }
+  const CollisionTracker& collisions() const { return collisions_; }
+  const Goals& goals() const { return goals_; }
+  const WorldCounters& counters() const { return counters_; }
+  bool schedulePending() const { return runner_.pending(); }
+
+ private:
+  void applySchedule(std::vector<FaultTransition>& transitions);
+  void checkCollisions();
+
+  AgentTracks tracks_;
+  ScheduleRunner runner_;
+  Goals goals_;
+  FinishCondition finish_;
+  CollisionTracker collisions_;
+  world::CollisionWorld world_;
+  double radius_m_;
+  double tick_hz_;
+  double penetration_cap_m_;
+  bool started_ = false;
+  uint64_t next_tick_ = 0;
+  double now_ = 0.0;
+  TickOutput out_;
+  WorldCounters counters_;
+  // Reused per tick.
+  std::vector<Eigen::Vector3d> positions_;
+  std::vector<uint32_t> ids_;
+  std::vector<Contact> contacts_;
+  std::vector<FaultTransition> transitions_;
+};
+
+}  // namespace flip::sim_world

@@ -1,0 +1,75 @@
+// Start and end events of contacts between agents and obstacles or other agents.
+#include "flip/sim_world/collision_tracker.hpp"
+
+#include <algorithm>
+
+namespace flip::sim_world {
+
+transport::Event CollisionTracker::eventOf(const Key& key, const Open& open, double end_s,
+                                           bool ended) {
+  transport::Event e;
+  e.kind = static_cast<transport::EventKind>(std::get<0>(key));
+  e.agent_id = std::get<1>(key);
+  e.other_id = std::get<2>(key);
+  e.sim_time = open.start_s;
+  e.end_time = end_s;
+  e.position = open.position;
+  e.value = open.deepest_m;
+  e.detail = ended ? "end" : "start";
+  return e;
+}
+
+void CollisionTracker::update(double now, const std::vector<Contact>& contacts,
+                              std::vector<transport::Event>& events) {
+  ++generation_;
+  for (const Contact& c : contacts) {
+    const Key key{static_cast<uint8_t>(c.kind), c.agent, c.other};
+    auto [it, inserted] = open_.try_emplace(key);
+    Open& o = it->second;
+    if (inserted) {
+      o.start_s = now;
+      o.deepest_m = c.penetration_m;
+      o.position = c.position;
+      if (c.kind == transport::EventKind::kCollisionAgent) {
+        ++counts_.agent;
+      } else {
+        ++counts_.obstacle;
+      }
+      events.push_back(eventOf(key, o, now, false));
+    } else if (c.penetration_m > o.deepest_m) {
+      o.deepest_m = c.penetration_m;
+      o.position = c.position;
+    }
+    o.seen = generation_;
+  }
+  for (auto it = open_.begin(); it != open_.end();) {
+    if (it->second.seen == generation_) {
+      ++it;
+      continue;
+    }
+    events.push_back(eventOf(it->first, it->second, now, true));
+    it = open_.erase(it);
+  }
+  colliding_.clear();
+  for (const auto& [key, o] : open_) {
+    colliding_.push_back(std::get<1>(key));
+    if (std::get<2>(key) != transport::kNoAgent) {
+      colliding_.push_back(std::get<2>(key));
+    }
+  }
+  std::sort(colliding_.begin(), colliding_.end());
+}
+
+void CollisionTracker::closeAll(double end_s, std::vector<transport::Event>& events) {
+  for (const auto& [key, o] : open_) {
+    events.push_back(eventOf(key, o, end_s, true));
+  }
+  open_.clear();
+  colliding_.clear();
+}
+
+bool CollisionTracker::colliding(uint32_t agent) const {
+  return std::binary_search(colliding_.begin(), colliding_.end(), agent);
+}
+
+}  // namespace flip::sim_world

@@ -1,0 +1,190 @@
+// The world's tick: schedule, liveness, ground truth, collisions, finish.
+#include "flip/sim_world/world_sim.hpp"
+
+#include "flip/planning/planner_params.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace flip::sim_world {
+
+Result<planning::PlannerParams> plannerParamsFor(const scenario::Scenario& scenario) {
+  planning::PlannerParams params;
+  for (const auto& [name, value] : scenario.planner.overrides) {
+    if (Status s = planning::setPlannerParam(params, name, value); !s) {
+      return Error{"planner." + name + ": " + s.error().message};
+    }
+  }
+  if (Status s = planning::validateParams(params); !s) {
+    return s.error();
+  }
+  return params;
+}
+
+Result<WorldSetup> setupFromScenario(const scenario::Scenario& scenario,
+                                     std::shared_ptr<const octomap::OcTree> tree) {
+  Result<Eigen::Matrix3Xd> formation =
+      desiredFormation(scenario.agents.formation, scenario.agents.count);
+  if (!formation) {
+    return Error{"agents.formation: " + formation.error().message};
+  }
+  Result<Schedule> schedule = buildSchedule(scenario);
+  if (!schedule) {
+    return schedule.error();
+  }
+  Result<planning::PlannerParams> planner = plannerParamsFor(scenario);
+  if (!planner) {
+    return planner.error();
+  }
+  WorldSetup setup;
+  for (Eigen::Index i = 0; i < formation->cols(); ++i) {
+    setup.starts.emplace_back(scenario.agents.start_center + formation->col(i));
+  }
+  setup.goals.center = scenario.agents.goal_center;
+  setup.goals.formation = *formation;
+  setup.schedule = std::move(*schedule);
+  setup.tracks.tracking_noise_m = scenario.world.tracking_noise_m;
+  setup.tracks.seed = scenario.seed;
+  setup.tracks.prediction = planner->prediction;
+  setup.finish.duration_s = scenario.duration_s;
+  setup.agent_radius_m = scenario.agents.radius_m;
+  setup.tick_hz = scenario.world.clock.tick_hz;
+  setup.tree = std::move(tree);
+  return setup;
+}
+
+WorldSim::WorldSim(WorldSetup setup)
+    : tracks_(setup.starts, setup.tracks),
+      runner_(std::move(setup.schedule)),
+      goals_(std::move(setup.goals)),
+      finish_(setup.finish),
+      world_(setup.tree),
+      radius_m_(setup.agent_radius_m),
+      tick_hz_(setup.tick_hz),
+      penetration_cap_m_(setup.penetration_cap_m) {
+  positions_.reserve(tracks_.size());
+  ids_.reserve(tracks_.size());
+}
+
+TrackUpdate WorldSim::onTrajectory(const transport::AgentTrajectory& sample) {
+  return tracks_.update(sample, now_);
+}
+
+void WorldSim::idle(std::vector<transport::Event>& events) {
+  const size_t before = events.size();
+  tracks_.updateLiveness(now_, false, events);
+  counters_.events += events.size() - before;
+}
+
+void WorldSim::start() {
+  started_ = true;
+  next_tick_ = 0;
+}
+
+void WorldSim::applySchedule(std::vector<FaultTransition>& transitions) {
+  const size_t before = out_.commands.size();
+  runner_.advance(now_, out_.commands, transitions);
+  for (size_t i = before; i < out_.commands.size(); ++i) {
+    goals_.apply(out_.commands[i]);
+  }
+  counters_.commands += out_.commands.size() - before;
+  for (const FaultTransition& f : transitions) {
+    if (f.start && f.fault.type == transport::FaultType::kCrash) {
+      tracks_.crash(f.fault.agent, now_);
+    }
+  }
+}
+
+void WorldSim::checkCollisions() {
+  std::vector<transport::AgentState>& agents = out_.ground_truth.agents;
+  positions_.clear();
+  ids_.clear();
+  for (const transport::AgentState& a : agents) {
+    if (!tracks_.track(a.id).crashed) {
+      positions_.push_back(a.position);
+      ids_.push_back(a.id);
+    }
+  }
+  world::SwarmCheckParams params;
+  params.agent_radius_m = radius_m_;
+  params.compute_clearance = false;
+  const world::SwarmCheck check = world_.checkSwarm(positions_, params);
+  counters_.skipped_positions += static_cast<uint64_t>(check.skipped_agents);
+  contacts_.clear();
+  for (int k : check.obstacle_collisions) {
+    const Eigen::Vector3d& p = positions_[static_cast<size_t>(k)];
+    const world::SphereClearance c = world_.sphereClearance(p, radius_m_, penetration_cap_m_);
+    const double depth = std::isfinite(c.clearance_m) ? std::max(0.0, -c.clearance_m) : 0.0;
+    contacts_.push_back({transport::EventKind::kCollisionObstacle, ids_[static_cast<size_t>(k)],
+                         transport::kNoAgent, p, depth});
+  }
+  for (const world::AgentPair& pair : check.colliding_pairs) {
+    const size_t a = static_cast<size_t>(pair.first);
+    const size_t b = static_cast<size_t>(pair.second);
+    contacts_.push_back({transport::EventKind::kCollisionAgent, std::min(ids_[a], ids_[b]),
+                         std::max(ids_[a], ids_[b]), 0.5 * (positions_[a] + positions_[b]),
+                         std::max(0.0, -pair.distance_m)});
+  }
+  collisions_.update(now_, contacts_, out_.events);
+  for (transport::AgentState& a : agents) {
+    if (collisions_.colliding(a.id)) {
+      a.flags |= transport::kAgentColliding;
+    }
+  }
+}
+
+const TickOutput& WorldSim::tick() {
+  now_ = static_cast<double>(next_tick_) / tick_hz_;
+  out_.events.clear();
+  out_.commands.clear();
+  transitions_.clear();
+  applySchedule(transitions_);
+  tracks_.updateLiveness(now_, true, out_.events);
+  tracks_.sample(now_, out_.ground_truth.agents);
+  out_.ground_truth.sim_time = now_;
+  out_.ground_truth.tick = next_tick_;
+  for (transport::AgentState& a : out_.ground_truth.agents) {
+    if (runner_.activeFault(a.id, now_) != nullptr || tracks_.track(a.id).crashed) {
+      a.flags |= transport::kAgentAbnormal;
+    }
+  }
+  for (const FaultTransition& f : transitions_) {
+    transport::Event e;
+    e.kind = f.start ? transport::EventKind::kFaultStart : transport::EventKind::kFaultEnd;
+    e.sim_time = now_;
+    e.end_time = now_;
+    e.agent_id = f.fault.agent;
+    e.fault_type = f.fault.type;
+    e.position = out_.ground_truth.agents[f.fault.agent].position;
+    e.value = f.fault.end_s == kForever ? 0.0 : f.fault.end_s - f.fault.start_s;
+    e.detail = toString(f.fault.type);
+    out_.events.push_back(std::move(e));
+  }
+  checkCollisions();
+  out_.finish = finish_.update(now_, out_.ground_truth.agents, goals_, runner_.pending());
+  counters_.events += out_.events.size();
+  ++counters_.ticks;
+  ++next_tick_;
+  return out_;
+}
+
+void WorldSim::finish(std::vector<transport::Event>& events) {
+  const size_t before = events.size();
+  collisions_.closeAll(static_cast<double>(next_tick_) / tick_hz_, events);
+  counters_.events += events.size() - before;
+}
+
+std::vector<GateAgent> WorldSim::gateAgents() const {
+  std::vector<GateAgent> agents(tracks_.size());
+  for (uint32_t id = 0; id < tracks_.size(); ++id) {
+    const AgentTrack& t = tracks_.track(id);
+    const FaultWindow* fault = runner_.activeFault(id, now_);
+    const bool silent = fault != nullptr && fault->type == transport::FaultType::kSilent;
+    agents[id].awaited = t.liveness == Liveness::kUp && !t.crashed && !silent;
+    agents[id].stamp = t.stamp;
+  }
+  return agents;
+}
+
+}  // namespace flip::sim_world
