@@ -4,6 +4,7 @@ find_package(yaml-cpp REQUIRED)
 
 add_library(flip_scenario STATIC
   src/emit.cpp
+  src/formation.cpp
   src/loader.cpp
   src/overrides.cpp
   src/parse_events.cpp

@@ -3,6 +3,7 @@
 #include "sections.hpp"
 
 #include "flip/planning/formations.hpp"
+#include "flip/scenario/formation.hpp"
 
 #include <algorithm>
 #include <limits>
@@ -27,21 +28,11 @@ void checkFormation(const FormationSpec& formation, const AgentsSpec& agents,
                                    " points (agents.count), got " + std::to_string(points));
     return;
   }
-  const auto shape = planning::shapeFromName(toString(formation.shape));
-  if (!shape) {
-    diag.add(path + ".shape", "not supported by the planner: " + shape.error().message);
+  if (!planning::shapeFromName(toString(formation.shape))) {
+    diag.add(path + ".shape", "not supported by the planner");
     return;
   }
-  planning::FormationSpec spec;
-  spec.shape = *shape;
-  spec.agents = agents.count;
-  spec.spacing_m = formation.spacing_m;
-  spec.seed = formation.seed;
-  spec.points.resize(3, points);
-  for (int i = 0; i < points; ++i) {
-    spec.points.col(i) = formation.points[static_cast<std::size_t>(i)];
-  }
-  const auto made = planning::makeFormation(spec);
+  const auto made = desiredFormation(formation, agents.count);
   if (!made) {
     diag.add(path, made.error().message);
     return;
