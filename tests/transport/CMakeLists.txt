@@ -6,6 +6,12 @@ foreach(name sender_test link_model_test validation_test)
   endif()
 endforeach()
 
+# The ROS 2 package's .msg files against the IDL (text only, no ROS needed).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs_test.cpp)
+  flip_add_test(NAME transport_ros2_msgs_test SOURCES ros2_msgs_test.cpp)
+  target_compile_definitions(transport_ros2_msgs_test PRIVATE FLIP_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
+endif()
+
 foreach(name participant_test endpoint_test emulated_transport_test)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
     flip_add_test(NAME transport_${name} SOURCES ${name}.cpp LIBS flip::transport LABEL dds TIMEOUT 60)

@@ -171,6 +171,12 @@ int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
   }
   std::signal(SIGINT, [](int) { g_interrupted = true; });
   std::signal(SIGTERM, [](int) { g_interrupted = true; });
+  // The machine is shared: record how busy it was before the probe started.
+  const auto idle0 = systemTicks();
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const auto idle1 = systemTicks();
+  const double background = 100.0 * static_cast<double>(idle1.first - idle0.first) /
+                            static_cast<double>(std::max(1L, idle1.second - idle0.second));
   o.t0_ns = wallNowNs();
   o.window_start_ns = o.t0_ns + static_cast<int64_t>(o.warmup_s * 1e9);
   o.window_end_ns = o.window_start_ns + static_cast<int64_t>(o.window_s * 1e9);
@@ -261,6 +267,7 @@ int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
       {"matched", matched},
       {"all_matched_after_s", matched == o.procs ? matched_max : -1.0},
       {"cpu_procs_pct_of_one_core", 100.0 * cpu_ticks / static_cast<double>(sysconf(_SC_CLK_TCK)) / o.window_s},
+      {"background_busy_pct", background},
       {"system_busy_pct", 100.0 * static_cast<double>(sys1.first - sys0.first) /
                               static_cast<double>(std::max(1L, sys1.second - sys0.second))},
       {"rss_mib_mean", mean(rss) / 1024.0},
