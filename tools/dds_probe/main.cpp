@@ -10,7 +10,7 @@ namespace {
 constexpr const char* kUsage =
     "usage: flip_dds_probe run --procs N [--rate HZ] [--warmup S] [--window S] [--domain D]\n"
     "         [--pieces P] [--profile XML] [--loss P] [--latency-ms MS] [--jitter-ms MS]\n"
-    "         [--out-dir DIR] [--label TEXT]\n"
+    "         [--out-dir DIR] [--label TEXT] [--batch B --batch-gap S]\n"
     "Spawns N processes (own process group) that exchange trajectories through flip_transport\n"
     "and prints one JSON line: time until all matched, CPU, RSS, latency p50/p99, delivery.\n";
 

@@ -149,6 +149,8 @@ std::string parseProbeOptions(int argc, char** argv, ProbeOptions& o) {
     else if (k == "--jitter-ms") o.jitter_ms = std::stod(v);
     else if (k == "--out-dir") o.out_dir = v;
     else if (k == "--label") o.label = v;
+    else if (k == "--batch") o.batch = static_cast<uint32_t>(std::stoul(v));
+    else if (k == "--batch-gap") o.batch_gap_s = std::stod(v);
     else if (k == "--index") o.index = static_cast<uint32_t>(std::stoul(v));
     else if (k == "--t0-ns") o.t0_ns = std::stoll(v);
     else if (k == "--window-start-ns") o.window_start_ns = std::stoll(v);
@@ -181,7 +183,10 @@ int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
   o.window_start_ns = o.t0_ns + static_cast<int64_t>(o.warmup_s * 1e9);
   o.window_end_ns = o.window_start_ns + static_cast<int64_t>(o.window_s * 1e9);
   std::vector<pid_t> pids;
-  for (uint32_t i = 0; i < o.procs; ++i) {
+  for (uint32_t i = 0; i < o.procs && !g_interrupted; ++i) {
+    if (o.batch > 0 && i > 0 && i % o.batch == 0) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(o.batch_gap_s));
+    }
     const std::string base = dir + "/child_" + std::to_string(i);
     const pid_t pid = spawnChild(childArgs(o, self_exe, i, base + ".json"), pids.empty() ? 0 : pids.front(),
                                  base + ".log");
@@ -264,6 +269,8 @@ int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
       {"procs", o.procs},
       {"rate_hz", o.rate_hz},
       {"pieces", o.pieces},
+      {"batch", o.batch},
+      {"batch_gap_s", o.batch_gap_s},
       {"matched", matched},
       {"all_matched_after_s", matched == o.procs ? matched_max : -1.0},
       {"cpu_procs_pct_of_one_core", 100.0 * cpu_ticks / static_cast<double>(sysconf(_SC_CLK_TCK)) / o.window_s},
