@@ -4,7 +4,7 @@ if(NOT TARGET flip::recorder)
   return()
 endif()
 foreach(name sample_metrics_test goal_tracker_test run_statistics_test row_writer_test
-    recorder_test options_test network_emulation_test)
+    recorder_test options_test)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
     flip_add_test(NAME recorder_${name} SOURCES ${name}.cpp LIBS flip::recorder LABEL unit
                   TIMEOUT 60)

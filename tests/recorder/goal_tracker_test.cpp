@@ -38,20 +38,6 @@ transport::GroundTruth atGoals(const GoalTracker& goals) {
   return g;
 }
 
-TEST(GoalTrackerTest, DesiredFormationOfAScenarioMatchesMakeFormation) {
-  scenario::FormationSpec spec;
-  spec.spacing_m = 2.0;
-  const Result<Eigen::Matrix3Xd> got = desiredFormation(spec, 12);
-  ASSERT_TRUE(got.ok());
-  planning::FormationSpec p;
-  p.agents = 12;
-  p.spacing_m = 2.0;
-  p.seed = spec.seed;
-  EXPECT_TRUE(got->isApprox(planning::makeFormation(p).value()));
-  spec.shape = scenario::FormationShape::kRocket;
-  EXPECT_FALSE(desiredFormation(spec, 12).ok());
-}
-
 TEST(GoalTrackerTest, GoalChangeTakesEffectAtItsSimTime) {
   GoalTracker goals(Eigen::Vector3d(30, 0, 2), cube(8));
   EXPECT_EQ(goals.add(goalChange(5.0, Eigen::Vector3d(0, 30, 2))), CommandOutcome::kQueued);

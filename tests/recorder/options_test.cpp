@@ -11,7 +11,7 @@ std::vector<std::string> launcherArgs() {
   return {"--scenario", "/run/scenario.yaml", "--domain", "7", "--index", "21", "--run-dir", "/run"};
 }
 
-TEST(OptionsTest, ParsesTheLaunchersArguments) {
+TEST(RecorderOptionsTest, ParsesTheLaunchersArguments) {
   const Result<Options> o = parseOptions(launcherArgs());
   ASSERT_TRUE(o.ok()) << o.error().message;
   EXPECT_EQ(o->scenario, "/run/scenario.yaml");
@@ -24,27 +24,24 @@ TEST(OptionsTest, ParsesTheLaunchersArguments) {
   EXPECT_FALSE(parseOptions(args)->positions);
 }
 
-TEST(OptionsTest, NamesTheArgumentAtFault) {
+TEST(RecorderOptionsTest, NamesTheArgumentAtFault) {
   struct Case {
     std::vector<std::string> args;
     std::string expected;
   };
-  std::vector<Case> cases;
-  std::vector<std::string> a = launcherArgs();
-  a[3] = "x";
-  cases.push_back({a, "--domain: expected an integer"});
-  a = launcherArgs();
-  a[5] = "-1";
-  cases.push_back({a, "--index: expected an integer"});
-  a = launcherArgs();
-  a.erase(a.begin(), a.begin() + 2);
-  cases.push_back({a, "--scenario: required"});
-  a = launcherArgs();
-  a.pop_back();
-  cases.push_back({a, "--run-dir: missing value"});
-  a = launcherArgs();
-  a.push_back("--agents");
-  cases.push_back({a, "unknown argument '--agents'"});
+  const std::vector<Case> cases = {
+      {{"--scenario", "s.yaml", "--domain", "x", "--index", "1", "--run-dir", "/r"},
+       "--domain: expected an integer"},
+      {{"--scenario", "s.yaml", "--domain", "3", "--index", "-1", "--run-dir", "/r"},
+       "--index: expected an integer"},
+      {{"--domain", "3", "--index", "1", "--run-dir", "/r"}, "--scenario: required"},
+      {{"--scenario", "s.yaml", "--domain", "3", "--index", "1", "--run-dir"},
+       "--run-dir: missing value"},
+      {{"--scenario", "s.yaml", "--domain", "3", "--index", "1", "--run-dir", "/r", "--agents"},
+       "unknown argument '--agents'"},
+      {{"--scenario", "s.yaml", "--domain", "300", "--index", "1", "--run-dir", "/r"},
+       "--domain: expected an integer in [0, 232]"},
+  };
   for (const Case& c : cases) {
     const Result<Options> o = parseOptions(c.args);
     ASSERT_FALSE(o.ok()) << c.expected;

@@ -1,7 +1,7 @@
 // The real flip_recorder process fed over loopback DDS by this test (world and agents as
 // participants here): after SIGTERM it exits 0 with a summary.json and CSVs that match what
 // was published. The child runs in its own process group and is signalled only by its PID.
-#include "flip/recorder/goal_tracker.hpp"
+#include "flip/scenario/formation.hpp"
 #include "flip/scenario/loader.hpp"
 #include "flip/transport/participant.hpp"
 #include "flip/world/forest.hpp"
@@ -206,7 +206,7 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
   start.seq = 1;
   start.kind = transport::CommandKind::kStart;
   ASSERT_TRUE(commands->publish(start).ok());
-  const Eigen::Matrix3Xd desired = desiredFormation(sc.agents.formation, kAgents).value();
+  const Eigen::Matrix3Xd desired = scenario::desiredFormation(sc.agents.formation, kAgents).value();
   const Eigen::Vector3d goal = sc.agents.goal_center;
   uint32_t seq = 0;
   int plans_published = 0;

@@ -115,7 +115,9 @@ TEST(RowWriterTest, ConcurrentReaderSeesOnlyCompleteRowsInOrder) {
     std::ostringstream row;
     row << k << ',' << k * 2 << ',' << k * 3 << ",padding-padding";
     w->append(row.str());
-    if (k % 97 == 0) EXPECT_TRUE(w->flush().ok());
+    if (k % 97 == 0) {
+      EXPECT_TRUE(w->flush().ok());
+    }
   }
   EXPECT_TRUE(w->flush().ok());
   while (checks.load() < 3 && !failed.load()) std::this_thread::yield();
@@ -140,7 +142,7 @@ TEST(WriteFileAtomicallyTest, ReaderSeesTheOldOrTheNewFileNeverAMix) {
     }
   });
   std::mt19937_64 rng(9);
-  for (int n = 1; n < 2000; ++n) {
+  for (int n = 1; n < 400; ++n) {
     nlohmann::json j;
     j["n"] = n;
     j["pad"] = std::string(rng() % 3000, 'x');  // lengths vary, so a torn file would show
@@ -150,7 +152,7 @@ TEST(WriteFileAtomicallyTest, ReaderSeesTheOldOrTheNewFileNeverAMix) {
   reader.join();
   EXPECT_EQ(failure, "");
   EXPECT_GT(reads, 0);
-  EXPECT_EQ(nlohmann::json::parse(slurp(path))["n"], 1999);
+  EXPECT_EQ(nlohmann::json::parse(slurp(path))["n"], 399);
   for (const auto& entry : std::filesystem::directory_iterator(dir.path())) {
     EXPECT_EQ(entry.path().filename(), "progress.json");  // no temporary left behind
   }

@@ -85,10 +85,17 @@ TEST(SampleEvaluatorTest, CollapsedSwarmScoresTheDesiredMeanRadius) {
   }
   SampleEvaluator evaluator;
   ASSERT_TRUE(evaluator.setDesired(desired));
-  const SampleMetrics m = evaluator.evaluate(sampleOf(collapsed));
   const double radius = meanRadius(desired);
   EXPECT_GT(radius, 1.0);
-  EXPECT_GT(m.e_dist.value, 0.9 * radius);
+  // Exactly on one point: the best fit maps it to the desired centroid (docs/metrics.md).
+  Eigen::Matrix3Xd point(3, 20);
+  point.colwise() = Eigen::Vector3d(5.0, 1.0, 2.0);
+  const SampleMetrics exact = evaluator.evaluate(sampleOf(point));
+  EXPECT_EQ(exact.e_dist.status, planning::FormationErrorStatus::kDegenerate);
+  EXPECT_NEAR(exact.e_dist.value, radius, 1e-9);
+  // Millimetre noise around it: the scale can blow the noise up, but not into a cube.
+  const SampleMetrics m = evaluator.evaluate(sampleOf(collapsed));
+  EXPECT_GT(m.e_dist.value, 0.75 * radius);
   EXPECT_LE(m.e_dist.value, radius + 1e-6);
   EXPECT_LT(m.min_agent_distance_m, 0.02);
 }

@@ -5,7 +5,6 @@ find_package(nlohmann_json 3 REQUIRED)
 
 add_library(flip_recorder_lib STATIC
   src/goal_tracker.cpp
-  src/network_emulation.cpp
   src/options.cpp
   src/record_lines.cpp
   src/recorder.cpp
@@ -23,5 +22,6 @@ target_link_libraries(flip_recorder_lib
   PRIVATE nlohmann_json::nlohmann_json flip_warnings)
 
 add_executable(flip_recorder src/main.cpp src/recorder_node.cpp)
-target_link_libraries(flip_recorder PRIVATE flip::recorder flip_warnings)
+# flip::scenario_network: the scenario's network section as the participant's emulation.
+target_link_libraries(flip_recorder PRIVATE flip::recorder flip::scenario_network flip_warnings)
 set_target_properties(flip_recorder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)

@@ -1,28 +1,11 @@
 // Goal and formation changes on the sim clock, and the agents that reached their own goal.
 #include "flip/recorder/goal_tracker.hpp"
 
-#include "flip/planning/formations.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 namespace flip::recorder {
-
-Result<Eigen::Matrix3Xd> desiredFormation(const scenario::FormationSpec& spec, int agents) {
-  const Result<planning::FormationShape> shape = planning::shapeFromName(toString(spec.shape));
-  if (!shape) return shape.error();
-  planning::FormationSpec p;
-  p.shape = *shape;
-  p.agents = agents;
-  p.spacing_m = spec.spacing_m;
-  p.seed = spec.seed;
-  p.points.resize(3, static_cast<Eigen::Index>(spec.points.size()));
-  for (size_t i = 0; i < spec.points.size(); ++i) {
-    p.points.col(static_cast<Eigen::Index>(i)) = spec.points[i];
-  }
-  return planning::makeFormation(p);
-}
 
 const char* toString(CommandOutcome outcome) {
   switch (outcome) {

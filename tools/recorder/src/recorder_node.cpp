@@ -2,8 +2,8 @@
 // message ages use it), then map, commands, events, trajectories and ground truth.
 #include "recorder_node.hpp"
 
-#include "flip/recorder/network_emulation.hpp"
 #include "flip/scenario/loader.hpp"
+#include "flip/scenario_network/network_emulation.hpp"
 #include "flip/transport/sender.hpp"
 
 #include <chrono>
@@ -32,7 +32,7 @@ Result<std::unique_ptr<RecorderNode>> RecorderNode::create(const Options& option
   if (!loaded) return loaded.error();
   const scenario::Scenario& s = *loaded;
   const int n = s.agents.count;
-  const Result<Eigen::Matrix3Xd> desired = desiredFormation(s.agents.formation, n);
+  const Result<Eigen::Matrix3Xd> desired = scenario::desiredFormation(s.agents.formation, n);
   if (!desired) return desired.error();
 
   std::unique_ptr<RecorderNode> node(new RecorderNode());
@@ -52,7 +52,9 @@ Result<std::unique_ptr<RecorderNode>> RecorderNode::create(const Options& option
   config.participant_count = std::max(layout.participantCount(), options.index + 1);
   config.agent_count = layout.agent_count;
   config.name = "flip_recorder";
-  config.emulation = networkEmulation(s);
+  const Result<transport::NetworkEmulation> emulation = scenario_network::networkEmulationFor(s);
+  if (!emulation) return emulation.error();
+  config.emulation = *emulation;
   auto participant = transport::Participant::create(config);
   if (!participant) return participant.error();
   node->participant_ = std::move(participant).value();

@@ -2,8 +2,7 @@
 // take effect on the sim clock, and how many agents reached their own goal (docs/runtime.md).
 #pragma once
 
-#include "flip/common/result.hpp"
-#include "flip/scenario/scenario.hpp"
+#include "flip/scenario/formation.hpp"
 #include "flip/transport/messages.hpp"
 
 #include <Eigen/Core>
@@ -11,10 +10,6 @@
 #include <vector>
 
 namespace flip::recorder {
-
-// The desired formation of a scenario's agents (planning::makeFormation of its shape, spacing,
-// count and seed): 3 x count, centroid at the origin. Errors are makeFormation's.
-Result<Eigen::Matrix3Xd> desiredFormation(const scenario::FormationSpec& spec, int agents);
 
 enum class CommandOutcome {
   kQueued,        // a goal or formation change, applied once advanceTo reaches its sim_time
@@ -31,7 +26,8 @@ struct GoalChange {
   bool formation = false;  // the desired formation changed
 };
 
-// Agent i's goal is goalCenter() + desired().col(i).
+// Agent i's goal is goalCenter() + desired().col(i) (scenario::goalPosition); the scenario's
+// desired formation comes from scenario::desiredFormation.
 class GoalTracker {
  public:
   // desired: 3 x N, centroid frame, column i = agent i.
@@ -43,7 +39,9 @@ class GoalTracker {
 
   const Eigen::Vector3d& goalCenter() const { return goal_center_; }
   const Eigen::Matrix3Xd& desired() const { return desired_; }
-  Eigen::Vector3d goalOf(int agent) const { return goal_center_ + desired_.col(agent); }
+  Eigen::Vector3d goalOf(int agent) const {
+    return scenario::goalPosition(goal_center_, desired_, agent);
+  }
   int agents() const { return static_cast<int>(desired_.cols()); }
   int changes() const { return changes_; }  // commands applied so far
   size_t pending() const { return pending_.size(); }
