@@ -25,3 +25,9 @@ add_executable(flip_recorder src/main.cpp src/recorder_node.cpp)
 # flip::scenario_network: the scenario's network section as the participant's emulation.
 target_link_libraries(flip_recorder PRIVATE flip::recorder flip::scenario_network flip_warnings)
 set_target_properties(flip_recorder PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
+
+# recorder_measure: CPU cost of one ground-truth sample (docs: tools/recorder numbers in the
+# report); not a test.
+add_executable(recorder_measure src/measure_main.cpp)
+target_link_libraries(recorder_measure PRIVATE flip::recorder flip_warnings)
+set_target_properties(recorder_measure PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
