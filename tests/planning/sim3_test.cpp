@@ -6,6 +6,7 @@
 #include <Eigen/Geometry>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -136,6 +137,40 @@ TEST(UmeyamaTest, RejectsBadSizesAndNonFiniteInput) {
   EXPECT_EQ(umeyama(bad, x).status, Sim3Status::kNonFinite);
   bad(1, 3) = std::numeric_limits<double>::infinity();
   EXPECT_EQ(umeyama(x, bad).status, Sim3Status::kNonFinite);
+}
+
+TEST(UmeyamaTest, ThreePointSolverMatchesTheGeneralSolver) {
+  // Exact, slightly noisy, very noisy and mirrored triangles (the unconstrained optimum of a
+  // mirrored one is a reflection): the closed form must agree with the SVD solution.
+  std::mt19937_64 rng(53);
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (int trial = 0; trial < 400; ++trial) {
+    const Sim3 truth = randomSim3(rng);
+    const Eigen::Matrix3d x = randomCloud(rng, 3);
+    Eigen::Matrix3d y = truth.apply(Eigen::Matrix3Xd(x));
+    const double sigma = std::array<double, 4>{0.0, 0.01, 3.0, 0.0}[trial % 4];
+    for (int k = 0; k < 9; ++k) y.data()[k] += sigma * noise(rng);
+    if (trial % 4 == 3) y.row(0) *= -1.0;
+    const UmeyamaResult general = umeyama(Eigen::Matrix3Xd(x), Eigen::Matrix3Xd(y));
+    const UmeyamaResult minimal = umeyamaThreePoints(x, y);
+    ASSERT_EQ(general.status, Sim3Status::kOk);
+    ASSERT_EQ(minimal.status, Sim3Status::kOk);
+    EXPECT_NEAR(minimal.transform.scale, general.transform.scale, 1e-9);
+    EXPECT_LT(rotationErrorRad(minimal.transform.rotation, general.transform.rotation), 1e-8);
+    EXPECT_LT((minimal.transform.translation - general.transform.translation).norm(), 1e-8);
+    EXPECT_NEAR(minimal.transform.rotation.determinant(), 1.0, 1e-12);
+  }
+}
+
+TEST(UmeyamaTest, ThreePointSolverRejectsCollinearAndNonFiniteTriangles) {
+  Eigen::Matrix3d line;
+  line << 0, 1, 2, 0, 2, 4, 0, 3, 6;
+  Eigen::Matrix3d tri;
+  tri << 0, 1, 0, 0, 0, 1, 0, 0, 0;
+  EXPECT_EQ(umeyamaThreePoints(line, tri).status, Sim3Status::kDegenerate);
+  EXPECT_EQ(umeyamaThreePoints(tri, line).status, Sim3Status::kDegenerate);
+  tri(1, 1) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(umeyamaThreePoints(tri, tri).status, Sim3Status::kNonFinite);
 }
 
 // A registration problem with known truth: dst = truth(src) + noise, `outlier_ratio` of the

@@ -220,7 +220,12 @@ OfpsResult computeOfps(const Eigen::Matrix3Xd& desired, int self_slot,
   result.usable_agents = st.prediction.usable_agents;
 
   // Eq. 9-10 per stamp, each warm started from the previous stamp (or the last cycle).
-  st.ransac.setParams(params.ransac);
+  // RANSAC need not look for a consensus smaller than OFPS would accept (bounds the iterations
+  // when the swarm is out of formation: 169 instead of 1000 for the default 0.3).
+  Sim3RansacParams ransac = params.ransac;
+  ransac.min_inlier_ratio = std::max(ransac.min_inlier_ratio, params.min_inlier_fraction);
+  if (ransac.min_inlier_ratio >= 1.0) ransac.min_inlier_ratio = 0.0;
+  st.ransac.setParams(ransac);
   const Eigen::Vector3d own_desired = desired.col(self_slot);
   result.stamps.resize(stamps.size());
   Sim3 prior;

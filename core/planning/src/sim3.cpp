@@ -267,10 +267,9 @@ void drawSample(std::mt19937_64& rng, int n, int (&idx)[3]) {
   idx[2] = k;
 }
 
-// k = log(1 - p) / log(1 - w^3), with 1 - w^3 clamped away from 0 and 1.
-double requiredIterations(int inliers, int n, double confidence) {
+// k = log(1 - p) / log(1 - w^3) for inlier fraction w, with 1 - w^3 clamped away from 0 and 1.
+double requiredIterations(double w, double confidence) {
   constexpr double kEps = 1e-12;
-  const double w = static_cast<double>(inliers) / n;
   const double miss = std::clamp(1.0 - w * w * w, kEps, 1.0 - kEps);
   return std::log(1.0 - confidence) / std::log(miss);
 }
@@ -294,9 +293,62 @@ UmeyamaResult umeyama(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, 
 
 bool isValid(const Sim3RansacParams& p) {
   return p.inlier_threshold_m > 0.0 && p.confidence > 0.0 && p.confidence < 1.0 &&
-         p.max_iterations >= 1 && p.min_inliers >= 3 && p.min_scale > 0.0 &&
-         p.max_scale > p.min_scale && p.min_sample_distance_m >= 0.0 &&
-         p.min_sample_area_m2 >= 0.0 && p.refine_iterations >= 0 && std::isfinite(p.max_scale);
+         p.min_inlier_ratio >= 0.0 && p.min_inlier_ratio < 1.0 && p.max_iterations >= 1 &&
+         p.min_inliers >= 3 && p.min_scale > 0.0 && p.max_scale > p.min_scale &&
+         p.min_sample_distance_m >= 0.0 && p.min_sample_area_m2 >= 0.0 &&
+         p.refine_iterations >= 0 && std::isfinite(p.max_scale);
+}
+
+UmeyamaResult umeyamaThreePoints(const Eigen::Matrix3d& src, const Eigen::Matrix3d& dst) {
+  UmeyamaResult r;
+  if (!src.allFinite() || !dst.allFinite()) {
+    r.status = Sim3Status::kNonFinite;
+    return r;
+  }
+  // Orthonormal frames (e1, e2 in the triangle's plane, n its normal), right-handed.
+  const auto frame = [](const Eigen::Matrix3d& p, Eigen::Matrix3d& f) {
+    const Eigen::Vector3d ab = p.col(1) - p.col(0);
+    const Eigen::Vector3d normal = ab.cross(p.col(2) - p.col(0));
+    const double scale2 = ab.squaredNorm() + (p.col(2) - p.col(0)).squaredNorm();
+    if (!(normal.squaredNorm() > kCollinearRatio * scale2 * scale2)) return false;
+    f.col(0) = ab.normalized();
+    f.col(2) = normal.normalized();
+    f.col(1) = f.col(2).cross(f.col(0));
+    return true;
+  };
+  Eigen::Matrix3d a;
+  Eigen::Matrix3d b;
+  if (!frame(src, a) || !frame(dst, b)) {
+    r.status = Sim3Status::kDegenerate;
+    return r;
+  }
+  const Eigen::Vector3d mx = src.rowwise().mean();
+  const Eigen::Vector3d my = dst.rowwise().mean();
+  const Eigen::Matrix3d xc = src.colwise() - mx;
+  const Eigen::Matrix3d yc = dst.colwise() - my;
+  // In-plane cross-covariance C = B2^T Sxy A2; both clouds are planar, so Sxy = B2 C A2^T.
+  const Eigen::Matrix<double, 2, 3> xa = a.leftCols<2>().transpose() * xc;
+  const Eigen::Matrix<double, 2, 3> yb = b.leftCols<2>().transpose() * yc;
+  const Eigen::Matrix2d c = yb * xa.transpose();
+  // Best in-plane rotation. Each frame's normal follows its own triangle, so both triangles are
+  // counter-clockwise in their frames and det C > 0 (Cauchy-Binet over the three centred points):
+  // the det(U) det(V) correction of Umeyama is then always the rotation branch below.
+  const double p = c(0, 0) + c(1, 1);
+  const double q = c(1, 0) - c(0, 1);
+  const double trace = std::hypot(p, q);  // sigma1 + sigma2
+  const double sum_xx = xc.squaredNorm();
+  if (!(trace > 0.0) || !(sum_xx > 0.0)) {
+    r.status = Sim3Status::kDegenerate;
+    return r;
+  }
+  Eigen::Matrix2d m;
+  m << p / trace, -q / trace, q / trace, p / trace;
+  Sim3& t = r.transform;
+  t.rotation = b.leftCols<2>() * m * a.leftCols<2>().transpose() + b.col(2) * a.col(2).transpose();
+  t.scale = trace / sum_xx;
+  t.translation = my - t.scale * (t.rotation * mx);
+  r.status = Sim3Status::kOk;
+  return r;
 }
 
 Sim3Estimate ransacSim3(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
@@ -340,7 +392,12 @@ const Sim3Estimate& Sim3Ransac::estimate(const Eigen::Matrix3Xd& src, const Eige
   double best_cost = std::numeric_limits<double>::quiet_NaN();  // computed on a tie only
   Sim3 best_model;
   bool any_sample = false;  // a non-degenerate sample (or a warm start) was drawn
-  double needed = params_.max_iterations;
+  // Adaptive count from the best inlier fraction so far, never below the wanted minimum fraction.
+  const double needed_at_min =
+      params_.min_inlier_ratio > 0.0
+          ? requiredIterations(params_.min_inlier_ratio, params_.confidence)
+          : static_cast<double>(params_.max_iterations);
+  double needed = needed_at_min;
   const auto consider = [&](const Sim3& h) {
     any_sample = true;
     if (!usableHypothesis(h, params_)) return;
@@ -353,7 +410,8 @@ const Sim3Estimate& Sim3Ransac::estimate(const Eigen::Matrix3Xd& src, const Eige
       if (!(cost < best_cost)) return;
       best_cost = cost;
     } else {
-      needed = requiredIterations(inliers, n, params_.confidence);
+      needed = std::min(needed_at_min,
+                        requiredIterations(static_cast<double>(inliers) / n, params_.confidence));
       best_cost = std::numeric_limits<double>::quiet_NaN();
     }
     best_inliers = inliers;
@@ -374,10 +432,14 @@ const Sim3Estimate& Sim3Ransac::estimate(const Eigen::Matrix3Xd& src, const Eige
       ++r.degenerate_samples;
       continue;
     }
-    const Moments m = computeMoments(src, dst, 3, [&idx](int k) { return idx[k]; });
-    Sim3 h;
-    solveMoments(m, true, false, h);
-    consider(h);
+    Eigen::Matrix3d sample_src;
+    Eigen::Matrix3d sample_dst;
+    for (int k = 0; k < 3; ++k) {
+      sample_src.col(k) = src.col(idx[k]);
+      sample_dst.col(k) = dst.col(idx[k]);
+    }
+    const UmeyamaResult h = umeyamaThreePoints(sample_src, sample_dst);
+    if (h.status == Sim3Status::kOk) consider(h.transform);
   }
   if (best_inliers < params_.min_inliers) {
     r.status = any_sample ? Sim3Status::kNoConsensus : Sim3Status::kDegenerate;

@@ -31,7 +31,10 @@ struct OfpsParams {
   int min_agents = 3;
   // A RANSAC consensus smaller than this fraction of the usable neighbours counts as no consensus
   // (algorithms.md 5.4: "< ~50 % inliers -> fall back"); 0 accepts any consensus of min_inliers.
+  // Also passed to RANSAC as min_inlier_ratio, which caps the iterations per stamp when the swarm
+  // is out of formation (0.3 -> at most 169 instead of max_iterations).
   double min_inlier_fraction = 0.3;
+  // Which target a stamp gets without registration (see OfpsFallback).
   OfpsFallback fallback = OfpsFallback::kTranslate;
   // Run the full Trajectory::check() on every neighbour's trajectory (about 0.1 us each, 10 % of an
   // OFPS call with 1000 agents). Off by default: the transport validates received trajectories,

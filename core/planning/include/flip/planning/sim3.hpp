@@ -48,6 +48,12 @@ struct UmeyamaResult {
 UmeyamaResult umeyama(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
                       bool with_scale = true);
 
+// Umeyama for exactly three correspondences (columns), the RANSAC minimal sample, in closed form
+// without an SVD: both triangles are planar, so the problem reduces to the best 2D rotation
+// between their planes. Same transform as umeyama() on those points, up to rounding;
+// kDegenerate when either triangle is (nearly) collinear, kNonFinite for NaN or infinity.
+UmeyamaResult umeyamaThreePoints(const Eigen::Matrix3d& src, const Eigen::Matrix3d& dst);
+
 struct Sim3RansacParams {
   // tau_ran (Table I): a residual below this is an inlier, metres (world, desired -> current).
   // Raise it with noisy tracking; it must stay below the smallest outlier offset to reject.
@@ -58,6 +64,10 @@ struct Sim3RansacParams {
   int max_iterations = 1000;
   // A consensus needs at least this many inliers (>= 3); raise it to distrust tiny groups.
   int min_inliers = 3;
+  // Smallest inlier fraction the caller would accept, in [0, 1). When > 0, the adaptive count never
+  // exceeds log(1 - p) / log(1 - r^3) (r = 0.3 -> 169): by then a consensus that large would have
+  // been sampled with probability p. 0 leaves only max_iterations as the cap. OFPS sets it.
+  double min_inlier_ratio = 0.0;
   // Hypotheses with a scale outside [min_scale, max_scale] are rejected; widen for formations
   // that are meant to shrink or grow a lot.
   double min_scale = 0.2;
@@ -89,7 +99,8 @@ struct Sim3Estimate {
 bool isValid(const Sim3RansacParams& params);
 
 // kInvalidParameters: threshold <= 0, confidence outside (0, 1), max_iterations < 1,
-// min_inliers < 3, scale bounds not 0 < min_scale < max_scale, negative sample tolerances.
+// min_inliers < 3, min_inlier_ratio outside [0, 1), scale bounds not 0 < min_scale < max_scale,
+// negative sample tolerances.
 Sim3Estimate ransacSim3(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
                         const Sim3RansacParams& params, const Sim3* warm_start = nullptr);
 
