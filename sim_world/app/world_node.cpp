@@ -175,16 +175,17 @@ void WorldNode::logEvent(const transport::Event& e) {
   if (!event_lines_.allow(wall())) {
     return;
   }
-  const bool pair = e.kind == transport::EventKind::kCollisionAgent;
   char other[24] = "";
-  if (pair) {
+  if (e.kind == transport::EventKind::kCollisionAgent) {
     std::snprintf(other, sizeof(other), "-%u", e.other_id);
   }
-  line("event %.2f s %s agent %u%s %s%s value %.3f at (%.2f, %.2f, %.2f)%s", e.sim_time,
-       toString(e.kind), e.agent_id, other, e.detail.c_str(),
-       e.end_time > e.sim_time ? (" until " + std::to_string(e.end_time) + " s").c_str() : "",
-       e.value, e.position.x(), e.position.y(), e.position.z(),
-       e.fault_type != transport::FaultType::kNone ? " (fault)" : "");
+  char until[40] = "";
+  if (e.end_time > e.sim_time) {
+    std::snprintf(until, sizeof(until), " until %.2f s", e.end_time);
+  }
+  line("event %.2f s %s agent %u%s %s%s value %.3f at (%.2f, %.2f, %.2f)", e.sim_time,
+       toString(e.kind), e.agent_id, other, e.detail.c_str(), until, e.value, e.position.x(),
+       e.position.y(), e.position.z());
 }
 
 void WorldNode::publishEvents(std::vector<transport::Event>& events) {
