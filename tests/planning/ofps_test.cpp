@@ -312,6 +312,24 @@ TEST(OfpsTest, CarriesTheModelAcrossStampsAndCycles) {
   EXPECT_EQ(cold.registered_stamps, 0);
 }
 
+TEST(OfpsTest, OutOfFormationSwarmFallsBackWithinTheIterationBound) {
+  Swarm s(20, 0, 13);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-10.0, 10.0);
+  for (int slot = 1; slot < 20; ++slot) {
+    s.replace(slot, hovering(Eigen::Vector3d(u(rng), u(rng), u(rng))));
+  }
+  const OfpsResult r = run(s, stampTimes(5, 0.25));
+  ASSERT_EQ(r.status, OfpsStatus::kOk);
+  EXPECT_EQ(r.registered_stamps, 0);
+  // RANSAC stops once a 30 % consensus would have been found with p = 0.99: 169 hypotheses.
+  for (const OfpsStamp& st : r.stamps) {
+    EXPECT_EQ(st.status, OfpsStampStatus::kFallbackTranslation);
+    EXPECT_LE(st.iterations, 169);
+    EXPECT_GE(st.iterations, 168);
+  }
+}
+
 TEST(OfpsTest, IsDeterministic) {
   Swarm s(40, 0, 10);
   std::mt19937_64 rng(3);

@@ -334,6 +334,27 @@ TEST(RansacTest, ReportsNoConsensusWhenNothingAgrees) {
   EXPECT_EQ(e.iterations, params.max_iterations);
 }
 
+TEST(RansacTest, StopsOnceAWantedConsensusWouldHaveBeenFound) {
+  std::mt19937_64 rng(59);
+  const Eigen::Matrix3Xd src = randomCloud(rng, 40);
+  const Eigen::Matrix3Xd dst = randomCloud(rng, 40);
+  Sim3RansacParams params;
+  const Sim3Estimate any = ransacSim3(src, dst, params);
+  EXPECT_EQ(any.status, Sim3Status::kOk);  // every sample explains itself: 3 inliers
+  EXPECT_EQ(any.iterations, params.max_iterations);
+  params.min_inlier_ratio = 0.3;
+  const Sim3Estimate wanted = ransacSim3(src, dst, params);
+  EXPECT_EQ(wanted.status, Sim3Status::kNoConsensus);
+  const double k = std::log(1.0 - params.confidence) / std::log(1.0 - 0.3 * 0.3 * 0.3);
+  EXPECT_EQ(wanted.iterations, static_cast<int>(std::ceil(k)));
+  // A real 70 % consensus is still found, in about 11 iterations.
+  const Problem p = makeProblem(61, 60, 0.3);
+  const Sim3Estimate e = ransacSim3(p.src, p.dst, params);
+  ASSERT_EQ(e.status, Sim3Status::kOk);
+  EXPECT_EQ(std::set<int>(e.inliers.begin(), e.inliers.end()), p.true_inliers);
+  EXPECT_LT(e.iterations, 60);
+}
+
 TEST(RansacTest, RejectsTooFewPointsBadSizesNonFiniteInputAndBadParameters) {
   const Problem p = makeProblem(47, 10, 0.0);
   const Eigen::Matrix3Xd two = p.src.leftCols(2);
@@ -355,6 +376,7 @@ TEST(RansacTest, RejectsTooFewPointsBadSizesNonFiniteInputAndBadParameters) {
   EXPECT_EQ(statusWith([](auto& q) { q.min_inliers = 2; }), Sim3Status::kInvalidParameters);
   EXPECT_EQ(statusWith([](auto& q) { q.max_scale = q.min_scale; }), Sim3Status::kInvalidParameters);
   EXPECT_EQ(statusWith([](auto& q) { q.refine_iterations = -1; }), Sim3Status::kInvalidParameters);
+  EXPECT_EQ(statusWith([](auto& q) { q.min_inlier_ratio = 1.0; }), Sim3Status::kInvalidParameters);
   EXPECT_EQ(statusWith([](auto&) {}), Sim3Status::kOk);
 }
 

@@ -441,7 +441,8 @@ const Sim3Estimate& Sim3Ransac::estimate(const Eigen::Matrix3Xd& src, const Eige
     const UmeyamaResult h = umeyamaThreePoints(sample_src, sample_dst);
     if (h.status == Sim3Status::kOk) consider(h.transform);
   }
-  if (best_inliers < params_.min_inliers) {
+  const double wanted = std::max<double>(params_.min_inliers, params_.min_inlier_ratio * n);
+  if (best_inliers < wanted) {
     r.status = any_sample ? Sim3Status::kNoConsensus : Sim3Status::kDegenerate;
     if (best_inliers >= 0) r.transform = best_model;
     return r;

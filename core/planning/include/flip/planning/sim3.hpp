@@ -64,9 +64,10 @@ struct Sim3RansacParams {
   int max_iterations = 1000;
   // A consensus needs at least this many inliers (>= 3); raise it to distrust tiny groups.
   int min_inliers = 3;
-  // Smallest inlier fraction the caller would accept, in [0, 1). When > 0, the adaptive count never
-  // exceeds log(1 - p) / log(1 - r^3) (r = 0.3 -> 169): by then a consensus that large would have
-  // been sampled with probability p. 0 leaves only max_iterations as the cap. OFPS sets it.
+  // Smallest inlier fraction the caller would accept, in [0, 1): a smaller best consensus gives
+  // kNoConsensus, and the adaptive count never exceeds log(1 - p) / log(1 - r^3) (r = 0.3 -> 169),
+  // by when a consensus that large would have been sampled with probability p. 0 leaves only
+  // min_inliers and max_iterations. OFPS sets it from OfpsParams::min_inlier_fraction.
   double min_inlier_ratio = 0.0;
   // Hypotheses with a scale outside [min_scale, max_scale] are rejected; widen for formations
   // that are meant to shrink or grow a lot.
