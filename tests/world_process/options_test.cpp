@@ -6,7 +6,7 @@
 namespace flip::sim_world {
 namespace {
 
-TEST(OptionsTest, ParsesTheLauncherArgumentsInAnyOrder) {
+TEST(WorldOptionsTest, ParsesTheLauncherArgumentsInAnyOrder) {
   const Result<WorldOptions> o = parseWorldOptions(
       {"--run-dir", "/tmp/run", "--index", "20", "--scenario", "/tmp/run/scenario.yaml", "--domain", "7"});
   ASSERT_TRUE(o.ok()) << o.error().message;
@@ -16,7 +16,7 @@ TEST(OptionsTest, ParsesTheLauncherArgumentsInAnyOrder) {
   EXPECT_EQ(o->run_dir, "/tmp/run");
 }
 
-TEST(OptionsTest, RejectsMissingUnknownRepeatedAndMalformedArguments) {
+TEST(WorldOptionsTest, RejectsMissingUnknownRepeatedAndMalformedArguments) {
   const std::vector<std::string> full = {"--scenario", "s", "--domain", "1", "--index", "2",
                                          "--run-dir", "r"};
   struct Case {
@@ -42,7 +42,7 @@ TEST(OptionsTest, RejectsMissingUnknownRepeatedAndMalformedArguments) {
   }
 }
 
-TEST(OptionsTest, HelpGivesTheUsage) {
+TEST(WorldOptionsTest, HelpGivesTheUsage) {
   const Result<WorldOptions> o = parseWorldOptions({"--help"});
   ASSERT_FALSE(o.ok());
   EXPECT_EQ(o.error().message, worldUsage());
