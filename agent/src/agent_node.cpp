@@ -191,6 +191,9 @@ void AgentNode::takeInputs() {
   if (io_->clock->take(ticks) > 0) {
     sim_time_ = ticks.back().sim_time;
     clock_running_ = ticks.back().running;
+    // A running clock is the start signal too: a lost or missed kStart command must not leave
+    // this agent hovering while the others fly.
+    if (clock_running_) started_ = true;
     lockstep_ = ticks.back().lockstep;
     io_->trajectories->setSimTime(sim_time_);
   }
@@ -306,9 +309,6 @@ int AgentNode::run(const std::atomic<bool>& stop) {
         last_broadcast = now;
         committed_.setStartTime(std::max(0.0, sim_time_));
         publish(sim_time_, toCode(esdf_ ? AgentStatus::kReady : AgentStatus::kWaitingForMap), nullptr);
-      }
-      if (started_ && !clock_running_ && sim_time_ > 0.0) {
-        // The world stopped the clock: the flight is over; hold and wait for SIGTERM.
       }
       continue;
     }
