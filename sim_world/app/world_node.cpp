@@ -84,7 +84,9 @@ Result<std::unique_ptr<WorldNode>> WorldNode::create(const WorldOptions& options
   node->sim_ = std::make_unique<WorldSim>(std::move(*setup));
   node->gate_ = std::make_unique<LockstepGate>(LockstepParams{planner->replan_period_s, 5.0});
   const auto& clock = scenario.world.clock;
-  node->pacer_ = std::make_unique<TickPacer>(1.0 / (clock.tick_hz * clock.real_time_factor));
+  PacerParams pacing;
+  pacing.period_s = 1.0 / (clock.tick_hz * clock.real_time_factor);
+  node->pacer_ = std::make_unique<TickPacer>(pacing);
 
   transport::ParticipantConfig config;
   config.domain_id = options.domain;

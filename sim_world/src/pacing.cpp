@@ -9,11 +9,11 @@ double TickPacer::next(double now) {
   ++ticks_;
   if (!started_) {
     started_ = true;
-    deadline_ = now + period_s_;
+    deadline_ = now + params_.period_s;
     return deadline_;
   }
-  deadline_ += period_s_;
-  if (now > deadline_ + period_s_) {
+  deadline_ += params_.period_s;
+  if (now > deadline_ + std::max(params_.max_lag_s, params_.period_s)) {
     ++late_;
     deadline_ = now;
   }

@@ -9,7 +9,7 @@ namespace flip::sim_world {
 namespace {
 
 TEST(PacingTest, OnTimeTicksAreOnePeriodApart) {
-  TickPacer pacer(0.02);
+  TickPacer pacer(PacerParams{0.02, 0.05});
   double d = pacer.next(100.0);
   EXPECT_DOUBLE_EQ(d, 100.02);
   for (int k = 0; k < 100; ++k) {
@@ -23,7 +23,7 @@ TEST(PacingTest, OnTimeTicksAreOnePeriodApart) {
 TEST(PacingTest, AStallDoesNotCauseABurstOfCatchUpTicks) {
   std::mt19937_64 rng(8);
   std::uniform_real_distribution<double> work(0.0, 0.005);
-  TickPacer pacer(0.02);
+  TickPacer pacer(PacerParams{0.02, 0.05});
   double now = 0.0;
   double deadline = pacer.next(now);
   int immediate_after_stall = 0;
@@ -36,14 +36,26 @@ TEST(PacingTest, AStallDoesNotCauseABurstOfCatchUpTicks) {
     if (k > 200 && k < 230 && deadline <= now) {
       ++immediate_after_stall;
     }
-    EXPECT_GE(deadline, now - 0.02 - 1e-12);
+    EXPECT_GE(deadline, now - 0.05 - 1e-12);
   }
   EXPECT_LE(immediate_after_stall, 1);
   EXPECT_EQ(pacer.lateTicks(), 1u);
 }
 
+TEST(PacingTest, SmallLagsAreMadeUpAndLargerOnesAreNot) {
+  TickPacer pacer(PacerParams{0.01, 0.05});
+  double d = pacer.next(0.0);
+  const double late = d + 0.04;  // woke 40 ms late: within the lag, the schedule holds
+  EXPECT_NEAR(pacer.next(late), d + 0.01, 1e-12);
+  EXPECT_EQ(pacer.lateTicks(), 0u);
+  d += 0.01;
+  const double stalled = d + 0.2;  // 200 ms: restart from now
+  EXPECT_DOUBLE_EQ(pacer.next(stalled), stalled);
+  EXPECT_EQ(pacer.lateTicks(), 1u);
+}
+
 TEST(PacingTest, RestartMakesTheNextTickDueAfterOnePeriod) {
-  TickPacer pacer(0.1);
+  TickPacer pacer(PacerParams{0.1, 0.05});
   pacer.next(0.0);
   pacer.restart(7.0);
   EXPECT_DOUBLE_EQ(pacer.next(7.0), 7.1);

@@ -16,6 +16,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -303,6 +304,81 @@ TEST(WorldProcessDdsTest, FliesATwoAgentRunFromDiscoveryToTheStop) {
   EXPECT_TRUE(fault);
   EXPECT_EQ(got_commands.back().kind, transport::CommandKind::kStop);
   EXPECT_NE(log.find("flight over (duration)"), std::string::npos) << log;
+}
+
+// Lockstep: the agents hold back their replan for t = 2 s by 0.4 wall s; no tick after 2 s may
+// arrive before they publish it, and the clock must go on once they have.
+TEST(WorldProcessDdsTest, LockstepHoldsTheClockUntilEveryAgentHasReplanned) {
+  scenario::Scenario s = testing::smallScenario(2);
+  s.name = "lockstep";
+  s.duration_s = 3.0;
+  s.world.clock.lockstep = true;
+  s.world.clock.real_time_factor = 2.0;
+  RunDir run(s);
+  const uint32_t domain = 20 + (testDomain() - 20 + 2) % 90;
+  const transport::RunLayout layout{2};
+  auto agent0 = participant(domain, 0);
+  auto agent1 = participant(domain, 1);
+  auto recorder = participant(domain, layout.recorderIndex());
+  ASSERT_TRUE(agent0 && agent1 && recorder);
+  auto traj0 = must(agent0->createWriter<transport::AgentTrajectory>());
+  auto traj1 = must(agent1->createWriter<transport::AgentTrajectory>());
+  auto clock = must(agent0->createReader<transport::ClockTick>());
+  auto truth = must(recorder->createReader<transport::GroundTruth>());
+  ASSERT_TRUE(traj0 && traj1 && clock && truth);
+  const Eigen::Matrix3Xd formation = *desiredFormation(s.agents.formation, 2);
+  WorldProcess world({FLIP_WORLD_EXE, "--scenario", run.scenario.string(), "--domain",
+                      std::to_string(domain), "--index", "2", "--run-dir", run.dir.string()},
+                     run.dir / "world.log");
+  using Clock = std::chrono::steady_clock;
+  std::vector<transport::ClockTick> ticks;
+  bool running = false;
+  double now = 0.0;
+  uint32_t seq = 0;
+  std::optional<Clock::time_point> at_two, released, beyond_two;
+  bool early_tick = false;
+  const auto deadline = Clock::now() + 60s;
+  while (world.running() && Clock::now() < deadline) {
+    ticks.clear();
+    clock->take(ticks);
+    for (const transport::ClockTick& c : ticks) {
+      running = running || c.running;
+      if (c.running) {
+        now = std::max(now, c.sim_time);
+      }
+      if (c.sim_time > 2.0 + 1e-9 && !beyond_two) {
+        beyond_two = Clock::now();
+        early_tick = !released.has_value();
+      }
+    }
+    if (now >= 2.0 - 1e-9 && !at_two) {
+      at_two = Clock::now();
+    }
+    double stamp = std::floor(now + 1e-9);
+    if (stamp >= 2.0 && !released) {
+      if (Clock::now() - *at_two < 400ms) {
+        stamp = 1.0;  // still "planning" the t = 2 s replan
+      } else {
+        released = Clock::now();
+      }
+    }
+    const uint8_t status = running ? 0 : toCode(AgentStatus::kReady);
+    ++seq;
+    for (uint32_t id = 0; id < 2; ++id) {
+      auto& w = id == 0 ? traj0 : traj1;
+      const Eigen::Vector3d p = s.agents.start_center + formation.col(id);
+      EXPECT_TRUE(w->publish(testing::sample(id, seq, stamp, hover(p, stamp, 10.0), status, 1)).ok());
+    }
+    std::this_thread::sleep_for(10ms);
+  }
+  const std::optional<int> status = world.wait(5s);
+  const std::string log = readFile(run.dir / "world.log");
+  ASSERT_TRUE(status.has_value()) << log;
+  EXPECT_EQ(*status, 0) << log;
+  ASSERT_TRUE(at_two && released && beyond_two) << log;
+  EXPECT_FALSE(early_tick) << "the clock passed t = 2 s before the agents replanned\n" << log;
+  EXPECT_GE(*beyond_two - *at_two, 400ms);
+  EXPECT_NE(log.find("lockstep timeouts 0"), std::string::npos) << log;
 }
 
 TEST(WorldProcessDdsTest, SigtermDuringDiscoveryStopsItCleanly) {

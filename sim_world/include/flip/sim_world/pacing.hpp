@@ -7,24 +7,32 @@
 
 namespace flip::sim_world {
 
+struct PacerParams {
+  double period_s = 0.02;  // wall s per tick: 1 / (tick_hz * real_time_factor)
+  // Wall s a tick may fall behind its deadline and still be made up (the next ticks run back to
+  // back): absorbs wake-up jitter. Behind by more, the schedule restarts (a late tick) and the
+  // lost time is not made up. Raise it for a steadier rate on a busy machine.
+  double max_lag_s = 0.05;
+};
+
 class TickPacer {
  public:
-  // `period_s`: wall seconds per tick, 1 / (tick_hz * real_time_factor).
-  explicit TickPacer(double period_s) : period_s_(period_s) {}
+  explicit TickPacer(const PacerParams& params) : params_(params) {}
 
-  // The wall deadline of the next tick, given that the previous tick is done at `now`. On time:
-  // one period after the previous deadline. More than one period late: `now` (the schedule
-  // restarts from here, counted as a late tick), so no burst of ticks follows a stall.
+  // The wall deadline of the next tick, given that the previous tick is done at `now`: one
+  // period after the previous deadline; but `now` when that is more than max(max_lag_s, one
+  // period) ago (the schedule restarts here, counted as a late tick), so no burst of ticks
+  // follows a stall.
   double next(double now);
   // Restarts the schedule: the next tick is due at `now` (after a lockstep hold).
   void restart(double now);
 
-  double period() const { return period_s_; }
+  double period() const { return params_.period_s; }
   uint64_t ticks() const { return ticks_; }
   uint64_t lateTicks() const { return late_; }
 
  private:
-  double period_s_;
+  PacerParams params_;
   double deadline_ = 0.0;
   bool started_ = false;
   uint64_t ticks_ = 0;
