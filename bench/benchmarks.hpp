@@ -4,7 +4,7 @@
 
 namespace flip::bench {
 
-// flip_bench ofps --agents N --stamps M --outlier-ratio R [--repeats K] [--seed S]
+// flip_bench ofps --agents N --stamps M --outlier-ratio R [--noise-m X] [--repeats K] [--seed S]
 int runOfpsBench(int argc, char** argv);
 
 // flip_bench plan --agents N [--repeats K] [--seed S] (bench/plan_bench.cpp; optional)

@@ -25,7 +25,7 @@ struct Command {
 
 constexpr Command kCommands[] = {
     {"ofps", flip::bench::runOfpsBench,
-     "ofps --agents N --stamps M --outlier-ratio R [--repeats K] [--seed S]"},
+     "ofps --agents N --stamps M --outlier-ratio R [--noise-m X] [--repeats K] [--seed S]"},
     {"plan", flip::bench::runPlanBench, "plan --agents N [--repeats K] [--seed S]"},
 };
 

@@ -73,7 +73,8 @@ struct Scenario {
   int outliers = 0;
 };
 
-Scenario makeScenario(int agents, int stamps, double outlier_ratio, std::uint64_t seed) {
+Scenario makeScenario(int agents, int stamps, double outlier_ratio, double noise_m,
+                      std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Scenario sc;
@@ -99,14 +100,17 @@ Scenario makeScenario(int agents, int stamps, double outlier_ratio, std::uint64_
 
   std::uniform_real_distribution<double> broadcast_age(0.0, 0.9);
   std::uniform_real_distribution<double> offset(2.0, 10.0);
+  std::normal_distribution<double> off_spot(0.0, noise_m > 0.0 ? noise_m : 1.0);
   sc.trajectories.reserve(agents);
   for (int j = 0; j < agents; ++j) {
     const Eigen::Vector3d x = sc.desired.col(j);
     const double t_start = kT0 - broadcast_age(rng);  // agents broadcast asynchronously
     if (!is_outlier[j]) {
+      // Optionally off its formation spot by a constant N(0, noise_m^2) offset per axis.
+      Eigen::Vector3d p = sc.truth.position(x, t_start);
+      if (noise_m > 0.0) p += Eigen::Vector3d(off_spot(rng), off_spot(rng), off_spot(rng));
       sc.inlier_slots.push_back(j);
-      sc.trajectories.push_back(
-          linearTrajectory(sc.truth.position(x, t_start), sc.truth.velocityOf(x), t_start, t_end));
+      sc.trajectories.push_back(linearTrajectory(p, sc.truth.velocityOf(x), t_start, t_end));
       continue;
     }
     // Outliers: frozen (even slots) or drifting, never within kMinOutlierGap of the true spot.
@@ -137,17 +141,18 @@ void neighborsOf(const Scenario& sc, int self, std::vector<Neighbor>& out) {
 }  // namespace
 
 int runOfpsBench(int argc, char** argv) {
-  Options opt(argc, argv, {"agents", "stamps", "outlier-ratio", "repeats", "seed"});
+  Options opt(argc, argv, {"agents", "stamps", "outlier-ratio", "noise-m", "repeats", "seed"});
   const int agents = static_cast<int>(opt.integer("agents", 1000, 4, 100000));
   const int stamps = static_cast<int>(opt.integer("stamps", 20, 1, 1000));
   const double ratio = opt.real("outlier-ratio", 0.1, 0.0, 0.6);
+  const double noise_m = opt.real("noise-m", 0.0, 0.0, 10.0);
   const int repeats = static_cast<int>(opt.integer("repeats", 200, 1, 1000000));
   const auto seed = static_cast<std::uint64_t>(opt.integer("seed", 1, 0, 1LL << 62));
   if (!opt.ok()) {
     std::fprintf(stderr, "flip_bench ofps: %s\n", opt.error().c_str());
     return 2;
   }
-  const Scenario sc = makeScenario(agents, stamps, ratio, seed);
+  const Scenario sc = makeScenario(agents, stamps, ratio, noise_m, seed);
   if (sc.inlier_slots.empty()) {
     std::fprintf(stderr, "flip_bench ofps: no inlier agent left\n");
     return 2;
@@ -207,6 +212,7 @@ int runOfpsBench(int argc, char** argv) {
       .add("stamps", stamps)
       .add("outlier_ratio", ratio)
       .add("outliers", sc.outliers)
+      .add("noise_m", noise_m)
       .add("repeats", repeats)
       .add("seed", static_cast<long long>(seed))
       .add("mean_ms", total.mean())

@@ -275,6 +275,7 @@ TEST(OfpsTest, FirstStampIsWarmStartedFromThePreviousCycle) {
   const Swarm s(10, 0, 8);
   OfpsParams params;
   params.ransac.min_sample_area_m2 = 1e9;  // every sample degenerate: only warm starts can register
+  params.robust_fallback = false;          // (the robust fit would be exact here)
   const OfpsResult cold = run(s, {kT0}, params);
   EXPECT_EQ(cold.stamps[0].status, OfpsStampStatus::kFallbackTranslation);
   OfpsState state;
@@ -297,6 +298,7 @@ TEST(OfpsTest, CarriesTheModelAcrossStampsAndCycles) {
   }
   OfpsParams params;
   params.ransac.min_sample_area_m2 = 1e9;
+  params.robust_fallback = false;
   OfpsState state;
   state.model_times = {kT0};
   state.models = {motion(kT0)};
@@ -324,9 +326,36 @@ TEST(OfpsTest, OutOfFormationSwarmFallsBackWithinTheIterationBound) {
   EXPECT_EQ(r.registered_stamps, 0);
   // RANSAC stops once a 30 % consensus would have been found with p = 0.99: 169 hypotheses.
   for (const OfpsStamp& st : r.stamps) {
-    EXPECT_EQ(st.status, OfpsStampStatus::kFallbackTranslation);
+    EXPECT_EQ(st.status, OfpsStampStatus::kFallbackRobust);
     EXPECT_LE(st.iterations, 169);
     EXPECT_GE(st.iterations, 168);
+  }
+}
+
+TEST(OfpsTest, LooseFormationUsesTheRobustFit) {
+  // Every neighbour 0.3 m (per axis, sd) off its spot: no 0.15 m consensus, but the Eq. 6 fit over
+  // all of them still puts the target near the truth; the translation fallback (no prior: R = I,
+  // s = 1) does not.
+  Swarm s(20, 0, 14);
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> off(0.0, 0.3);
+  for (int slot = 1; slot < 20; ++slot) {
+    const Eigen::Vector3d x = s.desired.col(slot);
+    const Eigen::Vector3d d(off(rng), off(rng), off(rng));
+    // Explicit return type: `apply(x) + d` alone would be an Eigen expression over a temporary.
+    const auto f = [x, d](double t) -> Eigen::Vector3d { return motion(t).apply(x) + d; };
+    s.replace(slot, throughPoints(f, 6, 0.5));
+  }
+  const OfpsResult robust = run(s, stampTimes(5, 0.25));
+  OfpsParams plain;
+  plain.robust_fallback = false;
+  const OfpsResult translated = run(s, stampTimes(5, 0.25), plain);
+  for (std::size_t m = 0; m < robust.stamps.size(); ++m) {
+    const OfpsStamp& st = robust.stamps[m];
+    EXPECT_EQ(st.status, OfpsStampStatus::kFallbackRobust);
+    EXPECT_LT((st.ofp - s.truth(st.time)).norm(), 0.5);
+    EXPECT_EQ(translated.stamps[m].status, OfpsStampStatus::kFallbackTranslation);
+    EXPECT_GT((translated.stamps[m].ofp - s.truth(st.time)).norm(), 1.0);
   }
 }
 

@@ -208,6 +208,25 @@ Problem makeProblem(std::uint64_t seed, int n, double outlier_ratio, double nois
   return p;
 }
 
+TEST(RobustSim3Test, LowersThePaperObjectiveAndResistsOutliers) {
+  for (std::uint64_t seed = 1; seed <= 5; ++seed) {
+    const Problem p = makeProblem(200 + seed, 60, 0.1, 0.0);
+    const UmeyamaResult ls = umeyama(p.src, p.dst);
+    const UmeyamaResult l1 = robustSim3(p.src, p.dst);
+    ASSERT_EQ(l1.status, Sim3Status::kOk);
+    const auto objective = [&](const Sim3& t) {
+      return (p.dst - t.apply(p.src)).colwise().norm().sum();
+    };
+    EXPECT_LE(objective(l1.transform), objective(ls.transform));
+    const auto error = [&](const Sim3& t) {
+      return (t.apply(p.src) - p.truth.apply(p.src)).colwise().norm().maxCoeff();
+    };
+    EXPECT_LT(error(l1.transform), 0.2 * error(ls.transform)) << "seed " << seed;
+  }
+  const Eigen::Matrix3Xd two = Eigen::Matrix3Xd::Zero(3, 2);
+  EXPECT_EQ(robustSim3(two, two).status, Sim3Status::kTooFewPoints);
+}
+
 class RansacOutlierTest : public ::testing::TestWithParam<double> {};
 
 TEST_P(RansacOutlierTest, RecoversKnownSim3AndExactlyTheTrueInliers) {

@@ -32,6 +32,7 @@ const char* toString(OfpsStatus status) {
 const char* toString(OfpsStampStatus status) {
   switch (status) {
     case OfpsStampStatus::kRegistered: return "registered";
+    case OfpsStampStatus::kFallbackRobust: return "fallback: robust fit";
     case OfpsStampStatus::kFallbackTranslation: return "fallback: translation";
     case OfpsStampStatus::kFallbackHold: return "fallback: hold model";
     case OfpsStampStatus::kNoTarget: return "no target";
@@ -260,8 +261,17 @@ OfpsResult computeOfps(const Eigen::Matrix3Xd& desired, int self_slot,
         registered = true;
       }
     }
-    if (!registered)
+    if (!registered && n >= params.min_agents && params.robust_fallback) {
+      const UmeyamaResult fit = robustSim3(st.src, sp.positions);
+      if (fit.status == Sim3Status::kOk && fit.transform.scale >= params.ransac.min_scale &&
+          fit.transform.scale <= params.ransac.max_scale) {
+        out.transform = fit.transform;
+        out.status = OfpsStampStatus::kFallbackRobust;
+      }
+    }
+    if (!registered && out.status == OfpsStampStatus::kNoTarget) {
       applyFallback(st.src, sp.positions, have_prior ? &prior : nullptr, params.fallback, out);
+    }
     if (out.status == OfpsStampStatus::kNoTarget) continue;
     out.valid = true;
     out.ofp = out.transform.apply(own_desired);

@@ -291,6 +291,54 @@ UmeyamaResult umeyama(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, 
   return r;
 }
 
+UmeyamaResult robustSim3(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, int iterations) {
+  UmeyamaResult r = umeyama(src, dst);
+  if (r.status != Sim3Status::kOk) return r;
+  constexpr double kResidualFloor = 1e-6;  // m: caps the weight of an exactly fitting point
+  const int n = static_cast<int>(src.cols());
+  const auto objective = [&](const Sim3& t, Eigen::VectorXd* weights) {
+    const Eigen::Matrix3d a = t.scale * t.rotation;
+    double sum = 0.0;
+    for (int j = 0; j < n; ++j) {
+      const double res = (dst.col(j) - a * src.col(j) - t.translation).norm();
+      sum += res;
+      if (weights != nullptr) (*weights)[j] = 1.0 / std::max(res, kResidualFloor);
+    }
+    return sum;
+  };
+  Eigen::VectorXd w(n);
+  double previous = objective(r.transform, &w);
+  for (int it = 0; it < iterations; ++it) {
+    // Majorise-minimise: ||r|| <= r^2 / (2 ||r_old||) + ||r_old|| / 2, so the weighted
+    // least-squares step (weights 1 / ||r_old||, normalised to mean 1) never increases Eq. 6.
+    w *= n / w.sum();
+    Moments m;
+    m.n = n;
+    for (int j = 0; j < n; ++j) {
+      m.mean_x += w[j] * src.col(j);
+      m.mean_y += w[j] * dst.col(j);
+    }
+    m.mean_x /= n;
+    m.mean_y /= n;
+    for (int j = 0; j < n; ++j) {
+      const Eigen::Vector3d x = src.col(j) - m.mean_x;
+      m.sxy.noalias() += w[j] * (dst.col(j) - m.mean_y) * x.transpose();
+      m.sum_xx += w[j] * x.squaredNorm();
+    }
+    Sim3 fit;
+    if (solveMoments(m, true, false, fit) != Sim3Status::kOk) break;
+    Eigen::VectorXd w_next(n);
+    const double value = objective(fit, &w_next);
+    if (!(value <= previous)) break;
+    r.transform = fit;
+    w = w_next;
+    const bool converged = previous - value <= 1e-9 * previous;
+    previous = value;
+    if (converged) break;
+  }
+  return r;
+}
+
 bool isValid(const Sim3RansacParams& p) {
   return p.inlier_threshold_m > 0.0 && p.confidence > 0.0 && p.confidence < 1.0 &&
          p.min_inlier_ratio >= 0.0 && p.min_inlier_ratio < 1.0 && p.max_iterations >= 1 &&

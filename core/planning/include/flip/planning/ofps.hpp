@@ -34,7 +34,11 @@ struct OfpsParams {
   // Also passed to RANSAC as min_inlier_ratio, which caps the iterations per stamp when the swarm
   // is out of formation (0.3 -> at most 169 instead of max_iterations).
   double min_inlier_fraction = 0.3;
-  // Which target a stamp gets without registration (see OfpsFallback).
+  // With at least min_agents usable neighbours but no RANSAC consensus (a loose formation, e.g.
+  // agents pushed off their spots by obstacles), fit Eq. 6 (unsquared residuals) over all of them
+  // by robustSim3() first; false goes straight to `fallback`.
+  bool robust_fallback = true;
+  // Which target a stamp gets without registration or robust fit (see OfpsFallback).
   OfpsFallback fallback = OfpsFallback::kTranslate;
   // Run the full Trajectory::check() on every neighbour's trajectory (about 0.1 us each, 10 % of an
   // OFPS call with 1000 agents). Off by default: the transport validates received trajectories,
@@ -54,6 +58,7 @@ const char* toString(OfpsStatus status);
 
 enum class OfpsStampStatus {
   kRegistered,           // RANSAC consensus (Eq. 9), OFP from Eq. 10
+  kFallbackRobust,       // no consensus: robustSim3() over all usable neighbours (Eq. 6)
   kFallbackTranslation,  // OfpsFallback::kTranslate was applied
   kFallbackHold,         // OfpsFallback::kHoldModel was applied
   kNoTarget,             // no usable neighbour, or no fallback possible: valid = false

@@ -54,6 +54,12 @@ UmeyamaResult umeyama(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
 // kDegenerate when either triangle is (nearly) collinear, kNonFinite for NaN or infinity.
 UmeyamaResult umeyamaThreePoints(const Eigen::Matrix3d& src, const Eigen::Matrix3d& dst);
 
+// The paper's Eq. 6 objective, min sum_j ||dst_j - (s R src_j + t)|| (unsquared: robust to a
+// few outliers), by iteratively reweighted Umeyama from the least-squares fit; each step never
+// increases the objective. Statuses as umeyama(). For when RANSAC finds no consensus.
+UmeyamaResult robustSim3(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
+                         int iterations = 20);
+
 struct Sim3RansacParams {
   // tau_ran (Table I): a residual below this is an inlier, metres (world, desired -> current).
   // Raise it with noisy tracking; it must stay below the smallest outlier offset to reject.
