@@ -23,7 +23,7 @@ function(flip_add_test)
     DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(suite common planning world scenario transport runtime recorder harness world_process agent)
+foreach(suite common planning world scenario transport runtime recorder harness world_process agent integration)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

@@ -1,0 +1,13 @@
+# Multi-process flights through the real launcher: one OS process per agent, world and recorder.
+# Serial (they load both cores), each with its own timeout.
+find_package(nlohmann_json 3 REQUIRED)
+add_executable(integration_flight_test flight_test.cpp)
+target_link_libraries(integration_flight_test PRIVATE flip_test_support nlohmann_json::nlohmann_json flip_warnings)
+target_compile_definitions(integration_flight_test PRIVATE
+  FLIP_LAUNCH_BIN="$<TARGET_FILE:flip_launch>"
+  FLIP_HOSTILE_BIN="$<TARGET_FILE:flip_hostile>"
+  FLIP_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(integration_flight_test flip_launch flip_world_process flip_recorder flip_agent flip_hostile)
+gtest_discover_tests(integration_flight_test
+  PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL TRUE
+  DISCOVERY_TIMEOUT 60)

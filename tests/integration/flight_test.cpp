@@ -1,0 +1,200 @@
+// Multi-process flights through the real launcher (`./flip run`): what a user would check after
+// a run — every agent was its own OS process, everyone reached the goal, nothing collided, the
+// formation held, the run directory is complete, and hostile or lost traffic was counted.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+// e_dist bounds (m, desired-formation units). The in-process check gives 0.03-0.08 for 20 agents
+// (docs/planner.md) and the first multi-process flights 0.04; the paper reports 0.37 for 20
+// agents. 0.3 catches a formation that falls apart (a broken swarm scores > 1) with room for
+// scheduling noise on a loaded 2-core machine. The lossy flight (20 % loss, 100 ms latency on every
+// link) gets 0.5, the paper's bar for a degraded swarm.
+constexpr double kNominalEdistBound = 0.3;
+constexpr double kLossyEdistBound = 0.5;
+
+// A child process in its own process group, ended (by id) if the test gives up on it.
+class Child {
+ public:
+  explicit Child(const std::vector<std::string>& argv) {
+    pid_ = fork();
+    if (pid_ == 0) {
+      setpgid(0, 0);
+      prctl(PR_SET_PDEATHSIG, SIGKILL);
+      std::vector<char*> args;
+      for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+      args.push_back(nullptr);
+      execv(args[0], args.data());
+      _exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0 && !reaped_) {
+      kill(pid_, SIGTERM);
+      if (!waitFor(std::chrono::seconds(20))) {
+        kill(-pid_, SIGKILL);
+        waitFor(std::chrono::seconds(5));
+      }
+    }
+  }
+  // True when it ended within the timeout; exitCode() is then valid.
+  bool waitFor(std::chrono::seconds timeout) {
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    while (!reaped_) {
+      int status = 0;
+      const pid_t r = waitpid(pid_, &status, WNOHANG);
+      if (r == pid_) {
+        reaped_ = true;
+        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+        break;
+      }
+      if (std::chrono::steady_clock::now() > deadline) return false;
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    }
+    return true;
+  }
+  int exitCode() const { return code_; }
+  pid_t pid() const { return pid_; }
+
+ private:
+  pid_t pid_ = -1;
+  bool reaped_ = false;
+  int code_ = -1;
+};
+
+fs::path freshRunDir(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("flip-it-" + name + "-" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  return dir;
+}
+
+json readJson(const fs::path& file) {
+  std::ifstream in(file);
+  return json::parse(in, nullptr, /*allow_exceptions=*/false);
+}
+
+// Rows after the header of a CSV file.
+size_t csvRows(const fs::path& file) {
+  std::ifstream in(file);
+  std::string line;
+  size_t rows = 0;
+  bool header = true;
+  while (std::getline(in, line)) {
+    if (header) {
+      header = false;
+      continue;
+    }
+    if (!line.empty()) ++rows;
+  }
+  return rows;
+}
+
+bool alive(pid_t pid) { return kill(pid, 0) == 0; }
+
+// The checks every successful flight must pass.
+void checkCompleteRun(const fs::path& run, int agents, double edist_bound) {
+  for (const char* f : {"scenario.yaml", "ready.json", "progress.json", "summary.json", "processes.json",
+                        "metrics.csv", "positions.csv", "planning.csv", "network.csv", "events.jsonl"}) {
+    EXPECT_TRUE(fs::exists(run / f)) << f;
+  }
+  EXPECT_GT(csvRows(run / "metrics.csv"), 50u);  // >= 5 sim seconds at 10 Hz
+  EXPECT_GT(csvRows(run / "positions.csv"), 50u);
+  EXPECT_GE(csvRows(run / "planning.csv"), static_cast<size_t>(agents) * 5);
+
+  const json summary = readJson(run / "summary.json");
+  ASSERT_TRUE(summary.is_object()) << "summary.json does not parse";
+  EXPECT_EQ(summary.value("agents", -1), agents);
+  EXPECT_EQ(summary.value("agents_reached_goal", -1), agents);
+  EXPECT_EQ(summary.value("collisions_obstacle", -1), 0);
+  EXPECT_EQ(summary.value("collisions_agent", -1), 0);
+  EXPECT_EQ(summary.value("processes_crashed", -1), 0);
+  EXPECT_LT(summary.value("e_dist_normal_mean", 1e9), edist_bound);
+  EXPECT_GT(summary.value("sim_duration_s", 0.0), 10.0);
+
+  // One distinct OS process per agent, all ended now.
+  const json processes = readJson(run / "processes.json");
+  ASSERT_TRUE(processes.contains("processes"));
+  std::set<int> agent_pids;
+  for (const json& p : processes["processes"]) {
+    const std::string name = p.value("name", "");
+    const int pid = p.value("pid", -1);
+    EXPECT_NE(p.value("state", ""), "crashed") << name;
+    EXPECT_NE(p.value("state", ""), "killed") << name;
+    EXPECT_FALSE(alive(pid)) << name << " pid " << pid << " survived the run";
+    if (name.rfind("agent_", 0) == 0) agent_pids.insert(pid);
+  }
+  EXPECT_EQ(agent_pids.size(), static_cast<size_t>(agents));
+}
+
+TEST(FlightTest, Smoke20FliesTwentyAgentProcessesToTheGoalInFormation) {
+  const fs::path run = freshRunDir("smoke20");
+  Child launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--out", run.string(),
+                  "--quiet"});
+  ASSERT_TRUE(launcher.waitFor(std::chrono::seconds(300))) << "flip run did not finish";
+  EXPECT_EQ(launcher.exitCode(), 0);
+  checkCompleteRun(run, 20, kNominalEdistBound);
+  const json summary = readJson(run / "summary.json");
+  EXPECT_EQ(summary.value("messages_dropped", -1), 0);  // no impairment configured
+  fs::remove_all(run);
+}
+
+TEST(FlightTest, Smoke20LossyArrivesAndTheRecorderShowsTheDrops) {
+  const fs::path run = freshRunDir("lossy");
+  Child launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20_lossy.yaml", "--out",
+                  run.string(), "--quiet"});
+  ASSERT_TRUE(launcher.waitFor(std::chrono::seconds(300))) << "flip run did not finish";
+  EXPECT_EQ(launcher.exitCode(), 0);
+  checkCompleteRun(run, 20, kLossyEdistBound);
+  const json summary = readJson(run / "summary.json");
+  EXPECT_GT(summary.value("messages_dropped", 0), 1000);  // 20 % of thousands of datagrams
+  EXPECT_GT(summary.value("messages_delayed", 0), 1000);
+  EXPECT_GT(summary.value("latency_p50_ms", 0.0), 90.0);   // the 100 ms emulated latency shows
+  fs::remove_all(run);
+}
+
+TEST(FlightTest, HostileTrajectoriesAreDroppedAndCountedWhileTheSwarmFlies) {
+  const fs::path run = freshRunDir("hostile");
+  Child launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--out", run.string(),
+                  "--quiet"});
+  // Wait until the swarm is flying, then learn the run's domain.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(run / "ready.json") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ASSERT_TRUE(fs::exists(run / "ready.json"));
+  const json processes = readJson(run / "processes.json");
+  const int domain = processes.value("domain_id", -1);
+  ASSERT_GE(domain, 0);
+  const int agents = 20;
+  Child hostile({FLIP_HOSTILE_BIN, "--domain", std::to_string(domain), "--index", std::to_string(agents + 2),
+                 "--count", std::to_string(agents + 4), "--agents", std::to_string(agents), "--impersonate", "5",
+                 "--duration", "8", "--rate", "20"});
+  ASSERT_TRUE(hostile.waitFor(std::chrono::seconds(60)));
+  EXPECT_EQ(hostile.exitCode(), 0);
+  ASSERT_TRUE(launcher.waitFor(std::chrono::seconds(300))) << "flip run did not finish";
+  EXPECT_EQ(launcher.exitCode(), 0);
+  checkCompleteRun(run, agents, kNominalEdistBound);
+  const json summary = readJson(run / "summary.json");
+  EXPECT_GT(summary.value("samples_rejected", 0), 0);
+  fs::remove_all(run);
+}
+
+}  // namespace
