@@ -19,7 +19,7 @@ target_link_libraries(flip_sim_world
   PRIVATE flip_warnings)
 
 # The executable is named flip_world; the target is not (core/world's library owns that name).
-add_executable(flip_world_process app/main.cpp app/world_node.cpp)
+add_executable(flip_world_process app/main.cpp app/world_node.cpp app/world_node_report.cpp)
 set_target_properties(flip_world_process PROPERTIES OUTPUT_NAME flip_world)
 target_link_libraries(flip_world_process PRIVATE flip::sim_world flip::scenario_network flip::transport
                       flip_warnings)

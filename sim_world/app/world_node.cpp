@@ -2,22 +2,19 @@
 // ticks (lockstep holds at replanning instants), then the stop sequence. Logs to stdout.
 #include "world_node.hpp"
 
+#include "log_line.hpp"
+
 #include "flip/scenario_network/network_emulation.hpp"
 
 #include <poll.h>
 #include <signal.h>
-#include <sys/resource.h>
 #include <sys/signalfd.h>
 #include <time.h>
 #include <unistd.h>
 
 #include <chrono>
-#include <cstdarg>
 #include <cstring>
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
-#include <fstream>
 #include <string_view>
 #include <utility>
 
@@ -25,7 +22,6 @@ namespace flip::sim_world {
 namespace {
 
 constexpr double kIdlePeriodS = 0.2;     // wall s between clock samples before the start
-constexpr double kStatusPeriodS = 10.0;  // wall s between status lines
 constexpr double kStopLingerS = 0.5;     // wall s between the stop command and the exit
 constexpr double kHoldPollS = 0.002;     // wall s between trajectory polls while holding
 
@@ -33,24 +29,6 @@ double threadCpu() {
   timespec ts{};
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-double processCpu() {
-  rusage u{};
-  getrusage(RUSAGE_SELF, &u);
-  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
-         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
-}
-
-void line(const char* format, ...) __attribute__((format(printf, 1, 2)));
-void line(const char* format, ...) {
-  va_list args;
-  va_start(args, format);
-  std::fputs("flip_world: ", stdout);
-  std::vfprintf(stdout, format, args);
-  std::fputc('\n', stdout);
-  std::fflush(stdout);
-  va_end(args);
 }
 
 }  // namespace
@@ -98,7 +76,8 @@ Result<std::unique_ptr<WorldNode>> WorldNode::create(const WorldOptions& options
   config.log = [](std::string_view text) {
     line("transport: %.*s", static_cast<int>(text.size()), text.data());
   };
-  Result<std::unique_ptr<transport::Participant>> participant = transport::Participant::create(config);
+  Result<std::unique_ptr<transport::Participant>> participant =
+      transport::Participant::create(config);
   if (!participant) {
     return participant.error();
   }
@@ -110,10 +89,10 @@ Result<std::unique_ptr<WorldNode>> WorldNode::create(const WorldOptions& options
   auto events_w = p.createWriter<transport::Event>();
   auto commands_w = p.createWriter<transport::Command>();
   auto traj_r = p.createReader<transport::AgentTrajectory>();
-  for (const Error* e : {clock_w ? nullptr : &clock_w.error(), truth_w ? nullptr : &truth_w.error(),
-                         map_w ? nullptr : &map_w.error(), events_w ? nullptr : &events_w.error(),
-                         commands_w ? nullptr : &commands_w.error(),
-                         traj_r ? nullptr : &traj_r.error()}) {
+  for (const Error* e :
+       {clock_w ? nullptr : &clock_w.error(), truth_w ? nullptr : &truth_w.error(),
+        map_w ? nullptr : &map_w.error(), events_w ? nullptr : &events_w.error(),
+        commands_w ? nullptr : &commands_w.error(), traj_r ? nullptr : &traj_r.error()}) {
     if (e != nullptr) {
       return *e;
     }
@@ -173,23 +152,6 @@ void WorldNode::takeTrajectories() {
   }
 }
 
-void WorldNode::logEvent(const transport::Event& e) {
-  if (!event_lines_.allow(wall())) {
-    return;
-  }
-  char other[24] = "";
-  if (e.kind == transport::EventKind::kCollisionAgent) {
-    std::snprintf(other, sizeof(other), "-%u", e.other_id);
-  }
-  char until[40] = "";
-  if (e.end_time > e.sim_time) {
-    std::snprintf(until, sizeof(until), " until %.2f s", e.end_time);
-  }
-  line("event %.2f s %s agent %u%s %s%s value %.3f at (%.2f, %.2f, %.2f)", e.sim_time,
-       toString(e.kind), e.agent_id, other, e.detail.c_str(), until, e.value, e.position.x(),
-       e.position.y(), e.position.z());
-}
-
 void WorldNode::publishEvents(std::vector<transport::Event>& events) {
   for (transport::Event& e : events) {
     e.seq = ++event_seq_;
@@ -227,73 +189,9 @@ void WorldNode::publishClock(bool running) {
   }
 }
 
-bool WorldNode::writeReady(double discovery_s) {
-  namespace fs = std::filesystem;
-  const fs::path dir(options_.run_dir);
-  const fs::path tmp = dir / ".ready.json.tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    char text[160];
-    std::snprintf(text, sizeof(text), "{\"agents_matched\": %d, \"discovery_s\": %.3f}\n",
-                  scenario_.agents.count, discovery_s);
-    out << text;
-    if (!out.flush()) {
-      line("cannot write %s", tmp.c_str());
-      return false;
-    }
-  }
-  std::error_code ec;
-  fs::rename(tmp, dir / "ready.json", ec);
-  if (ec) {
-    line("cannot rename %s to ready.json: %s", tmp.c_str(), ec.message().c_str());
-    return false;
-  }
-  return true;
-}
-
-void WorldNode::logStatus(bool flying) {
-  const double now = wall();
-  if (now < next_status_) {
-    return;
-  }
-  next_status_ = now + kStatusPeriodS;
-  const double cpu = processCpu();
-  const double cpu_share = (cpu - process_cpu0_) / kStatusPeriodS;
-  process_cpu0_ = cpu;
-  const transport::NetworkCounters net = participant_->networkCounters();
-  const uint64_t rejected = participant_->rejections().rejected();
-  const uint64_t dropped = sim_->tracks().counters().dropped();
-  if (!flying) {
-    const ReadyCheck r = sim_->ready(false);
-    line("discovering %.0f s: %s, participants %u, ground-truth readers %u", now - wall0_,
-         r.summary().c_str(), participant_->discoveredParticipants(),
-         ground_truth_->matchedReaders());
-    return;
-  }
-  const CollisionCounts& c = sim_->collisions().counts();
-  const double tick_ms = tick_count_ > 0 ? 1e3 * tick_cpu_s_ / static_cast<double>(tick_count_) : 0.0;
-  line("status sim %.2f s  rtf %.2f (target %.2f, overall %.2f)  agents up %u/%d  collisions %llu "
-       "(obstacle %llu, agent %llu, open %zu)  tick cpu %.3f ms  process cpu %.1f%%  dropped: "
-       "network %llu, rejected %llu, world %llu  late ticks %llu  lockstep %llu/%llu timed out  "
-       "log lines suppressed %llu",
-       sim_->now(), rate_.window(now, sim_->now()), scenario_.world.clock.real_time_factor,
-       rate_.overall(now, sim_->now()), sim_->tracks().upCount(), scenario_.agents.count,
-       static_cast<unsigned long long>(c.obstacle + c.agent),
-       static_cast<unsigned long long>(c.obstacle), static_cast<unsigned long long>(c.agent),
-       sim_->collisions().open(), tick_ms, 100.0 * cpu_share,
-       static_cast<unsigned long long>(net.total.dropped()),
-       static_cast<unsigned long long>(rejected), static_cast<unsigned long long>(dropped),
-       static_cast<unsigned long long>(pacer_->lateTicks()),
-       static_cast<unsigned long long>(gate_->timeouts()),
-       static_cast<unsigned long long>(gate_->instants()),
-       static_cast<unsigned long long>(event_lines_.suppressed()));
-  tick_cpu_s_ = 0.0;
-  tick_count_ = 0;
-}
-
 bool WorldNode::discover() {
-  const uint32_t recorder = transport::RunLayout{static_cast<uint32_t>(scenario_.agents.count)}
-                                .recorderIndex();
+  const uint32_t recorder =
+      transport::RunLayout{static_cast<uint32_t>(scenario_.agents.count)}.recorderIndex();
   while (true) {
     takeTrajectories();
     sim_->idle(pending_events_);
@@ -364,33 +262,11 @@ bool WorldNode::fly() {
   }
 }
 
-void WorldNode::finishRun(const char* reason) {
-  sim_->finish(pending_events_);
-  publishEvents(pending_events_);
-  transport::Command stop;
-  stop.kind = transport::CommandKind::kStop;
-  stop.sim_time = sim_->now();
-  publishCommand(stop);
-  publishClock(false);
-  const double now = wall();
-  const CollisionCounts& c = sim_->collisions().counts();
-  line("flight over (%s) at sim %.2f s after %.1f wall s: achieved rtf %.3f, collisions obstacle "
-       "%llu agent %llu, late ticks %llu, lockstep timeouts %llu, trajectories dropped %llu, "
-       "samples rejected %llu, datagrams dropped %llu, publish failures %llu",
-       reason, sim_->now(), now - start_wall_, rate_.overall(now, sim_->now()),
-       static_cast<unsigned long long>(c.obstacle), static_cast<unsigned long long>(c.agent),
-       static_cast<unsigned long long>(pacer_->lateTicks()),
-       static_cast<unsigned long long>(gate_->timeouts()),
-       static_cast<unsigned long long>(sim_->tracks().counters().dropped()),
-       static_cast<unsigned long long>(participant_->rejections().rejected()),
-       static_cast<unsigned long long>(participant_->networkCounters().total.dropped()),
-       static_cast<unsigned long long>(publish_failures_));
-}
-
 int WorldNode::run() {
   wall0_ = wall();
   next_status_ = wall0_ + kStatusPeriodS;
-  process_cpu0_ = processCpu();
+  status_wall_ = wall0_;
+  process_cpu0_ = processCpuSeconds();
   line("map %s; %d agents; domain %u, participant %u; tick %.0f Hz, real-time factor %.2f%s",
        map_.summary.c_str(), scenario_.agents.count, options_.domain, options_.index,
        scenario_.world.clock.tick_hz, scenario_.world.clock.real_time_factor,

@@ -22,8 +22,8 @@ class WorldNode {
   // Loads nothing itself: the scenario is loaded, the map built. `signal_fd` is a signalfd of
   // SIGINT/SIGTERM/SIGHUP (blocked by the caller), polled wherever the loop waits.
   static Result<std::unique_ptr<WorldNode>> create(const WorldOptions& options,
-                                                   const scenario::Scenario& scenario,
-                                                   WorldMap map, int signal_fd);
+                                                   const scenario::Scenario& scenario, WorldMap map,
+                                                   int signal_fd);
   ~WorldNode();
 
   // Start-up, flight and end; returns the exit status (0: the flight ended or a signal stopped
@@ -75,6 +75,7 @@ class WorldNode {
   double tick_cpu_s_ = 0.0;    // thread CPU in WorldSim::tick() since the last status line
   uint64_t tick_count_ = 0;    // ticks since the last status line
   double process_cpu0_ = 0.0;  // process CPU s at the last status line
+  double status_wall_ = 0.0;   // wall s of the last status line
 };
 
 }  // namespace flip::sim_world

@@ -114,7 +114,8 @@ void AgentTracks::updateLiveness(double now, bool started, std::vector<transport
   }
 }
 
-Eigen::Vector3d AgentTracks::positionAt(AgentTrack& t, double now, Eigen::Vector3d* velocity) const {
+Eigen::Vector3d AgentTracks::positionAt(AgentTrack& t, double now,
+                                        Eigen::Vector3d* velocity) const {
   if (velocity != nullptr) {
     velocity->setZero();
   }
@@ -128,7 +129,8 @@ Eigen::Vector3d AgentTracks::positionAt(AgentTrack& t, double now, Eigen::Vector
   if (t.current.empty()) {
     return t.start;
   }
-  const std::optional<Eigen::Vector3d> p = planning::predictPosition(t.current, now, params_.prediction);
+  const std::optional<Eigen::Vector3d> p =
+      planning::predictPosition(t.current, now, params_.prediction);
   if (!p) {
     return t.start;
   }

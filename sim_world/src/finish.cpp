@@ -41,7 +41,7 @@ FinishReason FinishCondition::update(double now, const std::vector<transport::Ag
     at_goal_since_ = now;
   }
   return now - at_goal_since_ >= params_.hold_s - 5e-7 ? FinishReason::kGoalsReached
-                                                        : FinishReason::kNotYet;
+                                                       : FinishReason::kNotYet;
 }
 
 }  // namespace flip::sim_world

@@ -13,7 +13,8 @@ namespace {
 // A wander seed that fits a double exactly (fault_params are doubles): 52 bits of a mix of the
 // scenario seed, the agent and the fault's index.
 double wanderSeed(uint64_t scenario_seed, uint32_t agent, size_t index) {
-  uint64_t x = scenario_seed ^ (0x9E3779B97F4A7C15ull * (agent + 1)) ^ (0xBF58476D1CE4E5B9ull * index);
+  uint64_t x =
+      scenario_seed ^ (0x9E3779B97F4A7C15ull * (agent + 1)) ^ (0xBF58476D1CE4E5B9ull * index);
   x ^= x >> 31;
   return static_cast<double>(x & ((uint64_t{1} << 52) - 1));
 }
@@ -80,8 +81,9 @@ Result<Schedule> buildSchedule(const scenario::Scenario& scenario) {
   for (size_t i = 0; i < scenario.faults.size(); ++i) {
     s.faults.push_back(windowOf(scenario.faults[i], scenario.seed, i));
   }
-  std::stable_sort(s.faults.begin(), s.faults.end(),
-                   [](const FaultWindow& a, const FaultWindow& b) { return a.start_s < b.start_s; });
+  std::stable_sort(
+      s.faults.begin(), s.faults.end(),
+      [](const FaultWindow& a, const FaultWindow& b) { return a.start_s < b.start_s; });
   for (size_t i = 0; i < scenario.commands.size(); ++i) {
     const scenario::CommandSpec& spec = scenario.commands[i];
     if (spec.goal_center) {

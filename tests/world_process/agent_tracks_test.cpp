@@ -69,7 +69,8 @@ TEST(AgentTracksTest, PastTheEndTheSharedPredictionRuleExtrapolatesThenHolds) {
 
 TEST(AgentTracksTest, APlanThatStartsLaterWaitsWhileTheCommittedOneIsFlown) {
   AgentTracks tracks(starts(1), TrackParams{});
-  const planning::Trajectory committed = line(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0), 0.0, 5.0);
+  const planning::Trajectory committed =
+      line(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0), 0.0, 5.0);
   const planning::Trajectory next = hover(Eigen::Vector3d(1.1, 0.5, 0.0), 1.1, 5.0);
   ASSERT_EQ(tracks.update(sample(0, 1, 0.0, committed), 0.0), TrackUpdate::kAccepted);
   ASSERT_EQ(tracks.update(sample(0, 2, 1.0, next), 1.02), TrackUpdate::kAccepted);
@@ -90,8 +91,9 @@ TEST(AgentTracksTest, StaleInvalidAndUnknownSamplesAreDroppedAndCounted) {
   EXPECT_EQ(tracks.update(sample(2, 1, 0.0, good), 0.0), TrackUpdate::kUnknownAgent);
   planning::Coefficients c = planning::Coefficients::Zero(6, 3);
   c(0, 0) = std::nan("");
-  EXPECT_EQ(tracks.update(sample(1, 1, 0.0, planning::Trajectory(0.0, Eigen::VectorXd::Ones(1), c)), 0.0),
-            TrackUpdate::kInvalid);
+  EXPECT_EQ(
+      tracks.update(sample(1, 1, 0.0, planning::Trajectory(0.0, Eigen::VectorXd::Ones(1), c)), 0.0),
+      TrackUpdate::kInvalid);
   EXPECT_EQ(tracks.update(sample(1, 1, 0.0, planning::Trajectory()), 0.0), TrackUpdate::kInvalid);
   EXPECT_EQ(tracks.counters().accepted, 1u);
   EXPECT_EQ(tracks.counters().stale, 2u);
@@ -136,7 +138,9 @@ TEST(AgentTracksTest, AgentsComeUpWhenHeardAndGoDownAfterThreeSilentSeconds) {
 
 TEST(AgentTracksTest, ACrashedAgentHoldsWhereItWasAndIgnoresTrajectories) {
   AgentTracks tracks(starts(1), TrackParams{});
-  ASSERT_EQ(tracks.update(sample(0, 1, 0.0, line(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0), 0.0, 9.0)), 0.0),
+  ASSERT_EQ(tracks.update(sample(0, 1, 0.0,
+                                 line(Eigen::Vector3d::Zero(), Eigen::Vector3d(0, 1, 0), 0.0, 9.0)),
+                          0.0),
             TrackUpdate::kAccepted);
   tracks.crash(0, 2.0);
   std::vector<transport::Event> events;

@@ -20,7 +20,8 @@ TEST(ReadinessTest, ReadyOnlyWhenEveryAgentIsReadyWithAllNeighboursAndTheRecorde
   EXPECT_FALSE(checkReady(tracks, true).ready);
   uint32_t seq = 0;
   for (uint32_t id = 0; id < n; ++id) {
-    ASSERT_EQ(tracks.update(sample(id, ++seq, 0.0, hover(Eigen::Vector3d::Zero(), 0, 10), waiting, 3), 0.0),
+    ASSERT_EQ(tracks.update(
+                  sample(id, ++seq, 0.0, hover(Eigen::Vector3d::Zero(), 0, 10), waiting, 3), 0.0),
               TrackUpdate::kAccepted);
   }
   ReadyCheck c = checkReady(tracks, true);
@@ -29,14 +30,17 @@ TEST(ReadinessTest, ReadyOnlyWhenEveryAgentIsReadyWithAllNeighboursAndTheRecorde
   EXPECT_FALSE(c.ready);
   for (uint32_t id = 0; id < n; ++id) {
     const uint32_t neighbours = id == 2 ? 2 : 3;  // agent 2 misses one neighbour
-    ASSERT_EQ(tracks.update(sample(id, ++seq, 0.0, hover(Eigen::Vector3d::Zero(), 0, 10), ready, neighbours), 0.0),
-              TrackUpdate::kAccepted);
+    ASSERT_EQ(
+        tracks.update(
+            sample(id, ++seq, 0.0, hover(Eigen::Vector3d::Zero(), 0, 10), ready, neighbours), 0.0),
+        TrackUpdate::kAccepted);
   }
   c = checkReady(tracks, true);
   EXPECT_EQ(c.ready_agents, 3u);
   EXPECT_FALSE(c.ready);
-  ASSERT_EQ(tracks.update(sample(2, ++seq, 0.0, hover(Eigen::Vector3d::Zero(), 0, 10), ready, 3), 0.0),
-            TrackUpdate::kAccepted);
+  ASSERT_EQ(
+      tracks.update(sample(2, ++seq, 0.0, hover(Eigen::Vector3d::Zero(), 0, 10), ready, 3), 0.0),
+      TrackUpdate::kAccepted);
   EXPECT_TRUE(checkReady(tracks, true).ready);
   c = checkReady(tracks, false);
   EXPECT_FALSE(c.ready);
@@ -46,7 +50,8 @@ TEST(ReadinessTest, ReadyOnlyWhenEveryAgentIsReadyWithAllNeighboursAndTheRecorde
 TEST(ReadinessTest, ASingleAgentNeedsNoNeighbours) {
   AgentTracks tracks({Eigen::Vector3d::Zero()}, TrackParams{});
   ASSERT_EQ(tracks.update(sample(0, 1, 0.0, hover(Eigen::Vector3d::Zero(), 0, 10),
-                                 toCode(AgentStatus::kReady), 0), 0.0),
+                                 toCode(AgentStatus::kReady), 0),
+                          0.0),
             TrackUpdate::kAccepted);
   EXPECT_TRUE(checkReady(tracks, true).ready);
 }

@@ -10,10 +10,18 @@ namespace {
 
 using scenario::Endpoint;
 
-Endpoint agent(int id) { return Endpoint{Endpoint::Kind::kAgent, id}; }
-Endpoint world() { return Endpoint{Endpoint::Kind::kWorld, -1}; }
-Endpoint recorder() { return Endpoint{Endpoint::Kind::kRecorder, -1}; }
-Endpoint any() { return Endpoint{Endpoint::Kind::kAny, -1}; }
+Endpoint agent(int id) {
+  return Endpoint{Endpoint::Kind::kAgent, id};
+}
+Endpoint world() {
+  return Endpoint{Endpoint::Kind::kWorld, -1};
+}
+Endpoint recorder() {
+  return Endpoint{Endpoint::Kind::kRecorder, -1};
+}
+Endpoint any() {
+  return Endpoint{Endpoint::Kind::kAny, -1};
+}
 
 TEST(ScenarioNetworkTest, EndpointsFollowTheRunLayout) {
   EXPECT_EQ(participantIndex(agent(3), 10), 3u);

@@ -168,7 +168,8 @@ TEST(ScheduleTest, GoalsFollowGoalAndFormationCommands) {
   EXPECT_TRUE(goals.goalOf(3).isApprox(before - scenario.agents.goal_center +
                                        Eigen::Vector3d(5.0, 5.0, 3.0)));
   EXPECT_TRUE(goals.apply(s->commands[1]));
-  EXPECT_TRUE(goals.goalOf(3).isApprox(Eigen::Vector3d(5.0, 5.0, 3.0) + s->commands[1].formation[3]));
+  EXPECT_TRUE(
+      goals.goalOf(3).isApprox(Eigen::Vector3d(5.0, 5.0, 3.0) + s->commands[1].formation[3]));
   transport::Command wrong = s->commands[1];
   wrong.formation.pop_back();
   EXPECT_FALSE(goals.apply(wrong));

@@ -33,7 +33,9 @@ using testing::hover;
 using testing::line;
 
 // Domains 20..109 from the pid (docs/processes.md section 4), offset from the transport tests'.
-uint32_t testDomain() { return 20 + (static_cast<uint32_t>(getpid()) * 7 + 53) % 90; }
+uint32_t testDomain() {
+  return 20 + (static_cast<uint32_t>(getpid()) * 7 + 53) % 90;
+}
 
 // flip_world in its own process group, stdout and stderr to `log`; killed by PID if still alive.
 class WorldProcess {
@@ -41,7 +43,8 @@ class WorldProcess {
   WorldProcess(const std::vector<std::string>& args, const fs::path& log) {
     posix_spawn_file_actions_t actions;
     posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
     posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
     posix_spawnattr_t attr;
     posix_spawnattr_init(&attr);
@@ -175,10 +178,10 @@ TEST(WorldProcessDdsTest, FliesATwoAgentRunFromDiscoveryToTheStop) {
   const planning::Trajectory flight1 = hover(start1, 0.0, 10.0);
 
   const auto t0 = std::chrono::steady_clock::now();
-  WorldProcess world({FLIP_WORLD_EXE, "--scenario", run.scenario.string(), "--domain",
-                      std::to_string(domain), "--index", std::to_string(layout.worldIndex()),
-                      "--run-dir", run.dir.string()},
-                     run.dir / "world.log");
+  WorldProcess world(
+      {FLIP_WORLD_EXE, "--scenario", run.scenario.string(), "--domain", std::to_string(domain),
+       "--index", std::to_string(layout.worldIndex()), "--run-dir", run.dir.string()},
+      run.dir / "world.log");
   std::vector<transport::ClockTick> ticks;
   std::vector<transport::GroundTruth> truths;
   std::vector<transport::ObstacleMap> maps;
@@ -205,8 +208,14 @@ TEST(WorldProcessDdsTest, FliesATwoAgentRunFromDiscoveryToTheStop) {
     }
     const uint8_t status = running ? 0 : toCode(AgentStatus::kReady);
     ++seq;
-    EXPECT_TRUE(traj0->publish(testing::sample(0, seq, 0.0, running ? flight0 : hover(start0, 0.0, 10.0), status, 1)).ok());
-    EXPECT_TRUE(traj1->publish(testing::sample(1, seq, 0.0, running ? flight1 : hover(start1, 0.0, 10.0), status, 1)).ok());
+    EXPECT_TRUE(traj0
+                    ->publish(testing::sample(
+                        0, seq, 0.0, running ? flight0 : hover(start0, 0.0, 10.0), status, 1))
+                    .ok());
+    EXPECT_TRUE(traj1
+                    ->publish(testing::sample(
+                        1, seq, 0.0, running ? flight1 : hover(start1, 0.0, 10.0), status, 1))
+                    .ok());
     truth->take(truths);
     map->take(maps);
     events->take(got_events);
@@ -215,7 +224,8 @@ TEST(WorldProcessDdsTest, FliesATwoAgentRunFromDiscoveryToTheStop) {
       const transport::GroundTruth& g = truths[checked_truths];
       // Once the flight trajectories have certainly arrived (0.5 s), truth is their sampling.
       if (g.sim_time > 0.5 && g.agents.size() == 2) {
-        max_error = std::max(max_error, (g.agents[0].position - flight0.positionAt(g.sim_time)).norm());
+        max_error =
+            std::max(max_error, (g.agents[0].position - flight0.positionAt(g.sim_time)).norm());
         max_error = std::max(max_error, (g.agents[1].position - start1).norm());
         ++compared;
       }
@@ -236,7 +246,8 @@ TEST(WorldProcessDdsTest, FliesATwoAgentRunFromDiscoveryToTheStop) {
   EXPECT_EQ(maps[0].source, "generated:forest");
   const auto tree = world::deserializeOctree(
       std::string_view(reinterpret_cast<const char*>(maps[0].octomap_binary.data()),
-                       maps[0].octomap_binary.size()), "map");
+                       maps[0].octomap_binary.size()),
+      "map");
   ASSERT_TRUE(tree.ok());
   EXPECT_GT((*tree)->getNumLeafNodes(), 0u);
   EXPECT_GT(ready_wall_s, 0.0) << log;
@@ -367,7 +378,8 @@ TEST(WorldProcessDdsTest, LockstepHoldsTheClockUntilEveryAgentHasReplanned) {
     for (uint32_t id = 0; id < 2; ++id) {
       auto& w = id == 0 ? traj0 : traj1;
       const Eigen::Vector3d p = s.agents.start_center + formation.col(id);
-      EXPECT_TRUE(w->publish(testing::sample(id, seq, stamp, hover(p, stamp, 10.0), status, 1)).ok());
+      EXPECT_TRUE(
+          w->publish(testing::sample(id, seq, stamp, hover(p, stamp, 10.0), status, 1)).ok());
     }
     std::this_thread::sleep_for(10ms);
   }
@@ -419,8 +431,8 @@ TEST(WorldProcessDdsTest, AWrongIndexOrABadScenarioIsRefused) {
   EXPECT_EQ(wrong.wait(10s), std::optional<int>(1));
   EXPECT_NE(readFile(run.dir / "wrong.log").find("--index"), std::string::npos);
   std::ofstream(run.dir / "bad.yaml") << "agents: {count: -3}\n";
-  WorldProcess bad({FLIP_WORLD_EXE, "--scenario", (run.dir / "bad.yaml").string(), "--domain",
-                    "21", "--index", "2", "--run-dir", run.dir.string()},
+  WorldProcess bad({FLIP_WORLD_EXE, "--scenario", (run.dir / "bad.yaml").string(), "--domain", "21",
+                    "--index", "2", "--run-dir", run.dir.string()},
                    run.dir / "bad.log");
   EXPECT_EQ(bad.wait(10s), std::optional<int>(2));
   EXPECT_NE(readFile(run.dir / "bad.log").find("agents.count"), std::string::npos);

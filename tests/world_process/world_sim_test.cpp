@@ -20,7 +20,8 @@ using testing::randomTrajectory;
 using testing::sample;
 using testing::smallScenario;
 
-WorldSim makeSim(const scenario::Scenario& s, std::shared_ptr<const octomap::OcTree> tree = nullptr) {
+WorldSim makeSim(const scenario::Scenario& s,
+                 std::shared_ptr<const octomap::OcTree> tree = nullptr) {
   Result<WorldSetup> setup = setupFromScenario(s, std::move(tree));
   EXPECT_TRUE(setup.ok()) << (setup.ok() ? "" : setup.error().message);
   return WorldSim(std::move(*setup));
@@ -67,8 +68,10 @@ TEST(WorldSimTest, GroundTruthFollowsTheTrajectoriesTickByTick) {
     ASSERT_EQ(out.ground_truth.agents.size(), 2u);
     // The trajectories may end before t = 2 s: past the end the shared prediction rule applies.
     const planning::PredictionRule rule;
-    EXPECT_TRUE(out.ground_truth.agents[0].position.isApprox(*planning::predictPosition(a, t, rule), 1e-12));
-    EXPECT_TRUE(out.ground_truth.agents[1].position.isApprox(*planning::predictPosition(b, t, rule), 1e-12));
+    EXPECT_TRUE(out.ground_truth.agents[0].position.isApprox(*planning::predictPosition(a, t, rule),
+                                                             1e-12));
+    EXPECT_TRUE(out.ground_truth.agents[1].position.isApprox(*planning::predictPosition(b, t, rule),
+                                                             1e-12));
     if (t < std::min(a.endTime(), b.endTime())) {
       EXPECT_TRUE(out.ground_truth.agents[1].position.isApprox(b.positionAt(t), 1e-12));
     }
@@ -81,7 +84,8 @@ TEST(WorldSimTest, TwoAgentsThatMeetGiveCollisionStartAndEndEvents) {
   WorldSim sim = makeSim(smallScenario(2));
   // Agent 0 flies through agent 1's hover point at 1 m/s: the spheres (r = 0.15) overlap while
   // the centres are closer than 0.3 m, from t = 1.71 to t = 2.31 (ticks 1.72 to 2.30).
-  sim.onTrajectory(sample(0, 1, 0.0, line(Eigen::Vector3d(-2.01, 0, 2), Eigen::Vector3d(1, 0, 0), 0.0, 9.0)));
+  sim.onTrajectory(
+      sample(0, 1, 0.0, line(Eigen::Vector3d(-2.01, 0, 2), Eigen::Vector3d(1, 0, 0), 0.0, 9.0)));
   sim.onTrajectory(sample(1, 1, 0.0, hover(Eigen::Vector3d(0, 0, 2), 0.0, 9.0)));
   sim.start();
   std::vector<transport::Event> events;
@@ -121,7 +125,8 @@ TEST(WorldSimTest, AnAgentInsideAnObstacleGivesAnObstacleCollisionWithItsDepth) 
       world::rasterize(set, 0.1, world::Aabb{Eigen::Vector3d(-5, -5, 0), Eigen::Vector3d(5, 5, 5)});
   ASSERT_TRUE(tree);
   WorldSim sim = makeSim(smallScenario(2), tree);
-  sim.onTrajectory(sample(0, 1, 0.0, line(Eigen::Vector3d(0, 0, 2), Eigen::Vector3d(1, 0, 0), 0.0, 9.0)));
+  sim.onTrajectory(
+      sample(0, 1, 0.0, line(Eigen::Vector3d(0, 0, 2), Eigen::Vector3d(1, 0, 0), 0.0, 9.0)));
   sim.onTrajectory(sample(1, 1, 0.0, hover(Eigen::Vector3d(0, 3, 2), 0.0, 9.0)));
   sim.start();
   std::vector<transport::Event> events;
@@ -152,7 +157,8 @@ TEST(WorldSimTest, ScheduledFaultsAreCommandedFlaggedAndReported) {
   s.faults = {hover_fault, crash};
   WorldSim sim = makeSim(s);
   for (uint32_t id = 0; id < 3; ++id) {
-    sim.onTrajectory(sample(id, 1, 0.0, line(Eigen::Vector3d(0, 3.0 * id, 2), Eigen::Vector3d(1, 0, 0), 0.0, 9.0)));
+    sim.onTrajectory(sample(
+        id, 1, 0.0, line(Eigen::Vector3d(0, 3.0 * id, 2), Eigen::Vector3d(1, 0, 0), 0.0, 9.0)));
   }
   sim.start();
   std::vector<transport::Event> events;
@@ -165,7 +171,9 @@ TEST(WorldSimTest, ScheduledFaultsAreCommandedFlaggedAndReported) {
     const bool hovering = t >= 1.0 - 1e-9 && t < 2.0 - 1e-9;
     EXPECT_EQ((out.ground_truth.agents[1].flags & transport::kAgentAbnormal) != 0, hovering) << t;
     const bool crashed = t >= 1.5 - 1e-9;
-    EXPECT_EQ(out.ground_truth.agents[2].flags & transport::kAgentDown, crashed ? transport::kAgentDown : 0) << t;
+    EXPECT_EQ(out.ground_truth.agents[2].flags & transport::kAgentDown,
+              crashed ? transport::kAgentDown : 0)
+        << t;
     if (crashed) {
       EXPECT_NEAR(out.ground_truth.agents[2].position.x(), 1.5, 1e-9);
     }
@@ -241,7 +249,8 @@ TEST(WorldSimTest, ATickOf120AgentsInAForestCostsAFractionOfItsPeriod) {
   std::mt19937_64 rng(120);
   std::uniform_real_distribution<double> x(-18, 18), y(-9, 9), z(1, 4);
   for (uint32_t id = 0; id < 120; ++id) {
-    sim.onTrajectory(sample(id, 1, 0.0, randomTrajectory(rng, Eigen::Vector3d(x(rng), y(rng), z(rng)), 0.0, 4)));
+    sim.onTrajectory(
+        sample(id, 1, 0.0, randomTrajectory(rng, Eigen::Vector3d(x(rng), y(rng), z(rng)), 0.0, 4)));
   }
   sim.start();
   const int ticks = 250;
@@ -251,7 +260,8 @@ TEST(WorldSimTest, ATickOf120AgentsInAForestCostsAFractionOfItsPeriod) {
     if (k % 50 == 49) {  // everyone replans once a second
       for (uint32_t id = 0; id < 120; ++id) {
         const Eigen::Vector3d p = sim.tracks().track(id).current.positionAt(sim.now());
-        sim.onTrajectory(sample(id, 2 + k, sim.now(), randomTrajectory(rng, p, sim.now() + 0.1, 4)));
+        sim.onTrajectory(
+            sample(id, 2 + k, sim.now(), randomTrajectory(rng, p, sim.now() + 0.1, 4)));
       }
     }
     const double t0 = threadSeconds();
@@ -262,12 +272,13 @@ TEST(WorldSimTest, ATickOf120AgentsInAForestCostsAFractionOfItsPeriod) {
     contacts += out.events.size();
   }
   const double mean_ms = 1e3 * total / ticks;
-  std::printf("[ bench    ] 120 agents, %d ticks: mean %.3f ms, max %.3f ms thread CPU per tick "
-              "(%.1f %% of one core at 50 Hz); %llu collision contacts started, %llu events\n",
-              ticks, mean_ms, 1e3 * worst, mean_ms / 20.0 * 100.0,
-              static_cast<unsigned long long>(sim.collisions().counts().obstacle +
-                                              sim.collisions().counts().agent),
-              static_cast<unsigned long long>(contacts));
+  std::printf(
+      "[ bench    ] 120 agents, %d ticks: mean %.3f ms, max %.3f ms thread CPU per tick "
+      "(%.1f %% of one core at 50 Hz); %llu collision contacts started, %llu events\n",
+      ticks, mean_ms, 1e3 * worst, mean_ms / 20.0 * 100.0,
+      static_cast<unsigned long long>(sim.collisions().counts().obstacle +
+                                      sim.collisions().counts().agent),
+      static_cast<unsigned long long>(contacts));
   EXPECT_GT(sim.collisions().counts().obstacle, 0u);  // the forest is in the way: checks ran
   EXPECT_LT(mean_ms, 2.0);  // 10 % of a 20 ms period, with margin for a loaded machine
 }

@@ -10,12 +10,9 @@ uint32_t participantIndex(const scenario::Endpoint& endpoint, uint32_t agent_cou
   switch (endpoint.kind) {
     case scenario::Endpoint::Kind::kAgent:
       return layout.agentIndex(static_cast<uint32_t>(endpoint.agent_id));
-    case scenario::Endpoint::Kind::kWorld:
-      return layout.worldIndex();
-    case scenario::Endpoint::Kind::kRecorder:
-      return layout.recorderIndex();
-    case scenario::Endpoint::Kind::kAny:
-      break;
+    case scenario::Endpoint::Kind::kWorld: return layout.worldIndex();
+    case scenario::Endpoint::Kind::kRecorder: return layout.recorderIndex();
+    case scenario::Endpoint::Kind::kAny: break;
   }
   return transport::kAnyParticipant;
 }

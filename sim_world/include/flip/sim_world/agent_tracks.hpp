@@ -29,11 +29,11 @@ struct TrackParams {
 };
 
 enum class TrackUpdate {
-  kAccepted,       // stored; sampled from its start time on
-  kUnknownAgent,   // agent_id is not below the agent count
-  kInvalid,        // the trajectory fails Trajectory::check() (empty, non-finite, bad sizes)
-  kStale,          // seq not newer than the agent's last accepted one
-  kIgnoredCrashed, // the agent has crashed: its trajectories no longer move it
+  kAccepted,        // stored; sampled from its start time on
+  kUnknownAgent,    // agent_id is not below the agent count
+  kInvalid,         // the trajectory fails Trajectory::check() (empty, non-finite, bad sizes)
+  kStale,           // seq not newer than the agent's last accepted one
+  kIgnoredCrashed,  // the agent has crashed: its trajectories no longer move it
 };
 const char* toString(TrackUpdate update);
 
@@ -51,15 +51,15 @@ struct AgentTrack {
   // at t starts at t + lead; until then the agent still flies the committed one).
   planning::Trajectory current;
   planning::Trajectory pending;
-  bool heard = false;           // any trajectory accepted
-  uint32_t seq = 0;             // newest accepted seq
-  double stamp = -1.0;          // s: AgentTrajectory::stamp of the newest accepted one
-  uint8_t status = 0;           // PlannerStats::status of the newest (flip::AgentStatus codes)
-  uint32_t neighbours = 0;      // PlannerStats::neighbours of the newest
-  double last_heard_s = 0.0;    // sim time of the newest arrival
+  bool heard = false;         // any trajectory accepted
+  uint32_t seq = 0;           // newest accepted seq
+  double stamp = -1.0;        // s: AgentTrajectory::stamp of the newest accepted one
+  uint8_t status = 0;         // PlannerStats::status of the newest (flip::AgentStatus codes)
+  uint32_t neighbours = 0;    // PlannerStats::neighbours of the newest
+  double last_heard_s = 0.0;  // sim time of the newest arrival
   Liveness liveness = Liveness::kUnknown;
   bool crashed = false;
-  Eigen::Vector3d hold = Eigen::Vector3d::Zero();   // m: crash position
+  Eigen::Vector3d hold = Eigen::Vector3d::Zero();  // m: crash position
 };
 
 // Counters of what the tracks dropped.

@@ -20,7 +20,7 @@ struct Contact {
   uint32_t agent = 0;
   uint32_t other = transport::kNoAgent;  // kCollisionAgent: the second agent (agent < other)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m: the agent (the midpoint for pairs)
-  double penetration_m = 0.0;                           // m, >= 0
+  double penetration_m = 0.0;                          // m, >= 0
 };
 
 struct CollisionCounts {

@@ -56,7 +56,7 @@ class RateMeter {
 class LineBudget {
  public:
   LineBudget(double per_s, double burst) : per_s_(per_s), burst_(burst), tokens_(burst) {}
-  bool allow(double now);             // consumes a token when one is left
+  bool allow(double now);  // consumes a token when one is left
   uint64_t suppressed() const { return suppressed_; }
 
  private:

@@ -11,9 +11,9 @@ namespace flip::sim_world {
 
 struct ReadyCheck {
   bool ready = false;
-  uint32_t agents = 0;           // N
-  uint32_t heard = 0;            // agents with any trajectory
-  uint32_t ready_agents = 0;     // status kReady and neighbours == N - 1
+  uint32_t agents = 0;        // N
+  uint32_t heard = 0;         // agents with any trajectory
+  uint32_t ready_agents = 0;  // status kReady and neighbours == N - 1
   bool recorder_matched = false;
   // One line for the log: "agents heard 18/20, ready 12/20, recorder matched".
   std::string summary() const;

@@ -1,6 +1,7 @@
 // One world tick without DDS (docs/runtime.md, World): due commands and faults, liveness, ground
 // truth, FCL collision checks (collide only; penetration depth for agents that touch), collision
-// events and the finish condition. The world process feeds it trajectories and publishes its output.
+// events and the finish condition. The world process feeds it trajectories and publishes its
+// output.
 #pragma once
 
 #include "flip/common/result.hpp"
@@ -74,8 +75,8 @@ class WorldSim {
   void finish(std::vector<transport::Event>& events);
 
   bool started() const { return started_; }
-  double now() const { return now_; }            // sim time of the last tick (0 before)
-  double step() const { return 1.0 / tick_hz_; } // sim s per tick
+  double now() const { return now_; }             // sim time of the last tick (0 before)
+  double step() const { return 1.0 / tick_hz_; }  // sim s per tick
   uint64_t nextTick() const { return next_tick_; }
   ReadyCheck ready(bool recorder_matched) const { return checkReady(tracks_, recorder_matched); }
   // The lockstep gate's view: up agents that are neither silent nor crashed are awaited.
