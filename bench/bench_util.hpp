@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <ctime>
 #include <map>
 #include <sstream>
 #include <string>
@@ -104,6 +105,14 @@ class Timings {
  private:
   std::vector<double> ms_;
 };
+
+// CPU time of the calling thread (POSIX CLOCK_THREAD_CPUTIME_ID): unlike the wall clock it does not
+// count the time the thread waits for a core, so it is the number to compare on a loaded machine.
+inline std::chrono::nanoseconds threadCpuTime() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return std::chrono::seconds(ts.tv_sec) + std::chrono::nanoseconds(ts.tv_nsec);
+}
 
 // Builds {"key": value, ...} in insertion order; numbers with enough digits to compare runs.
 class JsonLine {

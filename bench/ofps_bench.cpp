@@ -170,6 +170,7 @@ int runOfpsBench(int argc, char** argv) {
                                 &state);
   }
   Timings total;
+  Timings cpu;
   Timings predict;
   double max_error = 0.0;
   long long iterations = 0;
@@ -183,8 +184,10 @@ int runOfpsBench(int argc, char** argv) {
     neighborsOf(sc, self, neighbors);
     state.reset();
     const auto begin = Timings::Clock::now();
+    const auto cpu_begin = threadCpuTime();
     const OfpsResult res =
         planning::computeOfps(sc.desired, self, neighbors, sc.stamps, rule, params, &state);
+    cpu.add(threadCpuTime() - cpu_begin);
     total.add(Timings::Clock::now() - begin);
 
     planning::NeighborFilter filter = base_filter;
@@ -220,6 +223,8 @@ int runOfpsBench(int argc, char** argv) {
       .add("min_ms", total.min())
       .add("p50_ms", total.percentile(0.5))
       .add("max_ms", total.max())
+      .add("cpu_mean_ms", cpu.mean())
+      .add("cpu_p50_ms", cpu.percentile(0.5))
       .add("predict_mean_ms", predict.mean())
       .add("iterations_mean", iterations / calls)
       .add("iterations_per_stamp_mean", iterations / (calls * stamps))
