@@ -104,7 +104,9 @@ TEST(AgentTracksTest, StaleInvalidAndUnknownSamplesAreDroppedAndCounted) {
 }
 
 TEST(AgentTracksTest, AgentsComeUpWhenHeardAndGoDownAfterThreeSilentSeconds) {
-  AgentTracks tracks(starts(2), TrackParams{});
+  TrackParams params;
+  params.down_after_s = 3.0;
+  AgentTracks tracks(starts(2), params);
   std::vector<transport::Event> events;
   tracks.updateLiveness(0.0, false, events);
   EXPECT_TRUE(events.empty());
