@@ -3,6 +3,7 @@
 #include "flip/recorder/run_statistics.hpp"
 
 #include "flip/common/agent_status.hpp"
+#include "flip/planning/planner.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -63,10 +64,13 @@ bool PlanningStatistics::add(const transport::AgentTrajectory& trajectory,
   if (std::isfinite(receipt.latency_ms) && latencies_.size() < max_latency_samples_) {
     latencies_.push_back(receipt.latency_ms);
   }
-  if (isPlanStatusCode(trajectory.planner.status)) {
+  // A hold at the goal (planning::PlanStatus::kHolding) is a success without an optimization:
+  // counted as neither a plan nor a failure, so it does not dilute the planning-time statistics.
+  const auto status = static_cast<planning::PlanStatus>(trajectory.planner.status);
+  if (isPlanStatusCode(trajectory.planner.status) && status != planning::PlanStatus::kHolding) {
     ++a.plans;
     ++plans_;
-    if (trajectory.planner.status != 0) {
+    if (!planning::isUsable(status)) {
       ++a.plan_failures;
       ++failures_;
     }
