@@ -108,6 +108,12 @@ std::string slurp(const std::filesystem::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
+std::string describe(int status) {
+  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status));
+  return "wait status " + std::to_string(status);
+}
+
 size_t lineCount(const std::filesystem::path& p) {
   const std::string text = slurp(p);
   return static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
@@ -263,7 +269,7 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
   const std::optional<int> status = child.terminate(10s);
   ASSERT_TRUE(status.has_value()) << "flip_recorder did not stop on SIGTERM";
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0)
-      << slurp(run.dir() / "recorder.log");
+      << describe(*status) << "\n" << slurp(run.dir() / "recorder.log");
 
   const nlohmann::json s = nlohmann::json::parse(slurp(run.dir() / "summary.json"));
   EXPECT_EQ(s["final"], true);
@@ -274,7 +280,8 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
   EXPECT_NEAR(s["e_dist_mean"].get<double>(), 0.0, 1e-6);
   EXPECT_NEAR(s["e_dist_normal_mean"].get<double>(), 0.0, 1e-6);
   EXPECT_NEAR(s["e_dist_final"].get<double>(), 0.0, 1e-6);
-  EXPECT_GE(s["plans"].get<int>(), kAgents);  // best effort: most, not necessarily all
+  EXPECT_GE(s["plans"].get<int>(), kAgents)  // best effort: most, not necessarily all
+      << slurp(run.dir() / "recorder.log");
   EXPECT_LE(s["plans"].get<int>(), plans_published);
   EXPECT_NEAR(s["t_plan_mean_ms"].get<double>(), 7.5, 1e-9);
   EXPECT_NEAR(s["t_plan_std_ms"].get<double>(), 0.0, 1e-9);
@@ -310,7 +317,7 @@ TEST(RecorderDdsTest, SigtermBeforeAnyDataStillWritesASummaryAndExitsZero) {
   const std::optional<int> status = child.terminate(10s);
   ASSERT_TRUE(status.has_value());
   EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0)
-      << slurp(run.dir() / "recorder.log");
+      << describe(*status) << "\n" << slurp(run.dir() / "recorder.log");
   const nlohmann::json s = nlohmann::json::parse(slurp(run.dir() / "summary.json"));
   EXPECT_EQ(s["agents"], kAgents);
   EXPECT_EQ(s["rows"], 0);

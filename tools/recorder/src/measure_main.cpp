@@ -9,11 +9,13 @@
 #include <time.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <memory>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -38,6 +40,76 @@ flip::transport::GroundTruth sampleAt(const Eigen::Matrix3Xd& desired, double x,
   return g;
 }
 
+// The smoke20 forest stretched to the swarm's width: 30 m of flight through it.
+flip::world::Forest makeForest() {
+  flip::world::ForestParams forest;
+  forest.region = flip::world::Aabb{Eigen::Vector3d(8, -12, 0), Eigen::Vector3d(22, 12, 8)};
+  forest.cylinder_count = 40;
+  forest.radius_min_m = 0.25;
+  forest.radius_max_m = 0.4;
+  forest.height_min_m = 6.0;
+  forest.height_max_m = 8.0;
+  forest.seed = 20;
+  return flip::world::generateForest(forest);
+}
+
+// ms of thread CPU per SampleEvaluator::evaluate, and a checksum that keeps the work alive.
+std::pair<double, double> timeEvaluator(const Eigen::Matrix3Xd& desired,
+                                        std::shared_ptr<const flip::world::CollisionWorld> world,
+                                        bool clearance, int samples) {
+  flip::recorder::SampleMetricsParams params;
+  params.compute_clearance = clearance;
+  flip::recorder::SampleEvaluator evaluator(params);
+  evaluator.setDesired(desired);
+  evaluator.setObstacles(std::move(world));
+  double cpu = 0.0;
+  double checksum = 0.0;
+  for (int k = 0; k < samples; ++k) {
+    const double t = 0.1 * k;
+    const auto g = sampleAt(desired, 30.0 * k / samples, t);
+    const double c0 = threadCpuS();
+    const flip::recorder::SampleMetrics m = evaluator.evaluate(g);
+    cpu += threadCpuS() - c0;
+    checksum += m.e_dist.value + m.min_agent_distance_m;
+  }
+  return {1e3 * cpu / samples, checksum};
+}
+
+// ms of thread CPU per sample of a whole Recorder (clock, ground truth, tick): one row of
+// metrics and N position lines per sample at 10 Hz sim and real time. Negative on error.
+double timeRecorder(const Eigen::Matrix3Xd& desired, const octomap::OcTree& tree, int samples) {
+  char dir_template[] = "/tmp/flip_recorder_measure_XXXXXX";
+  const char* dir = mkdtemp(dir_template);
+  if (dir == nullptr) return -1.0;
+  flip::recorder::RecorderParams params;
+  params.run_dir = dir;
+  params.summary_period_s = 0.0;
+  auto recorder = flip::recorder::Recorder::create(params, Eigen::Vector3d(30, 0, 2.5), desired);
+  if (!recorder) return -1.0;
+  flip::recorder::Recorder& r = **recorder;
+  flip::transport::ObstacleMap message;
+  const std::string bytes = flip::world::serializeOctree(tree);
+  message.octomap_binary.assign(bytes.begin(), bytes.end());
+  if (!r.onMap(message)) return -1.0;
+  flip::transport::ClockTick tick;
+  tick.running = true;
+  tick.step = 0.1;
+  double cpu = 0.0;
+  for (int k = 1; k <= samples; ++k) {
+    tick.sim_time = 0.1 * k;
+    const auto g = sampleAt(desired, 30.0 * k / samples, tick.sim_time);
+    const double c0 = threadCpuS();
+    r.onClock(tick, tick.sim_time);
+    r.onGroundTruth(g, tick.sim_time);
+    (void)r.tick(tick.sim_time);
+    cpu += threadCpuS() - c0;
+  }
+  const bool complete = r.rows() == samples && r.finish(0.1 * samples).ok();
+  recorder = flip::Error{"done"};
+  std::filesystem::remove_all(dir);
+  return complete ? 1e3 * cpu / samples : -1.0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -52,84 +124,23 @@ int main(int argc, char** argv) {
     std::fputs("usage: recorder_measure [--agents N >= 3] [--samples K >= 1]\n", stderr);
     return 2;
   }
-  flip::scenario::FormationSpec formation;
-  const auto desired = flip::scenario::desiredFormation(formation, agents);
+  const auto desired = flip::scenario::desiredFormation(flip::scenario::FormationSpec{}, agents);
   if (!desired) {
     std::fprintf(stderr, "%s\n", desired.error().message.c_str());
     return 1;
   }
-  // The smoke20 forest stretched to the swarm's width: 30 m of flight through it.
-  flip::world::ForestParams forest;
-  forest.region = flip::world::Aabb{Eigen::Vector3d(8, -12, 0), Eigen::Vector3d(22, 12, 8)};
-  forest.cylinder_count = 40;
-  forest.radius_min_m = 0.25;
-  forest.radius_max_m = 0.4;
-  forest.height_min_m = 6.0;
-  forest.height_max_m = 8.0;
-  forest.seed = 20;
-  const flip::world::Forest map = flip::world::generateForest(forest);
-  auto obstacles = std::make_shared<const flip::world::CollisionWorld>(map.tree);
-
-  auto timeEvaluator = [&](bool clearance) {
-    flip::recorder::SampleMetricsParams params;
-    params.compute_clearance = clearance;
-    flip::recorder::SampleEvaluator evaluator(params);
-    evaluator.setDesired(*desired);
-    evaluator.setObstacles(obstacles);
-    double cpu = 0.0;
-    double checksum = 0.0;
-    for (int k = 0; k < samples; ++k) {
-      const double t = 0.1 * k;
-      const auto g = sampleAt(*desired, 30.0 * k / samples, t);
-      const double c0 = threadCpuS();
-      const flip::recorder::SampleMetrics m = evaluator.evaluate(g);
-      cpu += threadCpuS() - c0;
-      checksum += m.e_dist.value + m.min_agent_distance_m;
-    }
-    return std::make_pair(1e3 * cpu / samples, checksum);
-  };
-  const auto [full_ms, sum_full] = timeEvaluator(true);
-  const auto [noclear_ms, sum_noclear] = timeEvaluator(false);
-
-  // A whole Recorder: one row (metrics + N position lines) per sample, flushed every 5 samples.
-  char dir_template[] = "/tmp/flip_recorder_measure_XXXXXX";
-  const char* dir = mkdtemp(dir_template);
-  if (dir == nullptr) return 1;
-  flip::recorder::RecorderParams params;
-  params.run_dir = dir;
-  params.summary_period_s = 0.0;
-  auto recorder = flip::recorder::Recorder::create(params, Eigen::Vector3d(30, 0, 2.5), *desired);
-  if (!recorder) {
-    std::fprintf(stderr, "%s\n", recorder.error().message.c_str());
+  const flip::world::Forest map = makeForest();
+  auto world = std::make_shared<const flip::world::CollisionWorld>(map.tree);
+  const auto [full_ms, sum_full] = timeEvaluator(*desired, world, true, samples);
+  const auto [bare_ms, sum_bare] = timeEvaluator(*desired, world, false, samples);
+  const double row_ms = timeRecorder(*desired, *map.tree, samples);
+  if (row_ms < 0.0) {
+    std::fputs("recorder_measure: the Recorder run failed\n", stderr);
     return 1;
   }
-  flip::recorder::Recorder& r = **recorder;
-  flip::transport::ObstacleMap message;
-  const std::string bytes = flip::world::serializeOctree(*map.tree);
-  message.octomap_binary.assign(bytes.begin(), bytes.end());
-  if (!r.onMap(message)) return 1;
-  flip::transport::ClockTick tick;
-  tick.running = true;
-  tick.step = 0.1;
-  double cpu = 0.0;
-  for (int k = 1; k <= samples; ++k) {
-    tick.sim_time = 0.1 * k;
-    const auto g = sampleAt(*desired, 30.0 * k / samples, tick.sim_time);
-    const double c0 = threadCpuS();
-    r.onClock(tick, tick.sim_time);
-    r.onGroundTruth(g, tick.sim_time);
-    (void)r.tick(tick.sim_time);
-    cpu += threadCpuS() - c0;
-  }
-  const int rows = r.rows();
-  (void)r.finish(0.1 * samples);
-  recorder = flip::Error{"done"};
-  std::filesystem::remove_all(dir);
-
   std::printf("{\"agents\": %d, \"samples\": %d, \"evaluate_ms\": %.3f, "
-              "\"evaluate_no_clearance_ms\": %.3f, \"recorder_row_ms\": %.3f, \"rows\": %d, "
+              "\"evaluate_no_clearance_ms\": %.3f, \"recorder_row_ms\": %.3f, "
               "\"checksum\": %.6g}\n",
-              agents, samples, full_ms, noclear_ms, 1e3 * cpu / samples, rows,
-              sum_full + sum_noclear);
+              agents, samples, full_ms, bare_ms, row_ms, sum_full + sum_bare);
   return 0;
 }

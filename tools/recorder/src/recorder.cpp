@@ -54,10 +54,10 @@ void Recorder::startAt(double sim_time) {
   next_row_sim_ = sim_time;
 }
 
-void Recorder::observeTime(double sim_time, double wall_s) {
+void Recorder::observeTime(double sim_time, double wall_s, bool running) {
   if (!std::isfinite(sim_time) || (!std::isnan(sim_time_) && sim_time < sim_time_)) return;
   sim_time_ = sim_time;
-  if (!started_) return;
+  if (!started_ || !running) return;
   if (!anchor_) anchor_ = std::make_pair(wall_s, sim_time);
   latest_ = {wall_s, sim_time};
   if (window_.empty() || wall_s - window_.back().first >= 0.1) {
@@ -70,13 +70,13 @@ void Recorder::observeTime(double sim_time, double wall_s) {
 
 void Recorder::onClock(const transport::ClockTick& tick, double wall_s) {
   if (tick.running) startAt(std::max(0.0, tick.sim_time - tick.step));
-  observeTime(tick.sim_time, wall_s);
+  observeTime(tick.sim_time, wall_s, tick.running);
 }
 
 void Recorder::onCommand(const transport::Command& command, double wall_s) {
   if (command.kind == transport::CommandKind::kStart) {
     startAt(command.sim_time);
-    observeTime(command.sim_time, wall_s);
+    observeTime(command.sim_time, wall_s, true);
   }
   const CommandOutcome outcome = goals_.add(command);
   events_->append(detail::commandJson(command, toString(outcome)));
@@ -89,7 +89,7 @@ void Recorder::onEvent(const transport::Event& event) {
 
 void Recorder::onGroundTruth(const transport::GroundTruth& sample, double wall_s) {
   if (!started_ && sample.sim_time > 0.0) startAt(0.0);
-  observeTime(sample.sim_time, wall_s);
+  observeTime(sample.sim_time, wall_s, true);
   last_sample_ = sample;
   if (!started_) return;
   if (goals_.advanceTo(sample.sim_time).formation) evaluator_.setDesired(goals_.desired());

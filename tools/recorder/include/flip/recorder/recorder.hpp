@@ -89,7 +89,8 @@ class Recorder {
            const Eigen::Matrix3Xd& desired);
   Status openFiles();
   void startAt(double sim_time);
-  void observeTime(double sim_time, double wall_s);
+  // Advances simTime(); running observations after the start also extend the time span.
+  void observeTime(double sim_time, double wall_s, bool running);
   void writeRow(const transport::GroundTruth& sample, const SampleMetrics& m, double wall_s);
   void writeNetworkRows();
   Status writeAgentsFile() const;
