@@ -64,6 +64,11 @@ Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options
     return Error{"--agent-id " + std::to_string(options.agent_id) + ": not below agents.count " +
                  std::to_string(node->agents_)};
   }
+  if (sc.planner.method != scenario::PlannerMethod::kFlip) {
+    // Refuse rather than silently fly FLIP under another name.
+    return Error{"planner.method: only 'flip' is implemented by flip_agent (the Laplacian metric exists in "
+                 "core/planning/metrics.hpp, the baseline planner does not yet)"};
+  }
   auto desired = scenario::desiredFormation(sc.agents.formation, node->agents_);
   if (!desired) return Error{desired.error().message};
   node->desired_ = *desired;
