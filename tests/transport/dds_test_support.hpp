@@ -2,8 +2,6 @@
 // other engineers' runs do not meet), participant configs, and polling with a deadline.
 #pragma once
 
-#include "flip/transport/participant.hpp"
-
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -12,6 +10,8 @@
 #include <memory>
 #include <string>
 #include <thread>
+
+#include "flip/transport/participant.hpp"
 
 namespace flip::transport::testing {
 

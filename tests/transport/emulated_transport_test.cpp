@@ -1,15 +1,14 @@
 // Loopback DDS tests of the emulated network inside the transport: loss and latency on user
 // data, the same drops for the same seed, impaired discovery, reliable repair, runtime changes.
-#include "dds_test_support.hpp"
-
-#include "flip/transport/raw_trajectory.hpp"
-
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <set>
+
+#include "dds_test_support.hpp"
+#include "flip/transport/raw_trajectory.hpp"
 
 namespace flip::transport {
 namespace {
@@ -27,7 +26,8 @@ const std::string& deepReaderProfile() {
     ~Remover() { std::remove(file.c_str()); }
   };
   static const Remover written{[] {
-    const std::string file = ::testing::TempDir() + "flip_deep_reader_" + std::to_string(getpid()) + ".xml";
+    const std::string file =
+        ::testing::TempDir() + "flip_deep_reader_" + std::to_string(getpid()) + ".xml";
     std::ofstream out(file);
     out << R"(<?xml version="1.0" encoding="UTF-8" ?>
 <dds xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles"><profiles>
@@ -86,12 +86,14 @@ Link makeLink(uint32_t domain, const NetworkEmulation& emulation) {
 }
 
 bool matched(const Link& link) {
-  return waitUntil([&] { return link.writer->matchedReaders() == 1 && link.reader->matchedWriters() == 1; });
+  return waitUntil(
+      [&] { return link.writer->matchedReaders() == 1 && link.reader->matchedWriters() == 1; });
 }
 
 // Publishes n samples at least `gap` apart while taking; returns the sequence numbers that arrived.
 std::set<uint32_t> stream(Link& link, uint32_t n, std::chrono::milliseconds gap,
-                          std::vector<ReceiveInfo>* infos = nullptr, std::vector<AgentTrajectory>* got = nullptr) {
+                          std::vector<ReceiveInfo>* infos = nullptr,
+                          std::vector<AgentTrajectory>* got = nullptr) {
   std::vector<AgentTrajectory> local;
   std::vector<AgentTrajectory>& out = got != nullptr ? *got : local;
   for (uint32_t seq = 1; seq <= n; ++seq) {
@@ -152,7 +154,8 @@ TEST(EmulatedTransportTest, DropsAndDelaysUserDataAsConfigured) {
 
   std::vector<double> latency_ms;
   for (size_t i = 0; i < got.size(); ++i) {
-    latency_ms.push_back(static_cast<double>(infos[i].receive_wall_ns - got[i].wall_stamp_ns) * 1e-6);
+    latency_ms.push_back(static_cast<double>(infos[i].receive_wall_ns - got[i].wall_stamp_ns) *
+                         1e-6);
   }
   ASSERT_FALSE(latency_ms.empty());
   std::sort(latency_ms.begin(), latency_ms.end());
@@ -162,7 +165,7 @@ TEST(EmulatedTransportTest, DropsAndDelaysUserDataAsConfigured) {
   const NetworkCounters c = link.receiver->networkCounters();
   const LinkCounters& from_agent = c.by_sender.at(0);
   EXPECT_EQ(from_agent.dropped(), kSent - seqs.size());  // every lost sample was an emulator drop
-  EXPECT_NEAR(from_agent.delayMean(), 0.040, 0.001);  // the model's delays
+  EXPECT_NEAR(from_agent.delayMean(), 0.040, 0.001);     // the model's delays
   EXPECT_EQ(c.queued, 0u);
   const NetworkStats stats = link.receiver->networkStats();
   EXPECT_EQ(stats.datagrams_dropped, c.total.dropped());
@@ -221,8 +224,9 @@ TEST(EmulatedTransportTest, ReliableTopicsRepairLossesInsideDds) {
   ASSERT_TRUE(sender && receiver);
   auto writer = std::move(sender->createWriter<Event>()).value();
   auto reader = std::move(receiver->createReader<Event>()).value();
-  ASSERT_TRUE(waitUntil([&] { return writer->matchedReaders() == 1 && reader->matchedWriters() == 1; },
-                        std::chrono::seconds(20)));
+  ASSERT_TRUE(
+      waitUntil([&] { return writer->matchedReaders() == 1 && reader->matchedWriters() == 1; },
+                std::chrono::seconds(20)));
   constexpr uint32_t kEvents = 40;
   for (uint32_t i = 1; i <= kEvents; ++i) {
     Event e;
@@ -231,10 +235,12 @@ TEST(EmulatedTransportTest, ReliableTopicsRepairLossesInsideDds) {
     ASSERT_TRUE(writer->publish(e).ok());
   }
   std::vector<Event> got;
-  EXPECT_TRUE(waitUntil([&] {
-    reader->take(got);
-    return got.size() >= kEvents;
-  }, std::chrono::seconds(20)));
+  EXPECT_TRUE(waitUntil(
+      [&] {
+        reader->take(got);
+        return got.size() >= kEvents;
+      },
+      std::chrono::seconds(20)));
   EXPECT_EQ(got.size(), kEvents);
   EXPECT_GT(receiver->networkCounters().total.dropped(), 0u);
 }

@@ -1,13 +1,12 @@
 // Loopback DDS tests of the typed endpoints: hostile trajectories are dropped and counted by
 // reason (and logged at a limited rate), waits wake up, and many agents' instances are all kept.
-#include "dds_test_support.hpp"
-
-#include "flip/transport/raw_trajectory.hpp"
-
 #include <gtest/gtest.h>
 
 #include <mutex>
 #include <set>
+
+#include "dds_test_support.hpp"
+#include "flip/transport/raw_trajectory.hpp"
 
 namespace flip::transport {
 namespace {
@@ -34,8 +33,8 @@ class HostileTest : public ::testing::Test {
  protected:
   void SetUp() override {
     const uint32_t d = testDomain(5);
-    agent_ = make(config(d, 0, 3, 1));    // agent 0: a known sender
-    outsider_ = make(config(d, 1, 3, 1)); // the world's index: not an agent
+    agent_ = make(config(d, 0, 3, 1));     // agent 0: a known sender
+    outsider_ = make(config(d, 1, 3, 1));  // the world's index: not an agent
     ParticipantConfig rc = config(d, 2, 3, 1);
     rc.log = [this](std::string_view line) {
       std::lock_guard<std::mutex> lock(log_mutex_);
@@ -59,10 +58,12 @@ class HostileTest : public ::testing::Test {
     const RejectionCounts before = reader_->counts();
     for (int attempt = 0; attempt < 20; ++attempt) {
       EXPECT_TRUE(writer.publish(t).ok());
-      if (waitUntil([&] {
-            reader_->take(accepted_);
-            return total(reader_->counts()) > total(before);
-          }, std::chrono::milliseconds(500))) {
+      if (waitUntil(
+              [&] {
+                reader_->take(accepted_);
+                return total(reader_->counts()) > total(before);
+              },
+              std::chrono::milliseconds(500))) {
         break;
       }
       t.seq += bump_seq ? 1 : 0;
@@ -155,7 +156,8 @@ TEST(EndpointWaitTest, WaitReportsTimeoutDataAndWake) {
   ASSERT_TRUE(a && b);
   auto writer = std::move(a->createWriter<Event>()).value();
   auto reader = std::move(b->createReader<Event>()).value();
-  ASSERT_TRUE(waitUntil([&] { return writer->matchedReaders() == 1 && reader->matchedWriters() == 1; }));
+  ASSERT_TRUE(
+      waitUntil([&] { return writer->matchedReaders() == 1 && reader->matchedWriters() == 1; }));
   EXPECT_EQ(reader->wait(std::chrono::milliseconds(50)), WaitResult::kTimeout);
   EXPECT_EQ(b->waitForData(std::chrono::milliseconds(50)), WaitResult::kTimeout);
   Event e;
@@ -188,7 +190,8 @@ TEST(EndpointScaleTest, KeepsOneInstancePerAgentForMoreThanTenAgents) {
   auto recorder = make(config(d, kAgents, kAgents + 1, kAgents));
   ASSERT_TRUE(recorder);
   auto reader = std::move(recorder->createReader<AgentTrajectory>()).value();
-  ASSERT_TRUE(waitUntil([&] { return reader->matchedWriters() == kAgents; }, std::chrono::seconds(20)));
+  ASSERT_TRUE(
+      waitUntil([&] { return reader->matchedWriters() == kAgents; }, std::chrono::seconds(20)));
   std::set<uint32_t> seen;
   std::vector<AgentTrajectory> got;
   for (uint32_t round = 1; round < 50 && seen.size() < kAgents; ++round) {

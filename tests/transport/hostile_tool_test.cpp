@@ -1,14 +1,13 @@
 // Runs the real flip_hostile process against a receiving participant: every hostile kind is
 // dropped and counted by its reason, garbage datagrams crash nothing, legit samples still pass.
-#include "dds_test_support.hpp"
-
-#include "flip/transport/raw_trajectory.hpp"
-
 #include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
 
 #include <string>
+
+#include "dds_test_support.hpp"
+#include "flip/transport/raw_trajectory.hpp"
 
 extern char** environ;
 
@@ -65,8 +64,9 @@ TEST(HostileToolTest, EveryHostileKindIsDroppedAndCountedAndNothingCrashes) {
   auto reader = std::move(receiver->createReader<AgentTrajectory>()).value();
   reader->setSimTime(0.0);
 
-  Child child = spawn({FLIP_HOSTILE_EXE, "--domain", std::to_string(d), "--index", "3", "--count", "5",
-                       "--agents", "2", "--impersonate", "1", "--rate", "100", "--duration", "2"});
+  Child child =
+      spawn({FLIP_HOSTILE_EXE, "--domain", std::to_string(d), "--index", "3", "--count", "5",
+             "--agents", "2", "--impersonate", "1", "--rate", "100", "--duration", "2"});
   std::vector<AgentTrajectory> got;
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   int status = 0;
@@ -83,9 +83,10 @@ TEST(HostileToolTest, EveryHostileKindIsDroppedAndCountedAndNothingCrashes) {
   reader->take(got);
 
   const RejectionCounts c = reader->counts();
-  for (SampleCheck reason : {SampleCheck::kNonFinite, SampleCheck::kBadSize, SampleCheck::kBadDuration,
-                             SampleCheck::kBadTime, SampleCheck::kOversized, SampleCheck::kKeyMismatch,
-                             SampleCheck::kStaleSequence, SampleCheck::kUnknownSender}) {
+  for (SampleCheck reason :
+       {SampleCheck::kNonFinite, SampleCheck::kBadSize, SampleCheck::kBadDuration,
+        SampleCheck::kBadTime, SampleCheck::kOversized, SampleCheck::kKeyMismatch,
+        SampleCheck::kStaleSequence, SampleCheck::kUnknownSender}) {
     EXPECT_GE(c.of(reason), 5u) << toString(reason);
   }
   EXPECT_EQ(c.accepted, 1u);  // only the parked sample that "stale" is older than

@@ -101,7 +101,8 @@ TEST(LinkModelTest, GilbertElliottLossesComeInBurstsUnlikeIndependentLoss) {
   bursty.burst_exit = 0.2;  // mean burst 5 datagrams
   LinkParams independent;
   independent.loss = bursty.expectedLoss();
-  const double burst_len = meanBurstLength(run(LinkModel(bursty, 8, 1, 0, Channel::kUserData), kSamples));
+  const double burst_len =
+      meanBurstLength(run(LinkModel(bursty, 8, 1, 0, Channel::kUserData), kSamples));
   const double indep_len =
       meanBurstLength(run(LinkModel(independent, 8, 1, 0, Channel::kUserData), kSamples));
   EXPECT_NEAR(burst_len, 5.0, 0.5);
@@ -114,7 +115,8 @@ TEST(LinkModelTest, CombinesBurstAndIndependentLoss) {
   p.burst_enter = 0.02;
   p.burst_exit = 0.25;
   p.burst_loss = 0.8;
-  EXPECT_NEAR(lossRate(run(LinkModel(p, 99, 7, 8, Channel::kUserData), kSamples)), p.expectedLoss(), 0.01);
+  EXPECT_NEAR(lossRate(run(LinkModel(p, 99, 7, 8, Channel::kUserData), kSamples)), p.expectedLoss(),
+              0.01);
 }
 
 TEST(LinkModelTest, SameSeedAndLinkGiveTheSameVerdicts) {

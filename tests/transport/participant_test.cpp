@@ -1,10 +1,10 @@
 // Loopback DDS tests of the participant: every message type round-trips between two real
 // participants, discovery is counted, domains are isolated, and bad configurations are refused.
-#include "dds_test_support.hpp"
-
 #include <gtest/gtest.h>
 
 #include <random>
+
+#include "dds_test_support.hpp"
 
 namespace flip::transport {
 namespace {
@@ -64,7 +64,8 @@ class ParticipantTest : public ::testing::Test {
     }
     auto writer = std::move(w).value();
     auto reader = std::move(r).value();
-    EXPECT_TRUE(waitUntil([&] { return writer->matchedReaders() == 1 && reader->matchedWriters() == 1; }));
+    EXPECT_TRUE(
+        waitUntil([&] { return writer->matchedReaders() == 1 && reader->matchedWriters() == 1; }));
     return {std::move(writer), std::move(reader)};
   }
   std::unique_ptr<Participant> a_;
@@ -168,7 +169,8 @@ TEST_F(ParticipantTest, RoundTripsMapEventsAndCommands) {
 }
 
 TEST_F(ParticipantTest, CountsDiscoveredParticipants) {
-  EXPECT_TRUE(waitUntil([&] { return a_->discoveredParticipants() == 1 && b_->discoveredParticipants() == 1; }));
+  EXPECT_TRUE(waitUntil(
+      [&] { return a_->discoveredParticipants() == 1 && b_->discoveredParticipants() == 1; }));
   EXPECT_EQ(a_->discoveredIndices(), std::vector<uint32_t>{1});
   EXPECT_EQ(b_->discoveredIndices(), std::vector<uint32_t>{0});
   b_.reset();
@@ -208,7 +210,8 @@ TEST(ParticipantIsolationTest, AFullDomainStaysInsideItsPortRange) {
   EXPECT_TRUE(top && next);
   Result<std::unique_ptr<Participant>> too_many = Participant::create(config(d, 0, 246, 0));
   ASSERT_FALSE(too_many.ok());
-  EXPECT_NE(too_many.error().message.find("domainIDGain"), std::string::npos) << too_many.error().message;
+  EXPECT_NE(too_many.error().message.find("domainIDGain"), std::string::npos)
+      << too_many.error().message;
 }
 
 TEST(ParticipantConfigTest, RefusesInvalidConfigurationsWithTheField) {

@@ -18,7 +18,9 @@ struct Field {
   bool operator==(const Field& o) const { return type == o.type && name == o.name; }
 };
 
-std::ostream& operator<<(std::ostream& out, const Field& f) { return out << f.type << ' ' << f.name; }
+std::ostream& operator<<(std::ostream& out, const Field& f) {
+  return out << f.type << ' ' << f.name;
+}
 
 std::string read(const std::string& path) {
   std::ifstream in(path);
@@ -50,7 +52,8 @@ std::vector<Field> idlFields(const std::string& path) {
   const size_t open = text.find('{', text.find("struct "));
   const size_t close = text.find("};", open);
   std::vector<Field> fields;
-  const std::regex member(R"((?:@key\s+)?(sequence<\s*([\w:]+)\s*>|[\w:]+)\s+(\w+)\s*(?:\[(\d+)\])?\s*;)");
+  const std::regex member(
+      R"((?:@key\s+)?(sequence<\s*([\w:]+)\s*>|[\w:]+)\s+(\w+)\s*(?:\[(\d+)\])?\s*;)");
   const std::string body = text.substr(open + 1, close - open - 1);
   for (std::sregex_iterator it(body.begin(), body.end(), member), end; it != end; ++it) {
     const std::smatch& m = *it;
@@ -104,12 +107,13 @@ TEST_P(Ros2MsgsTest, MsgListsTheIdlFieldsInOrderWithTheSameTypes) {
 }
 
 INSTANTIATE_TEST_SUITE_P(AllTypes, Ros2MsgsTest,
-                         ::testing::Values("NetworkStats", "Trajectory", "Clock", "AgentState", "GroundTruth",
-                                           "ObstacleMap", "Event", "Command"));
+                         ::testing::Values("NetworkStats", "Trajectory", "Clock", "AgentState",
+                                           "GroundTruth", "ObstacleMap", "Event", "Command"));
 
 TEST(Ros2KeyedTrajectoryTest, KeyedIdlMatchesTheFlipIdl) {
   const auto flip = idlFields(std::string(FLIP_IDL_DIR) + "/flip_msgs/Trajectory.idl");
-  const auto keyed = idlFields(std::string(FLIP_IDL_DIR) + "/ros2/flip_msgs/keyed/msg/Trajectory.idl");
+  const auto keyed =
+      idlFields(std::string(FLIP_IDL_DIR) + "/ros2/flip_msgs/keyed/msg/Trajectory.idl");
   ASSERT_EQ(flip.size(), 14u);
   EXPECT_EQ(keyed, flip);
 }

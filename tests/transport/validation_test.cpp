@@ -66,10 +66,12 @@ TEST(ValidationTest, RejectsWrongSizesAndOversizedTrajectories) {
   EXPECT_EQ(checkTrajectoryShape(0, 0, p), SampleCheck::kBadSize);
   EXPECT_EQ(checkTrajectoryShape(3, 53, p), SampleCheck::kBadSize);
   EXPECT_EQ(checkTrajectoryShape(3, 72, p), SampleCheck::kBadSize);
-  EXPECT_EQ(checkTrajectoryShape(p.max_pieces + 1, 18 * (p.max_pieces + 1), p), SampleCheck::kOversized);
+  EXPECT_EQ(checkTrajectoryShape(p.max_pieces + 1, 18 * (p.max_pieces + 1), p),
+            SampleCheck::kOversized);
   EXPECT_EQ(checkTrajectoryShape(1, 18 * p.max_pieces + 1, p), SampleCheck::kOversized);
   AgentTrajectory t = trajectory(1, 10.5);
-  t.trajectory = planning::Trajectory(10.5, Eigen::VectorXd::Constant(2, 0.5), planning::Coefficients(18, 3));
+  t.trajectory =
+      planning::Trajectory(10.5, Eigen::VectorXd::Constant(2, 0.5), planning::Coefficients(18, 3));
   EXPECT_EQ(check(t), SampleCheck::kBadSize);
 }
 
@@ -80,11 +82,21 @@ TEST(ValidationTest, RejectsNonFiniteCoefficientsTimesAndStatistics) {
     Eigen::VectorXd d = t.trajectory.durations();
     double start = t.trajectory.startTime();
     switch (field) {
-      case 0: c(7, 2) = kNaN; break;
-      case 1: d(1) = kInf; break;
-      case 2: start = kNaN; break;
-      case 3: t.stamp = kInf; break;
-      case 4: t.planner.plan_time_ms = kNaN; break;
+      case 0:
+        c(7, 2) = kNaN;
+        break;
+      case 1:
+        d(1) = kInf;
+        break;
+      case 2:
+        start = kNaN;
+        break;
+      case 3:
+        t.stamp = kInf;
+        break;
+      case 4:
+        t.planner.plan_time_ms = kNaN;
+        break;
     }
     t.trajectory = planning::Trajectory(start, d, c);
     EXPECT_EQ(check(t), SampleCheck::kNonFinite) << "field " << field;

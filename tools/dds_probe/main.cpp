@@ -1,9 +1,9 @@
 // flip_dds_probe: measures flip_transport with N processes on this machine (see probe.hpp).
-#include "probe.hpp"
-
 #include <cstdio>
 #include <exception>
 #include <string>
+
+#include "probe.hpp"
 
 namespace {
 

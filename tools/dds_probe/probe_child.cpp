@@ -1,15 +1,13 @@
 // The probe's child: one participant publishing a trajectory at the given rate with a random
 // phase and taking everyone else's; counts what was sent and received inside the window.
-#include "probe.hpp"
-
-#include "flip/transport/participant.hpp"
-
-#include <nlohmann/json.hpp>
-
 #include <chrono>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <thread>
+
+#include "flip/transport/participant.hpp"
+#include "probe.hpp"
 
 namespace flip::tools {
 namespace {
@@ -35,7 +33,8 @@ int64_t wallNowNs() {
 }
 
 int runProbeChild(const ProbeOptions& o) {
-  nlohmann::json report = {{"index", o.index}};
+  const auto since_t0 = [&o](int64_t t) { return static_cast<double>(t - o.t0_ns) * 1e-9; };
+  nlohmann::json report = {{"index", o.index}, {"started_s", since_t0(wallNowNs())}};
   auto write = [&](int code) {
     std::ofstream(o.out_file) << report.dump() << '\n';
     return code;
@@ -59,6 +58,7 @@ int runProbeChild(const ProbeOptions& o) {
     report["error"] = participant.error().message;
     return write(1);
   }
+  report["created_s"] = since_t0(wallNowNs());
   auto writer = (*participant)->createWriter<transport::AgentTrajectory>();
   auto reader = (*participant)->createReader<transport::AgentTrajectory>();
   if (!writer || !reader) {
@@ -86,7 +86,8 @@ int runProbeChild(const ProbeOptions& o) {
       const int64_t stamp = got[i].wall_stamp_ns;
       if (stamp >= o.window_start_ns && stamp < o.window_end_ns) {
         ++rx;
-        latency_ms.push_back(static_cast<float>(static_cast<double>(infos[i].receive_wall_ns - stamp) * 1e-6));
+        latency_ms.push_back(
+            static_cast<float>(static_cast<double>(infos[i].receive_wall_ns - stamp) * 1e-6));
       }
     }
     now = wallNowNs();
@@ -99,15 +100,18 @@ int runProbeChild(const ProbeOptions& o) {
       }
       next_pub += period_ns;
     }
-    if (matched_ns == 0 && (*reader)->matchedWriters() >= peers && (*writer)->matchedReaders() >= peers) {
+    if (matched_ns == 0 && (*reader)->matchedWriters() >= peers &&
+        (*writer)->matchedReaders() >= peers) {
       matched_ns = now;
     }
   }
   const transport::NetworkCounters net = (*participant)->networkCounters();
-  report["matched_s"] = matched_ns > 0 ? static_cast<double>(matched_ns - o.t0_ns) * 1e-9 : -1.0;
+  report["matched_s"] = matched_ns > 0 ? since_t0(matched_ns) : -1.0;
   report["tx"] = tx;
   report["rx"] = rx;
   report["discovered"] = (*participant)->discoveredParticipants();
+  report["matched_writers"] = (*reader)->matchedWriters();
+  report["matched_readers"] = (*writer)->matchedReaders();
   report["datagrams"] = net.total.received;
   report["dropped"] = net.total.dropped();
   report["delayed"] = net.total.delayed;

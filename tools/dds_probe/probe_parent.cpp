@@ -1,9 +1,5 @@
 // The probe's parent: spawns the children at once in their own process group, samples their CPU
 // and memory in /proc during the window, reaps (or kills, by PID) them, aggregates the results.
-#include "probe.hpp"
-
-#include <nlohmann/json.hpp>
-
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
@@ -15,10 +11,13 @@
 #include <csignal>
 #include <cstdio>
 #include <fstream>
+#include <nlohmann/json.hpp>
 #include <numeric>
 #include <sstream>
 #include <thread>
 #include <vector>
+
+#include "probe.hpp"
 
 extern char** environ;
 
@@ -29,14 +28,32 @@ std::atomic<bool> g_interrupted{false};
 
 std::vector<std::string> childArgs(const ProbeOptions& o, const std::string& self, uint32_t index,
                                    const std::string& out_file) {
-  std::vector<std::string> a = {self, "child", "--index", std::to_string(index), "--procs",
-                                std::to_string(o.procs), "--rate", std::to_string(o.rate_hz), "--domain",
-                                std::to_string(o.domain), "--pieces", std::to_string(o.pieces),
-                                "--t0-ns", std::to_string(o.t0_ns), "--window-start-ns",
-                                std::to_string(o.window_start_ns), "--window-end-ns",
-                                std::to_string(o.window_end_ns), "--out-file", out_file,
-                                "--loss", std::to_string(o.loss), "--latency-ms", std::to_string(o.latency_ms),
-                                "--jitter-ms", std::to_string(o.jitter_ms)};
+  std::vector<std::string> a = {self,
+                                "child",
+                                "--index",
+                                std::to_string(index),
+                                "--procs",
+                                std::to_string(o.procs),
+                                "--rate",
+                                std::to_string(o.rate_hz),
+                                "--domain",
+                                std::to_string(o.domain),
+                                "--pieces",
+                                std::to_string(o.pieces),
+                                "--t0-ns",
+                                std::to_string(o.t0_ns),
+                                "--window-start-ns",
+                                std::to_string(o.window_start_ns),
+                                "--window-end-ns",
+                                std::to_string(o.window_end_ns),
+                                "--out-file",
+                                out_file,
+                                "--loss",
+                                std::to_string(o.loss),
+                                "--latency-ms",
+                                std::to_string(o.latency_ms),
+                                "--jitter-ms",
+                                std::to_string(o.jitter_ms)};
   if (!o.profile.empty()) {
     a.insert(a.end(), {"--profile", o.profile});
   }
@@ -46,7 +63,8 @@ std::vector<std::string> childArgs(const ProbeOptions& o, const std::string& sel
 pid_t spawnChild(const std::vector<std::string>& args, pid_t group, const std::string& log) {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
   posix_spawnattr_t attr;
   posix_spawnattr_init(&attr);
@@ -137,26 +155,46 @@ std::string parseProbeOptions(int argc, char** argv, ProbeOptions& o) {
   for (int i = 2; i + 1 < argc; i += 2) {
     const std::string k = argv[i];
     const std::string v = argv[i + 1];
-    if (k == "--procs") o.procs = static_cast<uint32_t>(std::stoul(v));
-    else if (k == "--rate") o.rate_hz = std::stod(v);
-    else if (k == "--warmup") o.warmup_s = std::stod(v);
-    else if (k == "--window") o.window_s = std::stod(v);
-    else if (k == "--domain") o.domain = static_cast<uint32_t>(std::stoul(v));
-    else if (k == "--pieces") o.pieces = std::stoi(v);
-    else if (k == "--profile") o.profile = v;
-    else if (k == "--loss") o.loss = std::stod(v);
-    else if (k == "--latency-ms") o.latency_ms = std::stod(v);
-    else if (k == "--jitter-ms") o.jitter_ms = std::stod(v);
-    else if (k == "--out-dir") o.out_dir = v;
-    else if (k == "--label") o.label = v;
-    else if (k == "--batch") o.batch = static_cast<uint32_t>(std::stoul(v));
-    else if (k == "--batch-gap") o.batch_gap_s = std::stod(v);
-    else if (k == "--index") o.index = static_cast<uint32_t>(std::stoul(v));
-    else if (k == "--t0-ns") o.t0_ns = std::stoll(v);
-    else if (k == "--window-start-ns") o.window_start_ns = std::stoll(v);
-    else if (k == "--window-end-ns") o.window_end_ns = std::stoll(v);
-    else if (k == "--out-file") o.out_file = v;
-    else return "";
+    if (k == "--procs")
+      o.procs = static_cast<uint32_t>(std::stoul(v));
+    else if (k == "--rate")
+      o.rate_hz = std::stod(v);
+    else if (k == "--warmup")
+      o.warmup_s = std::stod(v);
+    else if (k == "--window")
+      o.window_s = std::stod(v);
+    else if (k == "--domain")
+      o.domain = static_cast<uint32_t>(std::stoul(v));
+    else if (k == "--pieces")
+      o.pieces = std::stoi(v);
+    else if (k == "--profile")
+      o.profile = v;
+    else if (k == "--loss")
+      o.loss = std::stod(v);
+    else if (k == "--latency-ms")
+      o.latency_ms = std::stod(v);
+    else if (k == "--jitter-ms")
+      o.jitter_ms = std::stod(v);
+    else if (k == "--out-dir")
+      o.out_dir = v;
+    else if (k == "--label")
+      o.label = v;
+    else if (k == "--batch")
+      o.batch = static_cast<uint32_t>(std::stoul(v));
+    else if (k == "--batch-gap")
+      o.batch_gap_s = std::stod(v);
+    else if (k == "--index")
+      o.index = static_cast<uint32_t>(std::stoul(v));
+    else if (k == "--t0-ns")
+      o.t0_ns = std::stoll(v);
+    else if (k == "--window-start-ns")
+      o.window_start_ns = std::stoll(v);
+    else if (k == "--window-end-ns")
+      o.window_end_ns = std::stoll(v);
+    else if (k == "--out-file")
+      o.out_file = v;
+    else
+      return "";
   }
   if ((argc - 2) % 2 != 0 || o.procs < 2 || o.rate_hz <= 0.0 || o.pieces < 1) {
     return "";
@@ -188,8 +226,8 @@ int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
       std::this_thread::sleep_for(std::chrono::duration<double>(o.batch_gap_s));
     }
     const std::string base = dir + "/child_" + std::to_string(i);
-    const pid_t pid = spawnChild(childArgs(o, self_exe, i, base + ".json"), pids.empty() ? 0 : pids.front(),
-                                 base + ".log");
+    const pid_t pid = spawnChild(childArgs(o, self_exe, i, base + ".json"),
+                                 pids.empty() ? 0 : pids.front(), base + ".log");
     if (pid > 0) {
       pids.push_back(pid);
     }
@@ -240,6 +278,8 @@ int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
 
   uint32_t matched = 0;
   double matched_max = 0.0;
+  double started_max = 0.0;
+  double created_max = 0.0;
   double tx = 0.0;
   double rx = 0.0;
   uint64_t dropped = 0;
@@ -254,6 +294,8 @@ int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
       ++matched;
       matched_max = std::max(matched_max, r["matched_s"].get<double>());
     }
+    started_max = std::max(started_max, r["started_s"].get<double>());
+    created_max = std::max(created_max, r["created_s"].get<double>());
     tx += r["tx"].get<double>();
     rx += r["rx"].get<double>();
     dropped += r["dropped"].get<uint64_t>();
@@ -261,7 +303,8 @@ int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
     latencies.insert(latencies.end(), l.begin(), l.end());
   }
   auto mean = [](const std::vector<long>& v) {
-    return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+    return v.empty() ? 0.0
+                     : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
   };
   const long rss_max = rss.empty() ? 0 : *std::max_element(rss.begin(), rss.end());
   nlohmann::json out = {
@@ -273,7 +316,10 @@ int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
       {"batch_gap_s", o.batch_gap_s},
       {"matched", matched},
       {"all_matched_after_s", matched == o.procs ? matched_max : -1.0},
-      {"cpu_procs_pct_of_one_core", 100.0 * cpu_ticks / static_cast<double>(sysconf(_SC_CLK_TCK)) / o.window_s},
+      {"last_started_s", started_max},
+      {"last_participant_created_s", created_max},
+      {"cpu_procs_pct_of_one_core",
+       100.0 * cpu_ticks / static_cast<double>(sysconf(_SC_CLK_TCK)) / o.window_s},
       {"background_busy_pct", background},
       {"system_busy_pct", 100.0 * static_cast<double>(sys1.first - sys0.first) /
                               static_cast<double>(std::max(1L, sys1.second - sys0.second))},

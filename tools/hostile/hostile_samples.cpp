@@ -1,16 +1,16 @@
 // Hostile trajectory and datagram generators of flip_hostile.
 #include "hostile_samples.hpp"
 
-#include "flip/transport/sender.hpp"
-
 #include <algorithm>
 #include <limits>
+
+#include "flip/transport/sender.hpp"
 
 namespace flip::tools {
 namespace {
 
-constexpr const char* kNames[kHostileKindCount] = {"nan",       "size", "negdur",  "time",   "oversized",
-                                                   "key",       "stale", "unknown", "garbage"};
+constexpr const char* kNames[kHostileKindCount] = {"nan", "size",  "negdur",  "time",   "oversized",
+                                                   "key", "stale", "unknown", "garbage"};
 
 }  // namespace
 

@@ -2,19 +2,19 @@
 // validation, plus raw garbage datagrams for the UDP ports themselves.
 #pragma once
 
-#include "flip/transport/raw_trajectory.hpp"
-
 #include <cstdint>
 #include <optional>
 #include <random>
 #include <string>
 #include <vector>
 
+#include "flip/transport/raw_trajectory.hpp"
+
 namespace flip::tools {
 
 enum class HostileKind {
-  kNaN,            // a NaN coefficient
-  kWrongSize,      // 17 coefficients per piece
+  kNaN,        // a NaN coefficient
+  kWrongSize,  // 17 coefficients per piece
   kNegativeDuration,
   kAbsurdStart,    // start time 1e12 s
   kOversized,      // 200 pieces

@@ -1,9 +1,5 @@
 // flip_hostile: publishes malformed trajectories (and optionally garbage datagrams) on a run's
 // domain, impersonating an agent, so a test can check that receivers drop and count them.
-#include "hostile_samples.hpp"
-
-#include "flip/transport/participant.hpp"
-
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
@@ -19,17 +15,20 @@
 #include <string>
 #include <thread>
 
+#include "flip/transport/participant.hpp"
+#include "hostile_samples.hpp"
+
 namespace {
 
 std::atomic<bool> g_stop{false};
 
 struct Options {
   uint32_t domain = 0;
-  uint32_t index = 0;         // this tool's participant index (and index + 1 for "unknown")
-  uint32_t count = 0;         // participants in the run
-  uint32_t agents = 0;        // agents in the run
-  uint32_t impersonate = 0;   // agent id the trajectories claim
-  double rate_hz = 20.0;      // hostile samples per second
+  uint32_t index = 0;        // this tool's participant index (and index + 1 for "unknown")
+  uint32_t count = 0;        // participants in the run
+  uint32_t agents = 0;       // agents in the run
+  uint32_t impersonate = 0;  // agent id the trajectories claim
+  double rate_hz = 20.0;     // hostile samples per second
   double duration_s = 5.0;
   double wait_matched_s = 20.0;
   std::string host = "127.0.0.1";  // where the garbage datagrams go
@@ -50,15 +49,24 @@ bool parse(int argc, char** argv, Options& o) {
       return false;
     }
     const std::string value = argv[++i];
-    if (key == "--domain") o.domain = static_cast<uint32_t>(std::stoul(value));
-    else if (key == "--index") o.index = static_cast<uint32_t>(std::stoul(value));
-    else if (key == "--count") o.count = static_cast<uint32_t>(std::stoul(value));
-    else if (key == "--agents") o.agents = static_cast<uint32_t>(std::stoul(value));
-    else if (key == "--impersonate") o.impersonate = static_cast<uint32_t>(std::stoul(value));
-    else if (key == "--rate") o.rate_hz = std::stod(value);
-    else if (key == "--duration") o.duration_s = std::stod(value);
-    else if (key == "--wait-matched") o.wait_matched_s = std::stod(value);
-    else if (key == "--host") o.host = value;
+    if (key == "--domain")
+      o.domain = static_cast<uint32_t>(std::stoul(value));
+    else if (key == "--index")
+      o.index = static_cast<uint32_t>(std::stoul(value));
+    else if (key == "--count")
+      o.count = static_cast<uint32_t>(std::stoul(value));
+    else if (key == "--agents")
+      o.agents = static_cast<uint32_t>(std::stoul(value));
+    else if (key == "--impersonate")
+      o.impersonate = static_cast<uint32_t>(std::stoul(value));
+    else if (key == "--rate")
+      o.rate_hz = std::stod(value);
+    else if (key == "--duration")
+      o.duration_s = std::stod(value);
+    else if (key == "--wait-matched")
+      o.wait_matched_s = std::stod(value);
+    else if (key == "--host")
+      o.host = value;
     else if (key == "--kinds") {
       std::stringstream list(value);
       std::string name;
@@ -81,7 +89,8 @@ bool parse(int argc, char** argv, Options& o) {
   return o.count > 0 && o.rate_hz > 0.0;
 }
 
-std::unique_ptr<flip::transport::Participant> participant(const Options& o, uint32_t index, int64_t claim) {
+std::unique_ptr<flip::transport::Participant> participant(const Options& o, uint32_t index,
+                                                          int64_t claim) {
   flip::transport::ParticipantConfig c;
   c.domain_id = o.domain;
   c.participant_index = index;
@@ -108,7 +117,8 @@ void sendGarbage(const flip::transport::Participant& p, const Options& o, std::m
   for (uint32_t i = 0; i < o.count; ++i) {
     const flip::transport::ParticipantPorts ports = p.portsOf(i);
     for (uint32_t port : {ports.metatraffic, ports.user_data}) {
-      const std::vector<uint8_t> d = flip::tools::garbageDatagram(o.impersonate, 16 + rng() % 1400, rng);
+      const std::vector<uint8_t> d =
+          flip::tools::garbageDatagram(o.impersonate, 16 + rng() % 1400, rng);
       to.sin_port = htons(static_cast<uint16_t>(port));
       sendto(fd, d.data(), d.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof(to));
     }
@@ -137,19 +147,24 @@ int main(int argc, char** argv) {
   if (!impostor) {
     return 1;
   }
-  const bool unknown = std::find(o.kinds.begin(), o.kinds.end(), HostileKind::kUnknownSender) != o.kinds.end();
+  const bool unknown =
+      std::find(o.kinds.begin(), o.kinds.end(), HostileKind::kUnknownSender) != o.kinds.end();
   auto outsider = unknown ? participant(o, o.index + 1, -1) : nullptr;
   auto writer = impostor->createWriter<flip::transport::RawTrajectory>();
   auto clock = impostor->createReader<flip::transport::ClockTick>();
-  auto outsider_writer = outsider ? outsider->createWriter<flip::transport::RawTrajectory>()
-                                  : flip::Result<std::unique_ptr<flip::transport::Writer<flip::transport::RawTrajectory>>>(
-                                        flip::Error{"unused"});
+  auto outsider_writer =
+      outsider
+          ? outsider->createWriter<flip::transport::RawTrajectory>()
+          : flip::Result<std::unique_ptr<flip::transport::Writer<flip::transport::RawTrajectory>>>(
+                flip::Error{"unused"});
   if (!writer || !clock || (unknown && !outsider_writer)) {
     std::fprintf(stderr, "flip_hostile: could not create its writers\n");
     return 1;
   }
-  const auto wait_end = std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_matched_s);
-  while (!g_stop && (*writer)->matchedReaders() == 0 && std::chrono::steady_clock::now() < wait_end) {
+  const auto wait_end =
+      std::chrono::steady_clock::now() + std::chrono::duration<double>(o.wait_matched_s);
+  while (!g_stop && (*writer)->matchedReaders() == 0 &&
+         std::chrono::steady_clock::now() < wait_end) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
 
@@ -164,7 +179,8 @@ int main(int argc, char** argv) {
   };
   refreshClock();
   // One valid sample parked 10 km away, so that "stale" has a newer sample to be older than.
-  flip::transport::RawTrajectory parked = flip::tools::validTrajectory(o.impersonate, 1000, sim_time);
+  flip::transport::RawTrajectory parked =
+      flip::tools::validTrajectory(o.impersonate, 1000, sim_time);
   for (int row : {0, 6, 12}) {
     parked.coefficients[row * 3] = 1e4;
   }
@@ -183,14 +199,18 @@ int main(int argc, char** argv) {
     } else {
       auto& w = kind == HostileKind::kUnknownSender ? *outsider_writer : *writer;
       const uint32_t agent = kind == HostileKind::kUnknownSender ? o.index + 1 : o.impersonate;
-      errors += w->publish(flip::tools::hostileTrajectory(kind, agent, o.agents, ++seq, sim_time)).ok() ? 0 : 1;
+      errors +=
+          w->publish(flip::tools::hostileTrajectory(kind, agent, o.agents, ++seq, sim_time)).ok()
+              ? 0
+              : 1;
     }
     ++published[static_cast<size_t>(kind)];
-    std::this_thread::sleep_for(std::chrono::duration_cast<std::chrono::steady_clock::duration>(period));
+    std::this_thread::sleep_for(
+        std::chrono::duration_cast<std::chrono::steady_clock::duration>(period));
   }
 
-  std::printf("{\"matched_readers\": %u, \"write_errors\": %lu, \"published\": {", (*writer)->matchedReaders(),
-              static_cast<unsigned long>(errors));
+  std::printf("{\"matched_readers\": %u, \"write_errors\": %lu, \"published\": {",
+              (*writer)->matchedReaders(), static_cast<unsigned long>(errors));
   const char* separator = "";
   for (int k = 0; k < flip::tools::kHostileKindCount; ++k) {
     const auto kind = static_cast<HostileKind>(k);

@@ -37,7 +37,8 @@ void encode(const AgentTrajectory& in, wire::Trajectory_& out) {
   out.wall_stamp_ns(in.wall_stamp_ns);
   const planning::Trajectory& traj = in.trajectory;
   out.start_time(traj.startTime());
-  out.durations().assign(traj.durations().data(), traj.durations().data() + traj.durations().size());
+  out.durations().assign(traj.durations().data(),
+                         traj.durations().data() + traj.durations().size());
   const planning::Coefficients& c = traj.coeffs();
   std::vector<double>& flat = out.coefficients();
   flat.resize(static_cast<size_t>(c.rows()) * 3);
@@ -74,8 +75,8 @@ SampleCheck decode(const wire::Trajectory_& in, const DecodeContext& ctx, AgentT
   if (shape != SampleCheck::kOk) {
     return shape;
   }
-  Eigen::VectorXd durations = Eigen::Map<const Eigen::VectorXd>(in.durations().data(),
-                                                                static_cast<Eigen::Index>(pieces));
+  Eigen::VectorXd durations =
+      Eigen::Map<const Eigen::VectorXd>(in.durations().data(), static_cast<Eigen::Index>(pieces));
   planning::Coefficients coeffs(static_cast<Eigen::Index>(pieces) * 6, 3);
   const std::vector<double>& flat = in.coefficients();
   for (Eigen::Index r = 0; r < coeffs.rows(); ++r) {
@@ -160,7 +161,8 @@ void encode(const ObstacleMap& in, wire::ObstacleMap_& out) {
 }
 
 SampleCheck decode(const wire::ObstacleMap_& in, const DecodeContext& ctx, ObstacleMap& out) {
-  if (in.octomap_binary().size() > ctx.params.max_map_bytes || in.source().size() > ctx.params.max_text) {
+  if (in.octomap_binary().size() > ctx.params.max_map_bytes ||
+      in.source().size() > ctx.params.max_text) {
     return SampleCheck::kOversized;
   }
   out.version = in.version();
@@ -226,7 +228,8 @@ void encode(const Command& in, wire::Command_& out) {
 
 SampleCheck decode(const wire::Command_& in, const DecodeContext& ctx, Command& out) {
   const size_t values = in.formation().size();
-  if (values / 3 > ctx.params.max_agents || in.fault_params().size() > ctx.params.max_fault_params) {
+  if (values / 3 > ctx.params.max_agents ||
+      in.fault_params().size() > ctx.params.max_fault_params) {
     return SampleCheck::kOversized;
   }
   if (values % 3 != 0) {
@@ -239,7 +242,8 @@ SampleCheck decode(const wire::Command_& in, const DecodeContext& ctx, Command& 
   out.goal = toVector(in.goal());
   out.formation.resize(values / 3);
   for (size_t i = 0; i < out.formation.size(); ++i) {
-    out.formation[i] = {in.formation()[i * 3], in.formation()[i * 3 + 1], in.formation()[i * 3 + 2]};
+    out.formation[i] = {in.formation()[i * 3], in.formation()[i * 3 + 1],
+                        in.formation()[i * 3 + 2]};
   }
   out.fault_type = static_cast<FaultType>(in.fault_type());
   out.fault_duration = in.fault_duration();

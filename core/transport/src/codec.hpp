@@ -2,10 +2,6 @@
 // shapes before copying anything, then runs the content checks of validation.hpp.
 #pragma once
 
-#include "flip/transport/messages.hpp"
-#include "flip/transport/raw_trajectory.hpp"
-#include "flip/transport/validation.hpp"
-
 #include <flip_msgs/ClockPubSubTypes.h>
 #include <flip_msgs/CommandPubSubTypes.h>
 #include <flip_msgs/EventPubSubTypes.h>
@@ -14,6 +10,10 @@
 #include <flip_msgs/TrajectoryPubSubTypes.h>
 
 #include <cstdint>
+
+#include "flip/transport/messages.hpp"
+#include "flip/transport/raw_trajectory.hpp"
+#include "flip/transport/validation.hpp"
 
 namespace flip::transport::detail {
 

@@ -2,9 +2,9 @@
 // delivery on Fast DDS's receive thread, delayed delivery of a copy from a delay-queue thread.
 #include "emulated_transport.hpp"
 
-#include "flip/transport/sender.hpp"
-
 #include <algorithm>
+
+#include "flip/transport/sender.hpp"
 
 namespace flip::transport::detail {
 
@@ -38,7 +38,8 @@ EmulatorHub::Admission EmulatorHub::decide(const uint8_t* data, uint32_t size, u
   admission.release = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                 std::chrono::duration<double>(verdict.delay_s));
   if (verdict.keep_order) {
-    const uint64_t link = (uint64_t{sender.value_or(kAnyParticipant)} << 1) | static_cast<uint64_t>(channel);
+    const uint64_t link =
+        (uint64_t{sender.value_or(kAnyParticipant)} << 1) | static_cast<uint64_t>(channel);
     auto& last = last_release_[link];
     admission.release = std::max(admission.release, last);
     last = admission.release;
@@ -85,8 +86,9 @@ EmulatedTransport::~EmulatedTransport() {
   }
 }
 
-bool EmulatedTransport::send(frtps::SenderResource* low_sender_resource, const frtps::octet* send_buffer,
-                             uint32_t send_buffer_size, frtps::LocatorsIterator* destination_locators_begin,
+bool EmulatedTransport::send(frtps::SenderResource* low_sender_resource,
+                             const frtps::octet* send_buffer, uint32_t send_buffer_size,
+                             frtps::LocatorsIterator* destination_locators_begin,
                              frtps::LocatorsIterator* destination_locators_end,
                              const std::chrono::steady_clock::time_point& timeout) {
   return low_sender_resource->send(send_buffer, send_buffer_size, destination_locators_begin,
@@ -97,13 +99,14 @@ void EmulatedTransport::receive(rtps::TransportReceiverInterface* next_receiver,
                                 const frtps::octet* receive_buffer, uint32_t receive_buffer_size,
                                 const frtps::Locator_t& local_locator,
                                 const frtps::Locator_t& remote_locator) {
-  const EmulatorHub::Admission admission =
-      hub_->decide(receive_buffer, receive_buffer_size, local_locator.port, std::chrono::steady_clock::now());
+  const EmulatorHub::Admission admission = hub_->decide(
+      receive_buffer, receive_buffer_size, local_locator.port, std::chrono::steady_clock::now());
   if (admission.drop) {
     return;
   }
   if (!admission.delay) {
-    next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
+    next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator,
+                                  remote_locator);
     return;
   }
   Pending pending;
@@ -145,8 +148,9 @@ void EmulatedTransport::deliverLoop() {
     delivering_ = true;
     delivering_local_ = pending.local;
     lock.unlock();
-    pending.receiver->OnDataReceived(pending.data.data(), static_cast<uint32_t>(pending.data.size()),
-                                     pending.local, pending.remote);
+    pending.receiver->OnDataReceived(pending.data.data(),
+                                     static_cast<uint32_t>(pending.data.size()), pending.local,
+                                     pending.remote);
     lock.lock();
     delivering_ = false;
     idle_.notify_all();

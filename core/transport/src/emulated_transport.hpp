@@ -2,8 +2,6 @@
 // received datagram through the process's NetworkEmulator and delays datagrams on its own thread.
 #pragma once
 
-#include "flip/transport/link_model.hpp"
-
 #include <fastdds/rtps/transport/ChainingTransport.h>
 #include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
 
@@ -16,6 +14,8 @@
 #include <queue>
 #include <thread>
 #include <vector>
+
+#include "flip/transport/link_model.hpp"
 
 namespace flip::transport::detail {
 

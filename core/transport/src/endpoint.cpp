@@ -1,8 +1,6 @@
 // Typed writers and readers: encode and write; take every sample, keep valid_data, check the
 // sender, decode and validate, enforce newer sequences per writer, count and log the drops.
-#include "participant_core.hpp"
-#include "topic_traits.hpp"
-
+#include <algorithm>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/qos/DataWriterQos.hpp>
@@ -10,10 +8,11 @@
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
 #include <fastdds/dds/subscriber/SampleInfo.hpp>
 #include <fastdds/dds/subscriber/qos/DataReaderQos.hpp>
-
-#include <algorithm>
 #include <limits>
 #include <type_traits>
+
+#include "participant_core.hpp"
+#include "topic_traits.hpp"
 
 namespace flip::transport {
 namespace detail {
@@ -44,10 +43,12 @@ class MatchCounter : public dds::DataWriterListener, public dds::DataReaderListe
  public:
   explicit MatchCounter(const GuidPrefix& own) : own_(own) {}
 
-  void on_publication_matched(dds::DataWriter* /*writer*/, const dds::PublicationMatchedStatus& s) override {
+  void on_publication_matched(dds::DataWriter* /*writer*/,
+                              const dds::PublicationMatchedStatus& s) override {
     update(s.last_subscription_handle, s.current_count_change);
   }
-  void on_subscription_matched(dds::DataReader* /*reader*/, const dds::SubscriptionMatchedStatus& s) override {
+  void on_subscription_matched(dds::DataReader* /*reader*/,
+                               const dds::SubscriptionMatchedStatus& s) override {
     update(s.last_publication_handle, s.current_count_change);
   }
   uint32_t remote() const { return static_cast<uint32_t>(std::max(0, remote_.load())); }
@@ -66,9 +67,11 @@ class MatchCounter : public dds::DataWriterListener, public dds::DataReaderListe
 
 template <typename Wire>
 std::string describe(const std::optional<SenderId>& sender, const Wire& sample) {
-  std::string text = sender ? "from participant " + std::to_string(sender->index) : "from a foreign participant";
+  std::string text =
+      sender ? "from participant " + std::to_string(sender->index) : "from a foreign participant";
   if constexpr (std::is_same_v<Wire, wire::Trajectory_>) {
-    text += ", agent_id " + std::to_string(sample.agent_id()) + ", seq " + std::to_string(sample.seq());
+    text +=
+        ", agent_id " + std::to_string(sample.agent_id()) + ", seq " + std::to_string(sample.seq());
   }
   return text;
 }
@@ -78,7 +81,8 @@ std::string describe(const std::optional<SenderId>& sender, const Wire& sample) 
 template <typename T>
 struct WriterImpl {
   using Traits = TopicTraits<T>;
-  explicit WriterImpl(std::shared_ptr<ParticipantCore> c) : core(std::move(c)), matches(core->prefix) {}
+  explicit WriterImpl(std::shared_ptr<ParticipantCore> c)
+      : core(std::move(c)), matches(core->prefix) {}
 
   std::shared_ptr<ParticipantCore> core;
   MatchCounter matches;  // outlives `writer`
@@ -98,7 +102,8 @@ struct WriterImpl {
 template <typename T>
 struct ReaderImpl {
   using Traits = TopicTraits<T>;
-  explicit ReaderImpl(std::shared_ptr<ParticipantCore> c) : core(std::move(c)), matches(core->prefix) {}
+  explicit ReaderImpl(std::shared_ptr<ParticipantCore> c)
+      : core(std::move(c)), matches(core->prefix) {}
 
   std::shared_ptr<ParticipantCore> core;
   MatchCounter matches;  // outlives `reader`
@@ -173,14 +178,17 @@ size_t Reader<T>::take(std::vector<T>& out, std::vector<ReceiveInfo>* infos) {
       continue;
     }
     const auto& guid = info.sample_identity.writer_guid();
-    if (std::equal(d.core->prefix.begin(), d.core->prefix.end(), std::begin(guid.guidPrefix.value))) {
+    if (std::equal(d.core->prefix.begin(), d.core->prefix.end(),
+                   std::begin(guid.guidPrefix.value))) {
       continue;  // this participant's own sample (its writer matches its reader)
     }
     const std::optional<SenderId> sender = parseGuidPrefix(guid.guidPrefix.value);
-    SampleCheck check = checkSender(sender, detail::TopicTraits<T>::kAgentsOnly, d.core->validation);
+    SampleCheck check =
+        checkSender(sender, detail::TopicTraits<T>::kAgentsOnly, d.core->validation);
     T value;
     if (check == SampleCheck::kOk) {
-      const detail::DecodeContext ctx{d.core->validation, *sender, d.now.load(std::memory_order_relaxed)};
+      const detail::DecodeContext ctx{d.core->validation, *sender,
+                                      d.now.load(std::memory_order_relaxed)};
       check = detail::decode(d.scratch, ctx, value);
     }
     if (check == SampleCheck::kOk) {
@@ -241,13 +249,16 @@ Result<std::unique_ptr<Writer<T>>> Participant::createWriter() {
     return topic.error();
   }
   detail::dds::DataWriterQos qos;
-  if (core_->publisher->get_datawriter_qos_from_profile(Traits::kProfile, qos) != ReturnCode_t::RETCODE_OK) {
-    return Error{std::string(Traits::kTopic) + ": no data_writer profile '" + Traits::kProfile + "'"};
+  if (core_->publisher->get_datawriter_qos_from_profile(Traits::kProfile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    return Error{std::string(Traits::kTopic) + ": no data_writer profile '" + Traits::kProfile +
+                 "'"};
   }
-  impl->writer = core_->publisher->create_datawriter(*topic, qos, &impl->matches,
-                                                     detail::dds::StatusMask::publication_matched());
+  impl->writer = core_->publisher->create_datawriter(
+      *topic, qos, &impl->matches, detail::dds::StatusMask::publication_matched());
   if (impl->writer == nullptr) {
-    return Error{std::string(Traits::kTopic) + ": could not create the data writer (inconsistent QoS?)"};
+    return Error{std::string(Traits::kTopic) +
+                 ": could not create the data writer (inconsistent QoS?)"};
   }
   return std::make_unique<Writer<T>>(std::move(impl));
 }
@@ -264,13 +275,16 @@ Result<std::unique_ptr<Reader<T>>> Participant::createReader() {
     return topic.error();
   }
   detail::dds::DataReaderQos qos;
-  if (core_->subscriber->get_datareader_qos_from_profile(Traits::kProfile, qos) != ReturnCode_t::RETCODE_OK) {
-    return Error{std::string(Traits::kTopic) + ": no data_reader profile '" + Traits::kProfile + "'"};
+  if (core_->subscriber->get_datareader_qos_from_profile(Traits::kProfile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    return Error{std::string(Traits::kTopic) + ": no data_reader profile '" + Traits::kProfile +
+                 "'"};
   }
-  impl->reader = core_->subscriber->create_datareader(*topic, qos, &impl->matches,
-                                                       detail::dds::StatusMask::subscription_matched());
+  impl->reader = core_->subscriber->create_datareader(
+      *topic, qos, &impl->matches, detail::dds::StatusMask::subscription_matched());
   if (impl->reader == nullptr) {
-    return Error{std::string(Traits::kTopic) + ": could not create the data reader (inconsistent QoS?)"};
+    return Error{std::string(Traits::kTopic) +
+                 ": could not create the data reader (inconsistent QoS?)"};
   }
   detail::dds::StatusCondition& condition = impl->reader->get_statuscondition();
   condition.set_enabled_statuses(detail::dds::StatusMask::data_available());
@@ -281,9 +295,12 @@ Result<std::unique_ptr<Reader<T>>> Participant::createReader() {
 
 const char* toString(WaitResult result) {
   switch (result) {
-    case WaitResult::kData: return "data";
-    case WaitResult::kTimeout: return "timeout";
-    case WaitResult::kWoken: return "woken";
+    case WaitResult::kData:
+      return "data";
+    case WaitResult::kTimeout:
+      return "timeout";
+    case WaitResult::kWoken:
+      return "woken";
   }
   return "unknown";
 }

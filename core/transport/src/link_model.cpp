@@ -146,7 +146,8 @@ Verdict LinkModel::next() {
     return verdict;
   }
   if (params_.latency_mean_s > 0.0 || params_.latency_jitter_s > 0.0) {
-    const double jitter = params_.latency_jitter_s > 0.0 ? params_.latency_jitter_s * normal() : 0.0;
+    const double jitter =
+        params_.latency_jitter_s > 0.0 ? params_.latency_jitter_s * normal() : 0.0;
     verdict.delay_s = std::max(0.0, params_.latency_mean_s + jitter);
   }
   return verdict;

@@ -7,9 +7,14 @@
 namespace flip::transport::detail {
 
 LogLimiter::LogLimiter(Sink sink, int burst, std::chrono::steady_clock::duration period)
-    : sink_(std::move(sink)), burst_(burst), period_(period), last_flush_(std::chrono::steady_clock::now()) {
+    : sink_(std::move(sink)),
+      burst_(burst),
+      period_(period),
+      last_flush_(std::chrono::steady_clock::now()) {
   if (!sink_) {
-    sink_ = [](std::string_view line) { std::fprintf(stderr, "%.*s\n", static_cast<int>(line.size()), line.data()); };
+    sink_ = [](std::string_view line) {
+      std::fprintf(stderr, "%.*s\n", static_cast<int>(line.size()), line.data());
+    };
   }
 }
 

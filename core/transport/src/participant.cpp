@@ -1,20 +1,19 @@
 // Participant factory: XML profiles (user first, built-in last), run identity (participant id,
 // GUID prefix), unicast peers without multicast, port-range checks, and the emulated UDPv4.
-#include "participant_core.hpp"
-
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
-#include <fastdds/dds/log/Log.hpp>
+#include <arpa/inet.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
-
-#include <arpa/inet.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
+#include <fastdds/dds/log/Log.hpp>
 #include <regex>
 #include <set>
 #include <sstream>
+
+#include "participant_core.hpp"
 
 namespace flip::transport {
 namespace {
@@ -47,7 +46,8 @@ Status loadProfiles(const std::string& file) {
   if (!builtin_loaded) {
     dds::Log::SetCategoryFilter(std::regex("^(?!XMLPARSER)"));
     const std::string xml = detail::kBuiltinProfileXml;
-    const bool ok = factory->load_XML_profiles_string(xml.c_str(), xml.size()) == ReturnCode_t::RETCODE_OK;
+    const bool ok =
+        factory->load_XML_profiles_string(xml.c_str(), xml.size()) == ReturnCode_t::RETCODE_OK;
     dds::Log::Flush();
     dds::Log::SetCategoryFilter(std::regex(".*"));
     if (!ok) {
@@ -99,14 +99,16 @@ Status checkPorts(const frtps::PortParameters& port, uint32_t domain, uint32_t c
 
 // Wraps every UDPv4 descriptor in the emulated transport and applies an interface override.
 Status prepareTransports(dds::DomainParticipantQos& qos, const ParticipantConfig& config,
-                         const std::shared_ptr<detail::EmulatorHub>& hub, std::string& self_address) {
+                         const std::shared_ptr<detail::EmulatorHub>& hub,
+                         std::string& self_address) {
   auto& transports = qos.transport().user_transports;
   bool has_udp = false;
   for (auto& descriptor : transports) {
     auto udp = std::dynamic_pointer_cast<rtps::UDPv4TransportDescriptor>(descriptor);
     if (!udp) {
       if (config.emulation.enabled) {
-        return Error{"profile: the emulated network needs UDPv4 user transports only (found another kind)"};
+        return Error{
+            "profile: the emulated network needs UDPv4 user transports only (found another kind)"};
       }
       continue;
     }
@@ -116,12 +118,14 @@ Status prepareTransports(dds::DomainParticipantQos& qos, const ParticipantConfig
       copy->interfaceWhiteList = config.interfaces;
     }
     if (self_address.empty()) {
-      self_address = copy->interfaceWhiteList.empty() ? "0.0.0.0" : copy->interfaceWhiteList.front();
+      self_address =
+          copy->interfaceWhiteList.empty() ? "0.0.0.0" : copy->interfaceWhiteList.front();
     }
     descriptor = std::make_shared<detail::EmulatedTransportDescriptor>(copy, hub);
   }
   if (config.emulation.enabled && (!has_udp || qos.transport().use_builtin_transports)) {
-    return Error{"profile: the emulated network needs useBuiltinTransports=false and a UDPv4 transport"};
+    return Error{
+        "profile: the emulated network needs useBuiltinTransports=false and a UDPv4 transport"};
   }
   if (self_address.empty()) {
     self_address = config.interfaces.empty() ? "127.0.0.1" : config.interfaces.front();
@@ -142,7 +146,8 @@ Status checkParticipantConfig(const ParticipantConfig& config) {
     return Error{why.str()};
   }
   if (config.agent_count > config.participant_count) {
-    why << "agent_count: " << config.agent_count << " exceeds participant_count " << config.participant_count;
+    why << "agent_count: " << config.agent_count << " exceeds participant_count "
+        << config.participant_count;
     return Error{why.str()};
   }
   if (config.claimed_index > 0xFFFFFFFFll) {
@@ -154,8 +159,8 @@ Status checkParticipantConfig(const ParticipantConfig& config) {
   if (config.peer_hosts.empty()) {
     return Error{"peer_hosts: needs at least one IPv4 address (127.0.0.1 for one host)"};
   }
-  for (const auto& [field, list] : {std::pair{"peer_hosts", &config.peer_hosts},
-                                    std::pair{"interfaces", &config.interfaces}}) {
+  for (const auto& [field, list] :
+       {std::pair{"peer_hosts", &config.peer_hosts}, std::pair{"interfaces", &config.interfaces}}) {
     for (const std::string& address : *list) {
       if (!isIpv4(address)) {
         return Error{std::string(field) + ": '" + address + "' is not an IPv4 address"};
@@ -177,8 +182,10 @@ Result<std::unique_ptr<Participant>> Participant::create(const ParticipantConfig
   }
   auto* factory = dds::DomainParticipantFactory::get_instance();
   dds::DomainParticipantQos qos;
-  if (factory->get_participant_qos_from_profile(config.participant_profile, qos) != ReturnCode_t::RETCODE_OK) {
-    return Error{"participant_profile: no Fast DDS participant profile named '" + config.participant_profile + "'"};
+  if (factory->get_participant_qos_from_profile(config.participant_profile, qos) !=
+      ReturnCode_t::RETCODE_OK) {
+    return Error{"participant_profile: no Fast DDS participant profile named '" +
+                 config.participant_profile + "'"};
   }
   const uint32_t domain = config.domain_id;
   const frtps::PortParameters& port = qos.wire_protocol().port;
@@ -197,7 +204,8 @@ Result<std::unique_ptr<Participant>> Participant::create(const ParticipantConfig
   std::copy(core->prefix.begin(), core->prefix.end(), wire.prefix.value);
   auto& builtin = wire.builtin;
   const uint32_t meta_port = port.getUnicastPort(domain, config.participant_index);
-  if (builtin.metatrafficUnicastLocatorList.empty() && builtin.metatrafficMulticastLocatorList.empty()) {
+  if (builtin.metatrafficUnicastLocatorList.empty() &&
+      builtin.metatrafficMulticastLocatorList.empty()) {
     builtin.metatrafficUnicastLocatorList.push_back(udpLocator(self_address, meta_port));
   }
   if (builtin.initialPeersList.empty()) {
@@ -211,7 +219,8 @@ Result<std::unique_ptr<Participant>> Participant::create(const ParticipantConfig
   }
   core->hub->setMetatrafficPorts({meta_port, port.getMulticastPort(domain)});
   core->ports = port;
-  core->participant = factory->create_participant(domain, qos, &core->listener, dds::StatusMask::none());
+  core->participant =
+      factory->create_participant(domain, qos, &core->listener, dds::StatusMask::none());
   std::ostringstream where;
   where << "participant " << config.participant_index << " in domain " << domain;
   if (core->participant == nullptr) {
@@ -265,7 +274,8 @@ GuidPrefix Participant::guidPrefix() const { return core_->prefix; }
 
 ParticipantPorts Participant::portsOf(uint32_t index) const {
   const frtps::PortParameters& p = core_->ports;
-  const uint32_t base = p.portBase + p.domainIDGain * core_->config.domain_id + p.participantIDGain * index;
+  const uint32_t base =
+      p.portBase + p.domainIDGain * core_->config.domain_id + p.participantIDGain * index;
   return {base + p.offsetd1, base + p.offsetd3};
 }
 

@@ -1,18 +1,18 @@
 // Shared participant state: discovery bookkeeping, counters, lazily created topics, teardown.
 #include "participant_core.hpp"
 
-#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
-
 #include <algorithm>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 namespace flip::transport::detail {
 
-void DiscoveryListener::on_participant_discovery(dds::DomainParticipant* /*participant*/,
-                                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
+void DiscoveryListener::on_participant_discovery(
+    dds::DomainParticipant* /*participant*/,
+    eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
   using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
   GuidPrefix prefix;
-  std::copy(std::begin(info.info.m_guid.guidPrefix.value), std::end(info.info.m_guid.guidPrefix.value),
-            prefix.begin());
+  std::copy(std::begin(info.info.m_guid.guidPrefix.value),
+            std::end(info.info.m_guid.guidPrefix.value), prefix.begin());
   const std::optional<SenderId> sender = parseGuidPrefix(prefix.data());
   if (!sender) {
     return;
@@ -61,9 +61,9 @@ RejectionCounts AtomicCounts::snapshot() const {
 ParticipantCore::ParticipantCore(const ParticipantConfig& cfg, uint32_t incarnation)
     : config(cfg),
       validation(cfg.validation),
-      prefix(makeGuidPrefix(cfg.claimed_index >= 0 ? static_cast<uint32_t>(cfg.claimed_index)
-                                                    : cfg.participant_index,
-                            incarnation)),
+      prefix(makeGuidPrefix(
+          cfg.claimed_index >= 0 ? static_cast<uint32_t>(cfg.claimed_index) : cfg.participant_index,
+          incarnation)),
       hub(std::make_shared<EmulatorHub>(cfg.emulation, cfg.participant_index)),
       log(cfg.log) {
   config.incarnation = incarnation;
@@ -91,7 +91,8 @@ Result<dds::Topic*> ParticipantCore::topic(const std::string& name, dds::TypeSup
   if (type.register_type(participant) != ReturnCode_t::RETCODE_OK) {
     return Error{name + ": could not register type " + type.get_type_name()};
   }
-  dds::Topic* created = participant->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+  dds::Topic* created =
+      participant->create_topic(name, type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
   if (created == nullptr) {
     return Error{name + ": could not create the topic"};
   }

@@ -2,12 +2,10 @@
 // entities are deleted only when the last user is gone.
 #pragma once
 
-#include "emulated_transport.hpp"
-#include "log_limiter.hpp"
-
-#include "flip/common/result.hpp"
-#include "flip/transport/participant.hpp"
-
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <chrono>
 #include <fastdds/dds/core/condition/GuardCondition.hpp>
 #include <fastdds/dds/core/condition/WaitSet.hpp>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
@@ -16,15 +14,15 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-
-#include <algorithm>
-#include <array>
-#include <chrono>
-#include <atomic>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
+
+#include "emulated_transport.hpp"
+#include "flip/common/result.hpp"
+#include "flip/transport/participant.hpp"
+#include "log_limiter.hpp"
 
 namespace flip::transport::detail {
 

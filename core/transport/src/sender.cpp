@@ -20,7 +20,8 @@ void putBigEndian(uint32_t value, uint8_t* out) {
 }
 
 uint32_t getBigEndian(const uint8_t* in) {
-  return (uint32_t{in[0]} << 24) | (uint32_t{in[1]} << 16) | (uint32_t{in[2]} << 8) | uint32_t{in[3]};
+  return (uint32_t{in[0]} << 24) | (uint32_t{in[1]} << 16) | (uint32_t{in[2]} << 8) |
+         uint32_t{in[3]};
 }
 
 }  // namespace

@@ -23,16 +23,26 @@ bool isAgent(uint32_t id, const ValidationParams& params) {
 
 const char* toString(SampleCheck check) {
   switch (check) {
-    case SampleCheck::kOk: return "ok";
-    case SampleCheck::kUnknownSender: return "unknown_sender";
-    case SampleCheck::kKeyMismatch: return "key_mismatch";
-    case SampleCheck::kStaleSequence: return "stale_sequence";
-    case SampleCheck::kBadSize: return "bad_size";
-    case SampleCheck::kOversized: return "oversized";
-    case SampleCheck::kNonFinite: return "non_finite";
-    case SampleCheck::kBadDuration: return "bad_duration";
-    case SampleCheck::kBadTime: return "bad_time";
-    case SampleCheck::kBadValue: return "bad_value";
+    case SampleCheck::kOk:
+      return "ok";
+    case SampleCheck::kUnknownSender:
+      return "unknown_sender";
+    case SampleCheck::kKeyMismatch:
+      return "key_mismatch";
+    case SampleCheck::kStaleSequence:
+      return "stale_sequence";
+    case SampleCheck::kBadSize:
+      return "bad_size";
+    case SampleCheck::kOversized:
+      return "oversized";
+    case SampleCheck::kNonFinite:
+      return "non_finite";
+    case SampleCheck::kBadDuration:
+      return "bad_duration";
+    case SampleCheck::kBadTime:
+      return "bad_time";
+    case SampleCheck::kBadValue:
+      return "bad_value";
   }
   return "unknown";
 }
@@ -91,11 +101,15 @@ SampleCheck checkTrajectory(const AgentTrajectory& sample, const SenderId& sende
     return shape;
   }
   switch (traj.check()) {
-    case planning::TrajectoryCheck::kOk: break;
+    case planning::TrajectoryCheck::kOk:
+      break;
     case planning::TrajectoryCheck::kNoPieces:
-    case planning::TrajectoryCheck::kSizeMismatch: return SampleCheck::kBadSize;
-    case planning::TrajectoryCheck::kNonFinite: return SampleCheck::kNonFinite;
-    case planning::TrajectoryCheck::kBadDuration: return SampleCheck::kBadDuration;
+    case planning::TrajectoryCheck::kSizeMismatch:
+      return SampleCheck::kBadSize;
+    case planning::TrajectoryCheck::kNonFinite:
+      return SampleCheck::kNonFinite;
+    case planning::TrajectoryCheck::kBadDuration:
+      return SampleCheck::kBadDuration;
   }
   const PlannerStats& stats = sample.planner;
   if (!finite(sample.stamp) || !finite(stats.plan_time_ms) || !finite(stats.ofps_time_ms) ||
@@ -148,7 +162,8 @@ SampleCheck checkGroundTruth(const GroundTruth& sample, const ValidationParams& 
 }
 
 SampleCheck checkObstacleMap(const ObstacleMap& sample, const ValidationParams& params) {
-  if (sample.octomap_binary.size() > params.max_map_bytes || sample.source.size() > params.max_text) {
+  if (sample.octomap_binary.size() > params.max_map_bytes ||
+      sample.source.size() > params.max_text) {
     return SampleCheck::kOversized;
   }
   if (sample.octomap_binary.empty()) {
@@ -215,7 +230,8 @@ SampleCheck checkCommand(const Command& sample, const ValidationParams& params) 
     return SampleCheck::kBadValue;
   }
   const auto fault = static_cast<uint8_t>(sample.fault_type);
-  if (sample.kind == CommandKind::kFault && (fault < 1 || fault > kMaxFaultType || sample.fault_duration < 0.0)) {
+  if (sample.kind == CommandKind::kFault &&
+      (fault < 1 || fault > kMaxFaultType || sample.fault_duration < 0.0)) {
     return SampleCheck::kBadValue;
   }
   if (!simTimeInRange(sample.sim_time)) {

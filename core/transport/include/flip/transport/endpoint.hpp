@@ -2,15 +2,15 @@
 // messages.hpp (or RawTrajectory, writer only); the DDS entities behind them stay in the .cpp.
 #pragma once
 
-#include "flip/common/result.hpp"
-#include "flip/transport/sender.hpp"
-#include "flip/transport/validation.hpp"
-
 #include <chrono>
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include "flip/common/result.hpp"
+#include "flip/transport/sender.hpp"
+#include "flip/transport/validation.hpp"
 
 namespace flip::transport {
 

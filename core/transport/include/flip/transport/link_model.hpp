@@ -2,12 +2,12 @@
 // jitter, independent loss and Gilbert-Elliott bursty loss, deterministic in (seed, link, channel).
 #pragma once
 
-#include "flip/common/result.hpp"
-
 #include <cstdint>
 #include <map>
 #include <optional>
 #include <vector>
+
+#include "flip/common/result.hpp"
 
 namespace flip::transport {
 
@@ -63,10 +63,10 @@ Status checkNetworkEmulation(const NetworkEmulation& emulation);
 enum class Channel : uint8_t { kMetatraffic = 0, kUserData = 1 };
 
 struct Verdict {
-  bool drop = false;     // the datagram is lost
-  bool burst = false;    // lost in a Gilbert-Elliott burst (else independently)
-  double delay_s = 0.0;  // s to hold it back before delivery (0 = deliver now)
-  bool keep_order = true; // LinkParams::keep_order of its link
+  bool drop = false;       // the datagram is lost
+  bool burst = false;      // lost in a Gilbert-Elliott burst (else independently)
+  double delay_s = 0.0;    // s to hold it back before delivery (0 = deliver now)
+  bool keep_order = true;  // LinkParams::keep_order of its link
 };
 
 // One direction of one link on one channel. Two models with the same arguments give the same
@@ -96,14 +96,16 @@ struct LinkCounters {
   double delay_sum_s = 0.0;    // s, sum of the delays applied
 
   uint64_t dropped() const { return dropped_loss + dropped_burst; }
-  double delayMean() const { return delayed > 0 ? delay_sum_s / static_cast<double>(delayed) : 0.0; }
+  double delayMean() const {
+    return delayed > 0 ? delay_sum_s / static_cast<double>(delayed) : 0.0;
+  }
 };
 
 struct NetworkCounters {
-  LinkCounters total;                        // all senders
-  std::map<uint32_t, LinkCounters> by_sender; // FLIP senders by participant index
-  uint64_t foreign = 0;                      // datagrams from non-FLIP senders (passed unless impair_foreign)
-  uint64_t queued = 0;                       // datagrams waiting in the delay queue now
+  LinkCounters total;                          // all senders
+  std::map<uint32_t, LinkCounters> by_sender;  // FLIP senders by participant index
+  uint64_t foreign = 0;  // datagrams from non-FLIP senders (passed unless impair_foreign)
+  uint64_t queued = 0;   // datagrams waiting in the delay queue now
 };
 
 // The receiving side of one process: one LinkModel per (sender, channel). Not thread-safe.

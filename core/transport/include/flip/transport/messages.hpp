@@ -3,13 +3,12 @@
 // otherwise. The wire form is idl/flip_msgs/*.idl; only core/transport converts between the two.
 #pragma once
 
-#include "flip/planning/trajectory.hpp"
-
 #include <Eigen/Core>
-
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "flip/planning/trajectory.hpp"
 
 namespace flip::transport {
 
@@ -38,13 +37,13 @@ struct PlannerStats {
 
 // rt/flip/trajectory: one agent's committed trajectory, one DDS instance per agent.
 struct AgentTrajectory {
-  uint32_t agent_id = 0;           // the sender's own id (checked against its DDS identity)
-  uint32_t seq = 0;                // strictly increasing per agent
-  double stamp = 0.0;              // s, sim clock when the replan began
-  int64_t wall_stamp_ns = 0;       // set by Writer::publish (CLOCK_REALTIME ns)
-  planning::Trajectory trajectory; // absolute start time on the sim clock, ascending coefficients
+  uint32_t agent_id = 0;            // the sender's own id (checked against its DDS identity)
+  uint32_t seq = 0;                 // strictly increasing per agent
+  double stamp = 0.0;               // s, sim clock when the replan began
+  int64_t wall_stamp_ns = 0;        // set by Writer::publish (CLOCK_REALTIME ns)
+  planning::Trajectory trajectory;  // absolute start time on the sim clock, ascending coefficients
   PlannerStats planner;
-  NetworkStats network;            // set by Writer::publish from the sending participant
+  NetworkStats network;  // set by Writer::publish from the sending participant
 };
 
 // rt/flip/clock: the simulation clock, one sample per tick.
@@ -83,14 +82,14 @@ struct GroundTruth {
 
 // rt/flip/map: the obstacle map as OctoMap binary (.bt bytes); kept for late joiners.
 struct ObstacleMap {
-  uint32_t version = 1;                                 // +1 per replacement
-  uint64_t seed = 0;                                    // generator seed, 0 if loaded
-  double resolution = 0.1;                              // m, leaf size
-  Eigen::Vector3d bounds_min = Eigen::Vector3d::Zero(); // m
-  Eigen::Vector3d bounds_max = Eigen::Vector3d::Zero(); // m
-  std::string source;                                   // "generated:<kind>" or a file name
-  int64_t wall_stamp_ns = 0;                            // set by Writer::publish
-  std::vector<uint8_t> octomap_binary;                  // octomap::OcTree::writeBinary output
+  uint32_t version = 1;                                  // +1 per replacement
+  uint64_t seed = 0;                                     // generator seed, 0 if loaded
+  double resolution = 0.1;                               // m, leaf size
+  Eigen::Vector3d bounds_min = Eigen::Vector3d::Zero();  // m
+  Eigen::Vector3d bounds_max = Eigen::Vector3d::Zero();  // m
+  std::string source;                                    // "generated:<kind>" or a file name
+  int64_t wall_stamp_ns = 0;                             // set by Writer::publish
+  std::vector<uint8_t> octomap_binary;                   // octomap::OcTree::writeBinary output
 };
 
 enum class EventKind : uint8_t {
@@ -105,30 +104,30 @@ const char* toString(EventKind kind);
 
 enum class FaultType : uint8_t {
   kNone = 0,
-  kHover = 1,             // stays where it is
-  kDrift = 2,             // moves at a constant velocity (fault_params: vx, vy, vz in m/s)
-  kWander = 3,            // random walk (fault_params: speed m/s, radius m, seed)
-  kIgnoreFormation = 4,   // flies to its goal ignoring the formation cost
-  kWrongTrajectory = 5,   // broadcasts a trajectory it does not fly
-  kSilent = 6,            // keeps flying its last trajectory but stops publishing
-  kCrash = 7,             // stops publishing and exits; the world holds it where it was
+  kHover = 1,            // stays where it is
+  kDrift = 2,            // moves at a constant velocity (fault_params: vx, vy, vz in m/s)
+  kWander = 3,           // random walk (fault_params: speed m/s, radius m, seed)
+  kIgnoreFormation = 4,  // flies to its goal ignoring the formation cost
+  kWrongTrajectory = 5,  // broadcasts a trajectory it does not fly
+  kSilent = 6,           // keeps flying its last trajectory but stops publishing
+  kCrash = 7,            // stops publishing and exits; the world holds it where it was
 };
 inline constexpr uint8_t kMaxFaultType = 7;  // largest valid FaultType value
 const char* toString(FaultType type);
 
 // rt/flip/events.
 struct Event {
-  uint32_t seq = 0;                                  // strictly increasing per publisher
+  uint32_t seq = 0;  // strictly increasing per publisher
   EventKind kind = EventKind::kCollisionObstacle;
-  double sim_time = 0.0;                             // s, when it happened
-  double end_time = 0.0;                             // s, when it ended (= sim_time if unknown)
+  double sim_time = 0.0;  // s, when it happened
+  double end_time = 0.0;  // s, when it ended (= sim_time if unknown)
   uint32_t agent_id = 0;
-  uint32_t other_id = kNoAgent;                      // kCollisionAgent only
-  FaultType fault_type = FaultType::kNone;           // kFaultStart / kFaultEnd only
-  Eigen::Vector3d position = Eigen::Vector3d::Zero();// m
+  uint32_t other_id = kNoAgent;                        // kCollisionAgent only
+  FaultType fault_type = FaultType::kNone;             // kFaultStart / kFaultEnd only
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m
   double value = 0.0;
-  int64_t wall_stamp_ns = 0;                         // set by Writer::publish
-  std::string detail;                                // at most ValidationParams::max_text chars
+  int64_t wall_stamp_ns = 0;  // set by Writer::publish
+  std::string detail;         // at most ValidationParams::max_text chars
 };
 
 enum class CommandKind : uint8_t {
@@ -142,16 +141,16 @@ const char* toString(CommandKind kind);
 
 // rt/flip/commands.
 struct Command {
-  uint32_t seq = 0;                                 // strictly increasing per publisher
+  uint32_t seq = 0;  // strictly increasing per publisher
   CommandKind kind = CommandKind::kStart;
-  double sim_time = 0.0;                            // s, when it takes effect
-  uint32_t target = kNoAgent;                       // an agent id, or kNoAgent = every agent
-  Eigen::Vector3d goal = Eigen::Vector3d::Zero();   // m, world frame (kGoalChange)
-  std::vector<Eigen::Vector3d> formation;           // m, centroid frame, by agent id (kFormationChange)
-  FaultType fault_type = FaultType::kNone;          // kFault
-  double fault_duration = 0.0;                      // s, 0 = until the run ends (kFault)
-  std::vector<double> fault_params;                 // see FaultType; at most max_fault_params
-  int64_t wall_stamp_ns = 0;                        // set by Writer::publish
+  double sim_time = 0.0;                           // s, when it takes effect
+  uint32_t target = kNoAgent;                      // an agent id, or kNoAgent = every agent
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();  // m, world frame (kGoalChange)
+  std::vector<Eigen::Vector3d> formation;   // m, centroid frame, by agent id (kFormationChange)
+  FaultType fault_type = FaultType::kNone;  // kFault
+  double fault_duration = 0.0;              // s, 0 = until the run ends (kFault)
+  std::vector<double> fault_params;         // see FaultType; at most max_fault_params
+  int64_t wall_stamp_ns = 0;                // set by Writer::publish
 };
 
 }  // namespace flip::transport

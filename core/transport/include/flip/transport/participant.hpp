@@ -3,13 +3,6 @@
 // UDPv4 transport, and creates the typed writers and readers of the runtime's topics.
 #pragma once
 
-#include "flip/common/result.hpp"
-#include "flip/transport/endpoint.hpp"
-#include "flip/transport/link_model.hpp"
-#include "flip/transport/messages.hpp"
-#include "flip/transport/sender.hpp"
-#include "flip/transport/validation.hpp"
-
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -17,6 +10,13 @@
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "flip/common/result.hpp"
+#include "flip/transport/endpoint.hpp"
+#include "flip/transport/link_model.hpp"
+#include "flip/transport/messages.hpp"
+#include "flip/transport/sender.hpp"
+#include "flip/transport/validation.hpp"
 
 namespace flip::transport {
 

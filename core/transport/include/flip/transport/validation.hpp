@@ -2,29 +2,29 @@
 // decoded and checked here; a failed check drops the sample and counts it by reason.
 #pragma once
 
-#include "flip/transport/messages.hpp"
-#include "flip/transport/sender.hpp"
-
 #include <array>
 #include <cstddef>
 #include <cstdint>
 #include <map>
 #include <optional>
 
+#include "flip/transport/messages.hpp"
+#include "flip/transport/sender.hpp"
+
 namespace flip::transport {
 
 // One outcome per reason a sample is dropped.
 enum class SampleCheck : uint8_t {
   kOk = 0,
-  kUnknownSender,   // not a FLIP participant of this run, or (trajectories) not an agent
-  kKeyMismatch,     // agent_id differs from the sending agent's own id
-  kStaleSequence,   // sequence (seq, tick or version) not newer than the last accepted one
-  kBadSize,         // inconsistent sizes (coefficients != 18 x pieces, formation not 3 per agent)
-  kOversized,       // more pieces, agents, bytes or characters than ValidationParams allows
-  kNonFinite,       // a NaN or infinity in a numeric field
-  kBadDuration,     // a piece duration outside [kMinPieceDuration, kMaxPieceDuration], or < 0
-  kBadTime,         // a start or event time far from the receiver's clock, or negative
-  kBadValue,        // an unknown enum value, an id out of range, or an impossible quantity
+  kUnknownSender,  // not a FLIP participant of this run, or (trajectories) not an agent
+  kKeyMismatch,    // agent_id differs from the sending agent's own id
+  kStaleSequence,  // sequence (seq, tick or version) not newer than the last accepted one
+  kBadSize,        // inconsistent sizes (coefficients != 18 x pieces, formation not 3 per agent)
+  kOversized,      // more pieces, agents, bytes or characters than ValidationParams allows
+  kNonFinite,      // a NaN or infinity in a numeric field
+  kBadDuration,    // a piece duration outside [kMinPieceDuration, kMaxPieceDuration], or < 0
+  kBadTime,        // a start or event time far from the receiver's clock, or negative
+  kBadValue,       // an unknown enum value, an id out of range, or an impossible quantity
 };
 inline constexpr size_t kSampleCheckCount = 10;
 const char* toString(SampleCheck check);
