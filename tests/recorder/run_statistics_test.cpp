@@ -4,6 +4,7 @@
 #include "flip/recorder/run_statistics.hpp"
 
 #include "flip/common/agent_status.hpp"
+#include "flip/planning/planner.hpp"
 
 #include <gtest/gtest.h>
 
@@ -91,6 +92,20 @@ TEST(PlanningStatisticsTest, CountsOnlyReplansAfterTheStartAndTheirFailures) {
   EXPECT_NEAR(stats.agent(1).plan_ms.mean(), twoPassMean(agent1), 1e-9);
   EXPECT_EQ(stats.agent(0).trajectories, agent0_trajectories);
   EXPECT_FALSE(stats.add(trajectory(3, 1, 0, 1.0), after));
+}
+
+TEST(PlanningStatisticsTest, HoldsAtTheGoalAreNeitherPlansNorFailures) {
+  PlanningStatistics stats(1);
+  TrajectoryReceipt r;
+  r.after_start = true;
+  const auto code = [](planning::PlanStatus s) { return static_cast<uint8_t>(s); };
+  stats.add(trajectory(0, 1, code(planning::PlanStatus::kOk), 20.0), r);
+  stats.add(trajectory(0, 2, code(planning::PlanStatus::kHolding), 0.1), r);
+  stats.add(trajectory(0, 3, code(planning::PlanStatus::kAgentCollision), 30.0), r);
+  EXPECT_EQ(stats.plans(), 2u);
+  EXPECT_EQ(stats.planFailures(), 1u);
+  EXPECT_DOUBLE_EQ(stats.planTime().mean(), 25.0);
+  EXPECT_EQ(stats.agent(0).trajectories, 3u);
 }
 
 TEST(PlanningStatisticsTest, KeepsTheLatestCumulativeCountersOfEachAgent) {

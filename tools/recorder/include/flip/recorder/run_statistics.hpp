@@ -44,8 +44,10 @@ struct TrajectoryReceipt {
 // Per agent: what its trajectories reported.
 struct AgentPlanning {
   uint64_t trajectories = 0;  // accepted trajectories (any status, any time)
-  uint64_t plans = 0;         // after the start with a planner status code (< 100): replans
-  uint64_t plan_failures = 0; // of those, with a non-zero planner status
+  // After the start, with a planner status code (< 100) other than PlanStatus::kHolding (a hold
+  // at the goal runs no optimization): replans.
+  uint64_t plans = 0;
+  uint64_t plan_failures = 0;  // of those, not planning::isUsable
   RunningStats plan_ms;       // PlannerStats::plan_time_ms of the replans
   RunningStats ofps_ms;       // PlannerStats::ofps_time_ms of the replans
   RunningStats age_s;         // message age in sim seconds, after the start

@@ -28,8 +28,8 @@ struct RunSummary {
   double min_obstacle_clearance_m = kNoValue;  // smallest surface clearance in any row
   double t_plan_mean_ms = kNoValue;  // ms, over every replan after the start
   double t_plan_std_ms = kNoValue;
-  uint64_t plans = 0;          // replans reported after the start
-  uint64_t plan_failures = 0;  // of those, with a non-zero planner status
+  uint64_t plans = 0;          // replans reported after the start (holds at the goal excluded)
+  uint64_t plan_failures = 0;  // of those, with an unusable result (planning::isUsable)
   double message_age_mean_s = kNoValue;  // sim s, recorder clock minus trajectory stamp
   double latency_p50_ms = kNoValue;      // wall ms, trajectory publish to receive
   double latency_p99_ms = kNoValue;
