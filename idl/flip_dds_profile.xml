@@ -31,7 +31,7 @@
         <userTransports>
           <transport_id>flip_udp</transport_id>
         </userTransports>
-        <!-- 500 ports per domain: room for 244 participant ids (default 250 gives 119) -->
+        <!-- 500 ports per domain: room for 245 participant ids, 0..244 (the default 250 gives 120) -->
         <port>
           <domainIDGain>500</domainIDGain>
         </port>

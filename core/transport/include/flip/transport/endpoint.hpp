@@ -67,6 +67,7 @@ class Reader {
   // of this reader's own participant are skipped silently. Returns the number appended.
   size_t take(std::vector<T>& out, std::vector<ReceiveInfo>* infos = nullptr);
   // Blocks until this reader has data, Participant::wake() is called, or the timeout passes.
+  // One thread at a time (a Fast DDS WaitSet has a single waiter).
   WaitResult wait(std::chrono::nanoseconds timeout);
   // The receiver's sim time (s) for the trajectory start-time window; NaN (the default) skips it.
   void setSimTime(double now);

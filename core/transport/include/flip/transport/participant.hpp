@@ -28,7 +28,7 @@ struct ParticipantConfig {
   // its ports are well known. Must be below participant_count.
   uint32_t participant_index = 0;
   // Participants in the run; the unicast initial peers are indices 0..participant_count-1.
-  // At most 244 with the shipped profile.
+  // At most 245 with the shipped profile.
   uint32_t participant_count = 1;
   // Agents in the run (indices 0..agent_count-1). Readers drop trajectories from anyone else.
   uint32_t agent_count = 0;
@@ -89,6 +89,8 @@ class Participant {
   Result<std::unique_ptr<Reader<T>>> createReader();
 
   // Blocks until any reader of this participant has data, wake() is called, or the timeout.
+  // One thread at a time; take from every reader afterwards (a reader's condition stays set
+  // until its samples are taken).
   WaitResult waitForData(std::chrono::nanoseconds timeout);
   // Wakes every waitForData() and Reader::wait() of this participant, now and from then on
   // (sticky: meant for shutdown). Not async-signal-safe: call it from the main loop.
