@@ -202,58 +202,68 @@ std::string parseProbeOptions(int argc, char** argv, ProbeOptions& o) {
   return (role == "run" || role == "child") ? role : "";
 }
 
-int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
-  ProbeOptions o = options;
-  std::string dir = o.out_dir;
-  if (dir.empty()) {
-    char templ[] = "/tmp/flip_probe_XXXXXX";
-    dir = mkdtemp(templ) != nullptr ? templ : "/tmp";
-  }
-  std::signal(SIGINT, [](int) { g_interrupted = true; });
-  std::signal(SIGTERM, [](int) { g_interrupted = true; });
-  // The machine is shared: record how busy it was before the probe started.
-  const auto idle0 = systemTicks();
-  std::this_thread::sleep_for(std::chrono::seconds(2));
-  const auto idle1 = systemTicks();
-  const double background = 100.0 * static_cast<double>(idle1.first - idle0.first) /
-                            static_cast<double>(std::max(1L, idle1.second - idle0.second));
-  o.t0_ns = wallNowNs();
-  o.window_start_ns = o.t0_ns + static_cast<int64_t>(o.warmup_s * 1e9);
-  o.window_end_ns = o.window_start_ns + static_cast<int64_t>(o.window_s * 1e9);
+namespace {
+
+struct WindowSample {
+  double cpu_ticks = 0.0;  // children's utime + stime during the window
+  std::pair<long, long> sys0{0, 0};
+  std::pair<long, long> sys1{0, 0};
+  std::vector<long> rss_kb;
+  std::vector<long> pss_kb;
+  std::vector<long> threads;
+};
+
+double busyPct(const std::pair<long, long>& a, const std::pair<long, long>& b) {
+  return 100.0 * static_cast<double>(b.first - a.first) /
+         static_cast<double>(std::max(1L, b.second - a.second));
+}
+
+double mean(const std::vector<long>& v) {
+  return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
+}
+
+// All children in one process group (the first child's), in batches if asked.
+std::vector<pid_t> spawnAll(const ProbeOptions& o, const std::string& self,
+                            const std::string& dir) {
   std::vector<pid_t> pids;
   for (uint32_t i = 0; i < o.procs && !g_interrupted; ++i) {
     if (o.batch > 0 && i > 0 && i % o.batch == 0) {
       std::this_thread::sleep_for(std::chrono::duration<double>(o.batch_gap_s));
     }
     const std::string base = dir + "/child_" + std::to_string(i);
-    const pid_t pid = spawnChild(childArgs(o, self_exe, i, base + ".json"),
+    const pid_t pid = spawnChild(childArgs(o, self, i, base + ".json"),
                                  pids.empty() ? 0 : pids.front(), base + ".log");
     if (pid > 0) {
       pids.push_back(pid);
     }
   }
+  return pids;
+}
+
+WindowSample sampleWindow(const ProbeOptions& o, const std::vector<pid_t>& pids) {
+  WindowSample w;
   sleepUntilNs(o.window_start_ns);
   std::vector<long> cpu0(pids.size());
   std::transform(pids.begin(), pids.end(), cpu0.begin(), cpuTicks);
-  const auto sys0 = systemTicks();
+  w.sys0 = systemTicks();
   sleepUntilNs(o.window_start_ns + static_cast<int64_t>(o.window_s * 0.5e9));
-  std::vector<long> rss;
-  std::vector<long> pss;
-  std::vector<long> threads;
   for (pid_t pid : pids) {
-    rss.push_back(procKb(pid, "status", "VmRSS:"));
-    threads.push_back(procKb(pid, "status", "Threads:"));
-    pss.push_back(procKb(pid, "smaps_rollup", "Pss:"));
+    w.rss_kb.push_back(procKb(pid, "status", "VmRSS:"));
+    w.threads.push_back(procKb(pid, "status", "Threads:"));
+    w.pss_kb.push_back(procKb(pid, "smaps_rollup", "Pss:"));
   }
   sleepUntilNs(o.window_end_ns);
-  const auto sys1 = systemTicks();
-  double cpu_ticks = 0.0;
+  w.sys1 = systemTicks();
   for (size_t i = 0; i < pids.size(); ++i) {
     const long end = cpuTicks(pids[i]);
-    cpu_ticks += (end >= 0 && cpu0[i] >= 0) ? static_cast<double>(end - cpu0[i]) : 0.0;
+    w.cpu_ticks += (end >= 0 && cpu0[i] >= 0) ? static_cast<double>(end - cpu0[i]) : 0.0;
   }
+  return w;
+}
 
-  // Reap; after the deadline (or an interrupt) kill the remaining children one PID at a time.
+// Reaps every child; after the deadline (or an interrupt) kills the rest one PID at a time.
+// Returns how many did not exit with status 0.
+int reapAll(const ProbeOptions& o, const std::vector<pid_t>& pids) {
   int crashed = 0;
   std::vector<bool> reaped(pids.size(), false);
   const int64_t deadline = o.window_end_ns + 60'000'000'000;
@@ -275,7 +285,11 @@ int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
+  return crashed;
+}
 
+// Matching, delivery and latency from the children's reports.
+nlohmann::json aggregate(const ProbeOptions& o, const std::string& dir) {
   uint32_t matched = 0;
   double matched_max = 0.0;
   double started_max = 0.0;
@@ -302,11 +316,47 @@ int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
     const auto l = r["latency_ms"].get<std::vector<float>>();
     latencies.insert(latencies.end(), l.begin(), l.end());
   }
-  auto mean = [](const std::vector<long>& v) {
-    return v.empty() ? 0.0
-                     : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
-  };
-  const long rss_max = rss.empty() ? 0 : *std::max_element(rss.begin(), rss.end());
+  return {{"matched", matched},
+          {"all_matched_after_s", matched == o.procs ? matched_max : -1.0},
+          {"last_started_s", started_max},
+          {"last_participant_created_s", created_max},
+          {"latency_ms_p50", percentile(latencies, 0.5)},
+          {"latency_ms_p99", percentile(latencies, 0.99)},
+          {"delivery", tx > 0.0 ? rx / (tx * (o.procs - 1)) : 0.0},
+          {"emulator_dropped", dropped}};
+}
+
+void removeResults(const ProbeOptions& o, const std::string& dir) {
+  for (uint32_t i = 0; i < o.procs; ++i) {
+    for (const char* ext : {".json", ".log"}) {
+      std::remove((dir + "/child_" + std::to_string(i) + ext).c_str());
+    }
+  }
+  rmdir(dir.c_str());
+}
+
+}  // namespace
+
+int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
+  ProbeOptions o = options;
+  std::string dir = o.out_dir;
+  if (dir.empty()) {
+    char templ[] = "/tmp/flip_probe_XXXXXX";
+    dir = mkdtemp(templ) != nullptr ? templ : "/tmp";
+  }
+  std::signal(SIGINT, [](int) { g_interrupted = true; });
+  std::signal(SIGTERM, [](int) { g_interrupted = true; });
+  // The machine is shared: record how busy it was before the probe started.
+  const auto idle0 = systemTicks();
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const double background = busyPct(idle0, systemTicks());
+  o.t0_ns = wallNowNs();
+  o.window_start_ns = o.t0_ns + static_cast<int64_t>(o.warmup_s * 1e9);
+  o.window_end_ns = o.window_start_ns + static_cast<int64_t>(o.window_s * 1e9);
+
+  const std::vector<pid_t> pids = spawnAll(o, self_exe, dir);
+  const WindowSample w = sampleWindow(o, pids);
+  const int crashed = reapAll(o, pids);
   nlohmann::json out = {
       {"label", o.label},
       {"procs", o.procs},
@@ -314,31 +364,21 @@ int runProbeParent(const ProbeOptions& options, const std::string& self_exe) {
       {"pieces", o.pieces},
       {"batch", o.batch},
       {"batch_gap_s", o.batch_gap_s},
-      {"matched", matched},
-      {"all_matched_after_s", matched == o.procs ? matched_max : -1.0},
-      {"last_started_s", started_max},
-      {"last_participant_created_s", created_max},
       {"cpu_procs_pct_of_one_core",
-       100.0 * cpu_ticks / static_cast<double>(sysconf(_SC_CLK_TCK)) / o.window_s},
+       100.0 * w.cpu_ticks / static_cast<double>(sysconf(_SC_CLK_TCK)) / o.window_s},
       {"background_busy_pct", background},
-      {"system_busy_pct", 100.0 * static_cast<double>(sys1.first - sys0.first) /
-                              static_cast<double>(std::max(1L, sys1.second - sys0.second))},
-      {"rss_mib_mean", mean(rss) / 1024.0},
-      {"rss_mib_max", static_cast<double>(rss_max) / 1024.0},
-      {"pss_mib_mean", mean(pss) / 1024.0},
-      {"threads_mean", mean(threads)},
-      {"latency_ms_p50", percentile(latencies, 0.5)},
-      {"latency_ms_p99", percentile(latencies, 0.99)},
-      {"delivery", tx > 0.0 ? rx / (tx * (o.procs - 1)) : 0.0},
-      {"emulator_dropped", dropped},
+      {"system_busy_pct", busyPct(w.sys0, w.sys1)},
+      {"rss_mib_mean", mean(w.rss_kb) / 1024.0},
+      {"rss_mib_max",
+       w.rss_kb.empty()
+           ? 0.0
+           : static_cast<double>(*std::max_element(w.rss_kb.begin(), w.rss_kb.end())) / 1024.0},
+      {"pss_mib_mean", mean(w.pss_kb) / 1024.0},
+      {"threads_mean", mean(w.threads)},
       {"crashed", crashed}};
+  out.update(aggregate(o, dir));
   if (o.out_dir.empty()) {
-    for (uint32_t i = 0; i < o.procs; ++i) {
-      for (const char* ext : {".json", ".log"}) {
-        std::remove((dir + "/child_" + std::to_string(i) + ext).c_str());
-      }
-    }
-    rmdir(dir.c_str());
+    removeResults(o, dir);
   } else {
     out["results"] = dir;
   }

@@ -133,6 +133,33 @@ Status prepareTransports(dds::DomainParticipantQos& qos, const ParticipantConfig
   return Status::success();
 }
 
+// Participant id, GUID prefix, and (where the profile leaves them empty) the unicast metatraffic
+// locator and the run's initial peers. Returns this participant's metatraffic port.
+uint32_t setIdentityAndPeers(dds::DomainParticipantQos& qos, const ParticipantConfig& config,
+                             const GuidPrefix& prefix, const std::string& self_address) {
+  auto& wire = qos.wire_protocol();
+  const frtps::PortParameters& port = wire.port;
+  const uint32_t domain = config.domain_id;
+  wire.participant_id = static_cast<int32_t>(config.participant_index);
+  std::copy(prefix.begin(), prefix.end(), wire.prefix.value);
+  auto& builtin = wire.builtin;
+  const uint32_t meta_port = port.getUnicastPort(domain, config.participant_index);
+  if (builtin.metatrafficUnicastLocatorList.empty() &&
+      builtin.metatrafficMulticastLocatorList.empty()) {
+    builtin.metatrafficUnicastLocatorList.push_back(udpLocator(self_address, meta_port));
+  }
+  if (builtin.initialPeersList.empty()) {
+    for (const std::string& host : config.peer_hosts) {
+      for (uint32_t i = 0; i < config.participant_count; ++i) {
+        if (i != config.participant_index) {
+          builtin.initialPeersList.push_back(udpLocator(host, port.getUnicastPort(domain, i)));
+        }
+      }
+    }
+  }
+  return meta_port;
+}
+
 }  // namespace
 
 Status checkParticipantConfig(const ParticipantConfig& config) {
@@ -199,24 +226,7 @@ Result<std::unique_ptr<Participant>> Participant::create(const ParticipantConfig
     return s.error();
   }
   qos.name(config.name);
-  auto& wire = qos.wire_protocol();
-  wire.participant_id = static_cast<int32_t>(config.participant_index);
-  std::copy(core->prefix.begin(), core->prefix.end(), wire.prefix.value);
-  auto& builtin = wire.builtin;
-  const uint32_t meta_port = port.getUnicastPort(domain, config.participant_index);
-  if (builtin.metatrafficUnicastLocatorList.empty() &&
-      builtin.metatrafficMulticastLocatorList.empty()) {
-    builtin.metatrafficUnicastLocatorList.push_back(udpLocator(self_address, meta_port));
-  }
-  if (builtin.initialPeersList.empty()) {
-    for (const std::string& host : config.peer_hosts) {
-      for (uint32_t i = 0; i < config.participant_count; ++i) {
-        if (i != config.participant_index) {
-          builtin.initialPeersList.push_back(udpLocator(host, port.getUnicastPort(domain, i)));
-        }
-      }
-    }
-  }
+  const uint32_t meta_port = setIdentityAndPeers(qos, config, core->prefix, self_address);
   core->hub->setMetatrafficPorts({meta_port, port.getMulticastPort(domain)});
   core->ports = port;
   core->participant =
