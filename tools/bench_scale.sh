@@ -10,7 +10,8 @@ BUILD_DIR="${FLIP_BUILD_DIR:-$ROOT/build}"
 usage() {
   cat <<'USAGE'
 usage: ./flip bench scale [--agents "20 60 120"] [--rtf R] [--tick-hz H] [--out DIR]
-                          [--scenario FILE] [--set key=value ...] [--timeout S] [--build-dir DIR]
+                          [--scenario FILE] [--keep-geometry] [--set key=value ...]
+                          [--timeout S] [--build-dir DIR]
 
   --agents LIST   swarm sizes, flown one after the other (default "20 60 120")
   --rtf R         world.clock.real_time_factor for every size (default: per size, below)
@@ -18,12 +19,16 @@ usage: ./flip bench scale [--agents "20 60 120"] [--rtf R] [--tick-hz H] [--out 
   --out DIR       results directory, new or empty (default runs/bench-scale-<time>): per size N
                   the run directory nN/ and the launcher's output nN.launch.log; results.jsonl
   --scenario F    base scenario (default scenarios/smoke20.yaml); each size sets agents.count
+  --keep-geometry only set agents.count on smoke20. By default a cube of more than 27 agents
+                  (k x k x k, k > 3) is lifted so its bottom layer flies 1 m above the ground,
+                  and the forest is widened and raised around it at smoke20's obstacle density
+                  (otherwise the bottom layer starts below z = 0); other scenarios are kept as is
   --set k=v       extra override for every run (repeatable), applied after the script's own
   --timeout S     wall seconds a run may take, discovery included (default 420)
   --build-dir D   build directory of flip_launch and the processes ($FLIP_BUILD_DIR, or build)
 
 Per-size defaults (chosen by measurement, docs/benchmarks.md "Runtime scale"):
-  real_time_factor 1.0 for N <= 20, 0.5 above;  tick_hz 50 for N <= 60, 25 above.
+  N <= 60: real_time_factor 1.0, tick_hz 50;  N > 60: real_time_factor 0.6, tick_hz 25.
 Samples /proc while each run flies: utime+stime of every process in RUN/processes.json, agents'
 VmRSS (mid-flight snapshot and peak), /proc/stat busy share. Never signals anything but the
 launcher it started, and that only (SIGTERM) when a run overruns --timeout by 30 s.
@@ -35,6 +40,7 @@ rtf_all=""
 tick_all=""
 out_dir=""
 scenario="$ROOT/scenarios/smoke20.yaml"
+fit_geometry=1
 timeout_s=420
 extra_sets=()
 while (($# > 0)); do
@@ -43,7 +49,8 @@ while (($# > 0)); do
     --rtf) rtf_all="$2"; shift 2 ;;
     --tick-hz) tick_all="$2"; shift 2 ;;
     --out) out_dir="$2"; shift 2 ;;
-    --scenario) scenario="$2"; shift 2 ;;
+    --scenario) scenario="$2"; fit_geometry=0; shift 2 ;;
+    --keep-geometry) fit_geometry=0; shift ;;
     --set) extra_sets+=(--set "$2"); shift 2 ;;
     --timeout) timeout_s="$2"; shift 2 ;;
     --build-dir) BUILD_DIR="$2"; shift 2 ;;
@@ -75,10 +82,10 @@ from pathlib import Path
 def num(x):
     return float(x) if x not in (None, "") else None
 
-def child_cpu(path):
+def shell_cpu(path, line):
     lines = Path(path).read_text().split("\n")
     total = 0.0
-    for part in lines[1].split():
+    for part in lines[line].split():
         m = re.match(r"(\d+)m([\d.]+)s", part)
         total += 60 * int(m.group(1)) + float(m.group(2))
     return total
@@ -89,14 +96,27 @@ def busy_pct(a, b):
     (b0, t0), (b1, t1) = map(int, a.split()), map(int, b.split())
     return round(100.0 * (b1 - b0) / (t1 - t0), 1) if t1 > t0 else None
 
+def other_cores(a, b, run_ticks, wall, clk):
+    if not a or not b or run_ticks is None or not wall:
+        return None
+    busy = int(b.split()[0]) - int(a.split()[0])
+    return round((busy - run_ticks) / clk / wall, 2)
+
+def udp_delta(a, b, i):
+    return int(b.split()[i]) - int(a.split()[i]) if a and b else None
+
 def read_json(p):
     try:
         return json.loads(Path(p).read_text())
     except (OSError, ValueError):
         return {}
 
+class Env(dict):
+    def __missing__(self, key):
+        return ""
+
 def line():
-    e = os.environ
+    e = Env(os.environ)
     run, clk = Path(e["BS_RUN"]), float(e["BS_CLK"])
     t0, t_ready, t_end = num(e["BS_T0"]), num(e["BS_T_READY"]), num(e["BS_T_END"])
     summary, ready = read_json(run / "summary.json"), read_json(run / "ready.json")
@@ -133,13 +153,25 @@ def line():
         "sim_s": summary.get("sim_duration_s"), "wall_s": round(num(e["BS_T_EXIT"]) - t0, 1),
         "cpu_run_s": round(sum(cpu.values()), 1), "cpu_agents_s": round(cpu["agents"], 1),
         "cpu_world_s": round(cpu["world"], 1), "cpu_recorder_s": round(cpu["recorder"], 1),
-        "cpu_rusage_s": round(child_cpu(e["BS_TIMES1"]) - child_cpu(e["BS_TIMES0"]), 1),
+        "cpu_rusage_s": round(shell_cpu(e["BS_TIMES1"], 1) - shell_cpu(e["BS_TIMES0"], 1), 1),
+        "sampler_cpu_s": round(shell_cpu(e["BS_TIMES1"], 0) - shell_cpu(e["BS_TIMES0"], 0), 1),
+        "udp_out_discovery": udp_delta(e["BS_UDP0"], e["BS_UDP_READY"], 0),
+        "udp_rcvbuf_errors_discovery": udp_delta(e["BS_UDP0"], e["BS_UDP_READY"], 1),
+        "udp_out": udp_delta(e["BS_UDP0"], e["BS_UDP_EXIT"], 0),
+        "udp_rcvbuf_errors": udp_delta(e["BS_UDP0"], e["BS_UDP_EXIT"], 1),
         "cpu_discovery_s": round(int(e["BS_CPU_READY"]) / clk, 1) if e["BS_CPU_READY"] else None,
         "cpu_discovery_agents_s":
             round(int(e["BS_CPU_READY_AGENTS"]) / clk, 1) if e["BS_CPU_READY_AGENTS"] else None,
         "flight_cores": round(flight_cores, 2) if flight_cores is not None else None,
         "sys_busy_discovery_pct": busy_pct(e["BS_STAT0"], e["BS_STAT_READY"]),
         "sys_busy_flight_pct": busy_pct(e["BS_STAT_READY"], e["BS_STAT_END"]),
+        "other_cores_discovery": other_cores(
+            e["BS_STAT0"], e["BS_STAT_READY"], int(e["BS_CPU_READY"] or 0) if t_ready else None,
+            (t_ready - t0) if t_ready else None, clk),
+        "other_cores_flight": other_cores(
+            e["BS_STAT_READY"], e["BS_STAT_END"],
+            int(e["BS_CPU_END"]) - int(e["BS_CPU_READY"]) if e["BS_CPU_END"] else None,
+            (t_end - t_ready) if t_ready and t_end else None, clk),
         "rss_agent_mean_mib": round(sum(rss) / len(rss), 1) if rss else None,
         "rss_agent_max_mib": round(max(rss), 1) if rss else None,
         "rss_agent_peak_mib": round(int(e["BS_PEAK_RSS"]) / 1024.0, 1) or None,
@@ -154,7 +186,7 @@ def line():
         "plan_failures": summary.get("plan_failures"),
         "processes_crashed": summary.get("processes_crashed"),
     }
-    ok = lambda v, f: v is not None and f(v)
+    ok = lambda v, f: r["exit"] == 0 and v is not None and f(v)
     r["targets"] = {"rtf_ge_0.5": ok(r["rtf"], lambda v: v >= 0.5),
                     "ready_le_45s": ok(r["ready_s"], lambda v: v <= 45),
                     "rss_le_40mib": ok(r["rss_agent_max_mib"], lambda v: v <= 40)}
@@ -163,7 +195,7 @@ def line():
 def table():
     cols = [("agents", "N"), ("rtf_set", "rtf set"), ("tick_hz", "tick"), ("exit", "exit"),
             ("ready_s", "ready s"), ("discovery_s", "disc s"), ("rtf", "rtf"),
-            ("cpu_run_s", "cpu s"), ("flight_cores", "cores"),
+            ("cpu_run_s", "cpu s"), ("cpu_discovery_s", "disc cpu s"), ("flight_cores", "cores"),
             ("sys_busy_flight_pct", "busy %"), ("rss_agent_mean_mib", "rss mean"),
             ("rss_agent_max_mib", "rss max"), ("latency_p50_ms", "p50 ms"),
             ("latency_p99_ms", "p99 ms"), ("e_dist_mean", "e_dist"),
@@ -210,117 +242,167 @@ procRssKib() {  # REPLY = VmRSS in KiB, or empty when the process is gone
       if [[ "$key" == "VmRSS:" ]]; then REPLY="$value"; return; fi
     done </proc/"$1"/status; } 2>/dev/null || true
 }
+udpStat() {  # REPLY = "OutDatagrams RcvbufErrors" of the host's UDP (/proc/net/snmp)
+  local label rest header=1
+  REPLY="0 0"
+  while read -r label rest; do
+    [[ "$label" == Udp: ]] || continue
+    if ((header == 1)); then header=0; continue; fi
+    local -a f
+    read -r -a f <<<"$rest"
+    REPLY="${f[3]} ${f[4]}"
+    return
+  done </proc/net/snmp
+}
 alive() { procStat "$1"; [[ "${REPLY%% *}" != X && "${REPLY%% *}" != Z ]]; }
 
+# Overrides that fit smoke20's forest to a cube of n agents at 1.8 m spacing (nothing up to 27).
+geometrySets() {
+  local n="$1"
+  ((fit_geometry == 1)) || return 0
+  awk -v n="$n" 'BEGIN {
+    k = 1; while (k * k * k < n) k++
+    if (k <= 3) exit
+    half = (k - 1) * 1.8 / 2; z = 1.0 + half
+    ceiling = int(z + half + 1.5); if (ceiling < z + half + 1.5) ceiling++
+    y = int(half + 6); if (y < half + 6) y++
+    printf "agents.start_center=[0, 0, %.1f]\nagents.goal_center=[30, 0, %.1f]\n", z, z
+    printf "world.map.forest.region_min=[8, -%d, 0]\nworld.map.forest.region_max=[22, %d, %d]\n", y, y, ceiling
+    printf "world.map.forest.height_m=[%d, %d]\n", ceiling - 1, ceiling
+    printf "world.map.forest.obstacle_count=%d\n", int(10 * 2 * y / 12 + 0.5)
+  }'
+}
+
+# State of the run being measured (globals, so the sampling helpers stay small):
+# M holds every value handed to the report (as BS_<key>), CPU_LAST/ROLE are per PID.
+declare -A M=() CPU_LAST=() ROLE=()
+PIDS=() AGENT_PIDS=()
+WORLD_PID="" DURATION="" RUN="" LPID=""
+
+loadAverage() {  # REPLY = the three load averages
+  local a b c rest
+  read -r a b c rest </proc/loadavg
+  REPLY="$a $b $c"
+}
+
+# Reads RUN/processes.json once it exists (names and PIDs) and the flown duration.
+loadRunFiles() {
+  if ((${#PIDS[@]} == 0)) && [[ -f "$RUN/processes.json" ]]; then
+    local name pid
+    while read -r name pid; do
+      PIDS+=("$pid") && ROLE[$pid]="$name"
+      [[ "$name" == agent_* ]] && AGENT_PIDS+=("$pid")
+      [[ "$name" == world ]] && WORLD_PID="$pid"
+    done < <(python3 -c 'import json, sys
+for p in json.load(open(sys.argv[1]))["processes"]: print(p["name"], p["pid"])' \
+      "$RUN/processes.json" 2>/dev/null || true)
+  fi
+  if [[ -z "$DURATION" && -f "$RUN/scenario.yaml" ]]; then
+    local key value
+    while read -r key value; do
+      [[ "$key" == duration_s: ]] && DURATION="${value%%.*}" && break
+    done <"$RUN/scenario.yaml"
+  fi
+}
+
+# utime+stime of every process of the run (the last value seen is its total). $1: at ready,
+# $2: flying (then the flight's end moves here).
+sampleCpu() {
+  local pid total=0 agents=0
+  for pid in "${PIDS[@]}"; do
+    procStat "$pid"
+    ((${REPLY#* } > 0)) && CPU_LAST[$pid]="${REPLY#* }"
+    total=$((total + ${CPU_LAST[$pid]:-0}))
+    [[ "${ROLE[$pid]}" == agent_* ]] && agents=$((agents + ${CPU_LAST[$pid]:-0}))
+  done
+  if (($1 == 1)); then M[CPU_READY]="$total" M[CPU_READY_AGENTS]="$agents"; fi
+  if (($2 == 1)); then
+    M[CPU_END]="$total" M[T_END]="$EPOCHREALTIME"
+    cpuStat && M[STAT_END]="$REPLY"
+  fi
+}
+
+# Agents' VmRSS: the peak on every call, and the mid-flight snapshot once sim time passed half
+# the duration (progress.json). $1: 1 = a periodic peak sample is due.
+sampleRss() {
+  local take_mid=0
+  if [[ -z "${M[MID_RSS]:-}" && -n "$DURATION" && -f "$RUN/progress.json" ]]; then
+    local prog=""
+    read -r prog <"$RUN/progress.json" || true
+    if [[ "$prog" =~ \"sim_time_s\":\ *([0-9]+) ]] && ((2 * BASH_REMATCH[1] >= DURATION)); then
+      take_mid=1
+    fi
+  fi
+  ((take_mid == 1 || $1 == 1)) || return 0
+  local pid list=""
+  for pid in "${AGENT_PIDS[@]}"; do
+    procRssKib "$pid"
+    [[ -n "$REPLY" ]] || continue
+    list+="$REPLY "
+    ((REPLY > M[PEAK_RSS])) && M[PEAK_RSS]="$REPLY"
+  done
+  if ((take_mid == 1)); then M[MID_RSS]="$list"; fi
+}
+
+# Flies one size and appends its JSON line to results.jsonl.
 runOne() {
-  local n="$1" rtf="$2" tick="$3"
-  local run="$out_dir/n$n" log="$out_dir/n$n.launch.log"
-  local load_start
-  read -r load_start </proc/loadavg
-  load_start="${load_start% *}" && load_start="${load_start% *}"
-  echo "bench_scale: N=$n rtf=$rtf tick_hz=$tick (load average $load_start) -> $run" >&2
-
-  local stat0 stat_ready="" stat_end="" t0 t_ready="" t_end="" cpu_ready="" cpu_end=""
-  local cpu_ready_agents=""
-  cpuStat && stat0="$REPLY"
-  times >"$out_dir/.times0"
-  t0="$EPOCHREALTIME"
-  "$launcher" run "$scenario" --out "$run" --quiet --timeout "$timeout_s" \
+  local n="$1" rtf="$2" tick="$3" g
+  local -a geometry=()
+  while read -r g; do [[ -n "$g" ]] && geometry+=(--set "$g"); done < <(geometrySets "$n")
+  M=([N]="$n" [RTF]="$rtf" [TICK]="$tick" [CLK]="$clk_tck" [CPUS]="$(nproc)" [PEAK_RSS]=0)
+  CPU_LAST=() ROLE=() PIDS=() AGENT_PIDS=() WORLD_PID="" DURATION="" RUN="$out_dir/n$n"
+  loadAverage && M[LOAD]="$REPLY"
+  echo "bench_scale: N=$n rtf=$rtf tick_hz=$tick (load average ${M[LOAD]}) -> $RUN" >&2
+  M[RUN]="$RUN" M[TIMES0]="$out_dir/.times0" M[TIMES1]="$out_dir/.times1"
+  cpuStat && M[STAT0]="$REPLY"
+  udpStat && M[UDP0]="$REPLY"
+  times >"${M[TIMES0]}"
+  M[T0]="$EPOCHREALTIME"
+  "$launcher" run "$scenario" --out "$RUN" --quiet --timeout "$timeout_s" \
     --set "agents.count=$n" --set "world.clock.real_time_factor=$rtf" \
-    --set "world.clock.tick_hz=$tick" "${extra_sets[@]}" >"$log" 2>&1 &
-  local lpid=$!
+    --set "world.clock.tick_hz=$tick" "${geometry[@]}" "${extra_sets[@]}" \
+    >"$out_dir/n$n.launch.log" 2>&1 &
+  LPID=$!
 
-  local -A cpu_last=() role=()
-  local -a pids=() agent_pids=()
-  local duration="" mid_rss="" peak_rss=0 world_pid="" tick_no=0 termed=0 start_s="$EPOCHSECONDS"
-  while alive "$lpid"; do
+  local tick_no=0 termed=0 start_s="$EPOCHSECONDS"
+  while alive "$LPID"; do
     nap 0.2
     tick_no=$((tick_no + 1))
-    local t="$EPOCHREALTIME" just_ready=0 flying=0
-    if ((${#pids[@]} == 0)) && [[ -f "$run/processes.json" ]]; then
-      local name pid
-      while read -r name pid; do
-        pids+=("$pid") && role[$pid]="$name"
-        [[ "$name" == agent_* ]] && agent_pids+=("$pid")
-        [[ "$name" == world ]] && world_pid="$pid"
-      done < <(python3 -c 'import json, sys
-for p in json.load(open(sys.argv[1]))["processes"]: print(p["name"], p["pid"])' \
-        "$run/processes.json" 2>/dev/null || true)
+    loadRunFiles
+    local just_ready=0 flying=0
+    if [[ -z "${M[T_READY]:-}" && -f "$RUN/ready.json" ]]; then
+      M[T_READY]="$EPOCHREALTIME" && just_ready=1
+      cpuStat && M[STAT_READY]="$REPLY"
+      udpStat && M[UDP_READY]="$REPLY"
     fi
-    if [[ -z "$duration" && -f "$run/scenario.yaml" ]]; then
-      local key value
-      while read -r key value; do
-        [[ "$key" == duration_s: ]] && duration="${value%%.*}" && break
-      done <"$run/scenario.yaml"
-    fi
-    if [[ -z "$t_ready" && -f "$run/ready.json" ]]; then
-      t_ready="$t" just_ready=1
-      cpuStat && stat_ready="$REPLY"
-    fi
-    if [[ -n "$t_ready" && -n "$world_pid" ]] && alive "$world_pid"; then flying=1; fi
-    # CPU of every process of the run once a second (its last value is its total) and at ready.
-    if ((tick_no % 5 == 0 || just_ready == 1)); then
-      local pid total=0 agents_total=0
-      for pid in "${pids[@]}"; do
-        procStat "$pid"
-        ((${REPLY#* } > 0)) && cpu_last[$pid]="${REPLY#* }"
-        total=$((total + ${cpu_last[$pid]:-0}))
-        [[ "${role[$pid]}" == agent_* ]] && agents_total=$((agents_total + ${cpu_last[$pid]:-0}))
-      done
-      ((just_ready == 1)) && cpu_ready="$total" cpu_ready_agents="$agents_total"
-      if ((flying == 1)); then
-        cpu_end="$total" t_end="$t"
-        cpuStat && stat_end="$REPLY"
-      fi
-    fi
-    # Agents' RSS: one snapshot once sim time passes half the duration; the peak every 5 s.
-    if ((flying == 1)); then
-      local take_mid=0 sim=""
-      if [[ -z "$mid_rss" && -n "$duration" && -f "$run/progress.json" ]]; then
-        local prog=""
-        read -r prog <"$run/progress.json" || true
-        [[ "$prog" =~ \"sim_time_s\":\ *([0-9]+) ]] && sim="${BASH_REMATCH[1]}"
-        [[ -n "$sim" ]] && ((2 * sim >= duration)) && take_mid=1
-      fi
-      if ((take_mid == 1 || tick_no % 25 == 0)); then
-        local pid list=""
-        for pid in "${agent_pids[@]}"; do
-          procRssKib "$pid"
-          if [[ -z "$REPLY" ]]; then echo "DEBUG no rss for $pid ${role[$pid]}" >&2; continue; fi
-          list+="$REPLY "
-          ((REPLY > peak_rss)) && peak_rss="$REPLY"
-        done
-        ((take_mid == 1)) && mid_rss="$list"
-      fi
-    fi
+    if [[ -n "${M[T_READY]:-}" && -n "$WORLD_PID" ]] && alive "$WORLD_PID"; then flying=1; fi
+    ((tick_no % 5 == 0 || just_ready == 1)) && sampleCpu "$just_ready" "$flying"
+    ((flying == 1)) && sampleRss $((tick_no % 25 == 0 ? 1 : 0))
     local elapsed=$((EPOCHSECONDS - start_s))
-    if ((termed == 0 && elapsed > timeout_s + 30)) || ((termed == 1 && elapsed > timeout_s + 45)); then
-      echo "bench_scale: N=$n overran the timeout: SIGTERM to launcher $lpid" >&2
-      kill -TERM "$lpid" 2>/dev/null || true
+    if ((elapsed > timeout_s + 30 + 15 * termed && termed < 2)); then
+      echo "bench_scale: N=$n overran the timeout: SIGTERM to launcher $LPID" >&2
+      kill -TERM "$LPID" 2>/dev/null || true
       termed=$((termed + 1))
     fi
   done
-  local rc=0
-  wait "$lpid" || rc=$?
-  local t_exit="$EPOCHREALTIME" load_end proc_cpu="" p
-  times >"$out_dir/.times1"
-  read -r load_end </proc/loadavg
-  load_end="${load_end% *}" && load_end="${load_end% *}"
-  for p in "${pids[@]}"; do proc_cpu+="${role[$p]} ${cpu_last[$p]:-0}"$'\n'; done
-
-  BS_N="$n" BS_RTF="$rtf" BS_TICK="$tick" BS_RC="$rc" BS_RUN="$run" BS_CLK="$clk_tck" \
-    BS_T0="$t0" BS_T_READY="$t_ready" BS_T_END="$t_end" BS_T_EXIT="$t_exit" \
-    BS_STAT0="$stat0" BS_STAT_READY="$stat_ready" BS_STAT_END="$stat_end" \
-    BS_CPU_READY="$cpu_ready" BS_CPU_READY_AGENTS="$cpu_ready_agents" BS_CPU_END="$cpu_end" BS_MID_RSS="$mid_rss" BS_PEAK_RSS="$peak_rss" \
-    BS_LOAD="$load_start" BS_LOAD_END="$load_end" BS_CPUS="$(nproc)" BS_PROC_CPU="$proc_cpu" \
-    BS_TIMES0="$out_dir/.times0" BS_TIMES1="$out_dir/.times1" \
-    python3 -c "$REPORT_PY" line >>"$out_dir/results.jsonl"
-  rm -f "$out_dir/.times0" "$out_dir/.times1"
+  M[RC]=0
+  wait "$LPID" || M[RC]=$?
+  M[T_EXIT]="$EPOCHREALTIME"
+  times >"${M[TIMES1]}"
+  udpStat && M[UDP_EXIT]="$REPLY"
+  loadAverage && M[LOAD_END]="$REPLY"
+  local p k
+  M[PROC_CPU]=""
+  for p in "${PIDS[@]}"; do M[PROC_CPU]+="${ROLE[$p]} ${CPU_LAST[$p]:-0}"$'\n'; done
+  local -a env=()
+  for k in "${!M[@]}"; do env+=("BS_$k=${M[$k]}"); done
+  env "${env[@]}" python3 -c "$REPORT_PY" line >>"$out_dir/results.jsonl"
+  rm -f "${M[TIMES0]}" "${M[TIMES1]}"
   tail -n1 "$out_dir/results.jsonl"
 }
 
 for n in $agents_list; do
-  if [[ -n "$rtf_all" ]]; then rtf="$rtf_all"; elif ((n <= 20)); then rtf=1.0; else rtf=0.5; fi
+  if [[ -n "$rtf_all" ]]; then rtf="$rtf_all"; elif ((n <= 60)); then rtf=1.0; else rtf=0.6; fi
   if [[ -n "$tick_all" ]]; then tick="$tick_all"; elif ((n <= 60)); then tick=50; else tick=25; fi
   runOne "$n" "$rtf" "$tick"
 done
