@@ -52,6 +52,9 @@
             </initialAnnouncements>
           </discovery_config>
           <avoid_builtin_multicast>true</avoid_builtin_multicast>
+          <!-- no endpoint uses manual liveliness: the writer liveliness protocol's reliable
+               endpoints were 14 % of the datagrams of a 120-agent start (docs/dds.md) -->
+          <use_WriterLivelinessProtocol>false</use_WriterLivelinessProtocol>
         </builtin>
       </rtps>
     </participant>

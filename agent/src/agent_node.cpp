@@ -10,7 +10,9 @@
 #include "flip/transport/endpoint.hpp"
 #include "flip/world/map_io.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <tuple>
 #include <cmath>
 #include <cstdio>
 #include <string_view>
@@ -26,7 +28,14 @@ double steadySeconds() {
 
 constexpr double kHoverDuration = 10.0;       // s, hover trajectories before start and while abnormal
 constexpr double kEsdfResolution = 0.2;       // m (docs/world.md: memory per agent)
-constexpr double kPreStartRepublish = 1.0;    // wall s between pre-start hover broadcasts
+// Pre-start hover broadcasts (wall s). Each one is N - 1 deliveries, so while discovery is still
+// matching peers a change (status, neighbours held, readers matched) is sent at most every
+// N / 40 s (1..3 s: 14 thousand deliveries a second at 120 agents were a fifth of the start-up
+// datagrams, docs/dds.md), and an unchanged state every kPreStartRefresh.
+constexpr double kPreStartRefresh = 5.0;
+double preStartMinGap(int agents) {
+  return std::clamp(static_cast<double>(agents) / 40.0, 1.0, 3.0);
+}
 
 transport::FaultType toTransport(scenario::FaultType t) {
   switch (t) {
@@ -304,14 +313,22 @@ void AgentNode::replan(double t) {
 int AgentNode::run(const std::atomic<bool>& stop) {
   log("up: " + std::to_string(agents_) + " agents, domain " + std::to_string(options_.domain));
   double last_broadcast = -1e9, last_status = steadySeconds();
+  // What the last pre-start broadcast told the others: status, neighbours held, readers matched.
+  std::tuple<std::uint8_t, std::size_t, uint32_t> told{0xff, 0, 0};
   while (!stop.load()) {
     io_->clock->wait(std::chrono::milliseconds(20));
     takeInputs();
     const double now = steadySeconds();
     if (!started_ || !clock_running_) {
       // Before the start: hover at the start position and say whether the map is in.
-      if (!started_ && now - last_broadcast >= kPreStartRepublish) {
+      const std::tuple<std::uint8_t, std::size_t, uint32_t> state{
+          toCode(esdf_ ? AgentStatus::kReady : AgentStatus::kWaitingForMap), others_.size(),
+          io_->trajectory_out->matchedReaders()};
+      const double since = now - last_broadcast;
+      if (!started_ && (since >= kPreStartRefresh ||
+                        (state != told && since >= preStartMinGap(agents_)))) {
         last_broadcast = now;
+        told = state;
         committed_.setStartTime(std::max(0.0, sim_time_));
         publish(sim_time_, toCode(esdf_ ? AgentStatus::kReady : AgentStatus::kWaitingForMap), nullptr);
       }

@@ -9,6 +9,7 @@ file(READ ${FLIP_DDS_PROFILE} FLIP_DDS_PROFILE_XML)
 configure_file(src/builtin_profile.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_profile.cpp @ONLY)
 
 add_library(flip_transport STATIC
+  src/announcement_gate.cpp
   src/codec.cpp
   src/emulated_transport.cpp
   src/endpoint.cpp
@@ -17,6 +18,7 @@ add_library(flip_transport STATIC
   src/messages.cpp
   src/participant.cpp
   src/participant_core.cpp
+  src/rtps_census.cpp
   src/sender.cpp
   src/validation.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_profile.cpp)

@@ -11,12 +11,76 @@ namespace flip::transport::detail {
 namespace rtps = eprosima::fastdds::rtps;
 namespace frtps = eprosima::fastrtps::rtps;
 
+namespace {
+
+// Fast DDS's send advances the iterators it is given; the census reads the destinations first
+// and hands the low-level transport this iterator over its copy (Fast DDS's interface has no
+// virtual destructor; this one is never deleted through it).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wnon-virtual-dtor"
+class VectorLocatorsIterator final : public frtps::LocatorsIterator {
+ public:
+  VectorLocatorsIterator(const std::vector<frtps::Locator_t>& locators, size_t at)
+      : locators_(&locators), at_(at) {}
+  frtps::LocatorsIterator& operator++() override {
+    ++at_;
+    return *this;
+  }
+  bool operator==(const frtps::LocatorsIterator& other) const override {
+    return at_ == static_cast<const VectorLocatorsIterator&>(other).at_;
+  }
+  bool operator!=(const frtps::LocatorsIterator& other) const override { return !(*this == other); }
+  const frtps::Locator_t& operator*() const override { return (*locators_)[at_]; }
+
+ private:
+  const std::vector<frtps::Locator_t>* locators_;
+  size_t at_;
+};
+#pragma GCC diagnostic pop
+
+}  // namespace
+
 EmulatorHub::EmulatorHub(NetworkEmulation emulation, uint32_t self_index)
-    : emulator_(std::move(emulation), self_index) {}
+    : census(self_index), emulator_(std::move(emulation), self_index) {}
 
 void EmulatorHub::setMetatrafficPorts(std::vector<uint32_t> ports) {
   std::lock_guard<std::mutex> lock(mutex_);
   metatraffic_ports_ = std::move(ports);
+}
+
+void EmulatorHub::setAnnouncementGate(std::chrono::milliseconds min_interval, uint32_t first_port,
+                                      uint32_t participant_gain) {
+  std::lock_guard<std::mutex> lock(gate_mutex_);
+  gate_ = AnnouncementGate(min_interval);
+  gate_first_port_ = first_port;
+  gate_participant_gain_ = std::max<uint32_t>(1, participant_gain);
+  gate_enabled_.store(min_interval.count() > 0, std::memory_order_relaxed);
+}
+
+void EmulatorHub::gateAnnouncement(const uint8_t* data, uint32_t size,
+                                   std::vector<frtps::Locator_t>& destinations) {
+  const std::optional<uint64_t> hash = spdpAnnouncementHash(data, size);
+  if (!hash) {
+    return;
+  }
+  const auto now = std::chrono::steady_clock::now();
+  std::lock_guard<std::mutex> lock(gate_mutex_);
+  auto keep = std::remove_if(destinations.begin(), destinations.end(), [&](const frtps::Locator_t& l) {
+    const uint64_t key = (uint64_t{l.address[12]} << 56) | (uint64_t{l.address[13]} << 48) |
+                         (uint64_t{l.address[14]} << 40) | (uint64_t{l.address[15]} << 32) |
+                         l.port;
+    std::optional<uint32_t> peer;
+    if (l.port >= gate_first_port_ && (l.port - gate_first_port_) % gate_participant_gain_ == 0) {
+      peer = (l.port - gate_first_port_) / gate_participant_gain_;
+    }
+    return !gate_.allow(key, peer, *hash, now);
+  });
+  destinations.erase(keep, destinations.end());
+}
+
+uint64_t EmulatorHub::announcementsSuppressed() const {
+  std::lock_guard<std::mutex> lock(gate_mutex_);
+  return gate_.suppressed();
 }
 
 EmulatorHub::Admission EmulatorHub::decide(const uint8_t* data, uint32_t size, uint32_t local_port,
@@ -24,6 +88,10 @@ EmulatorHub::Admission EmulatorHub::decide(const uint8_t* data, uint32_t size, u
   std::optional<uint32_t> sender;
   if (std::optional<SenderId> id = datagramSender(data, size)) {
     sender = id->index;
+    if (gateEnabled()) {
+      std::lock_guard<std::mutex> lock(gate_mutex_);
+      gate_.heardFrom(id->index, id->incarnation);
+    }
   }
   std::lock_guard<std::mutex> lock(mutex_);
   const bool meta = std::find(metatraffic_ports_.begin(), metatraffic_ports_.end(), local_port) !=
@@ -91,6 +159,24 @@ bool EmulatedTransport::send(frtps::SenderResource* low_sender_resource,
                              frtps::LocatorsIterator* destination_locators_begin,
                              frtps::LocatorsIterator* destination_locators_end,
                              const std::chrono::steady_clock::time_point& timeout) {
+  if (hub_->census.enabled() || hub_->gateEnabled()) {
+    std::vector<frtps::Locator_t> destinations;
+    for (frtps::LocatorsIterator& it = *destination_locators_begin;
+         it != *destination_locators_end; ++it) {
+      destinations.push_back(*it);
+    }
+    if (hub_->gateEnabled()) {
+      hub_->gateAnnouncement(send_buffer, send_buffer_size, destinations);
+      if (destinations.empty()) {
+        return true;  // every copy suppressed: for Fast DDS the send succeeded
+      }
+    }
+    hub_->census.onSend(send_buffer, send_buffer_size,
+                        static_cast<uint32_t>(destinations.size()));
+    VectorLocatorsIterator begin(destinations, 0);
+    VectorLocatorsIterator end(destinations, destinations.size());
+    return low_sender_resource->send(send_buffer, send_buffer_size, &begin, &end, timeout);
+  }
   return low_sender_resource->send(send_buffer, send_buffer_size, destination_locators_begin,
                                    destination_locators_end, timeout);
 }
@@ -99,6 +185,7 @@ void EmulatedTransport::receive(rtps::TransportReceiverInterface* next_receiver,
                                 const frtps::octet* receive_buffer, uint32_t receive_buffer_size,
                                 const frtps::Locator_t& local_locator,
                                 const frtps::Locator_t& remote_locator) {
+  hub_->census.onReceive(receive_buffer, receive_buffer_size);
   const EmulatorHub::Admission admission = hub_->decide(
       receive_buffer, receive_buffer_size, local_locator.port, std::chrono::steady_clock::now());
   if (admission.drop) {

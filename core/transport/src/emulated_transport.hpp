@@ -16,6 +16,8 @@
 #include <vector>
 
 #include "flip/transport/link_model.hpp"
+#include "announcement_gate.hpp"
+#include "rtps_census.hpp"
 
 namespace flip::transport::detail {
 
@@ -32,17 +34,34 @@ class EmulatorHub {
 
   // Local ports on which metatraffic (discovery, heartbeats) arrives; the rest is user data.
   void setMetatrafficPorts(std::vector<uint32_t> ports);
+  // The announcement gate (off until set): peers' metatraffic ports are
+  // first_port + participant_gain * index.
+  void setAnnouncementGate(std::chrono::milliseconds min_interval, uint32_t first_port,
+                           uint32_t participant_gain);
+  // The destinations an SPDP announcement may go to (all of them when the gate is off or the
+  // datagram is something else).
+  void gateAnnouncement(const uint8_t* data, uint32_t size,
+                        std::vector<eprosima::fastrtps::rtps::Locator_t>& destinations);
+  bool gateEnabled() const { return gate_enabled_.load(std::memory_order_relaxed); }
+  uint64_t announcementsSuppressed() const;
   Admission decide(const uint8_t* data, uint32_t size, uint32_t local_port,
                    std::chrono::steady_clock::time_point now);
   void reset(NetworkEmulation emulation);
   NetworkCounters counters() const;
   void addQueued(int64_t delta) { queued_.fetch_add(delta, std::memory_order_relaxed); }
 
+  RtpsCensus census;  // off unless FLIP_DDS_CENSUS is set
+
  private:
   mutable std::mutex mutex_;
   NetworkEmulator emulator_;
   std::vector<uint32_t> metatraffic_ports_;
   std::map<uint64_t, std::chrono::steady_clock::time_point> last_release_;  // per link and channel
+  std::atomic<bool> gate_enabled_{false};
+  mutable std::mutex gate_mutex_;
+  AnnouncementGate gate_{std::chrono::milliseconds(0)};
+  uint32_t gate_first_port_ = 0;
+  uint32_t gate_participant_gain_ = 2;
   std::atomic<int64_t> queued_{0};
 };
 

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/log/Log.hpp>
@@ -160,6 +161,19 @@ uint32_t setIdentityAndPeers(dds::DomainParticipantQos& qos, const ParticipantCo
   return meta_port;
 }
 
+// The announcement gate's interval: the config's, unless FLIP_DDS_ANNOUNCEMENT_GATE_MS (a
+// whole number of milliseconds, 0 = off) overrides it for an experiment.
+std::chrono::milliseconds announcementInterval(const ParticipantConfig& config) {
+  if (const char* text = std::getenv("FLIP_DDS_ANNOUNCEMENT_GATE_MS"); text != nullptr) {
+    char* end = nullptr;
+    const long long ms = std::strtoll(text, &end, 10);
+    if (end != text && *end == '\0' && ms >= 0) {
+      return std::chrono::milliseconds(ms);
+    }
+  }
+  return config.announcement_min_interval;
+}
+
 }  // namespace
 
 Status checkParticipantConfig(const ParticipantConfig& config) {
@@ -228,6 +242,8 @@ Result<std::unique_ptr<Participant>> Participant::create(const ParticipantConfig
   qos.name(config.name);
   const uint32_t meta_port = setIdentityAndPeers(qos, config, core->prefix, self_address);
   core->hub->setMetatrafficPorts({meta_port, port.getMulticastPort(domain)});
+  core->hub->setAnnouncementGate(announcementInterval(config), port.getUnicastPort(domain, 0),
+                                 port.participantIDGain);
   core->ports = port;
   core->participant =
       factory->create_participant(domain, qos, &core->listener, dds::StatusMask::none());

@@ -50,6 +50,10 @@ struct ParticipantConfig {
   int64_t claimed_index = -1;
   // Impairment of every datagram this process receives (off by default).
   NetworkEmulation emulation;
+  // Send an unchanged participant announcement to a peer at most once per this interval, except
+  // the first copy after a new incarnation of that peer was heard (docs/dds.md, "Announcement
+  // gate"). Zero sends every copy Fast DDS asks for. FLIP_DDS_ANNOUNCEMENT_GATE_MS overrides it.
+  std::chrono::milliseconds announcement_min_interval{1000};
   // Sample checks of this process's readers; agent_count and participant_count are filled from
   // the fields above when left 0.
   ValidationParams validation;
