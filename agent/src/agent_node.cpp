@@ -30,11 +30,11 @@ constexpr double kHoverDuration = 10.0;       // s, hover trajectories before st
 constexpr double kEsdfResolution = 0.2;       // m (docs/world.md: memory per agent)
 // Pre-start hover broadcasts (wall s). Each one is N - 1 deliveries, so while discovery is still
 // matching peers a change (status, neighbours held, readers matched) is sent at most every
-// N / 40 s (1..3 s: 14 thousand deliveries a second at 120 agents were a fifth of the start-up
+// N / 30 s (1..4 s: 14 thousand deliveries a second at 120 agents were a fifth of the start-up
 // datagrams, docs/dds.md), and an unchanged state every kPreStartRefresh.
 constexpr double kPreStartRefresh = 5.0;
 double preStartMinGap(int agents) {
-  return std::clamp(static_cast<double>(agents) / 40.0, 1.0, 3.0);
+  return std::clamp(static_cast<double>(agents) / 30.0, 1.0, 4.0);
 }
 
 transport::FaultType toTransport(scenario::FaultType t) {

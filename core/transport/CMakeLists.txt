@@ -13,6 +13,7 @@ add_library(flip_transport STATIC
   src/codec.cpp
   src/emulated_transport.cpp
   src/endpoint.cpp
+  src/heartbeat_gate.cpp
   src/link_model.cpp
   src/log_limiter.cpp
   src/messages.cpp

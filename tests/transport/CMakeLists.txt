@@ -6,6 +6,14 @@ foreach(name sender_test link_model_test validation_test)
   endif()
 endforeach()
 
+# The discovery gates and RTPS readers: private headers of flip_transport, pure logic.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/discovery_gates_test.cpp)
+  flip_add_test(NAME transport_discovery_gates_test SOURCES discovery_gates_test.cpp
+                LIBS flip::transport)
+  target_include_directories(transport_discovery_gates_test
+                             PRIVATE ${PROJECT_SOURCE_DIR}/core/transport/src)
+endif()
+
 # The ROS 2 package's .msg files against the IDL (text only, no ROS needed).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs_test.cpp)
   flip_add_test(NAME transport_ros2_msgs_test SOURCES ros2_msgs_test.cpp)

@@ -2,13 +2,14 @@
 //
 // Each time a 2.9 participant discovers a peer it resends its unchanged announcement to every
 // peer it knows (StatelessWriter::matched_reader_add marks its history unsent), so a start of N
-// participants costs O(N^3) datagrams: 3.4 million at 120 agents, more than half lost to full
-// receive buffers (docs/dds.md). A peer needs our announcement once it is up; before that every
-// copy is lost anyway. The gate lets an unchanged announcement through to a destination when
-// (a) it is the first since we last heard from a new incarnation of that peer (so it is up and
-// this copy arrives), or (b) `min_interval` passed since the last copy (kernel drops and Fast DDS's
-// own periodic announcements). Changed announcements always pass. Pure: no Fast DDS types, no
-// clock of its own.
+// participants costs O(N^3) datagrams: 3.2 million at 120 agents, more than half lost to full
+// receive buffers (docs/dds.md). Per destination, an unchanged announcement passes when
+//  - it is the first since a new incarnation of that peer was heard (the peer is up), or
+//  - `min_interval` passed, once the peer talks endpoint discovery (SEDP) with us: it has our
+//    announcement, and Fast DDS's periodic ones keep its lease; or
+//  - `min_interval / 6` passed before that: a peer just heard from may not have its discovery
+//    reader yet (measured: a 10 s stall at 20 participants when the first copy was the only one).
+// A changed announcement always passes. Pure: no Fast DDS types, no clock of its own.
 #pragma once
 
 #include <chrono>
@@ -24,8 +25,10 @@ class AnnouncementGate {
 
   explicit AnnouncementGate(Clock::duration min_interval) : min_interval_(min_interval) {}
 
-  // A datagram from participant `index`, incarnation `incarnation`, arrived.
-  void heardFrom(uint32_t index, uint32_t incarnation);
+  // An announcement from participant `index` arrived: a new incarnation knows nothing of us.
+  void announcementFrom(uint32_t index, uint32_t incarnation);
+  // Endpoint-discovery traffic from participant `index` arrived: it has our announcement.
+  void knownBy(uint32_t index, uint32_t incarnation);
 
   // May an announcement with `content_hash` go to `destination` (an address and port), which is
   // participant `peer_index` of the run when known? Records the send when it may.
@@ -34,20 +37,22 @@ class AnnouncementGate {
 
   uint64_t suppressed() const { return suppressed_; }
   uint64_t passed() const { return passed_; }
+  Clock::duration min_interval() const { return min_interval_; }
 
  private:
   struct Sent {
     uint64_t content_hash = 0;
-    uint64_t heard_generation = 0;  // of the peer when this copy went out
+    uint64_t peer_generation = 0;  // of the peer when this copy went out
     Clock::time_point at;
   };
-  struct Heard {
+  struct Peer {
     uint32_t incarnation = 0;
+    bool knows_us = false;
     uint64_t generation = 0;  // rises with every new incarnation heard
   };
 
   Clock::duration min_interval_;
-  std::unordered_map<uint32_t, Heard> heard_;
+  std::unordered_map<uint32_t, Peer> peers_;
   std::unordered_map<uint64_t, Sent> sent_;
   uint64_t suppressed_ = 0;
   uint64_t passed_ = 0;

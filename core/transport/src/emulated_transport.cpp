@@ -48,34 +48,78 @@ void EmulatorHub::setMetatrafficPorts(std::vector<uint32_t> ports) {
   metatraffic_ports_ = std::move(ports);
 }
 
-void EmulatorHub::setAnnouncementGate(std::chrono::milliseconds min_interval, uint32_t first_port,
-                                      uint32_t participant_gain) {
+void EmulatorHub::setDiscoveryGates(std::chrono::milliseconds announcement_interval,
+                                    std::chrono::milliseconds heartbeat_refresh,
+                                    uint32_t first_port, uint32_t participant_gain) {
   std::lock_guard<std::mutex> lock(gate_mutex_);
-  gate_ = AnnouncementGate(min_interval);
+  gate_ = AnnouncementGate(announcement_interval);
   gate_first_port_ = first_port;
   gate_participant_gain_ = std::max<uint32_t>(1, participant_gain);
-  gate_enabled_.store(min_interval.count() > 0, std::memory_order_relaxed);
+  heartbeat_gate_.reset();
+  if (heartbeat_refresh.count() > 0) {
+    heartbeat_gate_.emplace(heartbeat_refresh, 1);  // one heartbeat ends a reader's preemptive ACKNACKs
+  }
+  gate_enabled_.store(announcement_interval.count() > 0 || heartbeat_gate_.has_value(),
+                      std::memory_order_relaxed);
 }
 
-void EmulatorHub::gateAnnouncement(const uint8_t* data, uint32_t size,
-                                   std::vector<frtps::Locator_t>& destinations) {
-  const std::optional<uint64_t> hash = spdpAnnouncementHash(data, size);
-  if (!hash) {
-    return;
+void EmulatorHub::gateDiscovery(const uint8_t* data, uint32_t size,
+                                std::vector<frtps::Locator_t>& destinations) {
+  const std::optional<uint64_t> announcement = spdpAnnouncementHash(data, size);
+  std::vector<std::pair<uint32_t, int64_t>> heartbeats;
+  if (!announcement) {
+    if (!heartbeat_gate_) {
+      return;
+    }
+    heartbeats = sedpHeartbeats(data, size);
+    if (heartbeats.empty()) {
+      return;
+    }
   }
   const auto now = std::chrono::steady_clock::now();
   std::lock_guard<std::mutex> lock(gate_mutex_);
-  auto keep = std::remove_if(destinations.begin(), destinations.end(), [&](const frtps::Locator_t& l) {
-    const uint64_t key = (uint64_t{l.address[12]} << 56) | (uint64_t{l.address[13]} << 48) |
-                         (uint64_t{l.address[14]} << 40) | (uint64_t{l.address[15]} << 32) |
-                         l.port;
+  auto suppress = [&](const frtps::Locator_t& l) {
     std::optional<uint32_t> peer;
     if (l.port >= gate_first_port_ && (l.port - gate_first_port_) % gate_participant_gain_ == 0) {
       peer = (l.port - gate_first_port_) / gate_participant_gain_;
     }
-    return !gate_.allow(key, peer, *hash, now);
-  });
-  destinations.erase(keep, destinations.end());
+    if (!announcement) {
+      if (!peer) {
+        return false;
+      }
+      bool needed = false;  // the datagram goes if any of its heartbeats is news to the peer
+      for (const auto& [writer, last] : heartbeats) {
+        needed = heartbeat_gate_->allow(*peer, writer, last, now) || needed;
+      }
+      return !needed;
+    }
+    if (gate_.min_interval().count() == 0) {
+      return false;
+    }
+    const uint64_t key = (uint64_t{l.address[12]} << 56) | (uint64_t{l.address[13]} << 48) |
+                         (uint64_t{l.address[14]} << 40) | (uint64_t{l.address[15]} << 32) |
+                         l.port;
+    return !gate_.allow(key, peer, *announcement, now);
+  };
+  destinations.erase(std::remove_if(destinations.begin(), destinations.end(), suppress),
+                     destinations.end());
+}
+
+void EmulatorHub::noteArrival(const uint8_t* data, uint32_t size, const SenderId& sender) {
+  const bool announcement = spdpAnnouncementHash(data, size).has_value();
+  std::vector<std::pair<uint32_t, int64_t>> acks;
+  if (heartbeat_gate_ && !announcement) {
+    acks = sedpAckNacks(data, size);
+  }
+  std::lock_guard<std::mutex> lock(gate_mutex_);
+  for (const auto& [writer, base] : acks) {
+    heartbeat_gate_->onAckNack(sender.index, sender.incarnation, writer, base);
+  }
+  if (announcement) {
+    gate_.announcementFrom(sender.index, sender.incarnation);
+  } else {
+    gate_.knownBy(sender.index, sender.incarnation);  // endpoint discovery or data: it has ours
+  }
 }
 
 uint64_t EmulatorHub::announcementsSuppressed() const {
@@ -83,15 +127,17 @@ uint64_t EmulatorHub::announcementsSuppressed() const {
   return gate_.suppressed();
 }
 
+uint64_t EmulatorHub::heartbeatsSuppressed() const {
+  std::lock_guard<std::mutex> lock(gate_mutex_);
+  return heartbeat_gate_ ? heartbeat_gate_->suppressed() : 0;
+}
+
 EmulatorHub::Admission EmulatorHub::decide(const uint8_t* data, uint32_t size, uint32_t local_port,
                                            std::chrono::steady_clock::time_point now) {
   std::optional<uint32_t> sender;
-  if (std::optional<SenderId> id = datagramSender(data, size)) {
+  const std::optional<SenderId> id = datagramSender(data, size);
+  if (id) {
     sender = id->index;
-    if (gateEnabled()) {
-      std::lock_guard<std::mutex> lock(gate_mutex_);
-      gate_.heardFrom(id->index, id->incarnation);
-    }
   }
   std::lock_guard<std::mutex> lock(mutex_);
   const bool meta = std::find(metatraffic_ports_.begin(), metatraffic_ports_.end(), local_port) !=
@@ -102,6 +148,9 @@ EmulatorHub::Admission EmulatorHub::decide(const uint8_t* data, uint32_t size, u
   admission.drop = verdict.drop;
   if (verdict.drop) {
     return admission;
+  }
+  if (id && gateEnabled()) {
+    noteArrival(data, size, *id);  // only what reaches Fast DDS: its ACKNACKs are the peer's word
   }
   admission.release = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                 std::chrono::duration<double>(verdict.delay_s));
@@ -166,7 +215,7 @@ bool EmulatedTransport::send(frtps::SenderResource* low_sender_resource,
       destinations.push_back(*it);
     }
     if (hub_->gateEnabled()) {
-      hub_->gateAnnouncement(send_buffer, send_buffer_size, destinations);
+      hub_->gateDiscovery(send_buffer, send_buffer_size, destinations);
       if (destinations.empty()) {
         return true;  // every copy suppressed: for Fast DDS the send succeeded
       }

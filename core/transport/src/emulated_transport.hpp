@@ -11,12 +11,15 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <queue>
 #include <thread>
 #include <vector>
 
 #include "flip/transport/link_model.hpp"
+#include "flip/transport/sender.hpp"
 #include "announcement_gate.hpp"
+#include "heartbeat_gate.hpp"
 #include "rtps_census.hpp"
 
 namespace flip::transport::detail {
@@ -34,16 +37,19 @@ class EmulatorHub {
 
   // Local ports on which metatraffic (discovery, heartbeats) arrives; the rest is user data.
   void setMetatrafficPorts(std::vector<uint32_t> ports);
-  // The announcement gate (off until set): peers' metatraffic ports are
+  // The discovery gates (off until set; a zero interval keeps one off): the announcement gate
+  // and the heartbeat gate, for peers whose metatraffic ports are
   // first_port + participant_gain * index.
-  void setAnnouncementGate(std::chrono::milliseconds min_interval, uint32_t first_port,
-                           uint32_t participant_gain);
-  // The destinations an SPDP announcement may go to (all of them when the gate is off or the
-  // datagram is something else).
-  void gateAnnouncement(const uint8_t* data, uint32_t size,
-                        std::vector<eprosima::fastrtps::rtps::Locator_t>& destinations);
+  void setDiscoveryGates(std::chrono::milliseconds announcement_interval,
+                         std::chrono::milliseconds heartbeat_refresh, uint32_t first_port,
+                         uint32_t participant_gain);
+  // Removes the destinations a datagram need not go to: a repeated SPDP announcement, or SEDP
+  // heartbeats the peer already answered. Other datagrams keep every destination.
+  void gateDiscovery(const uint8_t* data, uint32_t size,
+                     std::vector<eprosima::fastrtps::rtps::Locator_t>& destinations);
   bool gateEnabled() const { return gate_enabled_.load(std::memory_order_relaxed); }
   uint64_t announcementsSuppressed() const;
+  uint64_t heartbeatsSuppressed() const;
   Admission decide(const uint8_t* data, uint32_t size, uint32_t local_port,
                    std::chrono::steady_clock::time_point now);
   void reset(NetworkEmulation emulation);
@@ -60,6 +66,8 @@ class EmulatorHub {
   std::atomic<bool> gate_enabled_{false};
   mutable std::mutex gate_mutex_;
   AnnouncementGate gate_{std::chrono::milliseconds(0)};
+  std::optional<HeartbeatGate> heartbeat_gate_;  // off when its refresh is 0
+  void noteArrival(const uint8_t* data, uint32_t size, const SenderId& sender);
   uint32_t gate_first_port_ = 0;
   uint32_t gate_participant_gain_ = 2;
   std::atomic<int64_t> queued_{0};

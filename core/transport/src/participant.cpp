@@ -161,17 +161,17 @@ uint32_t setIdentityAndPeers(dds::DomainParticipantQos& qos, const ParticipantCo
   return meta_port;
 }
 
-// The announcement gate's interval: the config's, unless FLIP_DDS_ANNOUNCEMENT_GATE_MS (a
-// whole number of milliseconds, 0 = off) overrides it for an experiment.
-std::chrono::milliseconds announcementInterval(const ParticipantConfig& config) {
-  if (const char* text = std::getenv("FLIP_DDS_ANNOUNCEMENT_GATE_MS"); text != nullptr) {
+// A discovery gate's interval: the config's, unless the environment variable (a whole number of
+// milliseconds, 0 = off) overrides it for an experiment.
+std::chrono::milliseconds gateSetting(const char* variable, std::chrono::milliseconds configured) {
+  if (const char* text = std::getenv(variable); text != nullptr) {
     char* end = nullptr;
     const long long ms = std::strtoll(text, &end, 10);
     if (end != text && *end == '\0' && ms >= 0) {
       return std::chrono::milliseconds(ms);
     }
   }
-  return config.announcement_min_interval;
+  return configured;
 }
 
 }  // namespace
@@ -242,8 +242,10 @@ Result<std::unique_ptr<Participant>> Participant::create(const ParticipantConfig
   qos.name(config.name);
   const uint32_t meta_port = setIdentityAndPeers(qos, config, core->prefix, self_address);
   core->hub->setMetatrafficPorts({meta_port, port.getMulticastPort(domain)});
-  core->hub->setAnnouncementGate(announcementInterval(config), port.getUnicastPort(domain, 0),
-                                 port.participantIDGain);
+  core->hub->setDiscoveryGates(
+      gateSetting("FLIP_DDS_ANNOUNCEMENT_GATE_MS", config.announcement_min_interval),
+      gateSetting("FLIP_DDS_HEARTBEAT_GATE_MS", config.heartbeat_refresh),
+      port.getUnicastPort(domain, 0), port.participantIDGain);
   core->ports = port;
   core->participant =
       factory->create_participant(domain, qos, &core->listener, dds::StatusMask::none());

@@ -5,11 +5,11 @@
 #include <cstring>
 #include <fstream>
 
+#include "rtps_wire.hpp"
+
 namespace flip::transport::detail {
 namespace {
 
-constexpr uint32_t kHeaderSize = 20;
-constexpr uint32_t kSubmessageHeaderSize = 4;
 
 RtpsKind kindOf(uint8_t id) {
   switch (id) {
@@ -44,32 +44,17 @@ RtpsFamily familyOf(const uint8_t* writer_id) {
 
 std::vector<RtpsSubmessage> parseSubmessages(const uint8_t* data, uint32_t size) {
   std::vector<RtpsSubmessage> out;
-  if (data == nullptr || size < kHeaderSize || std::memcmp(data, "RTPS", 4) != 0) {
-    return out;
-  }
-  uint32_t at = kHeaderSize;
-  while (at + kSubmessageHeaderSize <= size) {
-    const uint8_t id = data[at];
-    const bool little = (data[at + 1] & 0x01) != 0;
-    const uint16_t length = little ? static_cast<uint16_t>(data[at + 2] | (data[at + 3] << 8))
-                                   : static_cast<uint16_t>((data[at + 2] << 8) | data[at + 3]);
-    const uint32_t body = at + kSubmessageHeaderSize;
-    const RtpsKind kind = kindOf(id);
+  forEachSubmessage(data, size, [&](const WireSubmessage& m) {
+    const RtpsKind kind = kindOf(m.id);
     if (kind != RtpsKind::kOther) {
-      // DATA and DATA_FRAG: extraFlags, octetsToInlineQos, readerId, writerId; the others start
-      // with readerId, writerId.
-      const uint32_t writer_at =
-          body + ((kind == RtpsKind::kData || kind == RtpsKind::kDataFrag) ? 8u : 4u);
-      if (writer_at + 4 > size) {
-        break;
+      const uint8_t* writer = m.writerId();
+      if (writer == nullptr) {
+        return false;
       }
-      out.push_back({kind, familyOf(data + writer_at)});
+      out.push_back({kind, familyOf(writer)});
     }
-    if (length == 0) {  // "to the end of the datagram" (last submessage)
-      break;
-    }
-    at = body + length;
-  }
+    return true;
+  });
   return out;
 }
 

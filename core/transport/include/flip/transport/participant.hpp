@@ -50,10 +50,14 @@ struct ParticipantConfig {
   int64_t claimed_index = -1;
   // Impairment of every datagram this process receives (off by default).
   NetworkEmulation emulation;
-  // Send an unchanged participant announcement to a peer at most once per this interval, except
-  // the first copy after a new incarnation of that peer was heard (docs/dds.md, "Announcement
-  // gate"). Zero sends every copy Fast DDS asks for. FLIP_DDS_ANNOUNCEMENT_GATE_MS overrides it.
-  std::chrono::milliseconds announcement_min_interval{1000};
+  // Send an unchanged participant announcement to a peer at most once per this interval once it
+  // talks endpoint discovery with us, a sixth of it before (docs/dds.md, "Announcement gate").
+  // Zero sends every copy Fast DDS asks for. FLIP_DDS_ANNOUNCEMENT_GATE_MS overrides it.
+  std::chrono::milliseconds announcement_min_interval{3000};
+  // Suppress SEDP heartbeats to a peer that acknowledged everything they announce, after its
+  // first, letting one through per this interval (docs/dds.md, "Heartbeat gate"). Zero sends
+  // every heartbeat. FLIP_DDS_HEARTBEAT_GATE_MS overrides it.
+  std::chrono::milliseconds heartbeat_refresh{10000};
   // Sample checks of this process's readers; agent_count and participant_count are filled from
   // the fields above when left 0.
   ValidationParams validation;

@@ -1,0 +1,257 @@
+// The transport's discovery gates and RTPS readers (pure: synthetic datagrams, explicit times):
+// the SPDP announcement hash, the SEDP heartbeat and ACKNACK readers, the announcement gate, the
+// heartbeat gate and the census classification.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstdint>
+#include <vector>
+
+#include "announcement_gate.hpp"
+#include "heartbeat_gate.hpp"
+#include "rtps_census.hpp"
+#include "rtps_wire.hpp"
+
+namespace flip::transport::detail {
+namespace {
+
+using Bytes = std::vector<uint8_t>;
+using namespace std::chrono_literals;
+
+constexpr uint8_t kLittle = 0x01;
+
+// "RTPS", version 2.3, vendor, GUID prefix "FLIP" index 7 incarnation 1.
+Bytes rtpsHeader() {
+  Bytes header = {'R', 'T', 'P', 'S', 2, 3, 0x01, 0x0f, 'F', 'L', 'I', 'P'};
+  for (uint8_t b : {0, 0, 0, 7, 0, 0, 0, 1}) {
+    header.push_back(b);
+  }
+  return header;
+}
+
+// An RTPS datagram under construction: header, then submessages (little endian unless told).
+struct Datagram {
+  Bytes bytes = rtpsHeader();
+
+  Datagram& sub(uint8_t id, const Bytes& body, uint8_t flags = kLittle) {
+    bytes.push_back(id);
+    bytes.push_back(flags);
+    const auto n = static_cast<uint16_t>(body.size());
+    if ((flags & kLittle) != 0) {
+      bytes.push_back(static_cast<uint8_t>(n & 0xff));
+      bytes.push_back(static_cast<uint8_t>(n >> 8));
+    } else {
+      bytes.push_back(static_cast<uint8_t>(n >> 8));
+      bytes.push_back(static_cast<uint8_t>(n & 0xff));
+    }
+    bytes.insert(bytes.end(), body.begin(), body.end());
+    return *this;
+  }
+  const uint8_t* data() const { return bytes.data(); }
+  uint32_t size() const { return static_cast<uint32_t>(bytes.size()); }
+};
+
+Bytes entity(uint32_t id) {
+  return {static_cast<uint8_t>(id >> 24), static_cast<uint8_t>(id >> 16),
+          static_cast<uint8_t>(id >> 8), static_cast<uint8_t>(id)};
+}
+
+void appendSequence(Bytes& b, int64_t sn, bool little = true) {
+  const auto high = static_cast<uint32_t>(sn >> 32);
+  const auto low = static_cast<uint32_t>(sn);
+  for (uint32_t word : {high, low}) {
+    for (int i = 0; i < 4; ++i) {
+      b.push_back(static_cast<uint8_t>(word >> (little ? 8 * i : 8 * (3 - i))));
+    }
+  }
+}
+
+Bytes dataBody(uint32_t writer, const Bytes& payload) {
+  Bytes b{0, 0, 16, 0};  // extraFlags, octetsToInlineQos
+  const Bytes reader = entity(0x000100c7);
+  b.insert(b.end(), reader.begin(), reader.end());
+  const Bytes w = entity(writer);
+  b.insert(b.end(), w.begin(), w.end());
+  appendSequence(b, 1);
+  b.insert(b.end(), payload.begin(), payload.end());
+  return b;
+}
+
+Bytes heartbeatBody(uint32_t writer, int64_t first, int64_t last, bool little = true) {
+  Bytes b = entity(writer - 0x02 + 0x07);  // the matching reader id
+  const Bytes w = entity(writer);
+  b.insert(b.end(), w.begin(), w.end());
+  appendSequence(b, first, little);
+  appendSequence(b, last, little);
+  b.insert(b.end(), {1, 0, 0, 0});  // count
+  return b;
+}
+
+Bytes ackNackBody(uint32_t writer, int64_t base) {
+  Bytes b = entity(writer - 0x02 + 0x07);
+  const Bytes w = entity(writer);
+  b.insert(b.end(), w.begin(), w.end());
+  appendSequence(b, base);
+  b.insert(b.end(), {0, 0, 0, 0, 1, 0, 0, 0});  // numBits 0, count
+  return b;
+}
+
+Bytes timestamp(uint8_t seconds) { return {seconds, 0, 0, 0, 0, 0, 0, 0}; }
+
+TEST(SpdpAnnouncementHash, IgnoresTheTimestampAndTheVendorSubmessage) {
+  Datagram a, b, c;
+  a.sub(rtps_id::kInfoTimestamp, timestamp(1)).sub(rtps_id::kData, dataBody(kSpdpWriter, {1, 2}));
+  b.sub(rtps_id::kInfoTimestamp, timestamp(9))
+      .sub(rtps_id::kData, dataBody(kSpdpWriter, {1, 2}))
+      .sub(0x80, Bytes(8, 0));
+  c.sub(rtps_id::kInfoTimestamp, timestamp(1)).sub(rtps_id::kData, dataBody(kSpdpWriter, {1, 3}));
+  ASSERT_TRUE(spdpAnnouncementHash(a.data(), a.size()).has_value());
+  EXPECT_EQ(spdpAnnouncementHash(a.data(), a.size()), spdpAnnouncementHash(b.data(), b.size()));
+  EXPECT_NE(spdpAnnouncementHash(a.data(), a.size()), spdpAnnouncementHash(c.data(), c.size()));
+}
+
+TEST(SpdpAnnouncementHash, RefusesEverythingElse) {
+  Datagram user, mixed, truncated, empty;
+  user.sub(rtps_id::kData, dataBody(0x00000102, {1}));
+  mixed.sub(rtps_id::kData, dataBody(kSpdpWriter, {1}))
+      .sub(rtps_id::kHeartbeat, heartbeatBody(kSedpPublicationsWriter, 1, 1));
+  truncated.sub(rtps_id::kData, dataBody(kSpdpWriter, {1}));
+  truncated.bytes.resize(truncated.bytes.size() - 3);
+  empty.sub(rtps_id::kInfoTimestamp, timestamp(1));
+  EXPECT_FALSE(spdpAnnouncementHash(user.data(), user.size()));
+  EXPECT_FALSE(spdpAnnouncementHash(mixed.data(), mixed.size()));
+  EXPECT_FALSE(spdpAnnouncementHash(truncated.data(), truncated.size()));
+  EXPECT_FALSE(spdpAnnouncementHash(empty.data(), empty.size()));
+  const uint8_t garbage[30] = {'R', 'T', 'P', 'X'};
+  EXPECT_FALSE(spdpAnnouncementHash(garbage, sizeof garbage));
+  EXPECT_FALSE(spdpAnnouncementHash(nullptr, 0));
+}
+
+TEST(SedpHeartbeats, ReadsPureHeartbeatDatagramsInEitherByteOrder) {
+  Datagram little, big;
+  little.sub(rtps_id::kInfoDestination, Bytes(12, 0x46))
+      .sub(rtps_id::kHeartbeat, heartbeatBody(kSedpSubscriptionsWriter, 1, 4))
+      .sub(0x80, Bytes(56, 0));
+  big.sub(rtps_id::kHeartbeat, heartbeatBody(kSedpPublicationsWriter, 2, (int64_t{1} << 32) + 5, false),
+          0x00);
+  const auto l = sedpHeartbeats(little.data(), little.size());
+  ASSERT_EQ(l.size(), 1u);
+  EXPECT_EQ(l[0].first, kSedpSubscriptionsWriter);
+  EXPECT_EQ(l[0].second, 4);
+  const auto b = sedpHeartbeats(big.data(), big.size());
+  ASSERT_EQ(b.size(), 1u);
+  EXPECT_EQ(b[0].first, kSedpPublicationsWriter);
+  EXPECT_EQ(b[0].second, (int64_t{1} << 32) + 5);
+}
+
+TEST(SedpHeartbeats, IgnoresDataPiggybacksAndUserWriters) {
+  Datagram piggyback, user;
+  piggyback.sub(rtps_id::kData, dataBody(kSedpPublicationsWriter, {1}))
+      .sub(rtps_id::kHeartbeat, heartbeatBody(kSedpPublicationsWriter, 1, 1));
+  user.sub(rtps_id::kHeartbeat, heartbeatBody(0x00000102, 1, 1));
+  EXPECT_TRUE(sedpHeartbeats(piggyback.data(), piggyback.size()).empty());
+  EXPECT_TRUE(sedpHeartbeats(user.data(), user.size()).empty());
+}
+
+TEST(SedpAckNacks, ReadsTheBaseOfEveryBuiltinAckNack) {
+  Datagram d;
+  d.sub(rtps_id::kInfoDestination, Bytes(12, 0x46))
+      .sub(rtps_id::kAckNack, ackNackBody(kSedpPublicationsWriter, 3))
+      .sub(rtps_id::kAckNack, ackNackBody(kSedpSubscriptionsWriter, 7))
+      .sub(rtps_id::kAckNack, ackNackBody(0x00000102, 9));
+  const auto acks = sedpAckNacks(d.data(), d.size());
+  ASSERT_EQ(acks.size(), 2u);
+  EXPECT_EQ(acks[0], std::make_pair(kSedpPublicationsWriter, int64_t{3}));
+  EXPECT_EQ(acks[1], std::make_pair(kSedpSubscriptionsWriter, int64_t{7}));
+}
+
+TEST(AnnouncementGate, SendsUntilThePeerKnowsUsThenOncePerInterval) {
+  const auto t0 = AnnouncementGate::Clock::time_point{} + 100s;
+  AnnouncementGate gate(3000ms);
+  const uint64_t dest = 42;
+  EXPECT_TRUE(gate.allow(dest, 5, 0xabc, t0));
+  // Unknown peer: a copy every interval / 6.
+  EXPECT_FALSE(gate.allow(dest, 5, 0xabc, t0 + 100ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xabc, t0 + 600ms));
+  // A new incarnation heard: the next copy goes at once.
+  gate.announcementFrom(5, 77);
+  EXPECT_TRUE(gate.allow(dest, 5, 0xabc, t0 + 700ms));
+  EXPECT_FALSE(gate.allow(dest, 5, 0xabc, t0 + 800ms));
+  // It talks endpoint discovery: once per interval.
+  gate.knownBy(5, 77);
+  EXPECT_FALSE(gate.allow(dest, 5, 0xabc, t0 + 1700ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xabc, t0 + 3800ms));
+  EXPECT_FALSE(gate.allow(dest, 5, 0xabc, t0 + 5000ms));
+  // A changed announcement always goes.
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5100ms));
+  // A restarted peer knows nothing of us.
+  gate.announcementFrom(5, 78);
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5200ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5800ms));
+  EXPECT_EQ(gate.suppressed(), 4u);
+}
+
+TEST(AnnouncementGate, KeepsDestinationsApart) {
+  const auto t0 = AnnouncementGate::Clock::time_point{} + 100s;
+  AnnouncementGate gate(3000ms);
+  gate.knownBy(1, 1);
+  gate.knownBy(2, 1);
+  EXPECT_TRUE(gate.allow(10, 1, 1, t0));
+  EXPECT_TRUE(gate.allow(20, 2, 1, t0));
+  EXPECT_FALSE(gate.allow(10, 1, 1, t0 + 1s));
+  EXPECT_TRUE(gate.allow(30, std::nullopt, 1, t0 + 1s));  // a foreign port: its own destination
+}
+
+TEST(HeartbeatGate, SuppressesOnlyWhatThePeerAlreadyHolds) {
+  const auto t0 = HeartbeatGate::Clock::time_point{} + 100s;
+  HeartbeatGate gate(10s, 1);
+  const uint32_t w = kSedpPublicationsWriter;
+  // Never answered: every heartbeat goes.
+  EXPECT_TRUE(gate.allow(3, w, 2, t0));
+  EXPECT_TRUE(gate.allow(3, w, 2, t0 + 1s));
+  // It holds 1..2: one heartbeat still goes (a reader stops its preemptive ACKNACKs on it), then
+  // none until the refresh.
+  gate.onAckNack(3, 9, w, 3);
+  EXPECT_TRUE(gate.allow(3, w, 2, t0 + 2s));
+  EXPECT_FALSE(gate.allow(3, w, 2, t0 + 3s));
+  EXPECT_FALSE(gate.allow(3, w, 2, t0 + 11s));
+  EXPECT_TRUE(gate.allow(3, w, 2, t0 + 12s));
+  // New data is news.
+  EXPECT_TRUE(gate.allow(3, w, 3, t0 + 13s));
+  // Another writer and another peer have their own state.
+  EXPECT_TRUE(gate.allow(3, kSedpSubscriptionsWriter, 2, t0 + 13s));
+  EXPECT_TRUE(gate.allow(4, w, 2, t0 + 13s));
+  // A re-created reader (base back to 1) gets heartbeats again.
+  gate.onAckNack(3, 9, w, 1);
+  EXPECT_TRUE(gate.allow(3, w, 2, t0 + 14s));
+  EXPECT_TRUE(gate.allow(3, w, 2, t0 + 15s));
+  // A new incarnation starts over.
+  gate.onAckNack(3, 9, w, 3);
+  gate.onAckNack(3, 10, w, 3);
+  EXPECT_TRUE(gate.allow(3, w, 2, t0 + 16s));
+  EXPECT_FALSE(gate.allow(3, w, 2, t0 + 17s));
+  EXPECT_EQ(gate.suppressed(), 3u);
+}
+
+TEST(RtpsCensus, ClassifiesSubmessagesByKindAndFamily) {
+  Datagram d;
+  d.sub(rtps_id::kInfoTimestamp, timestamp(1))
+      .sub(rtps_id::kData, dataBody(kSpdpWriter, {1}))
+      .sub(rtps_id::kHeartbeat, heartbeatBody(kSedpSubscriptionsWriter, 1, 1))
+      .sub(rtps_id::kAckNack, ackNackBody(kSedpPublicationsWriter, 1))
+      .sub(rtps_id::kData, dataBody(0x00000102, {1}));
+  const auto m = parseSubmessages(d.data(), d.size());
+  ASSERT_EQ(m.size(), 4u);
+  EXPECT_EQ(m[0].kind, RtpsKind::kData);
+  EXPECT_EQ(m[0].family, RtpsFamily::kSpdp);
+  EXPECT_EQ(m[1].kind, RtpsKind::kHeartbeat);
+  EXPECT_EQ(m[1].family, RtpsFamily::kSedpSubscriptions);
+  EXPECT_EQ(m[2].kind, RtpsKind::kAckNack);
+  EXPECT_EQ(m[2].family, RtpsFamily::kSedpPublications);
+  EXPECT_EQ(m[3].family, RtpsFamily::kUser);
+  EXPECT_STREQ(familyName(m[1].family), "sedp_sub");
+  EXPECT_STREQ(kindName(m[2].kind), "acknack");
+}
+
+}  // namespace
+}  // namespace flip::transport::detail
