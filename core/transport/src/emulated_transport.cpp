@@ -122,16 +122,6 @@ void EmulatorHub::noteArrival(const uint8_t* data, uint32_t size, const SenderId
   }
 }
 
-uint64_t EmulatorHub::announcementsSuppressed() const {
-  std::lock_guard<std::mutex> lock(gate_mutex_);
-  return gate_.suppressed();
-}
-
-uint64_t EmulatorHub::heartbeatsSuppressed() const {
-  std::lock_guard<std::mutex> lock(gate_mutex_);
-  return heartbeat_gate_ ? heartbeat_gate_->suppressed() : 0;
-}
-
 EmulatorHub::Admission EmulatorHub::decide(const uint8_t* data, uint32_t size, uint32_t local_port,
                                            std::chrono::steady_clock::time_point now) {
   std::optional<uint32_t> sender;
@@ -175,6 +165,11 @@ NetworkCounters EmulatorHub::counters() const {
   std::lock_guard<std::mutex> lock(mutex_);
   NetworkCounters counters = emulator_.counters();
   counters.queued = static_cast<uint64_t>(std::max<int64_t>(0, queued_.load()));
+  {
+    std::lock_guard<std::mutex> gate_lock(gate_mutex_);
+    counters.announcements_suppressed = gate_.suppressed();
+    counters.heartbeats_suppressed = heartbeat_gate_ ? heartbeat_gate_->suppressed() : 0;
+  }
   return counters;
 }
 

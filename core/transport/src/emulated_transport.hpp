@@ -48,8 +48,7 @@ class EmulatorHub {
   void gateDiscovery(const uint8_t* data, uint32_t size,
                      std::vector<eprosima::fastrtps::rtps::Locator_t>& destinations);
   bool gateEnabled() const { return gate_enabled_.load(std::memory_order_relaxed); }
-  uint64_t announcementsSuppressed() const;
-  uint64_t heartbeatsSuppressed() const;
+
   Admission decide(const uint8_t* data, uint32_t size, uint32_t local_port,
                    std::chrono::steady_clock::time_point now);
   void reset(NetworkEmulation emulation);

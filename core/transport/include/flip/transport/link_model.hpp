@@ -106,6 +106,9 @@ struct NetworkCounters {
   std::map<uint32_t, LinkCounters> by_sender;  // FLIP senders by participant index
   uint64_t foreign = 0;  // datagrams from non-FLIP senders (passed unless impair_foreign)
   uint64_t queued = 0;   // datagrams waiting in the delay queue now
+  // Sends this process's discovery gates saved (not losses: copies a peer did not need).
+  uint64_t announcements_suppressed = 0;
+  uint64_t heartbeats_suppressed = 0;
 };
 
 // The receiving side of one process: one LinkModel per (sender, channel). Not thread-safe.
