@@ -132,8 +132,8 @@ TEST(SedpHeartbeats, ReadsPureHeartbeatDatagramsInEitherByteOrder) {
   little.sub(rtps_id::kInfoDestination, Bytes(12, 0x46))
       .sub(rtps_id::kHeartbeat, heartbeatBody(kSedpSubscriptionsWriter, 1, 4))
       .sub(0x80, Bytes(56, 0));
-  big.sub(rtps_id::kHeartbeat, heartbeatBody(kSedpPublicationsWriter, 2, (int64_t{1} << 32) + 5, false),
-          0x00);
+  const int64_t high = (int64_t{1} << 32) + 5;  // both halves of the sequence number matter
+  big.sub(rtps_id::kHeartbeat, heartbeatBody(kSedpPublicationsWriter, 2, high, false), 0x00);
   const auto l = sedpHeartbeats(little.data(), little.size());
   ASSERT_EQ(l.size(), 1u);
   EXPECT_EQ(l[0].first, kSedpSubscriptionsWriter);
@@ -141,7 +141,7 @@ TEST(SedpHeartbeats, ReadsPureHeartbeatDatagramsInEitherByteOrder) {
   const auto b = sedpHeartbeats(big.data(), big.size());
   ASSERT_EQ(b.size(), 1u);
   EXPECT_EQ(b[0].first, kSedpPublicationsWriter);
-  EXPECT_EQ(b[0].second, (int64_t{1} << 32) + 5);
+  EXPECT_EQ(b[0].second, high);
 }
 
 TEST(SedpHeartbeats, IgnoresDataPiggybacksAndUserWriters) {
@@ -184,11 +184,15 @@ TEST(AnnouncementGate, SendsUntilThePeerKnowsUsThenOncePerInterval) {
   EXPECT_FALSE(gate.allow(dest, 5, 0xabc, t0 + 5000ms));
   // A changed announcement always goes.
   EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5100ms));
-  // A restarted peer knows nothing of us.
+  // A restarted peer (or one claiming its index) knows nothing of us, and from now on the index
+  // is never taken to know us: copies every interval / 6.
   gate.announcementFrom(5, 78);
   EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5200ms));
   EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5800ms));
-  EXPECT_EQ(gate.suppressed(), 4u);
+  gate.knownBy(5, 78);
+  EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 6000ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 6400ms));
+  EXPECT_EQ(gate.suppressed(), 5u);
 }
 
 TEST(AnnouncementGate, KeepsDestinationsApart) {
@@ -225,12 +229,14 @@ TEST(HeartbeatGate, SuppressesOnlyWhatThePeerAlreadyHolds) {
   gate.onAckNack(3, 9, w, 1);
   EXPECT_TRUE(gate.allow(3, w, 2, t0 + 14s));
   EXPECT_TRUE(gate.allow(3, w, 2, t0 + 15s));
-  // A new incarnation starts over.
+  // A second incarnation answering for index 3: never gated again, whatever it acknowledges.
   gate.onAckNack(3, 9, w, 3);
   gate.onAckNack(3, 10, w, 3);
   EXPECT_TRUE(gate.allow(3, w, 2, t0 + 16s));
-  EXPECT_FALSE(gate.allow(3, w, 2, t0 + 17s));
-  EXPECT_EQ(gate.suppressed(), 3u);
+  EXPECT_TRUE(gate.allow(3, w, 2, t0 + 17s));
+  gate.onAckNack(3, 9, w, 3);
+  EXPECT_TRUE(gate.allow(3, w, 2, t0 + 18s));
+  EXPECT_EQ(gate.suppressed(), 2u);
 }
 
 TEST(RtpsCensus, ClassifiesSubmessagesByKindAndFamily) {

@@ -17,18 +17,26 @@ uint64_t fnv1a(uint64_t hash, const uint8_t* data, uint32_t size) {
 
 void AnnouncementGate::announcementFrom(uint32_t index, uint32_t incarnation) {
   auto [it, inserted] = peers_.try_emplace(index);
-  if (inserted || it->second.incarnation != incarnation) {
-    it->second = Peer{incarnation, false, it->second.generation + 1};
+  Peer& peer = it->second;
+  if (inserted || peer.incarnation != incarnation) {
+    peer.contested = peer.contested || !inserted;
+    peer.incarnation = incarnation;
+    peer.knows_us = false;
+    ++peer.generation;
   }
 }
 
 void AnnouncementGate::knownBy(uint32_t index, uint32_t incarnation) {
-  Peer& peer = peers_[index];
-  if (peer.incarnation != incarnation) {
-    peer.generation += 1;
+  auto [it, inserted] = peers_.try_emplace(index);
+  Peer& peer = it->second;
+  if (!inserted && peer.incarnation != incarnation) {
+    peer.contested = true;
+    ++peer.generation;
   }
   peer.incarnation = incarnation;
-  peer.knows_us = true;
+  // Two incarnations for one index (a restart, or one claiming another's index): which one the
+  // port reaches is unknown, so the peer is never taken to know us.
+  peer.knows_us = !peer.contested;
 }
 
 bool AnnouncementGate::allow(uint64_t destination, std::optional<uint32_t> peer_index,

@@ -49,6 +49,7 @@ class AnnouncementGate {
     uint32_t incarnation = 0;
     bool knows_us = false;
     uint64_t generation = 0;  // rises with every new incarnation heard
+    bool contested = false;   // two incarnations claimed this index
   };
 
   Clock::duration min_interval_;

@@ -57,8 +57,10 @@ void EmulatorHub::setDiscoveryGates(std::chrono::milliseconds announcement_inter
   gate_participant_gain_ = std::max<uint32_t>(1, participant_gain);
   heartbeat_gate_.reset();
   if (heartbeat_refresh.count() > 0) {
-    heartbeat_gate_.emplace(heartbeat_refresh, 1);  // one heartbeat ends a reader's preemptive ACKNACKs
+    // One heartbeat still goes after the first ACKNACK: it ends a reader's preemptive ACKNACKs.
+    heartbeat_gate_.emplace(heartbeat_refresh, 1);
   }
+  heartbeat_gate_on_.store(heartbeat_gate_.has_value(), std::memory_order_relaxed);
   gate_enabled_.store(announcement_interval.count() > 0 || heartbeat_gate_.has_value(),
                       std::memory_order_relaxed);
 }
@@ -68,7 +70,7 @@ void EmulatorHub::gateDiscovery(const uint8_t* data, uint32_t size,
   const std::optional<uint64_t> announcement = spdpAnnouncementHash(data, size);
   std::vector<std::pair<uint32_t, int64_t>> heartbeats;
   if (!announcement) {
-    if (!heartbeat_gate_) {
+    if (!heartbeat_gate_on_.load(std::memory_order_relaxed)) {
       return;
     }
     heartbeats = sedpHeartbeats(data, size);
@@ -84,7 +86,7 @@ void EmulatorHub::gateDiscovery(const uint8_t* data, uint32_t size,
       peer = (l.port - gate_first_port_) / gate_participant_gain_;
     }
     if (!announcement) {
-      if (!peer) {
+      if (!peer || !heartbeat_gate_) {
         return false;
       }
       bool needed = false;  // the datagram goes if any of its heartbeats is news to the peer
@@ -108,12 +110,14 @@ void EmulatorHub::gateDiscovery(const uint8_t* data, uint32_t size,
 void EmulatorHub::noteArrival(const uint8_t* data, uint32_t size, const SenderId& sender) {
   const bool announcement = spdpAnnouncementHash(data, size).has_value();
   std::vector<std::pair<uint32_t, int64_t>> acks;
-  if (heartbeat_gate_ && !announcement) {
+  if (!announcement && heartbeat_gate_on_.load(std::memory_order_relaxed)) {
     acks = sedpAckNacks(data, size);
   }
   std::lock_guard<std::mutex> lock(gate_mutex_);
   for (const auto& [writer, base] : acks) {
-    heartbeat_gate_->onAckNack(sender.index, sender.incarnation, writer, base);
+    if (heartbeat_gate_) {
+      heartbeat_gate_->onAckNack(sender.index, sender.incarnation, writer, base);
+    }
   }
   if (announcement) {
     gate_.announcementFrom(sender.index, sender.incarnation);

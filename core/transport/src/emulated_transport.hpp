@@ -63,6 +63,7 @@ class EmulatorHub {
   std::vector<uint32_t> metatraffic_ports_;
   std::map<uint64_t, std::chrono::steady_clock::time_point> last_release_;  // per link and channel
   std::atomic<bool> gate_enabled_{false};
+  std::atomic<bool> heartbeat_gate_on_{false};  // heartbeat_gate_ is set (read without the lock)
   mutable std::mutex gate_mutex_;
   AnnouncementGate gate_{std::chrono::milliseconds(0)};
   std::optional<HeartbeatGate> heartbeat_gate_;  // off when its refresh is 0

@@ -25,6 +25,12 @@ bool isDecoration(uint8_t id) {
 }  // namespace
 
 void HeartbeatGate::onAckNack(uint32_t peer, uint32_t incarnation, uint32_t writer, int64_t base) {
+  // Two incarnations answering for one index (a restart, or a participant that claims another's
+  // index): which one a heartbeat's port reaches is unknown, so that peer is never gated again.
+  auto [seen, first] = incarnation_.try_emplace(peer, incarnation);
+  if (!first && seen->second != incarnation) {
+    contested_.insert(peer);
+  }
   State& s = state_[{peer, writer}];
   if (s.incarnation != incarnation) {
     s = State{};
@@ -36,8 +42,8 @@ void HeartbeatGate::onAckNack(uint32_t peer, uint32_t incarnation, uint32_t writ
 
 bool HeartbeatGate::allow(uint32_t peer, uint32_t writer, int64_t last, Clock::time_point now) {
   auto it = state_.find({peer, writer});
-  if (it == state_.end()) {
-    return true;  // never answered (suppressing these too measured slower: docs/dds.md)
+  if (it == state_.end() || contested_.count(peer) != 0) {
+    return true;  // never answered (suppressing these too measured slower: docs/dds.md), or contested
   }
   State& s = it->second;
   const bool holds_all = s.acked_below > last;

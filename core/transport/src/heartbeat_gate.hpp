@@ -8,7 +8,8 @@
 // the last ACKNACK's base (everything below it arrived) and suppresses a heartbeat whose last
 // sequence number the peer already holds, once the peer's reader has had `first_passes`
 // heartbeats (a 2.9 reader keeps sending preemptive ACKNACKs until it hears one) and except one
-// every `refresh`. New data always passes: its sequence numbers are above the ack.
+// every `refresh`. New data always passes: its sequence numbers are above the ack. A peer index
+// answered for by two incarnations (a restart, an impersonator) is no longer gated.
 // Pure: no Fast DDS types, no clock of its own.
 #pragma once
 
@@ -16,6 +17,7 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <utility>
 #include <vector>
 
@@ -47,6 +49,8 @@ class HeartbeatGate {
   Clock::duration refresh_;
   int first_passes_;
   std::map<std::pair<uint32_t, uint32_t>, State> state_;  // (peer, writer)
+  std::map<uint32_t, uint32_t> incarnation_;              // the first that answered, per peer
+  std::set<uint32_t> contested_;                          // peers answered for by two
   uint64_t suppressed_ = 0;
 };
 
