@@ -71,8 +71,7 @@ std::optional<uint64_t> spdpAnnouncementHash(const uint8_t* data, uint32_t size)
       any_data = true;
       return true;
     }
-    if (m.id == rtps_id::kInfoTimestamp || m.id == rtps_id::kInfoDestination ||
-        m.id == rtps_id::kPad || m.id >= rtps_id::kVendorSpecific) {
+    if (isDecoration(m.id)) {
       return true;  // the timestamp changes with every copy
     }
     only_announcements = false;

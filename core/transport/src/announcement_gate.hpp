@@ -37,7 +37,6 @@ class AnnouncementGate {
 
   uint64_t suppressed() const { return suppressed_; }
   uint64_t passed() const { return passed_; }
-  Clock::duration min_interval() const { return min_interval_; }
 
  private:
   struct Sent {

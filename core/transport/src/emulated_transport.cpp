@@ -60,24 +60,31 @@ void EmulatorHub::setDiscoveryGates(std::chrono::milliseconds announcement_inter
     // One heartbeat still goes after the first ACKNACK: it ends a reader's preemptive ACKNACKs.
     heartbeat_gate_.emplace(heartbeat_refresh, 1);
   }
+  announcement_gate_on_.store(announcement_interval.count() > 0, std::memory_order_relaxed);
   heartbeat_gate_on_.store(heartbeat_gate_.has_value(), std::memory_order_relaxed);
-  gate_enabled_.store(announcement_interval.count() > 0 || heartbeat_gate_.has_value(),
-                      std::memory_order_relaxed);
 }
 
-void EmulatorHub::gateDiscovery(const uint8_t* data, uint32_t size,
-                                std::vector<frtps::Locator_t>& destinations) {
-  const std::optional<uint64_t> announcement = spdpAnnouncementHash(data, size);
-  std::vector<std::pair<uint32_t, int64_t>> heartbeats;
-  if (!announcement) {
-    if (!heartbeat_gate_on_.load(std::memory_order_relaxed)) {
-      return;
-    }
-    heartbeats = sedpHeartbeats(data, size);
-    if (heartbeats.empty()) {
-      return;
+std::optional<EmulatorHub::GatedDatagram> EmulatorHub::gatedDatagram(const uint8_t* data,
+                                                                    uint32_t size) const {
+  GatedDatagram d;
+  if (announcement_gate_on_.load(std::memory_order_relaxed)) {
+    d.announcement = spdpAnnouncementHash(data, size);
+    if (d.announcement) {
+      return d;
     }
   }
+  if (heartbeat_gate_on_.load(std::memory_order_relaxed)) {
+    d.heartbeats = sedpHeartbeats(data, size);
+    if (!d.heartbeats.empty()) {
+      return d;
+    }
+  }
+  return std::nullopt;
+}
+
+void EmulatorHub::gateDiscovery(const GatedDatagram& datagram,
+                                std::vector<frtps::Locator_t>& destinations) {
+  const std::optional<uint64_t>& announcement = datagram.announcement;
   const auto now = std::chrono::steady_clock::now();
   std::lock_guard<std::mutex> lock(gate_mutex_);
   auto suppress = [&](const frtps::Locator_t& l) {
@@ -90,13 +97,10 @@ void EmulatorHub::gateDiscovery(const uint8_t* data, uint32_t size,
         return false;
       }
       bool needed = false;  // the datagram goes if any of its heartbeats is news to the peer
-      for (const auto& [writer, last] : heartbeats) {
+      for (const auto& [writer, last] : datagram.heartbeats) {
         needed = heartbeat_gate_->allow(*peer, writer, last, now) || needed;
       }
       return !needed;
-    }
-    if (gate_.min_interval().count() == 0) {
-      return false;
     }
     const uint64_t key = (uint64_t{l.address[12]} << 56) | (uint64_t{l.address[13]} << 48) |
                          (uint64_t{l.address[14]} << 40) | (uint64_t{l.address[15]} << 32) |
@@ -143,7 +147,7 @@ EmulatorHub::Admission EmulatorHub::decide(const uint8_t* data, uint32_t size, u
   if (verdict.drop) {
     return admission;
   }
-  if (id && gateEnabled()) {
+  if (id && gatesOn()) {
     noteArrival(data, size, *id);  // only what reaches Fast DDS: its ACKNACKs are the peer's word
   }
   admission.release = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -207,14 +211,18 @@ bool EmulatedTransport::send(frtps::SenderResource* low_sender_resource,
                              frtps::LocatorsIterator* destination_locators_begin,
                              frtps::LocatorsIterator* destination_locators_end,
                              const std::chrono::steady_clock::time_point& timeout) {
-  if (hub_->census.enabled() || hub_->gateEnabled()) {
+  // Only discovery datagrams the gates act on (and every datagram under the census) pay for a
+  // copy of their destinations; user data goes straight through.
+  const std::optional<EmulatorHub::GatedDatagram> gated =
+      hub_->gatedDatagram(send_buffer, send_buffer_size);
+  if (gated || hub_->census.enabled()) {
     std::vector<frtps::Locator_t> destinations;
     for (frtps::LocatorsIterator& it = *destination_locators_begin;
          it != *destination_locators_end; ++it) {
       destinations.push_back(*it);
     }
-    if (hub_->gateEnabled()) {
-      hub_->gateDiscovery(send_buffer, send_buffer_size, destinations);
+    if (gated) {
+      hub_->gateDiscovery(*gated, destinations);
       if (destinations.empty()) {
         return true;  // every copy suppressed: for Fast DDS the send succeeded
       }

@@ -14,6 +14,7 @@
 #include <optional>
 #include <queue>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "flip/transport/link_model.hpp"
@@ -43,11 +44,17 @@ class EmulatorHub {
   void setDiscoveryGates(std::chrono::milliseconds announcement_interval,
                          std::chrono::milliseconds heartbeat_refresh, uint32_t first_port,
                          uint32_t participant_gain);
-  // Removes the destinations a datagram need not go to: a repeated SPDP announcement, or SEDP
-  // heartbeats the peer already answered. Other datagrams keep every destination.
-  void gateDiscovery(const uint8_t* data, uint32_t size,
+  // What a datagram to send is to the gates that are on: an SPDP announcement (its hash) or SEDP
+  // heartbeats (writer, last sequence number); nullopt for anything else, user data included.
+  struct GatedDatagram {
+    std::optional<uint64_t> announcement;
+    std::vector<std::pair<uint32_t, int64_t>> heartbeats;
+  };
+  std::optional<GatedDatagram> gatedDatagram(const uint8_t* data, uint32_t size) const;
+  // Removes the destinations such a datagram need not go to: a repeated announcement, or
+  // heartbeats the peer already answered.
+  void gateDiscovery(const GatedDatagram& datagram,
                      std::vector<eprosima::fastrtps::rtps::Locator_t>& destinations);
-  bool gateEnabled() const { return gate_enabled_.load(std::memory_order_relaxed); }
 
   Admission decide(const uint8_t* data, uint32_t size, uint32_t local_port,
                    std::chrono::steady_clock::time_point now);
@@ -62,8 +69,13 @@ class EmulatorHub {
   NetworkEmulator emulator_;
   std::vector<uint32_t> metatraffic_ports_;
   std::map<uint64_t, std::chrono::steady_clock::time_point> last_release_;  // per link and channel
-  std::atomic<bool> gate_enabled_{false};
-  std::atomic<bool> heartbeat_gate_on_{false};  // heartbeat_gate_ is set (read without the lock)
+  bool gatesOn() const {
+    return announcement_gate_on_.load(std::memory_order_relaxed) ||
+           heartbeat_gate_on_.load(std::memory_order_relaxed);
+  }
+  // Whether each gate acts, read without gate_mutex_ on every datagram.
+  std::atomic<bool> announcement_gate_on_{false};
+  std::atomic<bool> heartbeat_gate_on_{false};
   mutable std::mutex gate_mutex_;
   AnnouncementGate gate_{std::chrono::milliseconds(0)};
   std::optional<HeartbeatGate> heartbeat_gate_;  // off when its refresh is 0

@@ -17,11 +17,6 @@ std::optional<uint32_t> sedpWriter(const WireSubmessage& m) {
   return std::nullopt;
 }
 
-bool isDecoration(uint8_t id) {
-  return id == rtps_id::kInfoTimestamp || id == rtps_id::kInfoDestination ||
-         id == rtps_id::kPad || id >= rtps_id::kVendorSpecific;
-}
-
 }  // namespace
 
 void HeartbeatGate::onAckNack(uint32_t peer, uint32_t incarnation, uint32_t writer, int64_t base) {

@@ -93,6 +93,13 @@ bool forEachSubmessage(const uint8_t* data, uint32_t size, Visit&& visit) {
   return true;
 }
 
+// Submessages that only decorate a datagram (time, destination, padding, vendor extensions such
+// as Fast DDS's statistics) and never change what it carries.
+inline bool isDecoration(uint8_t id) {
+  return id == rtps_id::kInfoTimestamp || id == rtps_id::kInfoDestination ||
+         id == rtps_id::kPad || id >= rtps_id::kVendorSpecific;
+}
+
 // The builtin SEDP writers (publications, subscriptions) and the SPDP writer.
 inline bool isEntity(const uint8_t* id, uint32_t key_and_kind) {
   return id != nullptr && ((uint32_t{id[0]} << 24) | (uint32_t{id[1]} << 16) |
