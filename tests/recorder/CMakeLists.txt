@@ -22,7 +22,7 @@ endif()
 if(TARGET flip_recorder AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/recorder_dds_test.cpp)
   find_package(nlohmann_json 3 REQUIRED)
   flip_add_test(NAME recorder_dds_test SOURCES recorder_dds_test.cpp
-                LIBS flip::recorder nlohmann_json::nlohmann_json LABEL dds TIMEOUT 90)
+                LIBS flip::recorder flip::launch nlohmann_json::nlohmann_json LABEL dds TIMEOUT 90)
   target_compile_definitions(recorder_dds_test PRIVATE
     FLIP_RECORDER_EXE="$<TARGET_FILE:flip_recorder>")
   add_dependencies(recorder_dds_test flip_recorder)

@@ -4,6 +4,7 @@
 #include "flip/scenario/formation.hpp"
 #include "flip/scenario/loader.hpp"
 #include "flip/transport/participant.hpp"
+#include "test_domain.hpp"
 #include "flip/world/forest.hpp"
 #include "flip/world/map_io.hpp"
 
@@ -28,10 +29,7 @@ namespace {
 using namespace std::chrono_literals;
 constexpr uint32_t kAgents = 4;
 
-// Domains 20..109 by pid (docs/processes.md section 4), offset away from the transport tests'.
-uint32_t testDomain(uint32_t offset) {
-  return 20 + (static_cast<uint32_t>(getpid()) * 7 + 53 + offset) % 90;
-}
+
 
 bool waitUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -177,7 +175,7 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
   TempRun run;
   const scenario::Scenario sc = testScenario();
   std::ofstream(run.dir() / "scenario.yaml") << scenario::toYaml(sc);
-  const uint32_t domain = testDomain(0);
+  const uint32_t domain = flip::testing::leaseTestDomain(0);
   Child child(recorderArgs(run, domain), run.dir() / "recorder.log");
   ASSERT_TRUE(child.started());
 
@@ -310,7 +308,7 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
 TEST(RecorderDdsTest, SigtermBeforeAnyDataStillWritesASummaryAndExitsZero) {
   TempRun run;
   std::ofstream(run.dir() / "scenario.yaml") << scenario::toYaml(testScenario());
-  Child child(recorderArgs(run, testDomain(1)), run.dir() / "recorder.log");
+  Child child(recorderArgs(run, flip::testing::leaseTestDomain(1)), run.dir() / "recorder.log");
   ASSERT_TRUE(child.started());
   ASSERT_TRUE(waitUntil([&] { return std::filesystem::exists(run.dir() / "progress.json"); }, 20s))
       << slurp(run.dir() / "recorder.log");

@@ -22,13 +22,15 @@ endif()
 
 foreach(name participant_test endpoint_test emulated_transport_test)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
-    flip_add_test(NAME transport_${name} SOURCES ${name}.cpp LIBS flip::transport LABEL dds TIMEOUT 60)
+    flip_add_test(NAME transport_${name} SOURCES ${name}.cpp LIBS flip::transport flip::launch
+                  LABEL dds TIMEOUT 60)
   endif()
 endforeach()
 
 # The real flip_hostile process against a receiver (needs the tool target).
 if(TARGET flip_hostile AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hostile_tool_test.cpp)
-  flip_add_test(NAME transport_hostile_tool_test SOURCES hostile_tool_test.cpp LIBS flip::transport
+  flip_add_test(NAME transport_hostile_tool_test SOURCES hostile_tool_test.cpp
+                LIBS flip::transport flip::launch
                 LABEL dds TIMEOUT 60)
   target_compile_definitions(transport_hostile_tool_test PRIVATE FLIP_HOSTILE_EXE="$<TARGET_FILE:flip_hostile>")
   add_dependencies(transport_hostile_tool_test flip_hostile)

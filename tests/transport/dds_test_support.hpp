@@ -1,5 +1,5 @@
-// Helpers for the loopback DDS tests: a domain per test process (so parallel ctest runs and
-// other engineers' runs do not meet), participant configs, and polling with a deadline.
+// Helpers for the loopback DDS tests: leased domains (so parallel ctest runs and other
+// engineers' runs do not meet), participant configs, and polling with a deadline.
 #pragma once
 
 #include <gtest/gtest.h>
@@ -12,12 +12,14 @@
 #include <thread>
 
 #include "flip/transport/participant.hpp"
+#include "test_domain.hpp"
 
 namespace flip::transport::testing {
 
-// Domains 20..109 (<= 115 with 500 ports per domain), picked from the pid.
-inline uint32_t testDomain(uint32_t offset = 0) {
-  return 20 + (static_cast<uint32_t>(getpid()) * 7 + offset) % 90;
+// A domain of 20..109 no other process on the host holds; one per offset in this process
+// (with the domains a layout of `participants` spills into).
+inline uint32_t testDomain(uint32_t offset = 0, int participants = 16) {
+  return flip::testing::leaseTestDomain(offset, participants);
 }
 
 inline ParticipantConfig config(uint32_t domain, uint32_t index, uint32_t count, uint32_t agents) {

@@ -182,7 +182,7 @@ TEST(ParticipantIsolationTest, DifferentDomainsDoNotSeeEachOther) {
   // One process cannot hold two participants with the same id, even in different domains.
   auto a = make(config(d, 0, 3, 1));
   auto same = make(config(d, 1, 3, 1));
-  auto other = make(config(d + 1, 2, 3, 1));
+  auto other = make(config(testDomain(32), 2, 3, 1));
   ASSERT_TRUE(a && same && other);
   auto writer = std::move(a->createWriter<ClockTick>()).value();
   auto reader_same = std::move(same->createReader<ClockTick>()).value();
@@ -203,7 +203,7 @@ TEST(ParticipantIsolationTest, DifferentDomainsDoNotSeeEachOther) {
 }
 
 TEST(ParticipantIsolationTest, AFullDomainStaysInsideItsPortRange) {
-  const uint32_t d = testDomain(47);
+  const uint32_t d = testDomain(47, 2 * 245);  // d and d + 1 locked
   // 245 participants fit 500 ports per domain; the top index binds just below domain d+1's base.
   auto top = make(config(d, 244, 245, 0));
   auto next = make(config(d + 1, 0, 2, 0));

@@ -13,7 +13,7 @@ flip_add_test(NAME world_process_unit_test
 
 if(TARGET flip_world_process AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/world_process_dds_test.cpp)
   flip_add_test(NAME world_process_dds_test SOURCES world_process_dds_test.cpp
-    LIBS flip::sim_world flip::transport LABEL dds TIMEOUT 120)
+    LIBS flip::sim_world flip::transport flip::launch LABEL dds TIMEOUT 120)
   add_dependencies(world_process_dds_test flip_world_process)
   target_compile_definitions(world_process_dds_test PRIVATE
     FLIP_WORLD_EXE="$<TARGET_FILE:flip_world_process>")

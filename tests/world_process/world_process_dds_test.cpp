@@ -5,6 +5,7 @@
 #include "flip/scenario/loader.hpp"
 #include "flip/sim_world/schedule.hpp"
 #include "flip/transport/participant.hpp"
+#include "test_domain.hpp"
 #include "flip/world/map_io.hpp"
 #include "world_test_support.hpp"
 
@@ -32,10 +33,7 @@ using namespace std::chrono_literals;
 using testing::hover;
 using testing::line;
 
-// Domains 20..109 from the pid (docs/processes.md section 4), offset from the transport tests'.
-uint32_t testDomain() {
-  return 20 + (static_cast<uint32_t>(getpid()) * 7 + 53) % 90;
-}
+
 
 // flip_world in its own process group, stdout and stderr to `log`; killed by PID if still alive.
 class WorldProcess {
@@ -153,7 +151,7 @@ TEST(WorldProcessDdsTest, FliesATwoAgentRunFromDiscoveryToTheStop) {
   RunDir run(s);
   const Result<scenario::Scenario> loaded = scenario::loadScenario(run.scenario);
   ASSERT_TRUE(loaded.ok()) << loaded.error().message;
-  const uint32_t domain = testDomain();
+  const uint32_t domain = flip::testing::leaseTestDomain(0);
   const transport::RunLayout layout{2};
   auto agent0 = participant(domain, 0);
   auto agent1 = participant(domain, 1);
@@ -326,7 +324,7 @@ TEST(WorldProcessDdsTest, LockstepHoldsTheClockUntilEveryAgentHasReplanned) {
   s.world.clock.lockstep = true;
   s.world.clock.real_time_factor = 2.0;
   RunDir run(s);
-  const uint32_t domain = 20 + (testDomain() - 20 + 2) % 90;
+  const uint32_t domain = flip::testing::leaseTestDomain(2);
   const transport::RunLayout layout{2};
   auto agent0 = participant(domain, 0);
   auto agent1 = participant(domain, 1);
@@ -397,7 +395,7 @@ TEST(WorldProcessDdsTest, SigtermDuringDiscoveryStopsItCleanly) {
   scenario::Scenario s = testing::smallScenario(3);
   s.name = "sigterm";
   RunDir run(s);
-  const uint32_t domain = 20 + (testDomain() - 20 + 1) % 90;
+  const uint32_t domain = flip::testing::leaseTestDomain(1);
   WorldProcess world({FLIP_WORLD_EXE, "--scenario", run.scenario.string(), "--domain",
                       std::to_string(domain), "--index", "3", "--run-dir", run.dir.string()},
                      run.dir / "world.log");
