@@ -14,6 +14,15 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/discovery_gates_test.cpp)
                              PRIVATE ${PROJECT_SOURCE_DIR}/core/transport/src)
 endif()
 
+# The static endpoint discovery catalogue (private header; Fast DDS checks the XML).
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/static_discovery_test.cpp)
+  find_package(fastrtps 2.9 REQUIRED)
+  flip_add_test(NAME transport_static_discovery_test SOURCES static_discovery_test.cpp
+                LIBS flip::transport fastrtps)
+  target_include_directories(transport_static_discovery_test
+                             PRIVATE ${PROJECT_SOURCE_DIR}/core/transport/src)
+endif()
+
 # The ROS 2 package's .msg files against the IDL (text only, no ROS needed).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs_test.cpp)
   flip_add_test(NAME transport_ros2_msgs_test SOURCES ros2_msgs_test.cpp)

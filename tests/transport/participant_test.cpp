@@ -2,11 +2,15 @@
 // participants, discovery is counted, domains are isolated, and bad configurations are refused.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "dds_test_support.hpp"
 
 namespace flip::transport {
+
+void PrintTo(EndpointDiscovery discovery, std::ostream* out) { *out << toString(discovery); }
+
 namespace {
 
 using testing::config;
@@ -47,11 +51,15 @@ std::vector<T> exchange(Writer<T>& writer, Reader<T>& reader, T sample, Bump bum
   return got;
 }
 
-class ParticipantTest : public ::testing::Test {
+// Every round trip runs with both endpoint discovery protocols (SEDP and the static catalogue).
+class ParticipantTest : public ::testing::TestWithParam<EndpointDiscovery> {
  protected:
   void SetUp() override {
-    a_ = make(config(testDomain(), 0, 2, 1));
-    b_ = make(config(testDomain(), 1, 2, 1));
+    ParticipantConfig ca = config(testDomain(), 0, 2, 1);
+    ParticipantConfig cb = config(testDomain(), 1, 2, 1);
+    ca.endpoint_discovery = cb.endpoint_discovery = GetParam();
+    a_ = make(ca);
+    b_ = make(cb);
     ASSERT_TRUE(a_ && b_);
   }
   template <typename T>
@@ -72,7 +80,7 @@ class ParticipantTest : public ::testing::Test {
   std::unique_ptr<Participant> b_;
 };
 
-TEST_F(ParticipantTest, RoundTripsATrajectoryExactly) {
+TEST_P(ParticipantTest, RoundTripsATrajectoryExactly) {
   auto [writer, reader] = pair<AgentTrajectory>();
   ASSERT_TRUE(writer && reader);
   std::mt19937 rng(17);
@@ -93,7 +101,7 @@ TEST_F(ParticipantTest, RoundTripsATrajectoryExactly) {
   EXPECT_GT(r.network.datagrams_received, 0u);  // the sender's own counters ride along
 }
 
-TEST_F(ParticipantTest, RoundTripsClockAndGroundTruth) {
+TEST_P(ParticipantTest, RoundTripsClockAndGroundTruth) {
   auto [clock_w, clock_r] = pair<ClockTick>();
   ASSERT_TRUE(clock_w && clock_r);
   ClockTick tick{12.5, 1250, 0.01, 0.5, true, true, 0};
@@ -119,7 +127,7 @@ TEST_F(ParticipantTest, RoundTripsClockAndGroundTruth) {
   EXPECT_EQ(truths[0].agents[0].flags, kAgentAbnormal | kAgentColliding);
 }
 
-TEST_F(ParticipantTest, RoundTripsMapEventsAndCommands) {
+TEST_P(ParticipantTest, RoundTripsMapEventsAndCommands) {
   auto [map_w, map_r] = pair<ObstacleMap>();
   ASSERT_TRUE(map_w && map_r);
   ObstacleMap map;
@@ -168,13 +176,80 @@ TEST_F(ParticipantTest, RoundTripsMapEventsAndCommands) {
   EXPECT_EQ(commands[0].formation[0], Eigen::Vector3d(1, 0, 0));
 }
 
-TEST_F(ParticipantTest, CountsDiscoveredParticipants) {
+TEST_P(ParticipantTest, CountsDiscoveredParticipants) {
   EXPECT_TRUE(waitUntil(
       [&] { return a_->discoveredParticipants() == 1 && b_->discoveredParticipants() == 1; }));
   EXPECT_EQ(a_->discoveredIndices(), std::vector<uint32_t>{1});
   EXPECT_EQ(b_->discoveredIndices(), std::vector<uint32_t>{0});
   b_.reset();
   EXPECT_TRUE(waitUntil([&] { return a_->discoveredParticipants() == 0; }));
+}
+
+INSTANTIATE_TEST_SUITE_P(EndpointDiscovery, ParticipantTest,
+                         ::testing::Values(EndpointDiscovery::kSimple, EndpointDiscovery::kStatic),
+                         [](const auto& info) { return std::string(toString(info.param)); });
+
+// Static EDP matches only participants that use the catalogue: a simple and a static participant
+// see each other (SPDP) but never match endpoints. This is why a run uses one protocol throughout.
+TEST(EndpointDiscoveryTest, SimpleAndStaticParticipantsDiscoverEachOtherButNeverMatch) {
+  ParticipantConfig cs = config(testDomain(), 0, 2, 1);
+  ParticipantConfig cst = config(testDomain(), 1, 2, 1);
+  cst.endpoint_discovery = EndpointDiscovery::kStatic;
+  auto simple = make(cs);
+  auto fixed = make(cst);
+  ASSERT_TRUE(simple && fixed);
+  EXPECT_EQ(fixed->config().endpoint_discovery, EndpointDiscovery::kStatic);
+  auto w = simple->createWriter<ClockTick>();
+  auto r = fixed->createReader<ClockTick>();
+  ASSERT_TRUE(w.ok() && r.ok());
+  EXPECT_TRUE(waitUntil(
+      [&] { return simple->discoveredParticipants() == 1 && fixed->discoveredParticipants() == 1; }));
+  EXPECT_FALSE(waitUntil([&] { return (*w)->matchedReaders() > 0 || (*r)->matchedWriters() > 0; },
+                         std::chrono::milliseconds(1500)));
+}
+
+// Endpoints created after the participants found each other are matched too: under static EDP
+// each new endpoint changes the announcement, and the peer reads the new entry from it.
+TEST(EndpointDiscoveryTest, StaticDiscoveryMatchesEndpointsCreatedLater) {
+  const uint32_t domain = testDomain();
+  std::vector<std::unique_ptr<Participant>> ps;
+  for (uint32_t i = 0; i < 3; ++i) {
+    ParticipantConfig c = config(domain, i, 3, 2);
+    c.endpoint_discovery = EndpointDiscovery::kStatic;
+    ps.push_back(make(c));
+    ASSERT_TRUE(ps.back());
+  }
+  ASSERT_TRUE(waitUntil([&] {
+    return std::all_of(ps.begin(), ps.end(),
+                       [](const auto& p) { return p->discoveredParticipants() == 2; });
+  }));
+  auto w0 = ps[0]->createWriter<AgentTrajectory>();
+  auto w1 = ps[1]->createWriter<AgentTrajectory>();
+  auto r2 = ps[2]->createReader<AgentTrajectory>();
+  auto map_w = ps[2]->createWriter<ObstacleMap>();
+  ASSERT_TRUE(w0.ok() && w1.ok() && r2.ok() && map_w.ok());
+  EXPECT_TRUE(waitUntil([&] {
+    return (*w0)->matchedReaders() == 1 && (*w1)->matchedReaders() == 1 &&
+           (*r2)->matchedWriters() == 2;
+  }));
+  // A transient-local map published before its reader exists reaches the late reader.
+  ObstacleMap map;
+  map.version = 1;
+  map.resolution = 0.2;
+  map.bounds_min = {0, 0, 0};
+  map.bounds_max = {1, 1, 1};
+  map.source = "generated:forest";
+  map.octomap_binary.assign(1000, 7);
+  ASSERT_TRUE((*map_w)->publish(map).ok());
+  auto map_r = ps[0]->createReader<ObstacleMap>();
+  ASSERT_TRUE(map_r.ok());
+  std::vector<ObstacleMap> got;
+  EXPECT_TRUE(waitUntil([&] {
+    (*map_r)->take(got);
+    return !got.empty();
+  }));
+  ASSERT_FALSE(got.empty());
+  EXPECT_EQ(got[0].octomap_binary, map.octomap_binary);
 }
 
 TEST(ParticipantIsolationTest, DifferentDomainsDoNotSeeEachOther) {

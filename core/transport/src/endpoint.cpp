@@ -12,6 +12,7 @@
 #include <type_traits>
 
 #include "participant_core.hpp"
+#include "static_discovery.hpp"
 #include "topic_traits.hpp"
 
 namespace flip::transport {
@@ -254,6 +255,8 @@ Result<std::unique_ptr<Writer<T>>> Participant::createWriter() {
     return Error{std::string(Traits::kTopic) + ": no data_writer profile '" + Traits::kProfile +
                  "'"};
   }
+  qos.endpoint().user_defined_id =
+      detail::staticUserId(core_->config.participant_index, 2 * Traits::kTopicSlot);
   impl->writer = core_->publisher->create_datawriter(
       *topic, qos, &impl->matches, detail::dds::StatusMask::publication_matched());
   if (impl->writer == nullptr) {
@@ -280,6 +283,8 @@ Result<std::unique_ptr<Reader<T>>> Participant::createReader() {
     return Error{std::string(Traits::kTopic) + ": no data_reader profile '" + Traits::kProfile +
                  "'"};
   }
+  qos.endpoint().user_defined_id =
+      detail::staticUserId(core_->config.participant_index, 2 * Traits::kTopicSlot + 1);
   impl->reader = core_->subscriber->create_datareader(
       *topic, qos, &impl->matches, detail::dds::StatusMask::subscription_matched());
   if (impl->reader == nullptr) {

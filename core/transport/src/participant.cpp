@@ -6,15 +6,21 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
+#include <fstream>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/log/Log.hpp>
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <regex>
 #include <set>
 #include <sstream>
 
 #include "participant_core.hpp"
+#include "static_discovery.hpp"
+#include "topic_traits.hpp"
 
 namespace flip::transport {
 namespace {
@@ -174,7 +180,135 @@ std::chrono::milliseconds gateSetting(const char* variable, std::chrono::millise
   return configured;
 }
 
+// The catalogue entries of topic T's writer and reader, with the QoS of the profiles this process
+// loaded (reliability and durability are what matching compares).
+template <typename T>
+Status addStaticEndpoints(std::vector<detail::StaticEndpoint>& endpoints) {
+  using Traits = detail::TopicTraits<T>;
+  namespace xml = eprosima::fastrtps::xmlparser;
+  eprosima::fastrtps::PublisherAttributes pub;
+  eprosima::fastrtps::SubscriberAttributes sub;
+  if (xml::XMLProfileManager::fillPublisherAttributes(Traits::kProfile, pub, false) !=
+          xml::XMLP_ret::XML_OK ||
+      xml::XMLProfileManager::fillSubscriberAttributes(Traits::kProfile, sub, false) !=
+          xml::XMLP_ret::XML_OK) {
+    return Error{std::string("endpoint_discovery: no data_writer and data_reader profiles '") +
+                 Traits::kProfile + "' for the static catalogue"};
+  }
+  const std::string type = typename Traits::PubSub().getName();
+  const bool keyed = typename Traits::PubSub().m_isGetKeyDefined;
+  auto durability = [](eprosima::fastrtps::DurabilityQosPolicyKind kind) {
+    return kind == eprosima::fastrtps::VOLATILE_DURABILITY_QOS
+               ? detail::StaticDurability::kVolatile
+               : detail::StaticDurability::kTransientLocal;
+  };
+  endpoints.push_back({static_cast<uint16_t>(2 * Traits::kTopicSlot), true, Traits::kTopic, type,
+                       keyed,
+                       pub.qos.m_reliability.kind == eprosima::fastrtps::RELIABLE_RELIABILITY_QOS,
+                       durability(pub.qos.m_durability.kind)});
+  endpoints.push_back({static_cast<uint16_t>(2 * Traits::kTopicSlot + 1), false, Traits::kTopic,
+                       type, keyed,
+                       sub.qos.m_reliability.kind == eprosima::fastrtps::RELIABLE_RELIABILITY_QOS,
+                       durability(sub.qos.m_durability.kind)});
+  return Status::success();
+}
+
+// The catalogue as a file named by its content hash in the temporary directory, written once per
+// host (atomically: a temporary name, then rename) and shared by every process of the run. Fast
+// DDS copies a "data://" catalogue into each of its attribute copies (half a megabyte each at
+// 120 agents); a "file://" URI costs a path.
+Result<std::string> catalogueFile(const std::string& xml) {
+  uint64_t hash = 0xCBF29CE484222325ull;
+  for (const char c : xml) {
+    hash = (hash ^ static_cast<uint8_t>(c)) * 0x100000001B3ull;
+  }
+  std::error_code error;
+  const std::filesystem::path dir = std::filesystem::temp_directory_path(error);
+  if (error) {
+    return Error{"endpoint_discovery: no temporary directory for the static catalogue: " +
+                 error.message()};
+  }
+  char name[64];
+  std::snprintf(name, sizeof(name), "flip-static-edp-%016llx.xml",
+                static_cast<unsigned long long>(hash));
+  const std::filesystem::path path = dir / name;
+  if (std::filesystem::file_size(path, error) == xml.size() && !error) {
+    return path.string();
+  }
+  const std::filesystem::path temporary =
+      dir / (std::string(name) + "." + std::to_string(getpid()) + ".tmp");
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << xml;
+    if (!out.flush()) {
+      return Error{"endpoint_discovery: could not write the static catalogue " +
+                   temporary.string()};
+    }
+  }
+  std::filesystem::rename(temporary, path, error);
+  if (error) {
+    std::filesystem::remove(temporary, error);
+    return Error{"endpoint_discovery: could not write the static catalogue " + path.string()};
+  }
+  return path.string();
+}
+
+// Switches the participant to STATIC EDP with the run's catalogue (static_discovery.hpp).
+Status useStaticEndpointDiscovery(dds::DomainParticipantQos& qos, const ParticipantConfig& config) {
+  if (config.participant_count > detail::kStaticMaxParticipants) {
+    return Error{"participant_count: static endpoint discovery describes at most " +
+                 std::to_string(detail::kStaticMaxParticipants) + " participants"};
+  }
+  std::vector<detail::StaticEndpoint> endpoints;
+  for (Status s : {addStaticEndpoints<AgentTrajectory>(endpoints),
+                   addStaticEndpoints<ClockTick>(endpoints),
+                   addStaticEndpoints<GroundTruth>(endpoints),
+                   addStaticEndpoints<ObstacleMap>(endpoints), addStaticEndpoints<Event>(endpoints),
+                   addStaticEndpoints<Command>(endpoints)}) {
+    if (!s) {
+      return s;
+    }
+  }
+  auto& discovery = qos.wire_protocol().builtin.discovery_config;
+  discovery.use_SIMPLE_EndpointDiscoveryProtocol = false;
+  discovery.use_STATIC_EndpointDiscoveryProtocol = true;
+  Result<std::string> file =
+      catalogueFile(detail::staticDiscoveryXml(endpoints, config.participant_count));
+  if (!file) {
+    return file.error();
+  }
+  discovery.static_edp_xml_config(("file://" + *file).c_str());
+  // The short property names ("EDS_WA_<id>") keep each endpoint's entry in the announcement small.
+  qos.properties().properties().emplace_back("dds.discovery.static_edp.exchange_format",
+                                             "v1_Reduced");
+  qos.name(detail::staticParticipantName(config.participant_index));
+  return Status::success();
+}
+
+EndpointDiscovery endpointDiscoverySetting(EndpointDiscovery configured) {
+  if (const char* text = std::getenv("FLIP_DDS_ENDPOINT_DISCOVERY"); text != nullptr) {
+    if (auto parsed = endpointDiscoveryFromString(text)) {
+      return *parsed;
+    }
+  }
+  return configured;
+}
+
 }  // namespace
+
+const char* toString(EndpointDiscovery discovery) {
+  return discovery == EndpointDiscovery::kStatic ? "static" : "simple";
+}
+
+std::optional<EndpointDiscovery> endpointDiscoveryFromString(std::string_view name) {
+  if (name == "simple") {
+    return EndpointDiscovery::kSimple;
+  }
+  if (name == "static") {
+    return EndpointDiscovery::kStatic;
+  }
+  return std::nullopt;
+}
 
 Status checkParticipantConfig(const ParticipantConfig& config) {
   std::ostringstream why;
@@ -240,6 +374,12 @@ Result<std::unique_ptr<Participant>> Participant::create(const ParticipantConfig
     return s.error();
   }
   qos.name(config.name);
+  core->config.endpoint_discovery = endpointDiscoverySetting(config.endpoint_discovery);
+  if (core->config.endpoint_discovery == EndpointDiscovery::kStatic) {
+    if (Status s = useStaticEndpointDiscovery(qos, core->config); !s) {
+      return s.error();
+    }
+  }
   const uint32_t meta_port = setIdentityAndPeers(qos, config, core->prefix, self_address);
   core->hub->setMetatrafficPorts({meta_port, port.getMulticastPort(domain)});
   core->hub->setDiscoveryGates(

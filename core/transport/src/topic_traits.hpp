@@ -1,6 +1,9 @@
 // Per message type: its wire type, topic name (ROS 2 style "rt/" prefix) and XML QoS profile.
-// The DDS type names (flip_msgs::msg::dds_::<Type>_) come from the IDL module path.
+// The DDS type names (flip_msgs::msg::dds_::<Type>_) come from the IDL module path. kTopicSlot
+// numbers the topic for static endpoint discovery (static_discovery.hpp).
 #pragma once
+
+#include <cstdint>
 
 #include "codec.hpp"
 
@@ -14,6 +17,7 @@ struct TopicTraits<AgentTrajectory> {
   using Wire = wire::Trajectory_;
   using PubSub = wire::Trajectory_PubSubType;
   static constexpr const char* kTopic = "rt/flip/trajectory";
+  static constexpr uint16_t kTopicSlot = 0;  // static discovery: writer 2n, reader 2n + 1
   static constexpr const char* kProfile = "flip_trajectory";
   static constexpr bool kAgentsOnly = true;  // only agents publish trajectories
 };
@@ -26,6 +30,7 @@ struct TopicTraits<ClockTick> {
   using Wire = wire::Clock_;
   using PubSub = wire::Clock_PubSubType;
   static constexpr const char* kTopic = "rt/flip/clock";
+  static constexpr uint16_t kTopicSlot = 1;
   static constexpr const char* kProfile = "flip_clock";
   static constexpr bool kAgentsOnly = false;
 };
@@ -35,6 +40,7 @@ struct TopicTraits<GroundTruth> {
   using Wire = wire::GroundTruth_;
   using PubSub = wire::GroundTruth_PubSubType;
   static constexpr const char* kTopic = "rt/flip/ground_truth";
+  static constexpr uint16_t kTopicSlot = 2;
   static constexpr const char* kProfile = "flip_ground_truth";
   static constexpr bool kAgentsOnly = false;
 };
@@ -44,6 +50,7 @@ struct TopicTraits<ObstacleMap> {
   using Wire = wire::ObstacleMap_;
   using PubSub = wire::ObstacleMap_PubSubType;
   static constexpr const char* kTopic = "rt/flip/map";
+  static constexpr uint16_t kTopicSlot = 3;
   static constexpr const char* kProfile = "flip_map";
   static constexpr bool kAgentsOnly = false;
 };
@@ -53,6 +60,7 @@ struct TopicTraits<Event> {
   using Wire = wire::Event_;
   using PubSub = wire::Event_PubSubType;
   static constexpr const char* kTopic = "rt/flip/events";
+  static constexpr uint16_t kTopicSlot = 4;
   static constexpr const char* kProfile = "flip_events";
   static constexpr bool kAgentsOnly = false;
 };
@@ -62,6 +70,7 @@ struct TopicTraits<Command> {
   using Wire = wire::Command_;
   using PubSub = wire::Command_PubSubType;
   static constexpr const char* kTopic = "rt/flip/commands";
+  static constexpr uint16_t kTopicSlot = 5;
   static constexpr const char* kProfile = "flip_commands";
   static constexpr bool kAgentsOnly = false;
 };

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -19,6 +20,19 @@
 #include "flip/transport/validation.hpp"
 
 namespace flip::transport {
+
+// How participants learn each other's readers and writers (docs/dds.md, "Endpoint discovery").
+enum class EndpointDiscovery : uint8_t {
+  // SEDP, the standard: any DDS (ROS 2 tools, Cyclone DDS) sees the run's topics. Its reliable
+  // exchange is per pair of participants: O(N^2) heartbeats and ACKNACKs while a run starts.
+  kSimple,
+  // Fast DDS STATIC EDP: endpoints come from a catalogue of the run (every participant of the
+  // run must use it); no SEDP traffic at all, matching follows participant discovery at once.
+  // DDS tools that use SEDP (ROS 2 included) see the participants but none of their topics.
+  kStatic,
+};
+const char* toString(EndpointDiscovery discovery);
+std::optional<EndpointDiscovery> endpointDiscoveryFromString(std::string_view name);
 
 struct ParticipantConfig {
   // DDS domain of the run; the launcher gives every run its own so runs never see each other.
@@ -48,6 +62,10 @@ struct ParticipantConfig {
   // Test tools only (flip_hostile): the index the GUID prefix claims, to impersonate an agent.
   // Negative (the default): participant_index.
   int64_t claimed_index = -1;
+  // SEDP or the run's static catalogue; FLIP_DDS_ENDPOINT_DISCOVERY (simple, static) overrides
+  // it for an experiment. With kStatic the DDS participant name is fixed by the index
+  // ("flip_participant_<index>"): the catalogue is looked up by name.
+  EndpointDiscovery endpoint_discovery = EndpointDiscovery::kSimple;
   // Impairment of every datagram this process receives (off by default).
   NetworkEmulation emulation;
   // Send an unchanged participant announcement to a peer at most once per this interval once it

@@ -1,0 +1,97 @@
+// The STATIC EDP catalogue of a run: every participant with every endpoint slot, user ids unique
+// across the catalogue (Fast DDS refuses repeats), accepted by Fast DDS's own checker.
+#include "static_discovery.hpp"
+
+#include <gtest/gtest.h>
+
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <regex>
+#include <set>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace flip::transport::detail {
+namespace {
+
+std::vector<StaticEndpoint> twoTopics() {
+  return {
+      {0, true, "rt/flip/trajectory", "flip_msgs::msg::dds_::Trajectory_", true, false,
+       StaticDurability::kVolatile},
+      {1, false, "rt/flip/trajectory", "flip_msgs::msg::dds_::Trajectory_", true, false,
+       StaticDurability::kVolatile},
+      {6, true, "rt/flip/map", "flip_msgs::msg::dds_::ObstacleMap_", false, true,
+       StaticDurability::kTransientLocal},
+  };
+}
+
+size_t count(const std::string& text, const std::string& what) {
+  size_t n = 0;
+  for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) {
+    ++n;
+  }
+  return n;
+}
+
+TEST(StaticDiscoveryTest, ListsEveryEndpointOfEveryParticipantWithUniqueUserIds) {
+  const std::string xml = staticDiscoveryXml(twoTopics(), 5);
+  EXPECT_EQ(count(xml, "<participant>"), 5u);
+  EXPECT_EQ(count(xml, "<writer>"), 10u);
+  EXPECT_EQ(count(xml, "<reader>"), 5u);
+  for (uint32_t i = 0; i < 5; ++i) {
+    EXPECT_NE(xml.find("<name>" + staticParticipantName(i) + "</name>"), std::string::npos) << i;
+  }
+  std::set<int> ids;
+  const std::regex user_id("<userId>([0-9]+)</userId>");
+  for (auto it = std::sregex_iterator(xml.begin(), xml.end(), user_id);
+       it != std::sregex_iterator(); ++it) {
+    EXPECT_TRUE(ids.insert(std::stoi((*it)[1])).second) << "repeated user id " << (*it)[1];
+  }
+  EXPECT_EQ(ids.size(), 15u);
+  EXPECT_GT(*ids.begin(), 0);
+  // The map writer of participant 3: slot 6, reliable, transient local, unkeyed.
+  const std::string map3 = "<writer><userId>" + std::to_string(staticUserId(3, 6)) +
+                           "</userId><topicName>rt/flip/map</topicName>";
+  const size_t at = xml.find(map3);
+  ASSERT_NE(at, std::string::npos);
+  const std::string entry = xml.substr(at, xml.find("</writer>", at) - at);
+  EXPECT_NE(entry.find("<topicKind>NO_KEY</topicKind>"), std::string::npos);
+  EXPECT_NE(entry.find("RELIABLE_RELIABILITY_QOS"), std::string::npos);
+  EXPECT_NE(entry.find("TRANSIENT_LOCAL_DURABILITY_QOS"), std::string::npos);
+}
+
+TEST(StaticDiscoveryTest, UserIdsOfDifferentParticipantsNeverCollide) {
+  std::set<int> ids;
+  for (uint32_t i = 0; i < kStaticMaxParticipants; ++i) {
+    for (uint16_t slot = 0; slot < kStaticEndpointSlots; ++slot) {
+      const int id = staticUserId(i, slot);
+      ASSERT_GT(id, 0);
+      ASSERT_TRUE(ids.insert(id).second) << i << " " << slot;
+    }
+  }
+}
+
+TEST(StaticDiscoveryTest, FastDdsAcceptsTheCatalogue) {
+  std::string uri = "data://" + staticDiscoveryXml(twoTopics(), 3);
+  EXPECT_EQ(eprosima::fastdds::dds::DomainParticipantFactory::get_instance()
+                ->check_xml_static_discovery(uri),
+            ReturnCode_t::RETCODE_OK);
+  std::string broken = "data://<staticdiscovery><participant>";
+  EXPECT_NE(eprosima::fastdds::dds::DomainParticipantFactory::get_instance()
+                ->check_xml_static_discovery(broken),
+            ReturnCode_t::RETCODE_OK);
+}
+
+TEST(StaticDiscoveryTest, RefusesSlotsOutOfRangeRepeatedSlotsAndTooManyParticipants) {
+  std::vector<StaticEndpoint> endpoints = twoTopics();
+  endpoints[2].slot = kStaticEndpointSlots;
+  EXPECT_THROW(staticDiscoveryXml(endpoints, 2), std::invalid_argument);
+  endpoints[2].slot = 1;
+  EXPECT_THROW(staticDiscoveryXml(endpoints, 2), std::invalid_argument);
+  EXPECT_THROW(staticDiscoveryXml(twoTopics(), kStaticMaxParticipants + 1),
+               std::invalid_argument);
+  EXPECT_NO_THROW(staticDiscoveryXml(twoTopics(), 0));
+}
+
+}  // namespace
+}  // namespace flip::transport::detail
