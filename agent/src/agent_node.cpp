@@ -107,6 +107,7 @@ Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options
   auto emulation = scenario_network::networkEmulationFor(sc);
   if (!emulation) return Error{emulation.error().message};
   cfg.emulation = *emulation;
+  cfg.endpoint_discovery = scenario_network::endpointDiscoveryFor(sc);
   auto participant = transport::Participant::create(cfg);
   if (!participant) return Error{participant.error().message};
   node->participant_ = std::move(*participant);

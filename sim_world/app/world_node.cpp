@@ -73,6 +73,7 @@ Result<std::unique_ptr<WorldNode>> WorldNode::create(const WorldOptions& options
   config.agent_count = n;
   config.name = "flip_world";
   config.emulation = *emulation;
+  config.endpoint_discovery = scenario_network::endpointDiscoveryFor(scenario);
   config.log = [](std::string_view text) {
     line("transport: %.*s", static_cast<int>(text.size()), text.data());
   };

@@ -177,6 +177,18 @@ TEST(LoaderTest, SuggestsTheClosestChoiceForABadName) {
                          "'heart'?)"));
 }
 
+TEST(LoaderTest, ReadsTheEndpointDiscoveryMode) {
+  const auto fallback = parse(kMinimal);
+  ASSERT_TRUE(fallback.scenario);
+  EXPECT_EQ(fallback.scenario->network.endpoint_discovery, EndpointDiscoveryMode::kAuto);
+  const auto fixed = parse(kMinimal, {"network.endpoint_discovery=static"});
+  ASSERT_TRUE(fixed.scenario) << messages(fixed).front();
+  EXPECT_EQ(fixed.scenario->network.endpoint_discovery, EndpointDiscoveryMode::kStatic);
+  EXPECT_TRUE(hasProblem(parse("agents: {count: 4}\nnetwork: {endpoint_discovery: statik}\n"),
+                         "x.yaml: network.endpoint_discovery: expected one of auto, simple or "
+                         "static, got 'statik' (did you mean 'static'?)"));
+}
+
 TEST(LoaderTest, ReportsSyntaxErrorsAndDuplicateKeys) {
   const auto syntax = parse("agents:\n  count: [1, 2\n");
   ASSERT_EQ(syntax.problems.size(), 1u);

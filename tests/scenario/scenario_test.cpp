@@ -25,6 +25,10 @@ TEST(ScenarioTest, NamesRoundTrip) {
   }
   EXPECT_EQ(mapKindFromString("octomap"), MapKind::kOctomap);
   EXPECT_EQ(plannerMethodFromString("laplacian"), PlannerMethod::kLaplacian);
+  for (int i = 0; i <= static_cast<int>(EndpointDiscoveryMode::kStatic); ++i) {
+    const auto mode = static_cast<EndpointDiscoveryMode>(i);
+    EXPECT_EQ(endpointDiscoveryModeFromString(toString(mode)), mode);
+  }
   EXPECT_FALSE(formationShapeFromString("Cube"));
   EXPECT_FALSE(faultTypeFromString(""));
 }
@@ -92,6 +96,7 @@ Scenario randomScenario(std::mt19937_64& rng) {
   s.planner.overrides = {{"max_vel", 1.5 + u(rng)}, {"w_formation", 1e4 * u(rng)}};
   s.network.default_link = {100.0 * u(rng), 10.0 * u(rng), u(rng),
                             GilbertElliottSpec{u(rng), u(rng), u(rng)}};
+  s.network.endpoint_discovery = static_cast<EndpointDiscoveryMode>(rng() % 3);
   s.network.links = {
       {agent(1), kWorld, {u(rng), 0.0, 0.2, std::nullopt}},
       {kAny, Endpoint{Endpoint::Kind::kRecorder, -1}, {0.0, 1.0, 0.0, std::nullopt}}};

@@ -30,6 +30,18 @@ TEST(ScenarioNetworkTest, EndpointsFollowTheRunLayout) {
   EXPECT_EQ(participantIndex(any(), 10), transport::kAnyParticipant);
 }
 
+TEST(ScenarioNetworkTest, AutoEndpointDiscoveryIsStaticFromFortyAgents) {
+  using Mode = scenario::EndpointDiscoveryMode;
+  using transport::EndpointDiscovery;
+  EXPECT_EQ(toEndpointDiscovery(Mode::kAuto, 20), EndpointDiscovery::kSimple);
+  EXPECT_EQ(toEndpointDiscovery(Mode::kAuto, scenario::kStaticDiscoveryFromAgents - 1),
+            EndpointDiscovery::kSimple);
+  EXPECT_EQ(toEndpointDiscovery(Mode::kAuto, scenario::kStaticDiscoveryFromAgents),
+            EndpointDiscovery::kStatic);
+  EXPECT_EQ(toEndpointDiscovery(Mode::kSimple, 120), EndpointDiscovery::kSimple);
+  EXPECT_EQ(toEndpointDiscovery(Mode::kStatic, 2), EndpointDiscovery::kStatic);
+}
+
 TEST(ScenarioNetworkTest, LinkFieldsConvertWithTheirUnits) {
   scenario::LinkSpec link;
   link.latency_ms = 100.0;

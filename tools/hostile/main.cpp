@@ -32,12 +32,16 @@ struct Options {
   double duration_s = 5.0;
   double wait_matched_s = 20.0;
   std::string host = "127.0.0.1";  // where the garbage datagrams go
+  // The run's protocol (flip::scenario_network::endpointDiscoveryFor): a static run matches only
+  // participants that use its catalogue.
+  flip::transport::EndpointDiscovery discovery = flip::transport::EndpointDiscovery::kSimple;
   std::vector<flip::tools::HostileKind> kinds;
 };
 
 constexpr const char* kUsage =
     "usage: flip_hostile --domain D --index I --count N --agents A [--impersonate K]\n"
     "         [--rate HZ] [--duration S] [--wait-matched S] [--host IP]\n"
+    "         [--endpoint-discovery simple|static]\n"
     "         [--kinds nan,size,negdur,time,oversized,key,stale,unknown,garbage]\n"
     "Publishes malformed trajectories as participant I (claiming agent K; I+1 sends 'unknown');\n"
     "prints one JSON line with what it published. Exit 2 on bad arguments, 1 on DDS errors.\n";
@@ -67,6 +71,13 @@ bool parse(int argc, char** argv, Options& o) {
       o.wait_matched_s = std::stod(value);
     else if (key == "--host")
       o.host = value;
+    else if (key == "--endpoint-discovery") {
+      auto discovery = flip::transport::endpointDiscoveryFromString(value);
+      if (!discovery) {
+        return false;
+      }
+      o.discovery = *discovery;
+    }
     else if (key == "--kinds") {
       std::stringstream list(value);
       std::string name;
@@ -97,6 +108,7 @@ std::unique_ptr<flip::transport::Participant> participant(const Options& o, uint
   c.participant_count = o.count;
   c.agent_count = o.agents;
   c.claimed_index = claim;
+  c.endpoint_discovery = o.discovery;
   c.name = "flip_hostile_" + std::to_string(index);
   auto p = flip::transport::Participant::create(c);
   if (!p) {

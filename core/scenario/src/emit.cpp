@@ -113,6 +113,8 @@ void network(YAML::Emitter& out, const NetworkSpec& n) {
   out << YAML::BeginMap;
   key(out, "seed");
   out << std::to_string(n.seed);
+  key(out, "endpoint_discovery");
+  out << toString(n.endpoint_discovery);
   key(out, "default");
   out << YAML::BeginMap;
   linkFields(out, n.default_link);

@@ -78,6 +78,8 @@ void readFaultParams(MapReader& r, FaultSpec& fault) {
 void readNetwork(MapReader& root, NetworkSpec& network) {
   MapReader r(root.take("network"), "network", root.diag());
   r.seed("seed", network.seed);
+  r.choice("endpoint_discovery", network.endpoint_discovery, endpointDiscoveryModeFromString,
+           enumNames(EndpointDiscoveryMode::kStatic));
   MapReader def(r.take("default"), r.field("default"), r.diag());
   readLinkFields(def, network.default_link);
   def.finish();

@@ -47,6 +47,12 @@ constexpr std::array<std::pair<PlannerMethod, const char*>, 2> kMethods{{
     {PlannerMethod::kLaplacian, "laplacian"},
 }};
 
+constexpr std::array<std::pair<EndpointDiscoveryMode, const char*>, 3> kDiscoveryModes{{
+    {EndpointDiscoveryMode::kAuto, "auto"},
+    {EndpointDiscoveryMode::kSimple, "simple"},
+    {EndpointDiscoveryMode::kStatic, "static"},
+}};
+
 constexpr std::array<std::pair<FaultType, const char*>, 6> kFaults{{
     {FaultType::kHover, "hover"},
     {FaultType::kDrift, "drift"},
@@ -69,6 +75,19 @@ std::optional<MapKind> mapKindFromString(std::string_view name) { return lookup(
 const char* toString(PlannerMethod method) { return nameOf(kMethods, method); }
 std::optional<PlannerMethod> plannerMethodFromString(std::string_view name) {
   return lookup(kMethods, name);
+}
+
+const char* toString(EndpointDiscoveryMode mode) { return nameOf(kDiscoveryModes, mode); }
+std::optional<EndpointDiscoveryMode> endpointDiscoveryModeFromString(std::string_view name) {
+  return lookup(kDiscoveryModes, name);
+}
+
+EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int agent_count) {
+  if (mode != EndpointDiscoveryMode::kAuto) {
+    return mode;
+  }
+  return agent_count >= kStaticDiscoveryFromAgents ? EndpointDiscoveryMode::kStatic
+                                                   : EndpointDiscoveryMode::kSimple;
 }
 
 const char* toString(FaultType type) { return nameOf(kFaults, type); }

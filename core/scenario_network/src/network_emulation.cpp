@@ -57,4 +57,16 @@ Result<transport::NetworkEmulation> networkEmulationFor(const scenario::Scenario
   return toNetworkEmulation(scenario.network, static_cast<uint32_t>(scenario.agents.count));
 }
 
+transport::EndpointDiscovery toEndpointDiscovery(scenario::EndpointDiscoveryMode mode,
+                                                 int agent_count) {
+  return scenario::resolveEndpointDiscovery(mode, agent_count) ==
+                 scenario::EndpointDiscoveryMode::kStatic
+             ? transport::EndpointDiscovery::kStatic
+             : transport::EndpointDiscovery::kSimple;
+}
+
+transport::EndpointDiscovery endpointDiscoveryFor(const scenario::Scenario& scenario) {
+  return toEndpointDiscovery(scenario.network.endpoint_discovery, scenario.agents.count);
+}
+
 }  // namespace flip::scenario_network

@@ -131,6 +131,8 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
   params.scenario_name = s.name;
   params.agents = s.agents.count;
   params.domain = lease->domain();
+  params.endpoint_discovery = scenario::toString(
+      scenario::resolveEndpointDiscovery(s.network.endpoint_discovery, s.agents.count));
   params.duration_s = s.duration_s;
   params.timeout_s = o.timeout_s.value_or(s.timeout_s);
   params.grace_s = o.grace_s;

@@ -55,6 +55,7 @@ Result<std::unique_ptr<RecorderNode>> RecorderNode::create(const Options& option
   const Result<transport::NetworkEmulation> emulation = scenario_network::networkEmulationFor(s);
   if (!emulation) return emulation.error();
   config.emulation = *emulation;
+  config.endpoint_discovery = scenario_network::endpointDiscoveryFor(s);
   auto participant = transport::Participant::create(config);
   if (!participant) return participant.error();
   node->participant_ = std::move(participant).value();

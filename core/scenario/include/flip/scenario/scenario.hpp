@@ -128,7 +128,19 @@ struct LinkOverride {
   bool operator==(const LinkOverride&) const = default;
 };
 
+// How the run's DDS participants learn each other's endpoints (docs/dds.md, "Endpoint
+// discovery"): SEDP (any DDS tool, ROS 2 included, sees the topics) or Fast DDS's static
+// catalogue (no per-pair endpoint traffic; SEDP tools see no topics). kAuto: static from
+// kStaticDiscoveryFromAgents agents up, where SEDP dominates the start-up.
+enum class EndpointDiscoveryMode { kAuto, kSimple, kStatic };
+const char* toString(EndpointDiscoveryMode mode);
+std::optional<EndpointDiscoveryMode> endpointDiscoveryModeFromString(std::string_view name);
+inline constexpr int kStaticDiscoveryFromAgents = 40;
+// kSimple or kStatic, never kAuto: what a run of `agent_count` agents uses.
+EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int agent_count);
+
 struct NetworkSpec {
+  EndpointDiscoveryMode endpoint_discovery = EndpointDiscoveryMode::kAuto;
   LinkSpec default_link;            // every sender -> receiver pair without an override
   std::vector<LinkOverride> links;  // the first entry that matches a link wins
   std::uint64_t seed = 1;           // impairment seed; defaults to the scenario seed

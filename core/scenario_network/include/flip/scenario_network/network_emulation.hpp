@@ -5,6 +5,7 @@
 #include "flip/common/result.hpp"
 #include "flip/scenario/scenario.hpp"
 #include "flip/transport/link_model.hpp"
+#include "flip/transport/participant.hpp"
 #include "flip/transport/sender.hpp"
 
 #include <cstdint>
@@ -27,5 +28,12 @@ Result<transport::NetworkEmulation> toNetworkEmulation(const scenario::NetworkSp
 
 // Shorthand for the run's scenario: toNetworkEmulation(scenario.network, agents.count).
 Result<transport::NetworkEmulation> networkEmulationFor(const scenario::Scenario& scenario);
+
+// network.endpoint_discovery resolved for a run of `agent_count` agents: auto is static from
+// scenario::kStaticDiscoveryFromAgents agents up, simple below. Every process of a run resolves
+// it from the same scenario, so they all use one protocol.
+transport::EndpointDiscovery toEndpointDiscovery(scenario::EndpointDiscoveryMode mode,
+                                                 int agent_count);
+transport::EndpointDiscovery endpointDiscoveryFor(const scenario::Scenario& scenario);
 
 }  // namespace flip::scenario_network
