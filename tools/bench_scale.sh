@@ -120,6 +120,12 @@ def line():
     run, clk = Path(e["BS_RUN"]), float(e["BS_CLK"])
     t0, t_ready, t_end = num(e["BS_T0"]), num(e["BS_T_READY"]), num(e["BS_T_END"])
     summary, ready = read_json(run / "summary.json"), read_json(run / "ready.json")
+    try:  # the launcher's start line names the run's endpoint discovery protocol
+        launch_log = (run.parent / f"n{e['BS_N']}.launch.log").read_text()
+        found = re.search(r"\((\w+) endpoint discovery\)", launch_log)
+        discovery = found.group(1) if found else None
+    except OSError:
+        discovery = None
     cpu = {"agents": 0.0, "world": 0.0, "recorder": 0.0}
     for row in e["BS_PROC_CPU"].split("\n"):
         if row:
@@ -144,7 +150,7 @@ def line():
     r = {
         "agents": int(e["BS_N"]), "rtf_set": float(e["BS_RTF"]), "tick_hz": float(e["BS_TICK"]),
         "exit": int(e["BS_RC"]), "load_avg_start": e["BS_LOAD"], "load_avg_end": e["BS_LOAD_END"],
-        "cpus": int(e["BS_CPUS"]),
+        "cpus": int(e["BS_CPUS"]), "endpoint_discovery": discovery,
         "ready_s": round(t_ready - t0, 2) if t_ready else None,
         "discovery_s": ready.get("discovery_s"),
         "rtf": summary.get("real_time_factor"),
@@ -193,7 +199,8 @@ def line():
     print(json.dumps(r))
 
 def table():
-    cols = [("agents", "N"), ("rtf_set", "rtf set"), ("tick_hz", "tick"), ("exit", "exit"),
+    cols = [("agents", "N"), ("endpoint_discovery", "edp"), ("rtf_set", "rtf set"),
+            ("tick_hz", "tick"), ("exit", "exit"),
             ("ready_s", "ready s"), ("discovery_s", "disc s"), ("rtf", "rtf"),
             ("cpu_run_s", "cpu s"), ("cpu_discovery_s", "disc cpu s"), ("flight_cores", "cores"),
             ("sys_busy_flight_pct", "busy %"), ("rss_agent_mean_mib", "rss mean"),

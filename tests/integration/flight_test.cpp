@@ -9,6 +9,7 @@
 #include <csignal>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <set>
 #include <string>
 #include <thread>
@@ -170,10 +171,12 @@ TEST(FlightTest, Smoke20LossyArrivesAndTheRecorderShowsTheDrops) {
   fs::remove_all(run);
 }
 
+// This flight also runs the static endpoint discovery (the catalogue auto picks from 80 agents up),
+// so CI flies both protocols with 20 processes; the hostile tool joins with the run's protocol.
 TEST(FlightTest, HostileTrajectoriesAreDroppedAndCountedWhileTheSwarmFlies) {
   const fs::path run = freshRunDir("hostile");
   Child launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--out", run.string(),
-                  "--quiet"});
+                  "--quiet", "--set", "network.endpoint_discovery=static"});
   // Wait until the swarm is flying, then learn the run's domain.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!fs::exists(run / "ready.json") && std::chrono::steady_clock::now() < deadline) {
@@ -186,7 +189,7 @@ TEST(FlightTest, HostileTrajectoriesAreDroppedAndCountedWhileTheSwarmFlies) {
   const int agents = 20;
   Child hostile({FLIP_HOSTILE_BIN, "--domain", std::to_string(domain), "--index", std::to_string(agents + 2),
                  "--count", std::to_string(agents + 4), "--agents", std::to_string(agents), "--impersonate", "5",
-                 "--duration", "8", "--rate", "20"});
+                 "--duration", "8", "--rate", "20", "--endpoint-discovery", "static"});
   ASSERT_TRUE(hostile.waitFor(std::chrono::seconds(60)));
   EXPECT_EQ(hostile.exitCode(), 0);
   ASSERT_TRUE(launcher.waitFor(std::chrono::seconds(300))) << "flip run did not finish";
@@ -194,6 +197,9 @@ TEST(FlightTest, HostileTrajectoriesAreDroppedAndCountedWhileTheSwarmFlies) {
   checkCompleteRun(run, agents, kNominalEdistBound);
   const json summary = readJson(run / "summary.json");
   EXPECT_GT(summary.value("samples_rejected", 0), 0);
+  std::ifstream scenario_copy(run / "scenario.yaml");
+  const std::string flown((std::istreambuf_iterator<char>(scenario_copy)), std::istreambuf_iterator<char>());
+  EXPECT_NE(flown.find("endpoint_discovery: static"), std::string::npos);
   fs::remove_all(run);
 }
 

@@ -30,7 +30,7 @@ TEST(ScenarioNetworkTest, EndpointsFollowTheRunLayout) {
   EXPECT_EQ(participantIndex(any(), 10), transport::kAnyParticipant);
 }
 
-TEST(ScenarioNetworkTest, AutoEndpointDiscoveryIsStaticFromFortyAgents) {
+TEST(ScenarioNetworkTest, AutoEndpointDiscoveryIsStaticFromEightyAgents) {
   using Mode = scenario::EndpointDiscoveryMode;
   using transport::EndpointDiscovery;
   EXPECT_EQ(toEndpointDiscovery(Mode::kAuto, 20), EndpointDiscovery::kSimple);

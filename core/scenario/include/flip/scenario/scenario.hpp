@@ -135,7 +135,7 @@ struct LinkOverride {
 enum class EndpointDiscoveryMode { kAuto, kSimple, kStatic };
 const char* toString(EndpointDiscoveryMode mode);
 std::optional<EndpointDiscoveryMode> endpointDiscoveryModeFromString(std::string_view name);
-inline constexpr int kStaticDiscoveryFromAgents = 40;
+inline constexpr int kStaticDiscoveryFromAgents = 80;
 // kSimple or kStatic, never kAuto: what a run of `agent_count` agents uses.
 EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int agent_count);
 
