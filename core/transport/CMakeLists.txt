@@ -10,6 +10,7 @@ configure_file(src/builtin_profile.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_pr
 
 add_library(flip_transport STATIC
   src/announcement_gate.cpp
+  src/catalogue_file.cpp
   src/codec.cpp
   src/emulated_transport.cpp
   src/endpoint.cpp

@@ -2,9 +2,16 @@
 // across the catalogue (Fast DDS refuses repeats), accepted by Fast DDS's own checker.
 #include "static_discovery.hpp"
 
+#include "catalogue_file.hpp"
+
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <regex>
 #include <set>
 #include <stdexcept>
@@ -91,6 +98,42 @@ TEST(StaticDiscoveryTest, RefusesSlotsOutOfRangeRepeatedSlotsAndTooManyParticipa
   EXPECT_THROW(staticDiscoveryXml(twoTopics(), kStaticMaxParticipants + 1),
                std::invalid_argument);
   EXPECT_NO_THROW(staticDiscoveryXml(twoTopics(), 0));
+}
+
+std::string contents(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+TEST(CatalogueFileTest, WritesOnceReusesAndRepairsAFileOfTheSameName) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("flip-catalogue-test-" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string xml = staticDiscoveryXml(twoTopics(), 4);
+  const auto first = sharedCatalogueFile(xml, dir);
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  EXPECT_EQ(contents(*first), xml);
+  const auto again = sharedCatalogueFile(xml, dir);
+  ASSERT_TRUE(again.ok());
+  EXPECT_EQ(*again, *first);
+  // Same size, other bytes (a planted or damaged file): replaced, never trusted.
+  std::string damaged = xml;
+  damaged[damaged.size() / 2] ^= 1;
+  std::ofstream(*first, std::ios::binary | std::ios::trunc) << damaged;
+  const auto repaired = sharedCatalogueFile(xml, dir);
+  ASSERT_TRUE(repaired.ok());
+  EXPECT_EQ(*repaired, *first);
+  EXPECT_EQ(contents(*repaired), xml);
+  // Another run's catalogue has another name; no temporary file is left behind.
+  const auto other = sharedCatalogueFile(staticDiscoveryXml(twoTopics(), 5), dir);
+  ASSERT_TRUE(other.ok());
+  EXPECT_NE(*other, *first);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+                          std::filesystem::directory_iterator()),
+            2);
+  EXPECT_FALSE(sharedCatalogueFile(xml, dir / "missing").ok());
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -6,10 +6,8 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/log/Log.hpp>
@@ -19,6 +17,7 @@
 #include <sstream>
 
 #include "participant_core.hpp"
+#include "catalogue_file.hpp"
 #include "static_discovery.hpp"
 #include "topic_traits.hpp"
 
@@ -213,46 +212,6 @@ Status addStaticEndpoints(std::vector<detail::StaticEndpoint>& endpoints) {
   return Status::success();
 }
 
-// The catalogue as a file named by its content hash in the temporary directory, written once per
-// host (atomically: a temporary name, then rename) and shared by every process of the run. Fast
-// DDS copies a "data://" catalogue into each of its attribute copies (half a megabyte each at
-// 120 agents); a "file://" URI costs a path.
-Result<std::string> catalogueFile(const std::string& xml) {
-  uint64_t hash = 0xCBF29CE484222325ull;
-  for (const char c : xml) {
-    hash = (hash ^ static_cast<uint8_t>(c)) * 0x100000001B3ull;
-  }
-  std::error_code error;
-  const std::filesystem::path dir = std::filesystem::temp_directory_path(error);
-  if (error) {
-    return Error{"endpoint_discovery: no temporary directory for the static catalogue: " +
-                 error.message()};
-  }
-  char name[64];
-  std::snprintf(name, sizeof(name), "flip-static-edp-%016llx.xml",
-                static_cast<unsigned long long>(hash));
-  const std::filesystem::path path = dir / name;
-  if (std::filesystem::file_size(path, error) == xml.size() && !error) {
-    return path.string();
-  }
-  const std::filesystem::path temporary =
-      dir / (std::string(name) + "." + std::to_string(getpid()) + ".tmp");
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << xml;
-    if (!out.flush()) {
-      return Error{"endpoint_discovery: could not write the static catalogue " +
-                   temporary.string()};
-    }
-  }
-  std::filesystem::rename(temporary, path, error);
-  if (error) {
-    std::filesystem::remove(temporary, error);
-    return Error{"endpoint_discovery: could not write the static catalogue " + path.string()};
-  }
-  return path.string();
-}
-
 // Switches the participant to STATIC EDP with the run's catalogue (static_discovery.hpp).
 Status useStaticEndpointDiscovery(dds::DomainParticipantQos& qos, const ParticipantConfig& config) {
   if (config.participant_count > detail::kStaticMaxParticipants) {
@@ -272,8 +231,14 @@ Status useStaticEndpointDiscovery(dds::DomainParticipantQos& qos, const Particip
   auto& discovery = qos.wire_protocol().builtin.discovery_config;
   discovery.use_SIMPLE_EndpointDiscoveryProtocol = false;
   discovery.use_STATIC_EndpointDiscoveryProtocol = true;
+  std::error_code no_tmp;
+  const std::filesystem::path tmp = std::filesystem::temp_directory_path(no_tmp);
+  if (no_tmp) {
+    return Error{"endpoint_discovery: no temporary directory for the static catalogue: " +
+                 no_tmp.message()};
+  }
   Result<std::string> file =
-      catalogueFile(detail::staticDiscoveryXml(endpoints, config.participant_count));
+      detail::sharedCatalogueFile(detail::staticDiscoveryXml(endpoints, config.participant_count), tmp);
   if (!file) {
     return file.error();
   }
