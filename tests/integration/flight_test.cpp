@@ -3,6 +3,8 @@
 // formation held, the run directory is complete, and hostile or lost traffic was counted.
 #include <gtest/gtest.h>
 
+#include "child_process.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -15,8 +17,6 @@
 #include <thread>
 #include <vector>
 
-#include <sys/prctl.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 namespace {
@@ -32,54 +32,11 @@ using json = nlohmann::json;
 constexpr double kNominalEdistBound = 0.3;
 constexpr double kLossyEdistBound = 0.5;
 
-// A child process in its own process group, ended (by id) if the test gives up on it.
-class Child {
- public:
-  explicit Child(const std::vector<std::string>& argv) {
-    pid_ = fork();
-    if (pid_ == 0) {
-      setpgid(0, 0);
-      prctl(PR_SET_PDEATHSIG, SIGKILL);
-      std::vector<char*> args;
-      for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-      args.push_back(nullptr);
-      execv(args[0], args.data());
-      _exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0 && !reaped_) {
-      kill(pid_, SIGTERM);
-      if (!waitFor(std::chrono::seconds(20))) {
-        kill(-pid_, SIGKILL);
-        waitFor(std::chrono::seconds(5));
-      }
-    }
-  }
-  // True when it ended within the timeout; exitCode() is then valid.
-  bool waitFor(std::chrono::seconds timeout) {
-    const auto deadline = std::chrono::steady_clock::now() + timeout;
-    while (!reaped_) {
-      int status = 0;
-      const pid_t r = waitpid(pid_, &status, WNOHANG);
-      if (r == pid_) {
-        reaped_ = true;
-        code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-        break;
-      }
-      if (std::chrono::steady_clock::now() > deadline) return false;
-      std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    }
-    return true;
-  }
-  int exitCode() const { return code_; }
-  pid_t pid() const { return pid_; }
+using flip::testing::ChildProcess;
 
- private:
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-  int code_ = -1;
-};
+// The launcher gets 30 s to tear its run down when a test gives up on it (its agents die with it:
+// they have PR_SET_PDEATHSIG).
+constexpr auto kLauncherGrace = std::chrono::seconds(30);
 
 fs::path freshRunDir(const std::string& name) {
   const fs::path dir = fs::temp_directory_path() / ("flip-it-" + name + "-" + std::to_string(getpid()));
@@ -147,10 +104,12 @@ void checkCompleteRun(const fs::path& run, int agents, double edist_bound) {
 
 TEST(FlightTest, Smoke20FliesTwentyAgentProcessesToTheGoalInFormation) {
   const fs::path run = freshRunDir("smoke20");
-  Child launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--out", run.string(),
-                  "--quiet"});
-  ASSERT_TRUE(launcher.waitFor(std::chrono::seconds(300))) << "flip run did not finish";
-  EXPECT_EQ(launcher.exitCode(), 0);
+  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--out", run.string(),
+                  "--quiet"},
+                        {}, kLauncherGrace);
+  const auto launched = launcher.waitExit(std::chrono::seconds(300));
+  ASSERT_TRUE(launched) << "flip run did not finish";
+  EXPECT_EQ(launched->code, 0) << launched->describe();
   checkCompleteRun(run, 20, kNominalEdistBound);
   const json summary = readJson(run / "summary.json");
   EXPECT_EQ(summary.value("messages_dropped", -1), 0);  // no impairment configured
@@ -159,10 +118,12 @@ TEST(FlightTest, Smoke20FliesTwentyAgentProcessesToTheGoalInFormation) {
 
 TEST(FlightTest, Smoke20LossyArrivesAndTheRecorderShowsTheDrops) {
   const fs::path run = freshRunDir("lossy");
-  Child launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20_lossy.yaml", "--out",
-                  run.string(), "--quiet"});
-  ASSERT_TRUE(launcher.waitFor(std::chrono::seconds(300))) << "flip run did not finish";
-  EXPECT_EQ(launcher.exitCode(), 0);
+  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20_lossy.yaml", "--out",
+                  run.string(), "--quiet"},
+                        {}, kLauncherGrace);
+  const auto launched = launcher.waitExit(std::chrono::seconds(300));
+  ASSERT_TRUE(launched) << "flip run did not finish";
+  EXPECT_EQ(launched->code, 0) << launched->describe();
   checkCompleteRun(run, 20, kLossyEdistBound);
   const json summary = readJson(run / "summary.json");
   EXPECT_GT(summary.value("messages_dropped", 0), 1000);  // 20 % of thousands of datagrams
@@ -175,8 +136,9 @@ TEST(FlightTest, Smoke20LossyArrivesAndTheRecorderShowsTheDrops) {
 // so CI flies both protocols with 20 processes; the hostile tool joins with the run's protocol.
 TEST(FlightTest, HostileTrajectoriesAreDroppedAndCountedWhileTheSwarmFlies) {
   const fs::path run = freshRunDir("hostile");
-  Child launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--out", run.string(),
-                  "--quiet", "--set", "network.endpoint_discovery=static"});
+  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--out", run.string(),
+                  "--quiet", "--set", "network.endpoint_discovery=static"},
+                        {}, kLauncherGrace);
   // Wait until the swarm is flying, then learn the run's domain.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!fs::exists(run / "ready.json") && std::chrono::steady_clock::now() < deadline) {
@@ -187,13 +149,15 @@ TEST(FlightTest, HostileTrajectoriesAreDroppedAndCountedWhileTheSwarmFlies) {
   const int domain = processes.value("domain_id", -1);
   ASSERT_GE(domain, 0);
   const int agents = 20;
-  Child hostile({FLIP_HOSTILE_BIN, "--domain", std::to_string(domain), "--index", std::to_string(agents + 2),
+  ChildProcess hostile({FLIP_HOSTILE_BIN, "--domain", std::to_string(domain), "--index", std::to_string(agents + 2),
                  "--count", std::to_string(agents + 4), "--agents", std::to_string(agents), "--impersonate", "5",
                  "--duration", "8", "--rate", "20", "--endpoint-discovery", "static"});
-  ASSERT_TRUE(hostile.waitFor(std::chrono::seconds(60)));
-  EXPECT_EQ(hostile.exitCode(), 0);
-  ASSERT_TRUE(launcher.waitFor(std::chrono::seconds(300))) << "flip run did not finish";
-  EXPECT_EQ(launcher.exitCode(), 0);
+  const auto hostile_exit = hostile.waitExit(std::chrono::seconds(60));
+  ASSERT_TRUE(hostile_exit);
+  EXPECT_EQ(hostile_exit->code, 0) << hostile_exit->describe();
+  const auto launched = launcher.waitExit(std::chrono::seconds(300));
+  ASSERT_TRUE(launched) << "flip run did not finish";
+  EXPECT_EQ(launched->code, 0) << launched->describe();
   checkCompleteRun(run, agents, kNominalEdistBound);
   const json summary = readJson(run / "summary.json");
   EXPECT_GT(summary.value("samples_rejected", 0), 0);

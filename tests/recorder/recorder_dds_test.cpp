@@ -4,24 +4,19 @@
 #include "flip/scenario/formation.hpp"
 #include "flip/scenario/loader.hpp"
 #include "flip/transport/participant.hpp"
+#include "child_process.hpp"
 #include "test_domain.hpp"
 #include "flip/world/forest.hpp"
 #include "flip/world/map_io.hpp"
 
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
 #include <fstream>
 #include <functional>
 #include <thread>
-
-extern char** environ;
 
 namespace flip::recorder {
 namespace {
@@ -40,51 +35,7 @@ bool waitUntil(const std::function<bool()>& done, std::chrono::milliseconds time
   return true;
 }
 
-// flip_recorder as a child in its own process group; killed by PID if the test bails out.
-class Child {
- public:
-  Child(const std::vector<std::string>& args, const std::filesystem::path& log) {
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-    posix_spawnattr_setpgroup(&attr, 0);
-    std::vector<char*> argv;
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    if (posix_spawn(&pid_, argv[0], &actions, &attr, argv.data(), environ) != 0) pid_ = -1;
-    posix_spawn_file_actions_destroy(&actions);
-    posix_spawnattr_destroy(&attr);
-  }
-  ~Child() {
-    if (pid_ > 0) {
-      kill(pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  bool started() const { return pid_ > 0; }
-  // The wait status once it exits within the timeout (reaped: the PID is not ours any more).
-  std::optional<int> waitExit(std::chrono::milliseconds timeout) {
-    if (pid_ <= 0) return std::nullopt;
-    int status = 0;
-    const bool ended = waitUntil([&] { return waitpid(pid_, &status, WNOHANG) == pid_; }, timeout);
-    if (!ended) return std::nullopt;
-    pid_ = -1;
-    return status;
-  }
-  // SIGTERM to this PID, then waitExit.
-  std::optional<int> terminate(std::chrono::milliseconds timeout) {
-    if (pid_ <= 0 || kill(pid_, SIGTERM) != 0) return std::nullopt;
-    return waitExit(timeout);
-  }
-
- private:
-  pid_t pid_ = -1;
-};
+using flip::testing::ChildProcess;
 
 class TempRun {
  public:
@@ -106,11 +57,6 @@ std::string slurp(const std::filesystem::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-std::string describe(int status) {
-  if (WIFEXITED(status)) return "exit code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status));
-  return "wait status " + std::to_string(status);
-}
 
 size_t lineCount(const std::filesystem::path& p) {
   const std::string text = slurp(p);
@@ -176,7 +122,7 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
   const scenario::Scenario sc = testScenario();
   std::ofstream(run.dir() / "scenario.yaml") << scenario::toYaml(sc);
   const uint32_t domain = flip::testing::leaseTestDomain(0);
-  Child child(recorderArgs(run, domain), run.dir() / "recorder.log");
+  ChildProcess child(recorderArgs(run, domain), run.dir() / "recorder.log");
   ASSERT_TRUE(child.started());
 
   auto world = participant(domain, kAgents);
@@ -264,10 +210,10 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
     std::this_thread::sleep_until(t0 + std::chrono::milliseconds(20 * k));
   }
   std::this_thread::sleep_for(500ms);  // let the last samples arrive
-  const std::optional<int> status = child.terminate(10s);
+  const auto status = child.terminate(10s);
   ASSERT_TRUE(status.has_value()) << "flip_recorder did not stop on SIGTERM";
-  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0)
-      << describe(*status) << "\n" << slurp(run.dir() / "recorder.log");
+  EXPECT_TRUE(status->success()) << status->describe() << "\n"
+                                 << slurp(run.dir() / "recorder.log");
 
   const nlohmann::json s = nlohmann::json::parse(slurp(run.dir() / "summary.json"));
   EXPECT_EQ(s["final"], true);
@@ -308,14 +254,14 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
 TEST(RecorderDdsTest, SigtermBeforeAnyDataStillWritesASummaryAndExitsZero) {
   TempRun run;
   std::ofstream(run.dir() / "scenario.yaml") << scenario::toYaml(testScenario());
-  Child child(recorderArgs(run, flip::testing::leaseTestDomain(1)), run.dir() / "recorder.log");
+  ChildProcess child(recorderArgs(run, flip::testing::leaseTestDomain(1)), run.dir() / "recorder.log");
   ASSERT_TRUE(child.started());
   ASSERT_TRUE(waitUntil([&] { return std::filesystem::exists(run.dir() / "progress.json"); }, 20s))
       << slurp(run.dir() / "recorder.log");
-  const std::optional<int> status = child.terminate(10s);
+  const auto status = child.terminate(10s);
   ASSERT_TRUE(status.has_value());
-  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 0)
-      << describe(*status) << "\n" << slurp(run.dir() / "recorder.log");
+  EXPECT_TRUE(status->success()) << status->describe() << "\n"
+                                 << slurp(run.dir() / "recorder.log");
   const nlohmann::json s = nlohmann::json::parse(slurp(run.dir() / "summary.json"));
   EXPECT_EQ(s["agents"], kAgents);
   EXPECT_EQ(s["rows"], 0);
@@ -325,11 +271,11 @@ TEST(RecorderDdsTest, SigtermBeforeAnyDataStillWritesASummaryAndExitsZero) {
 
 TEST(RecorderDdsTest, BadArgumentsExitWithStatusTwo) {
   TempRun run;
-  Child child({FLIP_RECORDER_EXE, "--domain", "x"}, run.dir() / "recorder.log");
+  ChildProcess child({FLIP_RECORDER_EXE, "--domain", "x"}, run.dir() / "recorder.log");
   ASSERT_TRUE(child.started());
-  const std::optional<int> status = child.waitExit(10s);
+  const auto status = child.waitExit(10s);
   ASSERT_TRUE(status.has_value());
-  EXPECT_TRUE(WIFEXITED(*status) && WEXITSTATUS(*status) == 2);
+  EXPECT_EQ(status->code, 2) << status->describe();
   EXPECT_NE(slurp(run.dir() / "recorder.log").find("--domain"), std::string::npos);
 }
 

@@ -5,15 +5,13 @@
 #include "flip/scenario/loader.hpp"
 #include "flip/sim_world/schedule.hpp"
 #include "flip/transport/participant.hpp"
+#include "child_process.hpp"
 #include "test_domain.hpp"
 #include "flip/world/map_io.hpp"
 #include "world_test_support.hpp"
 
-#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -22,8 +20,6 @@
 #include <fstream>
 #include <sstream>
 #include <thread>
-
-extern char** environ;
 
 namespace flip::sim_world {
 namespace {
@@ -35,57 +31,7 @@ using testing::line;
 
 
 
-// flip_world in its own process group, stdout and stderr to `log`; killed by PID if still alive.
-class WorldProcess {
- public:
-  WorldProcess(const std::vector<std::string>& args, const fs::path& log) {
-    posix_spawn_file_actions_t actions;
-    posix_spawn_file_actions_init(&actions);
-    posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, log.c_str(),
-                                     O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, STDOUT_FILENO, STDERR_FILENO);
-    posix_spawnattr_t attr;
-    posix_spawnattr_init(&attr);
-    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
-    posix_spawnattr_setpgroup(&attr, 0);
-    std::vector<char*> argv;
-    for (const std::string& a : args) {
-      argv.push_back(const_cast<char*>(a.c_str()));
-    }
-    argv.push_back(nullptr);
-    EXPECT_EQ(posix_spawn(&pid_, argv[0], &actions, &attr, argv.data(), environ), 0);
-    posix_spawnattr_destroy(&attr);
-    posix_spawn_file_actions_destroy(&actions);
-  }
-  ~WorldProcess() {
-    if (pid_ > 0 && !reaped_) {
-      kill(-pid_, SIGKILL);
-      waitpid(pid_, nullptr, 0);
-    }
-  }
-  // The exit status once it ended within `timeout`, or nullopt.
-  std::optional<int> wait(std::chrono::milliseconds timeout) {
-    const auto end = std::chrono::steady_clock::now() + timeout;
-    while (running() && std::chrono::steady_clock::now() < end) {
-      std::this_thread::sleep_for(10ms);
-    }
-    return status_;
-  }
-  bool running() {
-    int status = 0;
-    if (!reaped_ && waitpid(pid_, &status, WNOHANG) == pid_) {
-      reaped_ = true;
-      status_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    }
-    return !reaped_;
-  }
-  pid_t pid() const { return pid_; }
-
- private:
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-  std::optional<int> status_;
-};
+using flip::testing::ChildProcess;
 
 std::string readFile(const fs::path& path) {
   std::ifstream in(path);
@@ -176,7 +122,7 @@ TEST(WorldProcessDdsTest, FliesATwoAgentRunFromDiscoveryToTheStop) {
   const planning::Trajectory flight1 = hover(start1, 0.0, 10.0);
 
   const auto t0 = std::chrono::steady_clock::now();
-  WorldProcess world(
+  ChildProcess world(
       {FLIP_WORLD_EXE, "--scenario", run.scenario.string(), "--domain", std::to_string(domain),
        "--index", std::to_string(layout.worldIndex()), "--run-dir", run.dir.string()},
       run.dir / "world.log");
@@ -230,10 +176,10 @@ TEST(WorldProcessDdsTest, FliesATwoAgentRunFromDiscoveryToTheStop) {
     }
     std::this_thread::sleep_for(20ms);
   }
-  const std::optional<int> exit_status = world.wait(5s);
+  const auto exit_status = world.waitExit(5s);
   const std::string log = readFile(run.dir / "world.log");
   ASSERT_TRUE(exit_status.has_value()) << "flip_world did not exit\n" << log;
-  EXPECT_EQ(*exit_status, 0) << log;
+  EXPECT_TRUE(exit_status->success()) << exit_status->describe() << "\n" << log;
   truth->take(truths);
   events->take(got_events);
   commands->take(got_commands);
@@ -336,7 +282,7 @@ TEST(WorldProcessDdsTest, LockstepHoldsTheClockUntilEveryAgentHasReplanned) {
   auto truth = must(recorder->createReader<transport::GroundTruth>());
   ASSERT_TRUE(traj0 && traj1 && clock && truth);
   const Eigen::Matrix3Xd formation = *desiredFormation(s.agents.formation, 2);
-  WorldProcess world({FLIP_WORLD_EXE, "--scenario", run.scenario.string(), "--domain",
+  ChildProcess world({FLIP_WORLD_EXE, "--scenario", run.scenario.string(), "--domain",
                       std::to_string(domain), "--index", "2", "--run-dir", run.dir.string()},
                      run.dir / "world.log");
   using Clock = std::chrono::steady_clock;
@@ -381,10 +327,10 @@ TEST(WorldProcessDdsTest, LockstepHoldsTheClockUntilEveryAgentHasReplanned) {
     }
     std::this_thread::sleep_for(10ms);
   }
-  const std::optional<int> status = world.wait(5s);
+  const auto status = world.waitExit(5s);
   const std::string log = readFile(run.dir / "world.log");
   ASSERT_TRUE(status.has_value()) << log;
-  EXPECT_EQ(*status, 0) << log;
+  EXPECT_TRUE(status->success()) << status->describe() << "\n" << log;
   ASSERT_TRUE(at_two && released && beyond_two) << log;
   EXPECT_FALSE(early_tick) << "the clock passed t = 2 s before the agents replanned\n" << log;
   EXPECT_GE(*beyond_two - *at_two, 400ms);
@@ -396,7 +342,7 @@ TEST(WorldProcessDdsTest, SigtermDuringDiscoveryStopsItCleanly) {
   s.name = "sigterm";
   RunDir run(s);
   const uint32_t domain = flip::testing::leaseTestDomain(1);
-  WorldProcess world({FLIP_WORLD_EXE, "--scenario", run.scenario.string(), "--domain",
+  ChildProcess world({FLIP_WORLD_EXE, "--scenario", run.scenario.string(), "--domain",
                       std::to_string(domain), "--index", "3", "--run-dir", run.dir.string()},
                      run.dir / "world.log");
   // Wait for its first line (the map), so the participant exists when the signal comes.
@@ -411,10 +357,10 @@ TEST(WorldProcessDdsTest, SigtermDuringDiscoveryStopsItCleanly) {
   }()) << readFile(run.dir / "world.log");
   std::this_thread::sleep_for(300ms);
   ASSERT_EQ(kill(world.pid(), SIGTERM), 0);
-  const std::optional<int> status = world.wait(5s);
+  const auto status = world.waitExit(5s);
   const std::string log = readFile(run.dir / "world.log");
   ASSERT_TRUE(status.has_value()) << log;
-  EXPECT_EQ(*status, 0) << log;
+  EXPECT_TRUE(status->success()) << status->describe() << "\n" << log;
   EXPECT_NE(log.find("stopping"), std::string::npos) << log;
   EXPECT_FALSE(fs::exists(run.dir / "ready.json"));
 }
@@ -423,16 +369,20 @@ TEST(WorldProcessDdsTest, AWrongIndexOrABadScenarioIsRefused) {
   scenario::Scenario s = testing::smallScenario(2);
   s.name = "refused";
   RunDir run(s);
-  WorldProcess wrong({FLIP_WORLD_EXE, "--scenario", run.scenario.string(), "--domain", "21",
+  ChildProcess wrong({FLIP_WORLD_EXE, "--scenario", run.scenario.string(), "--domain", "21",
                       "--index", "1", "--run-dir", run.dir.string()},
                      run.dir / "wrong.log");
-  EXPECT_EQ(wrong.wait(10s), std::optional<int>(1));
+  const auto wrong_exit = wrong.waitExit(10s);
+  ASSERT_TRUE(wrong_exit);
+  EXPECT_EQ(wrong_exit->code, 1) << wrong_exit->describe();
   EXPECT_NE(readFile(run.dir / "wrong.log").find("--index"), std::string::npos);
   std::ofstream(run.dir / "bad.yaml") << "agents: {count: -3}\n";
-  WorldProcess bad({FLIP_WORLD_EXE, "--scenario", (run.dir / "bad.yaml").string(), "--domain", "21",
+  ChildProcess bad({FLIP_WORLD_EXE, "--scenario", (run.dir / "bad.yaml").string(), "--domain", "21",
                     "--index", "2", "--run-dir", run.dir.string()},
                    run.dir / "bad.log");
-  EXPECT_EQ(bad.wait(10s), std::optional<int>(2));
+  const auto bad_exit = bad.waitExit(10s);
+  ASSERT_TRUE(bad_exit);
+  EXPECT_EQ(bad_exit->code, 2) << bad_exit->describe();
   EXPECT_NE(readFile(run.dir / "bad.log").find("agents.count"), std::string::npos);
 }
 
