@@ -237,8 +237,8 @@ Status useStaticEndpointDiscovery(dds::DomainParticipantQos& qos, const Particip
     return Error{"endpoint_discovery: no temporary directory for the static catalogue: " +
                  no_tmp.message()};
   }
-  Result<std::string> file =
-      detail::sharedCatalogueFile(detail::staticDiscoveryXml(endpoints, config.participant_count), tmp);
+  const std::string catalogue = detail::staticDiscoveryXml(endpoints, config.participant_count);
+  Result<std::string> file = detail::sharedCatalogueFile(catalogue, tmp);
   if (!file) {
     return file.error();
   }
