@@ -144,9 +144,11 @@ bool WorldNode::waitUntil(double wall_deadline) {
 void WorldNode::takeTrajectories() {
   trajectories_->setSimTime(sim_->now());
   taken_.clear();
-  trajectories_->take(taken_);
-  for (const transport::AgentTrajectory& t : taken_) {
-    const TrackUpdate u = sim_->onTrajectory(t);
+  taken_from_.clear();
+  trajectories_->take(taken_, &taken_from_);
+  for (size_t i = 0; i < taken_.size(); ++i) {
+    const transport::AgentTrajectory& t = taken_[i];
+    const TrackUpdate u = sim_->onTrajectory(t, taken_from_[i].sender.incarnation);
     if (u != TrackUpdate::kAccepted && event_lines_.allow(wall())) {
       line("trajectory of agent %u seq %u dropped: %s", t.agent_id, t.seq, toString(u));
     }

@@ -64,6 +64,7 @@ class WorldNode {
   RateMeter rate_;
   LineBudget event_lines_{5.0, 20.0};
   std::vector<transport::AgentTrajectory> taken_;
+  std::vector<transport::ReceiveInfo> taken_from_;
   std::vector<transport::Event> pending_events_;
   uint32_t event_seq_ = 0;
   uint32_t command_seq_ = 0;

@@ -44,7 +44,8 @@ AgentTracks::AgentTracks(std::vector<Eigen::Vector3d> starts, const TrackParams&
   }
 }
 
-TrackUpdate AgentTracks::update(const transport::AgentTrajectory& sample, double now) {
+TrackUpdate AgentTracks::update(const transport::AgentTrajectory& sample, double now,
+                                uint32_t source) {
   if (sample.agent_id >= tracks_.size()) {
     ++counters_.unknown_agent;
     return TrackUpdate::kUnknownAgent;
@@ -58,7 +59,7 @@ TrackUpdate AgentTracks::update(const transport::AgentTrajectory& sample, double
     ++counters_.invalid;
     return TrackUpdate::kInvalid;
   }
-  if (t.heard && sample.seq <= t.seq) {
+  if (t.heard && source == t.source && sample.seq <= t.seq) {
     ++counters_.stale;
     return TrackUpdate::kStale;
   }
@@ -70,6 +71,7 @@ TrackUpdate AgentTracks::update(const transport::AgentTrajectory& sample, double
   }
   t.heard = true;
   t.seq = sample.seq;
+  t.source = source;
   t.stamp = sample.stamp;
   t.status = sample.planner.status;
   t.neighbours = sample.planner.neighbours;

@@ -67,8 +67,8 @@ WorldSim::WorldSim(WorldSetup setup)
   ids_.reserve(tracks_.size());
 }
 
-TrackUpdate WorldSim::onTrajectory(const transport::AgentTrajectory& sample) {
-  return tracks_.update(sample, now_);
+TrackUpdate WorldSim::onTrajectory(const transport::AgentTrajectory& sample, uint32_t source) {
+  return tracks_.update(sample, now_, source);
 }
 
 void WorldSim::idle(std::vector<transport::Event>& events) {

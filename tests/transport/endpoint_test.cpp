@@ -149,6 +149,49 @@ TEST_F(HostileTest, LogsTheFirstDropsAndThenOnlySummaries) {
   EXPECT_NE(log_[0].find("from participant 0"), std::string::npos) << log_[0];
 }
 
+// A participant claiming agent 0's index (flip_hostile --impersonate) while agent 0 publishes: its
+// trajectories are dropped as contested, whatever their sequence numbers, and the real agent's
+// keep arriving (a receiver keyed only by agent id would interleave both, or lock the real one
+// out behind the impostor's higher numbers).
+TEST(SourceArbiterDdsTest, AnImpostorOfAFlyingAgentIsContestedAndTheAgentKeepsItsTrack) {
+  const uint32_t d = testDomain(6);
+  auto agent = make(config(d, 0, 3, 1));
+  auto receiver = make(config(d, 1, 3, 1));
+  ParticipantConfig ic = config(d, 2, 3, 1);
+  ic.claimed_index = 0;
+  auto impostor = make(ic);
+  ASSERT_TRUE(agent && receiver && impostor);
+  auto real_writer = std::move(agent->createWriter<RawTrajectory>()).value();
+  auto fake_writer = std::move(impostor->createWriter<RawTrajectory>()).value();
+  auto reader = std::move(receiver->createReader<AgentTrajectory>()).value();
+  reader->setSimTime(1.0);
+  ASSERT_TRUE(waitUntil([&] { return reader->matchedWriters() == 2; }));
+  std::vector<AgentTrajectory> got;
+  uint32_t seq = 1;
+  ASSERT_TRUE(waitUntil([&] {  // the real agent is heard first
+    EXPECT_TRUE(real_writer->publish(valid(0, seq++)).ok());
+    reader->take(got);
+    return !got.empty();
+  }));
+  ASSERT_TRUE(waitUntil([&] {
+    EXPECT_TRUE(fake_writer->publish(valid(0, 1000 + seq)).ok());
+    EXPECT_TRUE(real_writer->publish(valid(0, seq++)).ok());
+    reader->take(got);
+    return reader->counts().of(SampleCheck::kContested) >= 3;
+  }));
+  for (const AgentTrajectory& t : got) {
+    EXPECT_LT(t.seq, 1000u) << "an impostor's sample was accepted";
+  }
+  const size_t before = got.size();
+  ASSERT_TRUE(waitUntil([&] {
+    EXPECT_TRUE(real_writer->publish(valid(0, seq++)).ok());
+    reader->take(got);
+    return got.size() > before;
+  }));
+  EXPECT_EQ(receiver->rejections().of(SampleCheck::kContested),
+            reader->counts().of(SampleCheck::kContested));
+}
+
 TEST(EndpointWaitTest, WaitReportsTimeoutDataAndWake) {
   const uint32_t d = testDomain(9);
   auto a = make(config(d, 0, 2, 0));

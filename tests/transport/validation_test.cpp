@@ -257,5 +257,21 @@ TEST(ValidationTest, RejectionCountsSumOverReasons) {
   EXPECT_STREQ(toString(SampleCheck::kStaleSequence), "stale_sequence");
 }
 
+TEST(SourceArbiterTest, TheFirstWriterKeepsTheKeyUntilItFallsSilent) {
+  constexpr int64_t kS = 1'000'000'000;
+  SourceArbiter arbiter(10 * kS);
+  EXPECT_EQ(arbiter.admit(0, 111, 0), SampleCheck::kOk);
+  EXPECT_EQ(arbiter.admit(0, 222, 1 * kS), SampleCheck::kContested);  // the current one is alive
+  EXPECT_EQ(arbiter.admit(1, 222, 1 * kS), SampleCheck::kOk);         // keys are independent
+  EXPECT_EQ(arbiter.admit(0, 111, 5 * kS), SampleCheck::kOk);
+  EXPECT_EQ(arbiter.admit(0, 222, 14 * kS), SampleCheck::kContested);  // 9 s of silence: not yet
+  EXPECT_EQ(arbiter.takeovers(), 0u);
+  EXPECT_EQ(arbiter.admit(0, 222, 15 * kS), SampleCheck::kOk);  // 10 s: a restart takes over
+  EXPECT_EQ(arbiter.takeovers(), 1u);
+  EXPECT_EQ(arbiter.admit(0, 111, 16 * kS), SampleCheck::kContested);  // the old one lost it
+  EXPECT_EQ(arbiter.admit(0, 222, 16 * kS), SampleCheck::kOk);
+  EXPECT_STREQ(toString(SampleCheck::kContested), "contested");
+}
+
 }  // namespace
 }  // namespace flip::transport

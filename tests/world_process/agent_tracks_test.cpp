@@ -103,6 +103,21 @@ TEST(AgentTracksTest, StaleInvalidAndUnknownSamplesAreDroppedAndCounted) {
   EXPECT_FALSE(tracks.track(1).heard);
 }
 
+TEST(AgentTracksTest, ANewSourceStartsItsSequenceAfresh) {
+  AgentTracks tracks(starts(1), TrackParams{});
+  const planning::Trajectory good = hover(Eigen::Vector3d::Ones(), 0.0, 2.0);
+  const planning::Trajectory moved = hover(Eigen::Vector3d(3, 0, 1), 0.0, 2.0);
+  EXPECT_EQ(tracks.update(sample(0, 50, 0.0, good), 0.0, 7), TrackUpdate::kAccepted);
+  EXPECT_EQ(tracks.update(sample(0, 50, 0.0, good), 0.0, 7), TrackUpdate::kStale);
+  // A restarted agent process (another incarnation) numbers its trajectories from 1 again.
+  EXPECT_EQ(tracks.update(sample(0, 1, 0.0, moved), 0.0, 8), TrackUpdate::kAccepted);
+  EXPECT_EQ(tracks.track(0).source, 8u);
+  EXPECT_EQ(tracks.update(sample(0, 1, 0.0, moved), 0.0, 8), TrackUpdate::kStale);
+  std::vector<transport::AgentState> out;
+  tracks.sample(1.0, out);
+  EXPECT_TRUE(out[0].position.isApprox(Eigen::Vector3d(3, 0, 1)));
+}
+
 TEST(AgentTracksTest, AgentsComeUpWhenHeardAndGoDownAfterThreeSilentSeconds) {
   TrackParams params;
   params.down_after_s = 3.0;

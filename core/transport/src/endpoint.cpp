@@ -19,6 +19,16 @@ namespace flip::transport {
 namespace detail {
 namespace {
 
+// A writer that has been silent this long loses its agent's trajectories to another writer (a
+// restarted agent): above the agents' 5 s pre-start refresh and several lost replans.
+constexpr int64_t kTakeoverAfterNs = 10'000'000'000;
+
+int64_t steadyNowNs() {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(
+             std::chrono::steady_clock::now().time_since_epoch())
+      .count();
+}
+
 int64_t wallNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(
              std::chrono::system_clock::now().time_since_epoch())
@@ -114,6 +124,7 @@ struct ReaderImpl {
   std::mutex mutex;      // take() is serialised: scratch sample and sequence tracker
   typename Traits::Wire scratch;
   SequenceTracker sequences;
+  SourceArbiter speakers{kTakeoverAfterNs};  // trajectories: one writer per agent id
   std::atomic<double> now{std::numeric_limits<double>::quiet_NaN()};
   AtomicCounts counts;
 
@@ -191,6 +202,11 @@ size_t Reader<T>::take(std::vector<T>& out, std::vector<ReceiveInfo>* infos) {
       const detail::DecodeContext ctx{d.core->validation, *sender,
                                       d.now.load(std::memory_order_relaxed)};
       check = detail::decode(d.scratch, ctx, value);
+    }
+    if constexpr (std::is_same_v<T, AgentTrajectory>) {
+      if (check == SampleCheck::kOk) {
+        check = d.speakers.admit(value.agent_id, detail::writerKey(guid), detail::steadyNowNs());
+      }
     }
     if (check == SampleCheck::kOk) {
       check = d.sequences.admit(detail::writerKey(guid), detail::sequenceOf(value));

@@ -2,6 +2,8 @@
 // type, and the per-writer newest-sequence rule.
 #include "flip/transport/validation.hpp"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace flip::transport {
@@ -41,6 +43,8 @@ const char* toString(SampleCheck check) {
       return "bad_duration";
     case SampleCheck::kBadTime:
       return "bad_time";
+    case SampleCheck::kContested:
+      return "contested";
     case SampleCheck::kBadValue:
       return "bad_value";
   }
@@ -249,6 +253,20 @@ SampleCheck SequenceTracker::admit(uint64_t writer, uint64_t seq) {
     return SampleCheck::kStaleSequence;
   }
   it->second = seq;
+  return SampleCheck::kOk;
+}
+
+SampleCheck SourceArbiter::admit(uint32_t key, uint64_t writer, int64_t now_ns) {
+  auto [it, fresh] = speakers_.try_emplace(key, Speaker{writer, now_ns});
+  Speaker& speaker = it->second;
+  if (!fresh && speaker.writer != writer) {
+    if (now_ns - speaker.last_ns < takeover_after_ns_) {
+      return SampleCheck::kContested;
+    }
+    speaker.writer = writer;
+    ++takeovers_;
+  }
+  speaker.last_ns = std::max(speaker.last_ns, now_ns);
   return SampleCheck::kOk;
 }
 

@@ -55,6 +55,7 @@ struct AgentTrack {
   planning::Trajectory pending;
   bool heard = false;         // any trajectory accepted
   uint32_t seq = 0;           // newest accepted seq
+  uint32_t source = 0;        // the publisher of the newest accepted one (its incarnation)
   double stamp = -1.0;        // s: AgentTrajectory::stamp of the newest accepted one
   uint8_t status = 0;         // PlannerStats::status of the newest (flip::AgentStatus codes)
   uint32_t neighbours = 0;    // PlannerStats::neighbours of the newest
@@ -79,8 +80,11 @@ class AgentTracks {
   // One track per start position (agent ids 0..N-1).
   AgentTracks(std::vector<Eigen::Vector3d> starts, const TrackParams& params);
 
-  // A trajectory taken at sim time `now`.
-  TrackUpdate update(const transport::AgentTrajectory& sample, double now);
+  // A trajectory taken at sim time `now` from the process `source` (its incarnation, or any
+  // constant for a single source). Sequence numbers are compared within one source: a new source
+  // for an agent (a restarted process, which the transport admits only after the previous one
+  // fell silent: transport::SourceArbiter) starts afresh instead of being refused as stale.
+  TrackUpdate update(const transport::AgentTrajectory& sample, double now, uint32_t source = 0);
   // The agent stops where it is at `now` (position held, velocity zero) and stays down.
   void crash(uint32_t agent, double now);
   // Up and down transitions at `now`: kAgentUp when an agent is first heard (or heard again after

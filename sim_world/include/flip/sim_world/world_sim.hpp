@@ -63,8 +63,9 @@ class WorldSim {
  public:
   explicit WorldSim(WorldSetup setup);
 
-  // A trajectory taken now (sim time of the last tick, 0 before the start).
-  TrackUpdate onTrajectory(const transport::AgentTrajectory& sample);
+  // A trajectory taken now (sim time of the last tick, 0 before the start) from `source` (the
+  // publishing process's incarnation; AgentTracks::update).
+  TrackUpdate onTrajectory(const transport::AgentTrajectory& sample, uint32_t source = 0);
   // Before the start: agents appearing (kAgentUp) into `events`.
   void idle(std::vector<transport::Event>& events);
   // Starts the clock: the next tick() is tick 0 at sim time 0.

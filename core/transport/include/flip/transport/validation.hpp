@@ -25,8 +25,9 @@ enum class SampleCheck : uint8_t {
   kBadDuration,    // a piece duration outside [kMinPieceDuration, kMaxPieceDuration], or < 0
   kBadTime,        // a start or event time far from the receiver's clock, or negative
   kBadValue,       // an unknown enum value, an id out of range, or an impossible quantity
+  kContested,      // another writer speaks for this agent and is still publishing (SourceArbiter)
 };
-inline constexpr size_t kSampleCheckCount = 10;
+inline constexpr size_t kSampleCheckCount = 11;
 const char* toString(SampleCheck check);
 
 struct ValidationParams {
@@ -88,6 +89,28 @@ class SequenceTracker {
 
  private:
   std::map<uint64_t, uint64_t> last_;
+};
+
+// Which writer speaks for a key (an agent id's trajectories). The first writer heard keeps the key
+// while it publishes; another one (a restarted agent process, or a participant claiming the
+// agent's index) takes over only once the current writer has been silent for `takeover_after_ns`.
+// Without authentication no receiver can tell a restart from an impostor; this rule keeps the
+// agent that is flying, and never lets two writers' samples interleave.
+class SourceArbiter {
+ public:
+  explicit SourceArbiter(int64_t takeover_after_ns) : takeover_after_ns_(takeover_after_ns) {}
+  // kOk (and `writer` now speaks for `key`, heard at `now_ns`) or kContested.
+  SampleCheck admit(uint32_t key, uint64_t writer, int64_t now_ns);
+  uint64_t takeovers() const { return takeovers_; }
+
+ private:
+  struct Speaker {
+    uint64_t writer = 0;
+    int64_t last_ns = 0;
+  };
+  int64_t takeover_after_ns_;
+  std::map<uint32_t, Speaker> speakers_;
+  uint64_t takeovers_ = 0;
 };
 
 }  // namespace flip::transport
