@@ -63,6 +63,7 @@ AgentNode::~AgentNode() = default;
 
 Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options) {
   std::unique_ptr<AgentNode> node(new AgentNode());
+  node->created_s_ = steadySeconds();
   node->options_ = options;
   auto loaded = scenario::loadScenario(options.scenario);
   if (!loaded) return Error{loaded.error().message};
@@ -169,8 +170,8 @@ void AgentNode::buildMap(const transport::ObstacleMap& map) {
   }
   esdf_ = std::move(built.map);
   char buf[160];
-  std::snprintf(buf, sizeof buf, "map v%u: ESDF %.1f MiB, %.0f ms", map.version,
-                esdf_->memoryBytes() / 1048576.0, 1e3 * (steadySeconds() - t0));
+  std::snprintf(buf, sizeof buf, "map v%u after %.1f s: ESDF %.1f MiB, %.0f ms", map.version,
+                t0 - created_s_, esdf_->memoryBytes() / 1048576.0, 1e3 * (steadySeconds() - t0));
   log(buf);
 }
 
@@ -218,6 +219,13 @@ void AgentNode::takeInputs() {
   io_->trajectories->take(trajectories);
   for (transport::AgentTrajectory& t : trajectories) {
     if (t.agent_id != options_.agent_id) others_[t.agent_id] = std::move(t);
+  }
+  if (!logged_all_heard_ && static_cast<int>(others_.size()) + 1 == agents_) {
+    logged_all_heard_ = true;  // a start-up milestone (the world waits for every agent's)
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "holds all %d other agents' trajectories after %.1f s",
+                  agents_ - 1, steadySeconds() - created_s_);
+    log(buf);
   }
   std::vector<transport::Command> commands;
   io_->commands->take(commands);

@@ -60,6 +60,8 @@ class AgentNode {
   std::unique_ptr<world::EsdfMap> esdf_;
 
   std::map<uint32_t, transport::AgentTrajectory> others_;  // latest valid trajectory per agent
+  double created_s_ = 0.0;         // steady clock at creation: start-up milestones are logged after it
+  bool logged_all_heard_ = false;  // "holds every other agent's trajectory" logged once
   planning::Trajectory committed_;  // what this agent flies
   std::uint32_t seq_ = 0;
   double sim_time_ = 0.0;
