@@ -1,19 +1,10 @@
 // The announcement gate's bookkeeping and the SPDP datagram hash.
 #include "announcement_gate.hpp"
 
+#include "fnv1a.hpp"
 #include "rtps_wire.hpp"
 
 namespace flip::transport::detail {
-namespace {
-
-uint64_t fnv1a(uint64_t hash, const uint8_t* data, uint32_t size) {
-  for (uint32_t i = 0; i < size; ++i) {
-    hash = (hash ^ data[i]) * 0x100000001b3ull;
-  }
-  return hash;
-}
-
-}  // namespace
 
 void AnnouncementGate::announcementFrom(uint32_t index, uint32_t incarnation) {
   auto [it, inserted] = peers_.try_emplace(index);
@@ -62,7 +53,7 @@ bool AnnouncementGate::allow(uint64_t destination, std::optional<uint32_t> peer_
 }
 
 std::optional<uint64_t> spdpAnnouncementHash(const uint8_t* data, uint32_t size) {
-  uint64_t hash = 0xcbf29ce484222325ull;
+  uint64_t hash = kFnv1aOffset;
   bool any_data = false;
   bool only_announcements = true;
   const bool whole = forEachSubmessage(data, size, [&](const WireSubmessage& m) {

@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <fstream>
 
+#include "fnv1a.hpp"
+
 namespace flip::transport::detail {
 namespace {
 
@@ -24,10 +26,7 @@ bool holds(const std::filesystem::path& path, const std::string& xml) {
 }  // namespace
 
 Result<std::string> sharedCatalogueFile(const std::string& xml, const std::filesystem::path& dir) {
-  uint64_t hash = 0xCBF29CE484222325ull;  // FNV-1a
-  for (const char c : xml) {
-    hash = (hash ^ static_cast<uint8_t>(c)) * 0x100000001B3ull;
-  }
+  const uint64_t hash = fnv1a(kFnv1aOffset, xml.data(), xml.size());
   char name[64];
   std::snprintf(name, sizeof(name), "flip-static-edp-%016llx.xml",
                 static_cast<unsigned long long>(hash));

@@ -11,6 +11,7 @@
 #include <limits>
 #include <type_traits>
 
+#include "fnv1a.hpp"
 #include "participant_core.hpp"
 #include "static_discovery.hpp"
 #include "topic_traits.hpp"
@@ -37,15 +38,8 @@ int64_t wallNowNs() {
 
 // FNV-1a over the writer GUID (prefix and entity id).
 uint64_t writerKey(const eprosima::fastrtps::rtps::GUID_t& guid) {
-  uint64_t h = 0xCBF29CE484222325ull;
-  auto mix = [&h](const uint8_t* bytes, size_t n) {
-    for (size_t i = 0; i < n; ++i) {
-      h = (h ^ bytes[i]) * 0x100000001B3ull;
-    }
-  };
-  mix(guid.guidPrefix.value, sizeof(guid.guidPrefix.value));
-  mix(guid.entityId.value, sizeof(guid.entityId.value));
-  return h;
+  const uint64_t h = fnv1a(kFnv1aOffset, guid.guidPrefix.value, sizeof(guid.guidPrefix.value));
+  return fnv1a(h, guid.entityId.value, sizeof(guid.entityId.value));
 }
 
 // Counts matched endpoints of other participants (a participant's own reader matches its own
@@ -203,13 +197,14 @@ size_t Reader<T>::take(std::vector<T>& out, std::vector<ReceiveInfo>* infos) {
                                       d.now.load(std::memory_order_relaxed)};
       check = detail::decode(d.scratch, ctx, value);
     }
+    const uint64_t writer = detail::writerKey(guid);
     if constexpr (std::is_same_v<T, AgentTrajectory>) {
       if (check == SampleCheck::kOk) {
-        check = d.speakers.admit(value.agent_id, detail::writerKey(guid), detail::steadyNowNs());
+        check = d.speakers.admit(value.agent_id, writer, detail::steadyNowNs());
       }
     }
     if (check == SampleCheck::kOk) {
-      check = d.sequences.admit(detail::writerKey(guid), detail::sequenceOf(value));
+      check = d.sequences.admit(writer, detail::sequenceOf(value));
     }
     d.counts.add(check);
     d.core->counts.add(check);
@@ -272,7 +267,8 @@ Result<std::unique_ptr<Writer<T>>> Participant::createWriter() {
                  "'"};
   }
   qos.endpoint().user_defined_id =
-      detail::staticUserId(core_->config.participant_index, 2 * Traits::kTopicSlot);
+      detail::staticUserId(core_->config.participant_index,
+                           detail::endpointSlot(Traits::kTopicSlot, /*writer=*/true));
   impl->writer = core_->publisher->create_datawriter(
       *topic, qos, &impl->matches, detail::dds::StatusMask::publication_matched());
   if (impl->writer == nullptr) {
@@ -300,7 +296,8 @@ Result<std::unique_ptr<Reader<T>>> Participant::createReader() {
                  "'"};
   }
   qos.endpoint().user_defined_id =
-      detail::staticUserId(core_->config.participant_index, 2 * Traits::kTopicSlot + 1);
+      detail::staticUserId(core_->config.participant_index,
+                           detail::endpointSlot(Traits::kTopicSlot, /*writer=*/false));
   impl->reader = core_->subscriber->create_datareader(
       *topic, qos, &impl->matches, detail::dds::StatusMask::subscription_matched());
   if (impl->reader == nullptr) {

@@ -196,19 +196,18 @@ Status addStaticEndpoints(std::vector<detail::StaticEndpoint>& endpoints) {
   }
   const std::string type = typename Traits::PubSub().getName();
   const bool keyed = typename Traits::PubSub().m_isGetKeyDefined;
-  auto durability = [](eprosima::fastrtps::DurabilityQosPolicyKind kind) {
-    return kind == eprosima::fastrtps::VOLATILE_DURABILITY_QOS
-               ? detail::StaticDurability::kVolatile
-               : detail::StaticDurability::kTransientLocal;
+  auto add = [&](bool writer, const auto& endpoint_qos) {
+    const uint16_t slot = detail::endpointSlot(Traits::kTopicSlot, writer);
+    const bool reliable =
+        endpoint_qos.m_reliability.kind == eprosima::fastrtps::RELIABLE_RELIABILITY_QOS;
+    const bool volatile_only =
+        endpoint_qos.m_durability.kind == eprosima::fastrtps::VOLATILE_DURABILITY_QOS;
+    const auto durability = volatile_only ? detail::StaticDurability::kVolatile
+                                          : detail::StaticDurability::kTransientLocal;
+    endpoints.push_back({slot, writer, Traits::kTopic, type, keyed, reliable, durability});
   };
-  endpoints.push_back({static_cast<uint16_t>(2 * Traits::kTopicSlot), true, Traits::kTopic, type,
-                       keyed,
-                       pub.qos.m_reliability.kind == eprosima::fastrtps::RELIABLE_RELIABILITY_QOS,
-                       durability(pub.qos.m_durability.kind)});
-  endpoints.push_back({static_cast<uint16_t>(2 * Traits::kTopicSlot + 1), false, Traits::kTopic,
-                       type, keyed,
-                       sub.qos.m_reliability.kind == eprosima::fastrtps::RELIABLE_RELIABILITY_QOS,
-                       durability(sub.qos.m_durability.kind)});
+  add(true, pub.qos);
+  add(false, sub.qos);
   return Status::success();
 }
 

@@ -20,6 +20,11 @@ inline constexpr uint16_t kStaticEndpointSlots = 12;
 // Participants a catalogue can describe (user ids are positive 16-bit numbers).
 inline constexpr uint32_t kStaticMaxParticipants = 32767 / kStaticEndpointSlots;
 
+// The endpoint slot of a topic's writer (2 n) or reader (2 n + 1); n is TopicTraits::kTopicSlot.
+constexpr uint16_t endpointSlot(uint16_t topic_slot, bool writer) {
+  return static_cast<uint16_t>(2 * topic_slot + (writer ? 0 : 1));
+}
+
 enum class StaticDurability : uint8_t { kVolatile, kTransientLocal };
 
 struct StaticEndpoint {

@@ -17,7 +17,7 @@ struct TopicTraits<AgentTrajectory> {
   using Wire = wire::Trajectory_;
   using PubSub = wire::Trajectory_PubSubType;
   static constexpr const char* kTopic = "rt/flip/trajectory";
-  static constexpr uint16_t kTopicSlot = 0;  // static discovery: writer 2n, reader 2n + 1
+  static constexpr uint16_t kTopicSlot = 0;  // static discovery (endpointSlot)
   static constexpr const char* kProfile = "flip_trajectory";
   static constexpr bool kAgentsOnly = true;  // only agents publish trajectories
 };

@@ -3,7 +3,6 @@
 #include "flip/transport/validation.hpp"
 
 #include <algorithm>
-
 #include <cmath>
 
 namespace flip::transport {
