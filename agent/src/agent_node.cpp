@@ -330,16 +330,16 @@ int AgentNode::run(const std::atomic<bool>& stop) {
     const double now = steadySeconds();
     if (!started_ || !clock_running_) {
       // Before the start: hover at the start position and say whether the map is in.
+      const std::uint8_t status = toCode(esdf_ ? AgentStatus::kReady : AgentStatus::kWaitingForMap);
       const std::tuple<std::uint8_t, std::size_t, uint32_t> state{
-          toCode(esdf_ ? AgentStatus::kReady : AgentStatus::kWaitingForMap), others_.size(),
-          io_->trajectory_out->matchedReaders()};
+          status, others_.size(), io_->trajectory_out->matchedReaders()};
       const double since = now - last_broadcast;
       if (!started_ && (since >= kPreStartRefresh ||
                         (state != told && since >= preStartMinGap(agents_)))) {
         last_broadcast = now;
         told = state;
         committed_.setStartTime(std::max(0.0, sim_time_));
-        publish(sim_time_, toCode(esdf_ ? AgentStatus::kReady : AgentStatus::kWaitingForMap), nullptr);
+        publish(sim_time_, status, nullptr);
       }
       continue;
     }
