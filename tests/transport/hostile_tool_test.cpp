@@ -1,15 +1,17 @@
 // Runs the real flip_hostile process against a receiving participant: every hostile kind is
 // dropped and counted by its reason, garbage datagrams crash nothing, legit samples still pass.
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
+#include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
 #include <string>
 
+#include "child_process.hpp"
 #include "dds_test_support.hpp"
 #include "flip/transport/raw_trajectory.hpp"
-
-extern char** environ;
 
 namespace flip::transport {
 namespace {
@@ -18,40 +20,11 @@ using testing::config;
 using testing::make;
 using testing::testDomain;
 
-struct Child {
-  pid_t pid = -1;
-  int out = -1;
-};
+using flip::testing::ChildProcess;
 
-Child spawn(const std::vector<std::string>& args) {
-  int pipe_fds[2];
-  EXPECT_EQ(pipe(pipe_fds), 0);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, pipe_fds[1], STDOUT_FILENO);
-  posix_spawn_file_actions_addclose(&actions, pipe_fds[0]);
-  std::vector<char*> argv;
-  for (const std::string& a : args) {
-    argv.push_back(const_cast<char*>(a.c_str()));
-  }
-  argv.push_back(nullptr);
-  Child child;
-  EXPECT_EQ(posix_spawn(&child.pid, argv[0], &actions, nullptr, argv.data(), environ), 0);
-  posix_spawn_file_actions_destroy(&actions);
-  close(pipe_fds[1]);
-  child.out = pipe_fds[0];
-  return child;
-}
-
-std::string readAll(int fd) {
-  std::string text;
-  char buffer[512];
-  ssize_t n = 0;
-  while ((n = read(fd, buffer, sizeof(buffer))) > 0) {
-    text.append(buffer, static_cast<size_t>(n));
-  }
-  close(fd);
-  return text;
+std::string readFile(const std::filesystem::path& path) {
+  std::ifstream in(path);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 TEST(HostileToolTest, EveryHostileKindIsDroppedAndCountedAndNothingCrashes) {
@@ -64,21 +37,24 @@ TEST(HostileToolTest, EveryHostileKindIsDroppedAndCountedAndNothingCrashes) {
   auto reader = std::move(receiver->createReader<AgentTrajectory>()).value();
   reader->setSimTime(0.0);
 
-  Child child =
-      spawn({FLIP_HOSTILE_EXE, "--domain", std::to_string(d), "--index", "3", "--count", "5",
-             "--agents", "2", "--impersonate", "1", "--rate", "100", "--duration", "2"});
+  const std::filesystem::path log = std::filesystem::temp_directory_path() /
+                                    ("flip-hostile-tool-" + std::to_string(getpid()) + ".log");
+  ChildProcess child({FLIP_HOSTILE_EXE, "--domain", std::to_string(d), "--index", "3", "--count",
+                      "5", "--agents", "2", "--impersonate", "1", "--rate", "100", "--duration",
+                      "2"},
+                     log);
   std::vector<AgentTrajectory> got;
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
-  int status = 0;
-  pid_t done = 0;
-  while (done == 0 && std::chrono::steady_clock::now() < end) {
+  std::optional<flip::testing::ExitStatus> status;
+  while (!status && std::chrono::steady_clock::now() < end) {
     reader->wait(std::chrono::milliseconds(20));
     reader->take(got);
-    done = waitpid(child.pid, &status, WNOHANG);
+    status = child.waitExit(std::chrono::milliseconds(0));
   }
-  ASSERT_EQ(done, child.pid) << "flip_hostile did not finish";
-  const std::string report = readAll(child.out);
-  EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << report;
+  ASSERT_TRUE(status) << "flip_hostile did not finish";
+  const std::string report = readFile(log);
+  std::filesystem::remove(log);
+  EXPECT_TRUE(status->success()) << status->describe() << "\n" << report;
   EXPECT_NE(report.find("\"garbage\""), std::string::npos) << report;
   reader->take(got);
 
