@@ -22,18 +22,22 @@ if(FLIP_BUILD_TESTS)
   enable_testing()
 endif()
 
-# Each part is added when present; the order follows the dependency arrows (no target links upwards).
-foreach(part
-    core/common core/planning core/world core/scenario
-    idl core/transport core/scenario_network
-    agent sim_world tools bench tests)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    if(part STREQUAL "tests" AND NOT FLIP_BUILD_TESTS)
-      continue()
-    endif()
-    if(part STREQUAL "bench" AND NOT FLIP_BUILD_BENCH)
-      continue()
-    endif()
-    add_subdirectory(${part})
-  endif()
-endforeach()
+# Every part, in the order of the dependency arrows (no target links upwards). A folder that is
+# renamed or removed must break the configure step, so none of them is optional.
+add_subdirectory(core/common)
+add_subdirectory(core/planning)
+add_subdirectory(core/protocol)
+add_subdirectory(core/world)
+add_subdirectory(core/scenario)
+add_subdirectory(idl)
+add_subdirectory(core/transport)
+add_subdirectory(core/participant_setup)
+add_subdirectory(agent)
+add_subdirectory(sim_world)
+add_subdirectory(tools)
+if(FLIP_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+if(FLIP_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()

@@ -1,11 +1,20 @@
-# flip_agent: one process per agent. The library holds the node (DDS endpoints + planner loop) and
-# the pure motion helpers; main.cpp only parses, constructs and runs.
-add_library(flip_agent_lib STATIC src/agent_node.cpp src/motion.cpp)
+# flip_agent: one process per agent. flip::agent holds the pure parts (mission and faults, the
+# replanning and broadcast schedules, fault motions, the obstacle field), tested without DDS; the
+# executable adds the node (DDS endpoints and the loop) and main.cpp.
+add_library(flip_agent_lib STATIC
+  src/fault_state.cpp
+  src/mission.cpp
+  src/motion.cpp
+  src/obstacle_field.cpp
+  src/prestart_broadcast.cpp
+  src/replan_schedule.cpp)
+add_library(flip::agent ALIAS flip_agent_lib)
 target_include_directories(flip_agent_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(flip_agent_lib
-  PUBLIC flip::planning flip::world flip::scenario flip::transport
-  PRIVATE flip::scenario_network flip_warnings)
+  PUBLIC flip::planning flip::protocol flip::world
+  PRIVATE flip_warnings)
 
-add_executable(flip_agent src/main.cpp)
-target_link_libraries(flip_agent PRIVATE flip_agent_lib flip_warnings)
+add_executable(flip_agent main.cpp src/agent_node.cpp)
+target_link_libraries(flip_agent PRIVATE
+  flip::agent flip::scenario flip::participant_setup flip::transport flip_warnings)
 set_target_properties(flip_agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/agent)

@@ -1,11 +1,11 @@
-# flip_bench: one JSON line per run (`flip_bench ofps ...`, `flip_bench plan ...`); see docs/benchmarks.md.
-# plan_bench.cpp is optional: without it, main.cpp's weak runPlanBench reports "not built".
-set(FLIP_BENCH_SOURCES main.cpp ofps_bench.cpp)
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/plan_bench.cpp)
-  list(APPEND FLIP_BENCH_SOURCES plan_bench.cpp)
-endif()
-add_executable(flip_bench ${FLIP_BENCH_SOURCES})
-target_link_libraries(flip_bench PRIVATE flip::planning flip_warnings)
-if(TARGET flip::world)
-  target_link_libraries(flip_bench PRIVATE flip::world)
-endif()
+# Benchmarks behind `./flip bench` (docs/benchmarks.md). flip_bench: one JSON line per run
+# (`flip_bench ofps ...`, `flip_bench plan ...`). world_measure and recorder_measure: the timing
+# and memory numbers of docs/world.md and tools/recorder/README.md (`./flip bench world|recorder`).
+add_executable(flip_bench main.cpp ofps_bench.cpp plan_bench.cpp)
+target_link_libraries(flip_bench PRIVATE flip::planning flip::world flip_warnings)
+
+add_executable(world_measure world_measure.cpp)
+target_link_libraries(world_measure PRIVATE flip::world flip_warnings)
+
+add_executable(recorder_measure recorder_measure.cpp)
+target_link_libraries(recorder_measure PRIVATE flip::recorder flip_warnings)

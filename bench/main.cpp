@@ -5,16 +5,6 @@
 #include <cstdio>
 #include <cstring>
 
-namespace flip::bench {
-
-// Replaced by the definition in plan_bench.cpp when that file is built into flip_bench.
-__attribute__((weak)) int runPlanBench(int /*argc*/, char** /*argv*/) {
-  std::fprintf(stderr, "flip_bench: plan benchmark not built\n");
-  return 2;
-}
-
-}  // namespace flip::bench
-
 namespace {
 
 struct Command {

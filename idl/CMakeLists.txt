@@ -4,7 +4,7 @@ find_package(fastrtps 2.9 REQUIRED)
 find_package(fastcdr REQUIRED)
 find_program(FASTDDSGEN fastddsgen REQUIRED)
 
-set(FLIP_MSGS_NAMES NetworkStats Trajectory Clock AgentState GroundTruth ObstacleMap Event Command)
+set(FLIP_MSGS_NAMES NetworkStats Trajectory Clock AgentState GroundTruth ObstacleMap Event Fault Command)
 set(FLIP_MSGS_IDL_DIR ${CMAKE_CURRENT_SOURCE_DIR}/flip_msgs)
 set(FLIP_MSGS_GEN_ROOT ${CMAKE_CURRENT_BINARY_DIR}/gen)
 set(FLIP_MSGS_GEN_DIR ${FLIP_MSGS_GEN_ROOT}/flip_msgs)

@@ -1,5 +1,6 @@
-# flip_world, the world process: a library of pure parts (schedule, ground truth, collisions,
-# finish, lockstep, pacing, map) without DDS, and the executable build/sim_world/flip_world.
+# flip_world, the world process. flip::sim_world holds the pure parts (schedule, ground truth,
+# collisions, finish, lockstep, pacing, map, options) without DDS; the executable
+# build/sim_world/flip_world adds the node (DDS endpoints and the loop) and main.cpp.
 add_library(flip_sim_world STATIC
   src/agent_tracks.cpp
   src/collision_tracker.cpp
@@ -13,13 +14,12 @@ add_library(flip_sim_world STATIC
   src/world_sim.cpp)
 add_library(flip::sim_world ALIAS flip_sim_world)
 target_include_directories(flip_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-# messages.hpp and link types only: the library itself never touches a DDS entity.
 target_link_libraries(flip_sim_world
-  PUBLIC flip::world flip::scenario flip::planning flip::common flip::transport
+  PUBLIC flip::world flip::scenario flip::planning flip::protocol flip::common
   PRIVATE flip_warnings)
 
 # The executable is named flip_world; the target is not (core/world's library owns that name).
-add_executable(flip_world_process app/main.cpp app/world_node.cpp app/world_node_report.cpp)
+add_executable(flip_world_process main.cpp src/world_node.cpp src/world_node_report.cpp)
 set_target_properties(flip_world_process PROPERTIES OUTPUT_NAME flip_world)
-target_link_libraries(flip_world_process PRIVATE flip::sim_world flip::scenario_network flip::transport
-                      flip_warnings)
+target_link_libraries(flip_world_process PRIVATE
+  flip::sim_world flip::participant_setup flip::transport flip_warnings)

@@ -7,8 +7,8 @@ PACKAGES=(
   build-essential cmake ninja-build pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools default-jre-headless libssl-dev
   libeigen3-dev liboctomap-dev libdynamicedt3d-dev libfcl-dev
-  libyaml-cpp-dev nlohmann-json3-dev
-  libgtest-dev libgmock-dev googletest libbenchmark-dev
+  libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
+  libgtest-dev libgmock-dev googletest libbenchmark-dev clang-format clang-tidy
   iproute2 python3
 )
 

@@ -1,5 +1,6 @@
 # flip_transport: the only code that includes Fast DDS. Typed endpoints over the generated
-# flip_msgs types, validated conversions, and the emulated network (ChainingTransport over UDPv4).
+# flip_msgs types, validated conversions (core/protocol's checks), and the transport layers under
+# each participant: the emulated network, the discovery gates and the RTPS census.
 find_package(fastrtps 2.9 REQUIRED)
 
 # The built-in XML profile is compiled in, so binaries work from any directory or host.
@@ -11,26 +12,26 @@ configure_file(src/builtin_profile.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/builtin_pr
 add_library(flip_transport STATIC
   src/announcement_gate.cpp
   src/catalogue_file.cpp
+  src/census_transport.cpp
   src/codec.cpp
+  src/discovery_gates.cpp
   src/emulated_transport.cpp
   src/endpoint.cpp
+  src/gated_transport.cpp
   src/heartbeat_gate.cpp
-  src/link_model.cpp
   src/log_limiter.cpp
-  src/messages.cpp
+  src/overrides.cpp
   src/participant.cpp
   src/participant_core.cpp
   src/rtps_census.cpp
-  src/sender.cpp
   src/static_discovery.cpp
-  src/validation.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_profile.cpp)
 add_library(flip::transport ALIAS flip_transport)
 target_include_directories(flip_transport
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(flip_transport
-  PUBLIC flip::planning flip::common
+  PUBLIC flip::protocol flip::planning flip::common
   PRIVATE flip_msgs fastrtps flip_warnings)
 set_target_properties(flip_transport PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # The path users can point FASTRTPS_DEFAULT_PROFILES_FILE at when they copy and edit it.

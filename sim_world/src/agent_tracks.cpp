@@ -44,7 +44,7 @@ AgentTracks::AgentTracks(std::vector<Eigen::Vector3d> starts, const TrackParams&
   }
 }
 
-TrackUpdate AgentTracks::update(const transport::AgentTrajectory& sample, double now,
+TrackUpdate AgentTracks::update(const protocol::AgentTrajectory& sample, double now,
                                 uint32_t source) {
   if (sample.agent_id >= tracks_.size()) {
     ++counters_.unknown_agent;
@@ -89,7 +89,7 @@ void AgentTracks::crash(uint32_t agent, double now) {
   t.crashed = true;
 }
 
-void AgentTracks::updateLiveness(double now, bool started, std::vector<transport::Event>& events) {
+void AgentTracks::updateLiveness(double now, bool started, std::vector<protocol::Event>& events) {
   for (uint32_t id = 0; id < tracks_.size(); ++id) {
     AgentTrack& t = tracks_[id];
     const bool overdue = started && now - t.last_heard_s >= params_.down_after_s;
@@ -104,8 +104,8 @@ void AgentTracks::updateLiveness(double now, bool started, std::vector<transport
     }
     t.liveness = next;
     const bool alive = next == Liveness::kUp;
-    transport::Event e;
-    e.kind = alive ? transport::EventKind::kAgentUp : transport::EventKind::kAgentDown;
+    protocol::Event e;
+    e.kind = alive ? protocol::EventKind::kAgentUp : protocol::EventKind::kAgentDown;
     e.sim_time = now;
     e.end_time = now;
     e.agent_id = id;
@@ -142,12 +142,12 @@ Eigen::Vector3d AgentTracks::positionAt(AgentTrack& t, double now,
   return *p;
 }
 
-void AgentTracks::sample(double now, std::vector<transport::AgentState>& out) {
+void AgentTracks::sample(double now, std::vector<protocol::AgentState>& out) {
   out.resize(tracks_.size());
   const bool noisy = params_.tracking_noise_m > 0.0;
   for (uint32_t id = 0; id < tracks_.size(); ++id) {
     AgentTrack& t = tracks_[id];
-    transport::AgentState& s = out[id];
+    protocol::AgentState& s = out[id];
     s.id = id;
     s.position = positionAt(t, now, &s.velocity);
     if (noisy && !t.crashed) {
@@ -155,7 +155,7 @@ void AgentTracks::sample(double now, std::vector<transport::AgentState>& out) {
         s.position[k] += params_.tracking_noise_m * standardNormal(rng_);
       }
     }
-    s.flags = t.liveness == Liveness::kDown ? transport::kAgentDown : 0;
+    s.flags = t.liveness == Liveness::kDown ? protocol::kAgentDown : 0;
   }
 }
 

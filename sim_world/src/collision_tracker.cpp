@@ -5,10 +5,10 @@
 
 namespace flip::sim_world {
 
-transport::Event CollisionTracker::eventOf(const Key& key, const Open& open, double end_s,
+protocol::Event CollisionTracker::eventOf(const Key& key, const Open& open, double end_s,
                                            bool ended) {
-  transport::Event e;
-  e.kind = static_cast<transport::EventKind>(std::get<0>(key));
+  protocol::Event e;
+  e.kind = static_cast<protocol::EventKind>(std::get<0>(key));
   e.agent_id = std::get<1>(key);
   e.other_id = std::get<2>(key);
   e.sim_time = open.start_s;
@@ -20,7 +20,7 @@ transport::Event CollisionTracker::eventOf(const Key& key, const Open& open, dou
 }
 
 void CollisionTracker::update(double now, const std::vector<Contact>& contacts,
-                              std::vector<transport::Event>& events) {
+                              std::vector<protocol::Event>& events) {
   ++generation_;
   for (const Contact& c : contacts) {
     const Key key{static_cast<uint8_t>(c.kind), c.agent, c.other};
@@ -30,7 +30,7 @@ void CollisionTracker::update(double now, const std::vector<Contact>& contacts,
       o.start_s = now;
       o.deepest_m = c.penetration_m;
       o.position = c.position;
-      if (c.kind == transport::EventKind::kCollisionAgent) {
+      if (c.kind == protocol::EventKind::kCollisionAgent) {
         ++counts_.agent;
       } else {
         ++counts_.obstacle;
@@ -53,14 +53,14 @@ void CollisionTracker::update(double now, const std::vector<Contact>& contacts,
   colliding_.clear();
   for (const auto& [key, o] : open_) {
     colliding_.push_back(std::get<1>(key));
-    if (std::get<2>(key) != transport::kNoAgent) {
+    if (std::get<2>(key) != protocol::kNoAgent) {
       colliding_.push_back(std::get<2>(key));
     }
   }
   std::sort(colliding_.begin(), colliding_.end());
 }
 
-void CollisionTracker::closeAll(double end_s, std::vector<transport::Event>& events) {
+void CollisionTracker::closeAll(double end_s, std::vector<protocol::Event>& events) {
   for (const auto& [key, o] : open_) {
     events.push_back(eventOf(key, o, end_s, true));
   }

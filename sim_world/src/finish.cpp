@@ -14,7 +14,7 @@ const char* toString(FinishReason reason) {
   return "unknown";
 }
 
-FinishReason FinishCondition::update(double now, const std::vector<transport::AgentState>& agents,
+FinishReason FinishCondition::update(double now, const std::vector<protocol::AgentState>& agents,
                                      const Goals& goals, bool schedule_pending) {
   // Half a microsecond of slack: now = tick / tick_hz may land just below duration_s.
   if (now >= params_.duration_s - 5e-7) {
@@ -22,8 +22,8 @@ FinishReason FinishCondition::update(double now, const std::vector<transport::Ag
   }
   int normal = 0;
   bool all_there = true;
-  for (const transport::AgentState& a : agents) {
-    if ((a.flags & (transport::kAgentAbnormal | transport::kAgentDown)) != 0 ||
+  for (const protocol::AgentState& a : agents) {
+    if ((a.flags & (protocol::kAgentAbnormal | protocol::kAgentDown)) != 0 ||
         static_cast<Eigen::Index>(a.id) >= goals.formation.cols()) {
       continue;
     }

@@ -1,7 +1,7 @@
 // The start condition of a run.
 #include "flip/sim_world/readiness.hpp"
 
-#include "flip/common/agent_status.hpp"
+#include "flip/protocol/agent_status.hpp"
 
 namespace flip::sim_world {
 
@@ -21,7 +21,7 @@ ReadyCheck checkReady(const AgentTracks& tracks, bool recorder_matched) {
       continue;
     }
     ++c.heard;
-    if (t.status == toCode(AgentStatus::kReady) && t.neighbours + 1 == c.agents) {
+    if (t.status == protocol::toCode(protocol::AgentStatus::kReady) && t.neighbours + 1 == c.agents) {
       ++c.ready_agents;
     }
   }

@@ -1,7 +1,7 @@
 // Faults and timed commands of a scenario, issued once each as sim time advances.
 #include "flip/sim_world/schedule.hpp"
 
-#include "flip/planning/formations.hpp"
+#include "flip/scenario/formation.hpp"
 
 #include <algorithm>
 #include <string>
@@ -10,76 +10,45 @@
 namespace flip::sim_world {
 namespace {
 
-// A wander seed that fits a double exactly (fault_params are doubles): 52 bits of a mix of the
-// scenario seed, the agent and the fault's index.
-double wanderSeed(uint64_t scenario_seed, uint32_t agent, size_t index) {
+// A wander seed from the scenario seed, the agent and the fault's index (splitmix64-like).
+uint64_t wanderSeed(uint64_t scenario_seed, uint32_t agent, size_t index) {
   uint64_t x =
       scenario_seed ^ (0x9E3779B97F4A7C15ull * (agent + 1)) ^ (0xBF58476D1CE4E5B9ull * index);
   x ^= x >> 31;
-  return static_cast<double>(x & ((uint64_t{1} << 52) - 1));
-}
-
-FaultWindow windowOf(const scenario::FaultSpec& spec, uint64_t seed, size_t index) {
-  FaultWindow w;
-  w.agent = static_cast<uint32_t>(spec.agent);
-  w.type = toFaultType(spec.type);
-  w.start_s = spec.at_s;
-  w.end_s = spec.until_s && spec.type != scenario::FaultType::kCrash ? *spec.until_s : kForever;
-  if (spec.type == scenario::FaultType::kDrift) {
-    w.params = {spec.drift_velocity_mps.x(), spec.drift_velocity_mps.y(),
-                spec.drift_velocity_mps.z()};
-  } else if (spec.type == scenario::FaultType::kWander) {
-    w.params = {spec.wander_speed_mps, spec.wander_radius_m, wanderSeed(seed, w.agent, index)};
-  }
-  return w;
+  x *= 0x94D049BB133111EBull;
+  x ^= x >> 29;
+  return x;
 }
 
 }  // namespace
 
-Result<Eigen::Matrix3Xd> desiredFormation(const scenario::FormationSpec& spec, int agents) {
-  const Result<planning::FormationShape> shape = planning::shapeFromName(toString(spec.shape));
-  if (!shape) {
-    return shape.error();
-  }
-  planning::FormationSpec made;
-  made.shape = *shape;
-  made.agents = agents;
-  made.spacing_m = spec.spacing_m;
-  made.seed = spec.seed;
-  made.points.resize(3, static_cast<Eigen::Index>(spec.points.size()));
-  for (size_t i = 0; i < spec.points.size(); ++i) {
-    made.points.col(static_cast<Eigen::Index>(i)) = spec.points[i];
-  }
-  return planning::makeFormation(made);
+FaultWindow faultWindow(const scenario::FaultSpec& spec, uint64_t scenario_seed, size_t index) {
+  FaultWindow w;
+  w.agent = static_cast<uint32_t>(spec.agent);
+  w.start_s = spec.at_s;
+  const bool forever = !spec.until_s || spec.fault.kind == protocol::FaultKind::kCrash;
+  w.end_s = forever ? kForever : *spec.until_s;
+  w.fault = spec.fault;
+  w.fault.duration_s = forever ? 0.0 : w.end_s - w.start_s;
+  w.fault.wander_seed = spec.fault.kind == protocol::FaultKind::kWander
+                            ? wanderSeed(scenario_seed, w.agent, index)
+                            : 0;
+  return w;
 }
 
-transport::FaultType toFaultType(scenario::FaultType type) {
-  switch (type) {
-    case scenario::FaultType::kHover: return transport::FaultType::kHover;
-    case scenario::FaultType::kDrift: return transport::FaultType::kDrift;
-    case scenario::FaultType::kWander: return transport::FaultType::kWander;
-    case scenario::FaultType::kIgnoreFormation: return transport::FaultType::kIgnoreFormation;
-    case scenario::FaultType::kCrash: return transport::FaultType::kCrash;
-    case scenario::FaultType::kSilent: return transport::FaultType::kSilent;
-  }
-  return transport::FaultType::kNone;
-}
-
-transport::Command faultCommand(const FaultWindow& fault) {
-  transport::Command c;
-  c.kind = transport::CommandKind::kFault;
+protocol::Command faultCommand(const FaultWindow& fault) {
+  protocol::Command c;
+  c.kind = protocol::CommandKind::kFault;
   c.sim_time = fault.start_s;
   c.target = fault.agent;
-  c.fault_type = fault.type;
-  c.fault_duration = fault.end_s == kForever ? 0.0 : fault.end_s - fault.start_s;
-  c.fault_params = fault.params;
+  c.fault = fault.fault;
   return c;
 }
 
 Result<Schedule> buildSchedule(const scenario::Scenario& scenario) {
   Schedule s;
   for (size_t i = 0; i < scenario.faults.size(); ++i) {
-    s.faults.push_back(windowOf(scenario.faults[i], scenario.seed, i));
+    s.faults.push_back(faultWindow(scenario.faults[i], scenario.seed, i));
   }
   std::stable_sort(
       s.faults.begin(), s.faults.end(),
@@ -87,19 +56,20 @@ Result<Schedule> buildSchedule(const scenario::Scenario& scenario) {
   for (size_t i = 0; i < scenario.commands.size(); ++i) {
     const scenario::CommandSpec& spec = scenario.commands[i];
     if (spec.goal_center) {
-      transport::Command c;
-      c.kind = transport::CommandKind::kGoalChange;
+      protocol::Command c;
+      c.kind = protocol::CommandKind::kGoalChange;
       c.sim_time = spec.at_s;
       c.goal = *spec.goal_center;
       s.commands.push_back(std::move(c));
     }
     if (spec.formation) {
-      Result<Eigen::Matrix3Xd> shape = desiredFormation(*spec.formation, scenario.agents.count);
+      Result<Eigen::Matrix3Xd> shape =
+          scenario::desiredFormation(*spec.formation, scenario.agents.count);
       if (!shape) {
         return Error{"commands[" + std::to_string(i) + "].formation: " + shape.error().message};
       }
-      transport::Command c;
-      c.kind = transport::CommandKind::kFormationChange;
+      protocol::Command c;
+      c.kind = protocol::CommandKind::kFormationChange;
       c.sim_time = spec.at_s;
       for (Eigen::Index k = 0; k < shape->cols(); ++k) {
         c.formation.emplace_back(shape->col(k));
@@ -108,7 +78,7 @@ Result<Schedule> buildSchedule(const scenario::Scenario& scenario) {
     }
   }
   std::stable_sort(s.commands.begin(), s.commands.end(),
-                   [](const transport::Command& a, const transport::Command& b) {
+                   [](const protocol::Command& a, const protocol::Command& b) {
                      return a.sim_time < b.sim_time;
                    });
   return s;
@@ -117,7 +87,7 @@ Result<Schedule> buildSchedule(const scenario::Scenario& scenario) {
 ScheduleRunner::ScheduleRunner(Schedule schedule)
     : schedule_(std::move(schedule)), ended_(schedule_.faults.size(), false) {}
 
-void ScheduleRunner::advance(double now, std::vector<transport::Command>& commands,
+void ScheduleRunner::advance(double now, std::vector<protocol::Command>& commands,
                              std::vector<FaultTransition>& transitions) {
   // Ends first, so an agent's fault that ends at the instant another starts is over before it.
   for (size_t i = 0; i < next_start_; ++i) {
@@ -166,19 +136,19 @@ const FaultWindow* ScheduleRunner::activeFault(uint32_t agent, double now) const
 
 bool ScheduleRunner::crashed(uint32_t agent, double now) const {
   for (const FaultWindow& f : schedule_.faults) {
-    if (f.agent == agent && f.type == transport::FaultType::kCrash && f.start_s <= now) {
+    if (f.agent == agent && f.kind() == protocol::FaultKind::kCrash && f.start_s <= now) {
       return true;
     }
   }
   return false;
 }
 
-bool Goals::apply(const transport::Command& command) {
-  if (command.kind == transport::CommandKind::kGoalChange) {
+bool Goals::apply(const protocol::Command& command) {
+  if (command.kind == protocol::CommandKind::kGoalChange) {
     center = command.goal;
     return true;
   }
-  if (command.kind == transport::CommandKind::kFormationChange &&
+  if (command.kind == protocol::CommandKind::kFormationChange &&
       static_cast<Eigen::Index>(command.formation.size()) == formation.cols()) {
     for (size_t i = 0; i < command.formation.size(); ++i) {
       formation.col(static_cast<Eigen::Index>(i)) = command.formation[i];

@@ -1,6 +1,8 @@
 // Forest, file or empty map for the world process, and its ObstacleMap message.
 #include "flip/sim_world/world_map.hpp"
 
+#include "flip/scenario/formation.hpp"
+
 #include "flip/sim_world/schedule.hpp"
 #include "flip/world/map_io.hpp"
 
@@ -26,7 +28,7 @@ struct Placement {
 };
 
 Result<std::vector<Placement>> placements(const scenario::Scenario& s) {
-  Result<Eigen::Matrix3Xd> initial = desiredFormation(s.agents.formation, s.agents.count);
+  Result<Eigen::Matrix3Xd> initial = scenario::desiredFormation(s.agents.formation, s.agents.count);
   if (!initial) {
     return Error{"agents.formation: " + initial.error().message};
   }
@@ -35,7 +37,7 @@ Result<std::vector<Placement>> placements(const scenario::Scenario& s) {
   for (size_t i = 0; i < s.commands.size(); ++i) {
     const scenario::CommandSpec& c = s.commands[i];
     if (c.formation) {
-      Result<Eigen::Matrix3Xd> shape = desiredFormation(*c.formation, s.agents.count);
+      Result<Eigen::Matrix3Xd> shape = scenario::desiredFormation(*c.formation, s.agents.count);
       if (!shape) {
         return Error{"commands[" + std::to_string(i) + "].formation: " + shape.error().message};
       }
@@ -120,7 +122,7 @@ Result<WorldMap> buildWorldMap(const scenario::Scenario& scenario, const MapPara
   }
   world::Aabb bounds = flightBox(*points, params.bounds_margin_m, params.headroom_m);
   WorldMap map;
-  transport::ObstacleMap& msg = map.message;
+  protocol::ObstacleMap& msg = map.message;
   const scenario::MapSpec& spec = scenario.world.map;
   if (spec.kind == scenario::MapKind::kForest) {
     Result<std::vector<world::Aabb>> boxes = keepOutBoxes(scenario, params);

@@ -1,7 +1,8 @@
 // The world's tick: schedule, liveness, ground truth, collisions, finish.
 #include "flip/sim_world/world_sim.hpp"
 
-#include "flip/planning/planner_params.hpp"
+#include "flip/scenario/formation.hpp"
+#include "flip/scenario/planner_params.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,23 +10,10 @@
 
 namespace flip::sim_world {
 
-Result<planning::PlannerParams> plannerParamsFor(const scenario::Scenario& scenario) {
-  planning::PlannerParams params;
-  for (const auto& [name, value] : scenario.planner.overrides) {
-    if (Status s = planning::setPlannerParam(params, name, value); !s) {
-      return Error{"planner." + name + ": " + s.error().message};
-    }
-  }
-  if (Status s = planning::validateParams(params); !s) {
-    return s.error();
-  }
-  return params;
-}
-
 Result<WorldSetup> setupFromScenario(const scenario::Scenario& scenario,
                                      std::shared_ptr<const octomap::OcTree> tree) {
   Result<Eigen::Matrix3Xd> formation =
-      desiredFormation(scenario.agents.formation, scenario.agents.count);
+      scenario::desiredFormation(scenario.agents.formation, scenario.agents.count);
   if (!formation) {
     return Error{"agents.formation: " + formation.error().message};
   }
@@ -33,7 +21,7 @@ Result<WorldSetup> setupFromScenario(const scenario::Scenario& scenario,
   if (!schedule) {
     return schedule.error();
   }
-  Result<planning::PlannerParams> planner = plannerParamsFor(scenario);
+  Result<planning::PlannerParams> planner = scenario::plannerParamsFor(scenario);
   if (!planner) {
     return planner.error();
   }
@@ -67,11 +55,11 @@ WorldSim::WorldSim(WorldSetup setup)
   ids_.reserve(tracks_.size());
 }
 
-TrackUpdate WorldSim::onTrajectory(const transport::AgentTrajectory& sample, uint32_t source) {
+TrackUpdate WorldSim::onTrajectory(const protocol::AgentTrajectory& sample, uint32_t source) {
   return tracks_.update(sample, now_, source);
 }
 
-void WorldSim::idle(std::vector<transport::Event>& events) {
+void WorldSim::idle(std::vector<protocol::Event>& events) {
   const size_t before = events.size();
   tracks_.updateLiveness(now_, false, events);
   counters_.events += events.size() - before;
@@ -90,17 +78,17 @@ void WorldSim::applySchedule(std::vector<FaultTransition>& transitions) {
   }
   counters_.commands += out_.commands.size() - before;
   for (const FaultTransition& f : transitions) {
-    if (f.start && f.fault.type == transport::FaultType::kCrash) {
+    if (f.start && f.fault.kind() == protocol::FaultKind::kCrash) {
       tracks_.crash(f.fault.agent, now_);
     }
   }
 }
 
 void WorldSim::checkCollisions() {
-  std::vector<transport::AgentState>& agents = out_.ground_truth.agents;
+  std::vector<protocol::AgentState>& agents = out_.ground_truth.agents;
   positions_.clear();
   ids_.clear();
-  for (const transport::AgentState& a : agents) {
+  for (const protocol::AgentState& a : agents) {
     if (!tracks_.track(a.id).crashed) {
       positions_.push_back(a.position);
       ids_.push_back(a.id);
@@ -116,20 +104,20 @@ void WorldSim::checkCollisions() {
     const Eigen::Vector3d& p = positions_[static_cast<size_t>(k)];
     const world::SphereClearance c = world_.sphereClearance(p, radius_m_, penetration_cap_m_);
     const double depth = std::isfinite(c.clearance_m) ? std::max(0.0, -c.clearance_m) : 0.0;
-    contacts_.push_back({transport::EventKind::kCollisionObstacle, ids_[static_cast<size_t>(k)],
-                         transport::kNoAgent, p, depth});
+    contacts_.push_back({protocol::EventKind::kCollisionObstacle, ids_[static_cast<size_t>(k)],
+                         protocol::kNoAgent, p, depth});
   }
   for (const world::AgentPair& pair : check.colliding_pairs) {
     const size_t a = static_cast<size_t>(pair.first);
     const size_t b = static_cast<size_t>(pair.second);
-    contacts_.push_back({transport::EventKind::kCollisionAgent, std::min(ids_[a], ids_[b]),
+    contacts_.push_back({protocol::EventKind::kCollisionAgent, std::min(ids_[a], ids_[b]),
                          std::max(ids_[a], ids_[b]), 0.5 * (positions_[a] + positions_[b]),
                          std::max(0.0, -pair.distance_m)});
   }
   collisions_.update(now_, contacts_, out_.events);
-  for (transport::AgentState& a : agents) {
+  for (protocol::AgentState& a : agents) {
     if (collisions_.colliding(a.id)) {
-      a.flags |= transport::kAgentColliding;
+      a.flags |= protocol::kAgentColliding;
     }
   }
 }
@@ -144,21 +132,21 @@ const TickOutput& WorldSim::tick() {
   tracks_.sample(now_, out_.ground_truth.agents);
   out_.ground_truth.sim_time = now_;
   out_.ground_truth.tick = next_tick_;
-  for (transport::AgentState& a : out_.ground_truth.agents) {
+  for (protocol::AgentState& a : out_.ground_truth.agents) {
     if (runner_.activeFault(a.id, now_) != nullptr || tracks_.track(a.id).crashed) {
-      a.flags |= transport::kAgentAbnormal;
+      a.flags |= protocol::kAgentAbnormal;
     }
   }
   for (const FaultTransition& f : transitions_) {
-    transport::Event e;
-    e.kind = f.start ? transport::EventKind::kFaultStart : transport::EventKind::kFaultEnd;
+    protocol::Event e;
+    e.kind = f.start ? protocol::EventKind::kFaultStart : protocol::EventKind::kFaultEnd;
     e.sim_time = now_;
     e.end_time = now_;
     e.agent_id = f.fault.agent;
-    e.fault_type = f.fault.type;
+    e.fault = f.fault.kind();
     e.position = out_.ground_truth.agents[f.fault.agent].position;
     e.value = f.fault.end_s == kForever ? 0.0 : f.fault.end_s - f.fault.start_s;
-    e.detail = toString(f.fault.type);
+    e.detail = protocol::toString(f.fault.kind());
     out_.events.push_back(std::move(e));
   }
   checkCollisions();
@@ -169,7 +157,7 @@ const TickOutput& WorldSim::tick() {
   return out_;
 }
 
-void WorldSim::finish(std::vector<transport::Event>& events) {
+void WorldSim::finish(std::vector<protocol::Event>& events) {
   const size_t before = events.size();
   collisions_.closeAll(static_cast<double>(next_tick_) / tick_hz_, events);
   counters_.events += events.size() - before;
@@ -180,7 +168,7 @@ std::vector<GateAgent> WorldSim::gateAgents() const {
   for (uint32_t id = 0; id < tracks_.size(); ++id) {
     const AgentTrack& t = tracks_.track(id);
     const FaultWindow* fault = runner_.activeFault(id, now_);
-    const bool silent = fault != nullptr && fault->type == transport::FaultType::kSilent;
+    const bool silent = fault != nullptr && fault->kind() == protocol::FaultKind::kSilent;
     agents[id].awaited = t.liveness == Liveness::kUp && !t.crashed && !silent;
     agents[id].stamp = t.stamp;
   }

@@ -1,1 +1,5 @@
-flip_add_test(NAME agent_motion_test SOURCES motion_test.cpp LIBS flip_agent_lib LABEL unit)
+# flip::agent's pure parts: mission and faults, schedules, motions, the obstacle field.
+flip_add_test(NAME agent_test
+  SOURCES fault_state_test.cpp mission_test.cpp motion_test.cpp obstacle_field_test.cpp
+          prestart_broadcast_test.cpp replan_schedule_test.cpp
+  LIBS flip::agent)

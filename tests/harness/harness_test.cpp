@@ -32,7 +32,9 @@ TEST(HarnessTest, TwentyAgentsInACubeCrossTheForestInFormation) {
 TEST(HarnessTest, NormalAgentsKeepFormationAroundAFrozenAndADriftingAgent) {
   HarnessConfig cfg;
   cfg.forest.seed = 2;
-  cfg.faults = {Fault{3, FaultType::kFrozen, 4.0, {}}, Fault{10, FaultType::kDrift, 4.0, {0.0, 0.6, 0.0}}};
+  protocol::Fault drift{protocol::FaultKind::kDrift};
+  drift.drift_velocity_mps = Eigen::Vector3d(0.0, 0.6, 0.0);
+  cfg.faults = {Fault{3, 4.0, protocol::Fault{protocol::FaultKind::kHover}}, Fault{10, 4.0, drift}};
   const HarnessReport r = runHarness(cfg);
   SCOPED_TRACE(r.toJson());
   EXPECT_EQ(r.normal_agents, 18);

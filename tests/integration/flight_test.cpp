@@ -3,7 +3,7 @@
 // formation held, the run directory is complete, and hostile or lost traffic was counted.
 #include <gtest/gtest.h>
 
-#include "child_process.hpp"
+#include "flip_test/child_process.hpp"
 
 #include <nlohmann/json.hpp>
 

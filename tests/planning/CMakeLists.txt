@@ -1,4 +1,4 @@
-# One test file per planning module; each is added when its source exists.
+# One test file per planning module.
 file(GLOB FLIP_PLANNING_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 foreach(src ${FLIP_PLANNING_TESTS})
   get_filename_component(name ${src} NAME_WE)

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/seeded_random.hpp"
+
 #include <Eigen/Dense>
 #include <Eigen/Geometry>
 
@@ -66,7 +68,7 @@ Trajectory throughPoints(const std::function<Eigen::Vector3d(double)>& f, int pi
 }
 
 Eigen::Matrix3Xd randomFormation(int n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
+  std::mt19937_64 rng = flip_test::seededRng(seed);
   std::uniform_real_distribution<double> u(-4.0, 4.0);
   Eigen::Matrix3Xd x(3, n);
   for (int j = 0; j < n; ++j) x.col(j) = Eigen::Vector3d(u(rng), u(rng), u(rng));
@@ -316,7 +318,7 @@ TEST(OfpsTest, CarriesTheModelAcrossStampsAndCycles) {
 
 TEST(OfpsTest, OutOfFormationSwarmFallsBackWithinTheIterationBound) {
   Swarm s(20, 0, 13);
-  std::mt19937_64 rng(5);
+  std::mt19937_64 rng = flip_test::seededRng(5);
   std::uniform_real_distribution<double> u(-10.0, 10.0);
   for (int slot = 1; slot < 20; ++slot) {
     s.replace(slot, hovering(Eigen::Vector3d(u(rng), u(rng), u(rng))));
@@ -337,7 +339,7 @@ TEST(OfpsTest, LooseFormationUsesTheRobustFit) {
   // all of them still puts the target near the truth; the translation fallback (no prior: R = I,
   // s = 1) does not.
   Swarm s(20, 0, 14);
-  std::mt19937_64 rng(6);
+  std::mt19937_64 rng = flip_test::seededRng(6);
   std::normal_distribution<double> off(0.0, 0.3);
   for (int slot = 1; slot < 20; ++slot) {
     const Eigen::Vector3d x = s.desired.col(slot);
@@ -361,7 +363,7 @@ TEST(OfpsTest, LooseFormationUsesTheRobustFit) {
 
 TEST(OfpsTest, IsDeterministic) {
   Swarm s(40, 0, 10);
-  std::mt19937_64 rng(3);
+  std::mt19937_64 rng = flip_test::seededRng(3);
   std::uniform_real_distribution<double> u(-20.0, 20.0);
   for (int slot = 1; slot <= 12; ++slot)
     s.replace(slot, hovering(Eigen::Vector3d(u(rng), u(rng), u(rng))));

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/seeded_random.hpp"
+
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -46,7 +48,7 @@ void expectSim3Near(const Sim3& expected, const Sim3& actual, double tol) {
 }
 
 TEST(UmeyamaTest, RecoversRandomSim3ExactlyFromNoiseFreeData) {
-  std::mt19937_64 rng(7);
+  std::mt19937_64 rng = flip_test::seededRng(7);
   for (int trial = 0; trial < 50; ++trial) {
     const Sim3 truth = randomSim3(rng);
     const Eigen::Matrix3Xd x = randomCloud(rng, 3 + trial);
@@ -57,7 +59,7 @@ TEST(UmeyamaTest, RecoversRandomSim3ExactlyFromNoiseFreeData) {
 }
 
 TEST(UmeyamaTest, RecoversSim3FromPlanarCloud) {
-  std::mt19937_64 rng(11);
+  std::mt19937_64 rng = flip_test::seededRng(11);
   Eigen::Matrix3Xd x = randomCloud(rng, 12);
   x.row(2).setConstant(1.5);  // every point at one altitude: rank-2 covariance
   const Sim3 truth = randomSim3(rng);
@@ -69,7 +71,7 @@ TEST(UmeyamaTest, RecoversSim3FromPlanarCloud) {
 TEST(UmeyamaTest, ReturnsProperRotationForThreePointSamples) {
   // Three points: the centred cross-covariance has rank 2 and det(Sxy) = 0, so a det(Sxy) < 0
   // reflection test never fires; det(U) det(V) must pick the proper rotation.
-  std::mt19937_64 rng(13);
+  std::mt19937_64 rng = flip_test::seededRng(13);
   int reflection_prone = 0;
   for (int trial = 0; trial < 200; ++trial) {
     const Sim3 truth = randomSim3(rng);
@@ -88,7 +90,7 @@ TEST(UmeyamaTest, ReturnsProperRotationForThreePointSamples) {
 }
 
 TEST(UmeyamaTest, MirroredDataYieldsProperRotationNotReflection) {
-  std::mt19937_64 rng(17);
+  std::mt19937_64 rng = flip_test::seededRng(17);
   const Eigen::Matrix3Xd x = randomCloud(rng, 10);
   Eigen::Matrix3Xd y = x;
   y.row(0) *= -1.0;  // a mirror image: the unconstrained optimum would be a reflection
@@ -99,7 +101,7 @@ TEST(UmeyamaTest, MirroredDataYieldsProperRotationNotReflection) {
 }
 
 TEST(UmeyamaTest, WithoutScaleKeepsUnitScale) {
-  std::mt19937_64 rng(19);
+  std::mt19937_64 rng = flip_test::seededRng(19);
   Sim3 truth = randomSim3(rng);
   truth.scale = 1.0;
   const Eigen::Matrix3Xd x = randomCloud(rng, 8);
@@ -125,7 +127,7 @@ TEST(UmeyamaTest, FlagsCoincidentAndCollinearPoints) {
 }
 
 TEST(UmeyamaTest, RejectsBadSizesAndNonFiniteInput) {
-  std::mt19937_64 rng(23);
+  std::mt19937_64 rng = flip_test::seededRng(23);
   const Eigen::Matrix3Xd x = randomCloud(rng, 5);
   // Arguments are concrete Matrix3Xd: an Eigen block expression would pick Eigen::umeyama by ADL.
   const Eigen::Matrix3Xd two = x.leftCols(2);
@@ -142,7 +144,7 @@ TEST(UmeyamaTest, RejectsBadSizesAndNonFiniteInput) {
 TEST(UmeyamaTest, ThreePointSolverMatchesTheGeneralSolver) {
   // Exact, slightly noisy, very noisy and mirrored triangles (the unconstrained optimum of a
   // mirrored one is a reflection): the closed form must agree with the SVD solution.
-  std::mt19937_64 rng(53);
+  std::mt19937_64 rng = flip_test::seededRng(53);
   std::normal_distribution<double> noise(0.0, 1.0);
   for (int trial = 0; trial < 400; ++trial) {
     const Sim3 truth = randomSim3(rng);
@@ -183,7 +185,7 @@ struct Problem {
 };
 
 Problem makeProblem(std::uint64_t seed, int n, double outlier_ratio, double noise_m = 0.01) {
-  std::mt19937_64 rng(seed);
+  std::mt19937_64 rng = flip_test::seededRng(seed);
   Problem p;
   p.truth = randomSim3(rng);
   p.src = randomCloud(rng, n);
@@ -280,7 +282,7 @@ TEST(RansacTest, RejectsSamplesThatAreCollinearAndStillFindsTheTransform) {
   // samples are degenerate and must be skipped.
   int degenerate = 0;
   for (std::uint64_t seed = 0; seed < 5; ++seed) {
-    std::mt19937_64 rng(29 + seed);
+    std::mt19937_64 rng = flip_test::seededRng(29 + seed);
     const int n = 60;
     Eigen::Matrix3Xd src = randomCloud(rng, n);
     std::uniform_real_distribution<double> along(-5.0, 5.0);
@@ -298,7 +300,7 @@ TEST(RansacTest, RejectsSamplesThatAreCollinearAndStillFindsTheTransform) {
 }
 
 TEST(RansacTest, ReportsDegenerateWhenEitherCloudIsCollinear) {
-  std::mt19937_64 rng(31);
+  std::mt19937_64 rng = flip_test::seededRng(31);
   const Eigen::Matrix3Xd spread = randomCloud(rng, 20);
   Eigen::Matrix3Xd line(3, 20);
   for (int j = 0; j < 20; ++j) line.col(j) = Eigen::Vector3d(0.3, -1.0, 2.0) * (j - 10.0);
@@ -343,7 +345,7 @@ TEST(RansacTest, RejectsHypothesesOutsideTheScaleBounds) {
 }
 
 TEST(RansacTest, ReportsNoConsensusWhenNothingAgrees) {
-  std::mt19937_64 rng(43);
+  std::mt19937_64 rng = flip_test::seededRng(43);
   const Eigen::Matrix3Xd src = randomCloud(rng, 30);
   const Eigen::Matrix3Xd dst = randomCloud(rng, 30);
   Sim3RansacParams params;
@@ -354,7 +356,7 @@ TEST(RansacTest, ReportsNoConsensusWhenNothingAgrees) {
 }
 
 TEST(RansacTest, StopsOnceAWantedConsensusWouldHaveBeenFound) {
-  std::mt19937_64 rng(59);
+  std::mt19937_64 rng = flip_test::seededRng(59);
   const Eigen::Matrix3Xd src = randomCloud(rng, 40);
   const Eigen::Matrix3Xd dst = randomCloud(rng, 40);
   Sim3RansacParams params;

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/seeded_random.hpp"
+
 #include <cmath>
 #include <random>
 
@@ -19,18 +21,18 @@ Eigen::Matrix3Xd cube(int n) {
   return planning::makeFormation(spec).value();
 }
 
-transport::Command goalChange(double at, const Eigen::Vector3d& goal) {
-  transport::Command c;
-  c.kind = transport::CommandKind::kGoalChange;
+protocol::Command goalChange(double at, const Eigen::Vector3d& goal) {
+  protocol::Command c;
+  c.kind = protocol::CommandKind::kGoalChange;
   c.sim_time = at;
   c.goal = goal;
   return c;
 }
 
-transport::GroundTruth atGoals(const GoalTracker& goals) {
-  transport::GroundTruth g;
+protocol::GroundTruth atGoals(const GoalTracker& goals) {
+  protocol::GroundTruth g;
   for (int i = 0; i < goals.agents(); ++i) {
-    transport::AgentState a;
+    protocol::AgentState a;
     a.id = static_cast<uint32_t>(i);
     a.position = goals.goalOf(i);
     g.agents.push_back(a);
@@ -64,10 +66,10 @@ TEST(GoalTrackerTest, CommandsArrivingOutOfOrderApplyInSimTimeOrder) {
 
 TEST(GoalTrackerTest, FormationChangeReplacesTheDesiredShape) {
   GoalTracker goals(Eigen::Vector3d(30, 0, 2), cube(8));
-  transport::Command c;
-  c.kind = transport::CommandKind::kFormationChange;
+  protocol::Command c;
+  c.kind = protocol::CommandKind::kFormationChange;
   c.sim_time = 1.0;
-  std::mt19937_64 rng(2);
+  std::mt19937_64 rng = flip_test::seededRng(2);
   std::uniform_real_distribution<double> u(-3.0, 3.0);
   for (int i = 0; i < 8; ++i) c.formation.emplace_back(u(rng), u(rng), u(rng));
   ASSERT_EQ(goals.add(c), CommandOutcome::kQueued);
@@ -79,8 +81,8 @@ TEST(GoalTrackerTest, FormationChangeReplacesTheDesiredShape) {
 
 TEST(GoalTrackerTest, RefusesBadFormationsAndGoalsAndIgnoresOtherCommands) {
   GoalTracker goals(Eigen::Vector3d(30, 0, 2), cube(8));
-  transport::Command c;
-  c.kind = transport::CommandKind::kFormationChange;
+  protocol::Command c;
+  c.kind = protocol::CommandKind::kFormationChange;
   c.formation.assign(7, Eigen::Vector3d::Zero());
   EXPECT_EQ(goals.add(c), CommandOutcome::kBadFormation);
   c.formation.assign(8, Eigen::Vector3d::Zero());
@@ -88,8 +90,8 @@ TEST(GoalTrackerTest, RefusesBadFormationsAndGoalsAndIgnoresOtherCommands) {
   EXPECT_EQ(goals.add(c), CommandOutcome::kBadFormation);
   EXPECT_EQ(goals.add(goalChange(1.0, Eigen::Vector3d(0, std::nan(""), 0))),
             CommandOutcome::kBadGoal);
-  transport::Command start;
-  start.kind = transport::CommandKind::kStart;
+  protocol::Command start;
+  start.kind = protocol::CommandKind::kStart;
   EXPECT_EQ(goals.add(start), CommandOutcome::kIgnored);
   EXPECT_EQ(goals.pending(), 0u);
   EXPECT_TRUE(goals.desired().isApprox(cube(8)));
@@ -97,11 +99,11 @@ TEST(GoalTrackerTest, RefusesBadFormationsAndGoalsAndIgnoresOtherCommands) {
 
 TEST(GoalReachTest, CountsNormalAgentsWithinTheTolerance) {
   GoalTracker goals(Eigen::Vector3d(30, 0, 2), cube(10));
-  transport::GroundTruth g = atGoals(goals);
+  protocol::GroundTruth g = atGoals(goals);
   g.agents[1].position += Eigen::Vector3d(0.0, 0.49, 0.0);
   g.agents[2].position += Eigen::Vector3d(0.0, 0.0, 0.51);
-  g.agents[3].flags = transport::kAgentAbnormal;
-  g.agents[4].flags = transport::kAgentDown;
+  g.agents[3].flags = protocol::kAgentAbnormal;
+  g.agents[4].flags = protocol::kAgentDown;
   const GoalReach r = goalReach(g, goals, 0.5);
   EXPECT_EQ(r.normal_agents, 8);
   EXPECT_EQ(r.reached, 7);
@@ -110,7 +112,7 @@ TEST(GoalReachTest, CountsNormalAgentsWithinTheTolerance) {
 
 TEST(GoalReachTest, AgentsAtTheOldGoalHaveNotReachedAfterAGoalChange) {
   GoalTracker goals(Eigen::Vector3d(30, 0, 2), cube(10));
-  const transport::GroundTruth at_old = atGoals(goals);
+  const protocol::GroundTruth at_old = atGoals(goals);
   EXPECT_EQ(goalReach(at_old, goals).reached, 10);
   ASSERT_EQ(goals.add(goalChange(20.0, Eigen::Vector3d(30, 10, 2))), CommandOutcome::kQueued);
   goals.advanceTo(20.0);
@@ -122,7 +124,7 @@ TEST(GoalReachTest, AgentsAtTheOldGoalHaveNotReachedAfterAGoalChange) {
 
 TEST(GoalReachTest, AbsentAgentsHaveNoDistanceAndDoNotCount) {
   GoalTracker goals(Eigen::Vector3d(30, 0, 2), cube(6));
-  transport::GroundTruth g = atGoals(goals);
+  protocol::GroundTruth g = atGoals(goals);
   g.agents.pop_back();
   const GoalReach r = goalReach(g, goals);
   EXPECT_EQ(r.normal_agents, 5);

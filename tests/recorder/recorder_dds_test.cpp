@@ -4,8 +4,8 @@
 #include "flip/scenario/formation.hpp"
 #include "flip/scenario/loader.hpp"
 #include "flip/transport/participant.hpp"
-#include "child_process.hpp"
-#include "test_domain.hpp"
+#include "flip_test/child_process.hpp"
+#include "flip_test/test_domain.hpp"
 #include "flip/world/forest.hpp"
 #include "flip/world/map_io.hpp"
 
@@ -81,7 +81,7 @@ std::unique_ptr<transport::Participant> participant(uint32_t domain, uint32_t in
   transport::ParticipantConfig c;
   c.domain_id = domain;
   c.participant_index = index;
-  c.participant_count = transport::RunLayout{kAgents}.participantCount();
+  c.participant_count = protocol::RunLayout{kAgents}.participantCount();
   c.agent_count = kAgents;
   c.name = "flip_recorder_test_" + std::to_string(index);
   auto p = transport::Participant::create(c);
@@ -103,13 +103,13 @@ std::unique_ptr<transport::Writer<T>> writer(transport::Participant& p) {
 }
 
 // A wall at x in [40, 40.4] (the formation hovers near x = 30).
-transport::ObstacleMap wallMap() {
+protocol::ObstacleMap wallMap() {
   world::ObstacleSet set;
   set.boxes.push_back(world::Aabb{Eigen::Vector3d(40.0, -5.0, 0.0), Eigen::Vector3d(40.4, 5.0, 4.0)});
   const auto tree = world::rasterize(
       set, 0.1, world::Aabb{Eigen::Vector3d(-10, -10, 0), Eigen::Vector3d(50, 10, 5)});
   const std::string bytes = world::serializeOctree(*tree);
-  transport::ObstacleMap map;
+  protocol::ObstacleMap map;
   map.resolution = 0.1;
   map.bounds_max = Eigen::Vector3d(50, 10, 5);
   map.source = "generated:test_wall";
@@ -127,17 +127,17 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
 
   auto world = participant(domain, kAgents);
   ASSERT_TRUE(world);
-  auto clock = writer<transport::ClockTick>(*world);
-  auto truth = writer<transport::GroundTruth>(*world);
-  auto events = writer<transport::Event>(*world);
-  auto commands = writer<transport::Command>(*world);
-  auto map = writer<transport::ObstacleMap>(*world);
+  auto clock = writer<protocol::ClockTick>(*world);
+  auto truth = writer<protocol::GroundTruth>(*world);
+  auto events = writer<protocol::Event>(*world);
+  auto commands = writer<protocol::Command>(*world);
+  auto map = writer<protocol::ObstacleMap>(*world);
   std::vector<std::unique_ptr<transport::Participant>> agents;
-  std::vector<std::unique_ptr<transport::Writer<transport::AgentTrajectory>>> trajectories;
+  std::vector<std::unique_ptr<transport::Writer<protocol::AgentTrajectory>>> trajectories;
   for (uint32_t i = 0; i < kAgents; ++i) {
     agents.push_back(participant(domain, i));
     ASSERT_TRUE(agents.back());
-    trajectories.push_back(writer<transport::AgentTrajectory>(*agents.back()));
+    trajectories.push_back(writer<protocol::AgentTrajectory>(*agents.back()));
   }
   ASSERT_TRUE(clock && truth && events && commands && map);
   const bool matched = waitUntil(
@@ -152,9 +152,9 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
   ASSERT_TRUE(matched) << slurp(run.dir() / "recorder.log");
   ASSERT_TRUE(map->publish(wallMap()).ok());
 
-  transport::Command start;
+  protocol::Command start;
   start.seq = 1;
-  start.kind = transport::CommandKind::kStart;
+  start.kind = protocol::CommandKind::kStart;
   ASSERT_TRUE(commands->publish(start).ok());
   const Eigen::Matrix3Xd desired = scenario::desiredFormation(sc.agents.formation, kAgents).value();
   const Eigen::Vector3d goal = sc.agents.goal_center;
@@ -164,18 +164,18 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
   const auto t0 = std::chrono::steady_clock::now();
   for (int k = 1; k <= ticks; ++k) {
     const double t = 0.02 * k;
-    transport::ClockTick tick;
+    protocol::ClockTick tick;
     tick.sim_time = t;
     tick.tick = static_cast<uint64_t>(k);
     tick.step = 0.02;
     tick.running = true;
     ASSERT_TRUE(clock->publish(tick).ok());
-    transport::GroundTruth g;
+    protocol::GroundTruth g;
     g.sim_time = t;
     g.tick = static_cast<uint64_t>(k);
     const Eigen::Vector3d center = goal - Eigen::Vector3d(std::max(0.0, 1.0 - t), 0, 0);
     for (uint32_t i = 0; i < kAgents; ++i) {
-      transport::AgentState a;
+      protocol::AgentState a;
       a.id = i;
       a.position = center + desired.col(i);
       a.velocity = Eigen::Vector3d(t < 1.0 ? 1.0 : 0.0, 0, 0);
@@ -184,7 +184,7 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
     ASSERT_TRUE(truth->publish(g).ok());
     if (k % 25 == 0) {  // every agent replans twice a sim second
       for (uint32_t i = 0; i < kAgents; ++i) {
-        transport::AgentTrajectory tr;
+        protocol::AgentTrajectory tr;
         tr.agent_id = i;
         tr.seq = ++seq;
         tr.stamp = t;
@@ -197,9 +197,9 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
       }
     }
     if (k == 30) {
-      transport::Event e;
+      protocol::Event e;
       e.seq = 1;
-      e.kind = transport::EventKind::kCollisionObstacle;
+      e.kind = protocol::EventKind::kCollisionObstacle;
       e.agent_id = 2;
       e.sim_time = e.end_time = t;
       ASSERT_TRUE(events->publish(e).ok());

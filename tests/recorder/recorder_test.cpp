@@ -6,6 +6,8 @@
 #include "flip/planning/formations.hpp"
 
 #include <gtest/gtest.h>
+
+#include "flip_test/seeded_random.hpp"
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -55,13 +57,13 @@ Eigen::Matrix3Xd cube() {
 }
 
 // The formation centred at `center`, agent `odd` displaced by `offset`.
-transport::GroundTruth formationAt(double t, const Eigen::Vector3d& center, int odd = -1,
+protocol::GroundTruth formationAt(double t, const Eigen::Vector3d& center, int odd = -1,
                                    const Eigen::Vector3d& offset = Eigen::Vector3d::Zero()) {
   const Eigen::Matrix3Xd d = cube();
-  transport::GroundTruth g;
+  protocol::GroundTruth g;
   g.sim_time = t;
   for (int i = 0; i < kAgents; ++i) {
-    transport::AgentState a;
+    protocol::AgentState a;
     a.id = static_cast<uint32_t>(i);
     a.position = center + d.col(i) + (i == odd ? offset : Eigen::Vector3d::Zero());
     g.agents.push_back(a);
@@ -69,8 +71,8 @@ transport::GroundTruth formationAt(double t, const Eigen::Vector3d& center, int 
   return g;
 }
 
-transport::ClockTick tickAt(double t, bool running = true) {
-  transport::ClockTick c;
+protocol::ClockTick tickAt(double t, bool running = true) {
+  protocol::ClockTick c;
   c.sim_time = t;
   c.step = 0.02;
   c.running = running;
@@ -99,8 +101,8 @@ TEST(RecorderTest, RecordsRowsAtTheRateOnlyAfterTheStart) {
     r.onGroundTruth(formationAt(0.0, Eigen::Vector3d(0, 0, 2)), 0.1 * k);
   }
   EXPECT_FALSE(r.started());
-  transport::Command start;
-  start.kind = transport::CommandKind::kStart;
+  protocol::Command start;
+  start.kind = protocol::CommandKind::kStart;
   r.onCommand(start, 2.0);
   // 3 sim s at 50 Hz, paced at a real-time factor of 0.5 (2 wall s per sim s).
   for (int k = 1; k <= 150; ++k) {
@@ -143,9 +145,9 @@ TEST(RecorderTest, AbnormalAgentRaisesOnlyTheAllAgentError) {
   Recorder& r = *f.recorder;
   r.onClock(tickAt(0.02), 0.0);
   for (int k = 1; k <= 50; ++k) {
-    transport::GroundTruth g = formationAt(0.02 * k, Eigen::Vector3d(0, 0, 2), 2,
+    protocol::GroundTruth g = formationAt(0.02 * k, Eigen::Vector3d(0, 0, 2), 2,
                                            Eigen::Vector3d(3, 0, 0));
-    g.agents[2].flags = transport::kAgentAbnormal;
+    g.agents[2].flags = protocol::kAgentAbnormal;
     r.onGroundTruth(g, 0.02 * k);
   }
   ASSERT_TRUE(r.finish(1.0).ok());
@@ -158,12 +160,12 @@ TEST(RecorderTest, AbnormalAgentRaisesOnlyTheAllAgentError) {
 TEST(RecorderTest, SummarisesPlanningNetworkAndCollisionsFromTheMessages) {
   Fixture f;
   Recorder& r = *f.recorder;
-  std::mt19937_64 rng(41);
+  std::mt19937_64 rng = flip_test::seededRng(41);
   std::uniform_real_distribution<double> ms(5.0, 50.0);
-  transport::AgentTrajectory t;
+  protocol::AgentTrajectory t;
   t.trajectory = planning::Trajectory(0.0, Eigen::VectorXd::Constant(1, 2.0),
                                       planning::Coefficients::Zero(6, 3));
-  transport::ReceiveInfo info;
+  protocol::ReceiveInfo info;
   t.planner.status = 101;  // kReady before the start: not a replan
   r.onTrajectory(t, info);
   r.onClock(tickAt(0.02), 0.0);
@@ -185,18 +187,18 @@ TEST(RecorderTest, SummarisesPlanningNetworkAndCollisionsFromTheMessages) {
       r.onTrajectory(t, info);
     }
   }
-  transport::NetworkStats own;
+  protocol::NetworkStats own;
   own.datagrams_dropped = 5;
   r.setOwnNetwork(own);
-  transport::Event e;
-  e.kind = transport::EventKind::kCollisionObstacle;
+  protocol::Event e;
+  e.kind = protocol::EventKind::kCollisionObstacle;
   e.agent_id = 3;
   e.sim_time = e.end_time = 2.0;
   r.onEvent(e);
   r.onEvent(e);  // a duplicate
   e.end_time = 2.5;
   r.onEvent(e);  // its end
-  e.kind = transport::EventKind::kCollisionAgent;
+  e.kind = protocol::EventKind::kCollisionAgent;
   e.other_id = 4;
   e.sim_time = e.end_time = 3.0;
   r.onEvent(e);
@@ -227,8 +229,8 @@ TEST(RecorderTest, ReachedGoalFollowsAGoalChangeCommand) {
   Fixture f;
   Recorder& r = *f.recorder;
   r.onClock(tickAt(0.02), 0.0);
-  transport::Command change;
-  change.kind = transport::CommandKind::kGoalChange;
+  protocol::Command change;
+  change.kind = protocol::CommandKind::kGoalChange;
   change.sim_time = 1.0;
   change.goal = Eigen::Vector3d(30, 10, 2);
   r.onCommand(change, 0.0);
@@ -285,7 +287,7 @@ TEST(RecorderTest, RefusesBadParametersAndAnUnwritableDirectory) {
 
 TEST(RecorderTest, RejectsAMapThatIsNotAnOctree) {
   Fixture f;
-  transport::ObstacleMap map;
+  protocol::ObstacleMap map;
   map.octomap_binary = {1, 2, 3, 4};
   const Status s = f.recorder->onMap(map);
   ASSERT_FALSE(s.ok());

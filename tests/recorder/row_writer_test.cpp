@@ -3,6 +3,8 @@
 #include "flip/recorder/row_writer.hpp"
 
 #include <gtest/gtest.h>
+
+#include "flip_test/seeded_random.hpp"
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -141,7 +143,7 @@ TEST(WriteFileAtomicallyTest, ReaderSeesTheOldOrTheNewFileNeverAMix) {
       ++reads;
     }
   });
-  std::mt19937_64 rng(9);
+  std::mt19937_64 rng = flip_test::seededRng(9);
   for (int n = 1; n < 400; ++n) {
     nlohmann::json j;
     j["n"] = n;
@@ -159,7 +161,7 @@ TEST(WriteFileAtomicallyTest, ReaderSeesTheOldOrTheNewFileNeverAMix) {
 }
 
 TEST(FormatNumberTest, RoundTripsFiniteValuesAndSpellsNonFiniteOnes) {
-  std::mt19937_64 rng(4);
+  std::mt19937_64 rng = flip_test::seededRng(4);
   std::uniform_real_distribution<double> exponent(-30.0, 30.0);
   std::uniform_real_distribution<double> mantissa(-1.0, 1.0);
   for (int i = 0; i < 2000; ++i) {

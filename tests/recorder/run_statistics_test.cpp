@@ -3,10 +3,12 @@
 // quantiles, and collision start counting.
 #include "flip/recorder/run_statistics.hpp"
 
-#include "flip/common/agent_status.hpp"
+#include "flip/protocol/agent_status.hpp"
 #include "flip/planning/planner.hpp"
 
 #include <gtest/gtest.h>
+
+#include "flip_test/seeded_random.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -27,8 +29,8 @@ double twoPassStd(const std::vector<double>& v) {
   return std::sqrt(s / static_cast<double>(v.size()));
 }
 
-transport::AgentTrajectory trajectory(uint32_t id, uint32_t seq, uint8_t status, double plan_ms) {
-  transport::AgentTrajectory t;
+protocol::AgentTrajectory trajectory(uint32_t id, uint32_t seq, uint8_t status, double plan_ms) {
+  protocol::AgentTrajectory t;
   t.agent_id = id;
   t.seq = seq;
   t.planner.status = status;
@@ -38,7 +40,7 @@ transport::AgentTrajectory trajectory(uint32_t id, uint32_t seq, uint8_t status,
 }
 
 TEST(RunningStatsTest, MatchesTwoPassMeanAndStdAndSkipsNonFinite) {
-  std::mt19937_64 rng(17);
+  std::mt19937_64 rng = flip_test::seededRng(17);
   std::lognormal_distribution<double> d(1.0, 0.8);
   std::vector<double> values;
   RunningStats s;
@@ -58,12 +60,12 @@ TEST(RunningStatsTest, MatchesTwoPassMeanAndStdAndSkipsNonFinite) {
 }
 
 TEST(PlanningStatisticsTest, CountsOnlyReplansAfterTheStartAndTheirFailures) {
-  std::mt19937_64 rng(23);
+  std::mt19937_64 rng = flip_test::seededRng(23);
   std::uniform_real_distribution<double> ms(2.0, 40.0);
   PlanningStatistics stats(3);
   TrajectoryReceipt before;
   before.after_start = false;
-  EXPECT_TRUE(stats.add(trajectory(0, 1, toCode(AgentStatus::kReady), 0.0), before));
+  EXPECT_TRUE(stats.add(trajectory(0, 1, protocol::toCode(protocol::AgentStatus::kReady), 0.0), before));
   EXPECT_TRUE(stats.add(trajectory(1, 1, 0, 99.0), before));  // a replan, but before the start
 
   std::vector<double> plan_times;
@@ -75,10 +77,10 @@ TEST(PlanningStatisticsTest, CountsOnlyReplansAfterTheStartAndTheirFailures) {
   for (uint32_t seq = 2; seq < 60; ++seq) {
     const uint32_t id = seq % 3;
     agent0_trajectories += id == 0 ? 1 : 0;
-    const uint8_t status = seq % 7 == 0 ? 3 : (seq % 11 == 0 ? toCode(AgentStatus::kAbnormal) : 0);
+    const uint8_t status = seq % 7 == 0 ? 3 : (seq % 11 == 0 ? protocol::toCode(protocol::AgentStatus::kAbnormal) : 0);
     const double t = ms(rng);
     stats.add(trajectory(id, seq, status, t), after);
-    if (isPlanStatusCode(status)) {
+    if (protocol::isPlanStatusCode(status)) {
       plan_times.push_back(t);
       if (id == 1) agent1.push_back(t);
       failures += status != 0 ? 1 : 0;
@@ -114,7 +116,7 @@ TEST(PlanningStatisticsTest, KeepsTheLatestCumulativeCountersOfEachAgent) {
   r.after_start = true;
   for (uint32_t seq = 1; seq <= 5; ++seq) {
     for (uint32_t id = 0; id < 2; ++id) {
-      transport::AgentTrajectory t = trajectory(id, seq, 0, 1.0);
+      protocol::AgentTrajectory t = trajectory(id, seq, 0, 1.0);
       t.network.datagrams_received = 100 * seq + id;
       t.network.datagrams_dropped = 10 * seq;
       t.network.datagrams_delayed = 3 * seq;
@@ -122,7 +124,7 @@ TEST(PlanningStatisticsTest, KeepsTheLatestCumulativeCountersOfEachAgent) {
       stats.add(t, r);
     }
   }
-  transport::NetworkStats own;
+  protocol::NetworkStats own;
   own.datagrams_dropped = 7;
   own.samples_rejected = 2;
   own.datagrams_delayed = 1;
@@ -136,7 +138,7 @@ TEST(PlanningStatisticsTest, KeepsTheLatestCumulativeCountersOfEachAgent) {
 }
 
 TEST(PlanningStatisticsTest, LatencyQuantilesInterpolateTheOrderStatistics) {
-  std::mt19937_64 rng(31);
+  std::mt19937_64 rng = flip_test::seededRng(31);
   std::exponential_distribution<double> d(0.5);
   PlanningStatistics stats(1);
   std::vector<double> latencies;
@@ -158,9 +160,9 @@ TEST(PlanningStatisticsTest, LatencyQuantilesInterpolateTheOrderStatistics) {
   EXPECT_TRUE(std::isnan(PlanningStatistics(1).latencyQuantile(0.5)));
 }
 
-transport::Event collision(transport::EventKind kind, uint32_t a, uint32_t b, double t,
+protocol::Event collision(protocol::EventKind kind, uint32_t a, uint32_t b, double t,
                            double end) {
-  transport::Event e;
+  protocol::Event e;
   e.kind = kind;
   e.agent_id = a;
   e.other_id = b;
@@ -170,7 +172,7 @@ transport::Event collision(transport::EventKind kind, uint32_t a, uint32_t b, do
 }
 
 TEST(CollisionCounterTest, CountsEachContactOnceFromItsStartEvent) {
-  using transport::EventKind;
+  using protocol::EventKind;
   CollisionCounter c;
   EXPECT_TRUE(c.add(collision(EventKind::kCollisionAgent, 3, 5, 1.0, 1.0)));
   EXPECT_FALSE(c.add(collision(EventKind::kCollisionAgent, 5, 3, 1.0, 1.0)));  // same contact
@@ -178,11 +180,11 @@ TEST(CollisionCounterTest, CountsEachContactOnceFromItsStartEvent) {
   EXPECT_FALSE(c.add(collision(EventKind::kCollisionAgent, 3, 5, 1.0, 1.4)));  // its end
   EXPECT_EQ(c.open(), 0u);
   EXPECT_TRUE(c.add(collision(EventKind::kCollisionAgent, 3, 5, 2.0, 2.0)));   // a new one
-  EXPECT_TRUE(c.add(collision(EventKind::kCollisionObstacle, 3, transport::kNoAgent, 2.0, 2.0)));
-  EXPECT_TRUE(c.add(collision(EventKind::kCollisionObstacle, 4, transport::kNoAgent, 2.0, 2.0)));
+  EXPECT_TRUE(c.add(collision(EventKind::kCollisionObstacle, 3, protocol::kNoAgent, 2.0, 2.0)));
+  EXPECT_TRUE(c.add(collision(EventKind::kCollisionObstacle, 4, protocol::kNoAgent, 2.0, 2.0)));
   // A start at a new time while the old contact is open: its end was lost, so it is new.
-  EXPECT_TRUE(c.add(collision(EventKind::kCollisionObstacle, 4, transport::kNoAgent, 3.0, 3.0)));
-  transport::Event fault;
+  EXPECT_TRUE(c.add(collision(EventKind::kCollisionObstacle, 4, protocol::kNoAgent, 3.0, 3.0)));
+  protocol::Event fault;
   fault.kind = EventKind::kFaultStart;
   EXPECT_FALSE(c.add(fault));
   EXPECT_EQ(c.agentCollisions(), 2);

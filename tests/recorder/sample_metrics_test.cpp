@@ -8,6 +8,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/seeded_random.hpp"
+
 #include <Eigen/Geometry>
 
 #include <cmath>
@@ -24,11 +26,11 @@ Eigen::Matrix3Xd cube(int n, double spacing = 1.8) {
 }
 
 // Agent i at s R desired_i + t, ids in reverse order (the evaluator must not rely on order).
-transport::GroundTruth sampleOf(const Eigen::Matrix3Xd& points, double sim_time = 1.0) {
-  transport::GroundTruth g;
+protocol::GroundTruth sampleOf(const Eigen::Matrix3Xd& points, double sim_time = 1.0) {
+  protocol::GroundTruth g;
   g.sim_time = sim_time;
   for (int i = static_cast<int>(points.cols()) - 1; i >= 0; --i) {
-    transport::AgentState a;
+    protocol::AgentState a;
     a.id = static_cast<uint32_t>(i);
     a.position = points.col(i);
     g.agents.push_back(a);
@@ -58,7 +60,7 @@ double bruteMinDistance(const Eigen::Matrix3Xd& p) {
 }
 
 TEST(SampleEvaluatorTest, PerfectFormationUnderAnySimilarityHasZeroError) {
-  std::mt19937_64 rng(7);
+  std::mt19937_64 rng = flip_test::seededRng(7);
   const Eigen::Matrix3Xd desired = cube(20);
   SampleEvaluator evaluator;
   ASSERT_TRUE(evaluator.setDesired(desired));
@@ -75,7 +77,7 @@ TEST(SampleEvaluatorTest, PerfectFormationUnderAnySimilarityHasZeroError) {
 }
 
 TEST(SampleEvaluatorTest, CollapsedSwarmScoresTheDesiredMeanRadius) {
-  std::mt19937_64 rng(11);
+  std::mt19937_64 rng = flip_test::seededRng(11);
   std::normal_distribution<double> noise(0.0, 1e-3);
   const Eigen::Matrix3Xd desired = cube(20);
   Eigen::Matrix3Xd collapsed(3, 20);
@@ -101,15 +103,15 @@ TEST(SampleEvaluatorTest, CollapsedSwarmScoresTheDesiredMeanRadius) {
 }
 
 TEST(SampleEvaluatorTest, AbnormalAndDownAgentsAreExcludedFromTheNormalError) {
-  std::mt19937_64 rng(3);
+  std::mt19937_64 rng = flip_test::seededRng(3);
   const Eigen::Matrix3Xd desired = cube(20);
   Eigen::Matrix3Xd actual = similar(desired, rng);
   actual.col(4) += Eigen::Vector3d(6.0, -3.0, 1.0);
   actual.col(9) += Eigen::Vector3d(-4.0, 5.0, 0.0);
-  transport::GroundTruth g = sampleOf(actual);
-  for (transport::AgentState& a : g.agents) {
-    if (a.id == 4) a.flags = transport::kAgentAbnormal;
-    if (a.id == 9) a.flags = transport::kAgentDown | transport::kAgentColliding;
+  protocol::GroundTruth g = sampleOf(actual);
+  for (protocol::AgentState& a : g.agents) {
+    if (a.id == 4) a.flags = protocol::kAgentAbnormal;
+    if (a.id == 9) a.flags = protocol::kAgentDown | protocol::kAgentColliding;
   }
   SampleEvaluator evaluator;
   ASSERT_TRUE(evaluator.setDesired(desired));
@@ -127,10 +129,10 @@ TEST(SampleEvaluatorTest, AbnormalAndDownAgentsAreExcludedFromTheNormalError) {
 
 TEST(SampleEvaluatorTest, MissingAgentsAreLeftOutAndUnknownIdsCounted) {
   const Eigen::Matrix3Xd desired = cube(10);
-  transport::GroundTruth g = sampleOf(desired);
+  protocol::GroundTruth g = sampleOf(desired);
   g.agents.erase(g.agents.begin());  // drops agent 9
   g.agents[0].position.x() = std::numeric_limits<double>::quiet_NaN();  // agent 8
-  transport::AgentState stranger;
+  protocol::AgentState stranger;
   stranger.id = 10;
   g.agents.push_back(stranger);
   SampleEvaluator evaluator;
@@ -144,13 +146,13 @@ TEST(SampleEvaluatorTest, MissingAgentsAreLeftOutAndUnknownIdsCounted) {
 }
 
 TEST(SampleEvaluatorTest, ClosestPairIsTheBruteForceMinimumOverFlyingAgents) {
-  std::mt19937_64 rng(5);
+  std::mt19937_64 rng = flip_test::seededRng(5);
   std::uniform_real_distribution<double> u(-4.0, 4.0);
   Eigen::Matrix3Xd p(3, 30);
   for (int i = 0; i < 30; ++i) p.col(i) = Eigen::Vector3d(u(rng), u(rng), 2.0 + 0.3 * u(rng));
   SampleEvaluator evaluator;
   ASSERT_TRUE(evaluator.setDesired(cube(30)));
-  transport::GroundTruth g = sampleOf(p);
+  protocol::GroundTruth g = sampleOf(p);
   SampleMetrics m = evaluator.evaluate(g);
   EXPECT_NEAR(m.min_agent_distance_m, bruteMinDistance(p), 1e-12);
   EXPECT_NEAR((p.col(m.closest_first) - p.col(m.closest_second)).norm(), m.min_agent_distance_m,
@@ -159,8 +161,8 @@ TEST(SampleEvaluatorTest, ClosestPairIsTheBruteForceMinimumOverFlyingAgents) {
   // A down agent sitting on another one does not count.
   p.col(7) = p.col(3) + Eigen::Vector3d(0.01, 0.0, 0.0);
   g = sampleOf(p);
-  for (transport::AgentState& a : g.agents) {
-    if (a.id == 7) a.flags = transport::kAgentDown;
+  for (protocol::AgentState& a : g.agents) {
+    if (a.id == 7) a.flags = protocol::kAgentDown;
   }
   Eigen::Matrix3Xd flying(3, 29);
   for (int i = 0, k = 0; i < 30; ++i) {
@@ -187,14 +189,14 @@ TEST(SampleEvaluatorTest, ClearanceFollowsTheDistanceToAWallAndIgnoresDownAgents
   p << 0.0, 1.0, 3.5, 4.2,  //
       0.0, 0.0, 0.0, 0.0,   //
       2.0, 2.0, 2.0, 2.0;
-  transport::GroundTruth g = sampleOf(p);
+  protocol::GroundTruth g = sampleOf(p);
   SampleMetrics m = evaluator.evaluate(g);
   // Agent 3's surface is 5.0 - 4.2 - 0.2 = 0.6 m from the wall (within half a leaf).
   EXPECT_NEAR(m.min_obstacle_clearance_m, 0.6, 0.06);
   EXPECT_EQ(m.min_clearance_agent, 3);
 
-  for (transport::AgentState& a : g.agents) {
-    if (a.id == 3) a.flags = transport::kAgentDown;
+  for (protocol::AgentState& a : g.agents) {
+    if (a.id == 3) a.flags = protocol::kAgentDown;
   }
   m = evaluator.evaluate(g);
   EXPECT_NEAR(m.min_obstacle_clearance_m, 5.0 - 3.5 - 0.2, 0.06);
@@ -225,7 +227,7 @@ TEST(SampleEvaluatorTest, RejectsAnUnusableDesiredFormation) {
   bad(1, 2) = std::numeric_limits<double>::infinity();
   EXPECT_FALSE(evaluator.setDesired(bad));
   EXPECT_EQ(evaluator.agents(), 0);
-  transport::GroundTruth empty;
+  protocol::GroundTruth empty;
   ASSERT_TRUE(evaluator.setDesired(cube(4)));
   EXPECT_EQ(evaluator.evaluate(empty).status, SampleStatus::kEmpty);
 }

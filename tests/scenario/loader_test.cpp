@@ -130,7 +130,7 @@ TEST(LoaderTest, ListsEveryProblemAtOnce) {
                          "got 0"));
   EXPECT_TRUE(hasProblem(outcome,
                          "x.yaml: faults[0].type: expected one of hover, drift, wander, "
-                         "ignore_formation, crash or silent, got 'teleport'"));
+                         "ignore_formation, silent or crash, got 'teleport'"));
   EXPECT_TRUE(hasProblem(outcome,
                          "x.yaml: recorder.rate_hz: expected a number in (0, 1000], got "
                          "'fast'"));

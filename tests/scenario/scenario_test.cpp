@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/seeded_random.hpp"
+
 #include <random>
 
 namespace flip::scenario {
@@ -19,10 +21,6 @@ TEST(ScenarioTest, NamesRoundTrip) {
     const auto shape = static_cast<FormationShape>(i);
     EXPECT_EQ(formationShapeFromString(toString(shape)), shape);
   }
-  for (int i = 0; i <= static_cast<int>(FaultType::kSilent); ++i) {
-    const auto type = static_cast<FaultType>(i);
-    EXPECT_EQ(faultTypeFromString(toString(type)), type);
-  }
   EXPECT_EQ(mapKindFromString("octomap"), MapKind::kOctomap);
   EXPECT_EQ(plannerMethodFromString("laplacian"), PlannerMethod::kLaplacian);
   for (int i = 0; i <= static_cast<int>(EndpointDiscoveryMode::kStatic); ++i) {
@@ -30,7 +28,6 @@ TEST(ScenarioTest, NamesRoundTrip) {
     EXPECT_EQ(endpointDiscoveryModeFromString(toString(mode)), mode);
   }
   EXPECT_FALSE(formationShapeFromString("Cube"));
-  EXPECT_FALSE(faultTypeFromString(""));
 }
 
 TEST(ScenarioTest, EndpointsMatchConcreteProcesses) {
@@ -100,10 +97,11 @@ Scenario randomScenario(std::mt19937_64& rng) {
   s.network.links = {
       {agent(1), kWorld, {u(rng), 0.0, 0.2, std::nullopt}},
       {kAny, Endpoint{Endpoint::Kind::kRecorder, -1}, {0.0, 1.0, 0.0, std::nullopt}}};
-  FaultSpec drift{2,  FaultType::kDrift, 5.0 * u(rng), 30.0, Eigen::Vector3d(u(rng), 0, 0), 3.0,
-                  1.0};
-  FaultSpec wander{3,          FaultType::kWander, 1.0, std::nullopt, Eigen::Vector3d::Zero(),
-                   1 + u(rng), u(rng) + 0.1};
+  FaultSpec drift{2, 5.0 * u(rng), 30.0, protocol::Fault{protocol::FaultKind::kDrift}};
+  drift.fault.drift_velocity_mps = Eigen::Vector3d(u(rng), 0, 0);
+  FaultSpec wander{3, 1.0, std::nullopt, protocol::Fault{protocol::FaultKind::kWander}};
+  wander.fault.wander_speed_mps = 1 + u(rng);
+  wander.fault.wander_radius_m = u(rng) + 0.1;
   s.faults = {drift, wander};
   FormationSpec cube;
   cube.spacing_m = 2.0 + u(rng);
@@ -114,7 +112,7 @@ Scenario randomScenario(std::mt19937_64& rng) {
 }
 
 TEST(ScenarioTest, WrittenYamlLoadsBackEqual) {
-  std::mt19937_64 rng(2024);
+  std::mt19937_64 rng = flip_test::seededRng(2024);
   for (int trial = 0; trial < 20; ++trial) {
     const Scenario original = randomScenario(rng);
     const std::string yaml = toYaml(original);

@@ -1,46 +1,27 @@
-# Transport suites: pure link-model, sender and validation tests (label unit) and loopback DDS
-# tests with real participants in one process (label dds; 127.0.0.1 only, per-process domain).
-foreach(name sender_test link_model_test validation_test)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
-    flip_add_test(NAME transport_${name} SOURCES ${name}.cpp LIBS flip::transport)
-  endif()
-endforeach()
+# Transport suites: the pure pieces behind the DDS layers (label unit) and loopback DDS tests with
+# real participants in one process (label dds; 127.0.0.1 only, leased domains).
+find_package(fastrtps 2.9 REQUIRED)
 
-# The discovery gates and RTPS readers: private headers of flip_transport, pure logic.
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/discovery_gates_test.cpp)
-  flip_add_test(NAME transport_discovery_gates_test SOURCES discovery_gates_test.cpp
-                LIBS flip::transport)
-  target_include_directories(transport_discovery_gates_test
-                             PRIVATE ${PROJECT_SOURCE_DIR}/core/transport/src)
-endif()
+# The discovery gates, the RTPS readers and the census: private headers of flip_transport.
+flip_add_test(NAME transport_discovery_gates_test SOURCES discovery_gates_test.cpp
+              LIBS flip::transport)
+target_include_directories(transport_discovery_gates_test
+                           PRIVATE ${PROJECT_SOURCE_DIR}/core/transport/src)
 
 # The static endpoint discovery catalogue (private header; Fast DDS checks the XML).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/static_discovery_test.cpp)
-  find_package(fastrtps 2.9 REQUIRED)
-  flip_add_test(NAME transport_static_discovery_test SOURCES static_discovery_test.cpp
-                LIBS flip::transport fastrtps)
-  target_include_directories(transport_static_discovery_test
-                             PRIVATE ${PROJECT_SOURCE_DIR}/core/transport/src)
-endif()
+flip_add_test(NAME transport_static_discovery_test SOURCES static_discovery_test.cpp
+              LIBS flip::transport fastrtps)
+target_include_directories(transport_static_discovery_test
+                           PRIVATE ${PROJECT_SOURCE_DIR}/core/transport/src)
+
+# The FLIP_DDS_* overrides.
+flip_add_test(NAME transport_overrides_test SOURCES overrides_test.cpp LIBS flip::transport)
 
 # The ROS 2 package's .msg files against the IDL (text only, no ROS needed).
-if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/ros2_msgs_test.cpp)
-  flip_add_test(NAME transport_ros2_msgs_test SOURCES ros2_msgs_test.cpp)
-  target_compile_definitions(transport_ros2_msgs_test PRIVATE FLIP_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
-endif()
+flip_add_test(NAME transport_ros2_msgs_test SOURCES ros2_msgs_test.cpp)
+target_compile_definitions(transport_ros2_msgs_test PRIVATE FLIP_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
 
 foreach(name participant_test endpoint_test emulated_transport_test)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
-    flip_add_test(NAME transport_${name} SOURCES ${name}.cpp LIBS flip::transport flip::launch
-                  LABEL dds TIMEOUT 60)
-  endif()
-endforeach()
-
-# The real flip_hostile process against a receiver (needs the tool target).
-if(TARGET flip_hostile AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/hostile_tool_test.cpp)
-  flip_add_test(NAME transport_hostile_tool_test SOURCES hostile_tool_test.cpp
-                LIBS flip::transport flip::launch
+  flip_add_test(NAME transport_${name} SOURCES ${name}.cpp LIBS flip::transport flip::launch
                 LABEL dds TIMEOUT 60)
-  target_compile_definitions(transport_hostile_tool_test PRIVATE FLIP_HOSTILE_EXE="$<TARGET_FILE:flip_hostile>")
-  add_dependencies(transport_hostile_tool_test flip_hostile)
-endif()
+endforeach()

@@ -1,6 +1,6 @@
 // The transport's discovery gates and RTPS readers (pure: synthetic datagrams, explicit times):
 // the SPDP announcement hash, the SEDP heartbeat and ACKNACK readers, the announcement gate, the
-// heartbeat gate and the census classification.
+// heartbeat gate, the two as one DiscoveryGates component, and the census classification.
 #include <gtest/gtest.h>
 
 #include <chrono>
@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "announcement_gate.hpp"
+#include "discovery_gates.hpp"
 #include "heartbeat_gate.hpp"
 #include "rtps_census.hpp"
 #include "rtps_wire.hpp"
@@ -237,6 +238,79 @@ TEST(HeartbeatGate, SuppressesOnlyWhatThePeerAlreadyHolds) {
   gate.onAckNack(3, 9, w, 3);
   EXPECT_TRUE(gate.allow(3, w, 2, t0 + 18s));
   EXPECT_EQ(gate.suppressed(), 2u);
+}
+
+// Both gates behind one component: ports 7410 + 2 i are participant i's metatraffic ports.
+DiscoveryGateParams bothGates() {
+  DiscoveryGateParams p;
+  p.announcement_min_interval = 3000ms;
+  p.heartbeat_refresh = 10000ms;
+  p.first_metatraffic_port = 7410;
+  p.participant_gain = 2;
+  return p;
+}
+
+TEST(DiscoveryGates, ClassifyOnlyWhatAGateThatIsOnActsOn) {
+  Datagram announcement, heartbeat, user;
+  announcement.sub(rtps_id::kData, dataBody(kSpdpWriter, {1, 2}));
+  heartbeat.sub(rtps_id::kHeartbeat, heartbeatBody(kSedpPublicationsWriter, 1, 4));
+  user.sub(rtps_id::kData, dataBody(0x00000102, {1}));
+  DiscoveryGates gates(bothGates());
+  EXPECT_TRUE(gates.classify(announcement.data(), announcement.size())->announcement);
+  EXPECT_EQ(gates.classify(heartbeat.data(), heartbeat.size())->heartbeats.size(), 1u);
+  EXPECT_FALSE(gates.classify(user.data(), user.size()));
+  DiscoveryGateParams announcements_only = bothGates();
+  announcements_only.heartbeat_refresh = 0ms;
+  DiscoveryGates a(announcements_only);
+  EXPECT_TRUE(a.classify(announcement.data(), announcement.size()));
+  EXPECT_FALSE(a.classify(heartbeat.data(), heartbeat.size()));
+  EXPECT_TRUE(bothGates().any());
+  EXPECT_FALSE(DiscoveryGateParams{}.any());
+}
+
+TEST(DiscoveryGates, HeartbeatsToAPeerThatHoldsEverythingStopAfterOneWhatArrivedSays) {
+  const auto t0 = DiscoveryGates::Clock::time_point{} + 100s;
+  DiscoveryGates gates(bothGates());
+  Datagram heartbeat;
+  heartbeat.sub(rtps_id::kHeartbeat, heartbeatBody(kSedpPublicationsWriter, 1, 2));
+  const auto out = gates.classify(heartbeat.data(), heartbeat.size());
+  ASSERT_TRUE(out);
+  const uint32_t localhost = 0x7f000001;
+  const uint32_t peer7 = 7410 + 2 * 7;
+  EXPECT_TRUE(gates.allow(*out, localhost, peer7, t0));
+  // Participant 7 (the header's sender) acknowledges 1..2 of our publications writer.
+  Datagram ack;
+  ack.sub(rtps_id::kAckNack, ackNackBody(kSedpPublicationsWriter, 3));
+  gates.onArrival(ack.data(), ack.size(), 7, 1);
+  EXPECT_TRUE(gates.allow(*out, localhost, peer7, t0 + 1s));   // the one after the first ACKNACK
+  EXPECT_FALSE(gates.allow(*out, localhost, peer7, t0 + 2s));  // then none until the refresh
+  EXPECT_TRUE(gates.allow(*out, localhost, 7411, t0 + 2s));    // a port outside the layout
+  EXPECT_TRUE(gates.allow(*out, localhost, 7410 + 2 * 8, t0 + 2s));  // another peer
+  EXPECT_EQ(gates.heartbeatsSuppressed(), 1u);
+  EXPECT_EQ(gates.announcementsSuppressed(), 0u);
+}
+
+TEST(DiscoveryGates, AnnouncementsThinOutOnceThePeerTalksToUsAndResumeWhenItRestarts) {
+  const auto t0 = DiscoveryGates::Clock::time_point{} + 100s;
+  DiscoveryGates gates(bothGates());
+  Datagram announcement;
+  announcement.sub(rtps_id::kData, dataBody(kSpdpWriter, {1, 2}));
+  const auto out = gates.classify(announcement.data(), announcement.size());
+  ASSERT_TRUE(out);
+  const uint32_t host = 0x7f000001;
+  const uint32_t peer7 = 7410 + 2 * 7;
+  Datagram sedp;  // endpoint discovery from participant 7: it has our announcement
+  sedp.sub(rtps_id::kHeartbeat, heartbeatBody(kSedpPublicationsWriter, 1, 1));
+  gates.onArrival(sedp.data(), sedp.size(), 7, 1);
+  EXPECT_TRUE(gates.allow(*out, host, peer7, t0));
+  EXPECT_FALSE(gates.allow(*out, host, peer7, t0 + 1s));
+  EXPECT_TRUE(gates.allow(*out, host, peer7, t0 + 3s));
+  // Its restart announces a new incarnation: our next copy goes at once.
+  Datagram theirs;
+  theirs.sub(rtps_id::kData, dataBody(kSpdpWriter, {9}));
+  gates.onArrival(theirs.data(), theirs.size(), 7, 2);
+  EXPECT_TRUE(gates.allow(*out, host, peer7, t0 + 3100ms));
+  EXPECT_EQ(gates.announcementsSuppressed(), 1u);
 }
 
 TEST(RtpsCensus, ClassifiesSubmessagesByKindAndFamily) {

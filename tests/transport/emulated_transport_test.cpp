@@ -7,7 +7,7 @@
 #include <fstream>
 #include <set>
 
-#include "dds_test_support.hpp"
+#include "flip_test/dds_test_support.hpp"
 #include "flip/transport/raw_trajectory.hpp"
 
 namespace flip::transport {
@@ -67,11 +67,11 @@ struct Link {
   std::unique_ptr<Participant> sender;
   std::unique_ptr<Participant> receiver;
   std::unique_ptr<Writer<RawTrajectory>> writer;
-  std::unique_ptr<Reader<AgentTrajectory>> reader;
+  std::unique_ptr<Reader<protocol::AgentTrajectory>> reader;
 };
 
 // Agent 0 sends trajectories to participant 1, whose transport applies `emulation`.
-Link makeLink(uint32_t domain, const NetworkEmulation& emulation) {
+Link makeLink(uint32_t domain, const protocol::NetworkEmulation& emulation) {
   Link link;
   link.sender = make(config(domain, 0, 2, 1));
   ParticipantConfig rc = config(domain, 1, 2, 1);
@@ -81,7 +81,7 @@ Link makeLink(uint32_t domain, const NetworkEmulation& emulation) {
     return link;
   }
   link.writer = std::move(link.sender->createWriter<RawTrajectory>()).value();
-  link.reader = std::move(link.receiver->createReader<AgentTrajectory>()).value();
+  link.reader = std::move(link.receiver->createReader<protocol::AgentTrajectory>()).value();
   return link;
 }
 
@@ -92,10 +92,10 @@ bool matched(const Link& link) {
 
 // Publishes n samples at least `gap` apart while taking; returns the sequence numbers that arrived.
 std::set<uint32_t> stream(Link& link, uint32_t n, std::chrono::milliseconds gap,
-                          std::vector<ReceiveInfo>* infos = nullptr,
-                          std::vector<AgentTrajectory>* got = nullptr) {
-  std::vector<AgentTrajectory> local;
-  std::vector<AgentTrajectory>& out = got != nullptr ? *got : local;
+                          std::vector<protocol::ReceiveInfo>* infos = nullptr,
+                          std::vector<protocol::AgentTrajectory>* got = nullptr) {
+  std::vector<protocol::AgentTrajectory> local;
+  std::vector<protocol::AgentTrajectory>& out = got != nullptr ? *got : local;
   for (uint32_t seq = 1; seq <= n; ++seq) {
     EXPECT_TRUE(link.writer->publish(sample(seq)).ok());
     const auto next = std::chrono::steady_clock::now() + gap;
@@ -110,7 +110,7 @@ std::set<uint32_t> stream(Link& link, uint32_t n, std::chrono::milliseconds gap,
     link.reader->take(out, infos);
   }
   std::set<uint32_t> seqs;
-  for (const AgentTrajectory& t : out) {
+  for (const protocol::AgentTrajectory& t : out) {
     seqs.insert(t.seq);
   }
   return seqs;
@@ -118,8 +118,8 @@ std::set<uint32_t> stream(Link& link, uint32_t n, std::chrono::milliseconds gap,
 
 // The samples a LinkModel with the receiver's parameters lets through: every sample is one
 // user-data datagram from agent 0 to participant 1, so DDS must deliver exactly these.
-std::set<uint32_t> predicted(const NetworkEmulation& e, uint32_t n) {
-  LinkModel model(e.paramsFor(0, 1), e.seed, 0, 1, Channel::kUserData);
+std::set<uint32_t> predicted(const protocol::NetworkEmulation& e, uint32_t n) {
+  protocol::LinkModel model(e.paramsFor(0, 1), e.seed, 0, 1, protocol::Channel::kUserData);
   std::set<uint32_t> pass;
   for (uint32_t seq = 1; seq <= n; ++seq) {
     if (!model.next().drop) {
@@ -129,8 +129,8 @@ std::set<uint32_t> predicted(const NetworkEmulation& e, uint32_t n) {
   return pass;
 }
 
-NetworkEmulation lossy(uint64_t seed, double loss) {
-  NetworkEmulation e;
+protocol::NetworkEmulation lossy(uint64_t seed, double loss) {
+  protocol::NetworkEmulation e;
   e.enabled = true;
   e.seed = seed;
   e.defaults.loss = loss;
@@ -139,14 +139,14 @@ NetworkEmulation lossy(uint64_t seed, double loss) {
 }
 
 TEST(EmulatedTransportTest, DropsAndDelaysUserDataAsConfigured) {
-  NetworkEmulation e = lossy(3, 0.3);
+  protocol::NetworkEmulation e = lossy(3, 0.3);
   e.defaults.latency_mean_s = 0.040;
   e.defaults.latency_jitter_s = 0.002;
   Link link = makeLink(testDomain(17), e);
   ASSERT_TRUE(link.reader && matched(link));
   constexpr uint32_t kSent = 300;
-  std::vector<ReceiveInfo> infos;
-  std::vector<AgentTrajectory> got;
+  std::vector<protocol::ReceiveInfo> infos;
+  std::vector<protocol::AgentTrajectory> got;
   const std::set<uint32_t> seqs = stream(link, kSent, std::chrono::milliseconds(10), &infos, &got);
   const double delivered = static_cast<double>(seqs.size()) / kSent;
   EXPECT_NEAR(delivered, 0.7, 0.1);  // 4 sigma of a binomial(300, 0.3)
@@ -162,12 +162,12 @@ TEST(EmulatedTransportTest, DropsAndDelaysUserDataAsConfigured) {
   EXPECT_GE(latency_ms.front(), 30.0);  // 40 ms - 5 sigma of the jitter
   EXPECT_NEAR(latency_ms[latency_ms.size() / 2], 40.0, 5.0) << "median";
 
-  const NetworkCounters c = link.receiver->networkCounters();
-  const LinkCounters& from_agent = c.by_sender.at(0);
+  const protocol::NetworkCounters c = link.receiver->networkCounters();
+  const protocol::LinkCounters& from_agent = c.by_sender.at(0);
   EXPECT_EQ(from_agent.dropped(), kSent - seqs.size());  // every lost sample was an emulator drop
   EXPECT_NEAR(from_agent.delayMean(), 0.040, 0.001);     // the model's delays
   EXPECT_EQ(c.queued, 0u);
-  const NetworkStats stats = link.receiver->networkStats();
+  const protocol::NetworkStats stats = link.receiver->networkStats();
   EXPECT_EQ(stats.datagrams_dropped, c.total.dropped());
   EXPECT_GT(stats.delay_mean_ms, 35.0);
 }
@@ -191,7 +191,7 @@ TEST(EmulatedTransportTest, KeepsOrderPerLinkUnlessAskedNotTo) {
   // Jitter far above the gap: with keep_order every sample still arrives (in order); without it
   // they overtake each other and DDS drops each best-effort sample older than one it delivered.
   auto run = [](bool keep_order, uint32_t domain) {
-    NetworkEmulation e = lossy(4, 0.0);
+    protocol::NetworkEmulation e = lossy(4, 0.0);
     e.defaults.latency_mean_s = 0.030;
     e.defaults.latency_jitter_s = 0.010;
     e.defaults.keep_order = keep_order;
@@ -204,7 +204,7 @@ TEST(EmulatedTransportTest, KeepsOrderPerLinkUnlessAskedNotTo) {
 }
 
 TEST(EmulatedTransportTest, ImpairedMetatrafficBlocksDiscovery) {
-  NetworkEmulation e = lossy(1, 1.0);
+  protocol::NetworkEmulation e = lossy(1, 1.0);
   e.impair_metatraffic = true;
   Link link = makeLink(testDomain(23), e);
   ASSERT_TRUE(link.reader);
@@ -222,19 +222,19 @@ TEST(EmulatedTransportTest, ReliableTopicsRepairLossesInsideDds) {
   rc.emulation.impair_metatraffic = true;  // heartbeats and acknacks are lost too
   auto receiver = make(rc);
   ASSERT_TRUE(sender && receiver);
-  auto writer = std::move(sender->createWriter<Event>()).value();
-  auto reader = std::move(receiver->createReader<Event>()).value();
+  auto writer = std::move(sender->createWriter<protocol::Event>()).value();
+  auto reader = std::move(receiver->createReader<protocol::Event>()).value();
   ASSERT_TRUE(
       waitUntil([&] { return writer->matchedReaders() == 1 && reader->matchedWriters() == 1; },
                 std::chrono::seconds(20)));
   constexpr uint32_t kEvents = 40;
   for (uint32_t i = 1; i <= kEvents; ++i) {
-    Event e;
+    protocol::Event e;
     e.seq = i;
-    e.kind = EventKind::kCollisionObstacle;
+    e.kind = protocol::EventKind::kCollisionObstacle;
     ASSERT_TRUE(writer->publish(e).ok());
   }
-  std::vector<Event> got;
+  std::vector<protocol::Event> got;
   EXPECT_TRUE(waitUntil(
       [&] {
         reader->take(got);
@@ -250,7 +250,7 @@ TEST(EmulatedTransportTest, EmulationCanChangeAtRunTime) {
   ASSERT_TRUE(link.reader && matched(link));
   EXPECT_GT(stream(link, 30, std::chrono::milliseconds(5)).size(), 25u);
   ASSERT_TRUE(link.receiver->setEmulation(lossy(2, 1.0)).ok());
-  std::vector<AgentTrajectory> got;
+  std::vector<protocol::AgentTrajectory> got;
   for (uint32_t seq = 100; seq < 130; ++seq) {
     ASSERT_TRUE(link.writer->publish(sample(seq)).ok());
     std::this_thread::sleep_for(std::chrono::milliseconds(5));

@@ -5,7 +5,7 @@
 #include <mutex>
 #include <set>
 
-#include "dds_test_support.hpp"
+#include "flip_test/dds_test_support.hpp"
 #include "flip/transport/raw_trajectory.hpp"
 
 namespace flip::transport {
@@ -27,7 +27,7 @@ RawTrajectory valid(uint32_t agent, uint32_t seq) {
   return t;
 }
 
-uint64_t total(const RejectionCounts& c) { return c.accepted + c.rejected(); }
+uint64_t total(const protocol::RejectionCounts& c) { return c.accepted + c.rejected(); }
 
 class HostileTest : public ::testing::Test {
  protected:
@@ -44,7 +44,7 @@ class HostileTest : public ::testing::Test {
     ASSERT_TRUE(agent_ && outsider_ && receiver_);
     agent_writer_ = std::move(agent_->createWriter<RawTrajectory>()).value();
     outsider_writer_ = std::move(outsider_->createWriter<RawTrajectory>()).value();
-    reader_ = std::move(receiver_->createReader<AgentTrajectory>()).value();
+    reader_ = std::move(receiver_->createReader<protocol::AgentTrajectory>()).value();
     reader_->setSimTime(1.0);
     ASSERT_TRUE(waitUntil([&] {
       return reader_->matchedWriters() == 2 && agent_writer_->matchedReaders() == 1 &&
@@ -54,8 +54,8 @@ class HostileTest : public ::testing::Test {
 
   // Publishes until the reader has counted one more sample (best effort may lose one), then
   // returns the counts' change. `bump` refreshes the sample between attempts.
-  RejectionCounts send(Writer<RawTrajectory>& writer, RawTrajectory t, bool bump_seq = true) {
-    const RejectionCounts before = reader_->counts();
+  protocol::RejectionCounts send(Writer<RawTrajectory>& writer, RawTrajectory t, bool bump_seq = true) {
+    const protocol::RejectionCounts before = reader_->counts();
     for (int attempt = 0; attempt < 20; ++attempt) {
       EXPECT_TRUE(writer.publish(t).ok());
       if (waitUntil(
@@ -68,9 +68,9 @@ class HostileTest : public ::testing::Test {
       }
       t.seq += bump_seq ? 1 : 0;
     }
-    RejectionCounts delta = reader_->counts();
+    protocol::RejectionCounts delta = reader_->counts();
     delta.accepted -= before.accepted;
-    for (size_t i = 0; i < kSampleCheckCount; ++i) {
+    for (size_t i = 0; i < protocol::kSampleCheckCount; ++i) {
       delta.by_reason[i] -= before.by_reason[i];
     }
     return delta;
@@ -81,8 +81,8 @@ class HostileTest : public ::testing::Test {
   std::unique_ptr<Participant> receiver_;
   std::unique_ptr<Writer<RawTrajectory>> agent_writer_;
   std::unique_ptr<Writer<RawTrajectory>> outsider_writer_;
-  std::unique_ptr<Reader<AgentTrajectory>> reader_;
-  std::vector<AgentTrajectory> accepted_;
+  std::unique_ptr<Reader<protocol::AgentTrajectory>> reader_;
+  std::vector<protocol::AgentTrajectory> accepted_;
   std::mutex log_mutex_;
   std::vector<std::string> log_;
 };
@@ -94,42 +94,42 @@ TEST_F(HostileTest, DropsEachKindOfBadTrajectoryAndCountsItByReason) {
   struct Case {
     const char* name;
     RawTrajectory sample;
-    SampleCheck expected;
+    protocol::SampleCheck expected;
   };
   std::vector<Case> cases;
   RawTrajectory t = valid(0, 0);
   t.coefficients[5] = std::nan("");
-  cases.push_back({"NaN coefficient", t, SampleCheck::kNonFinite});
+  cases.push_back({"NaN coefficient", t, protocol::SampleCheck::kNonFinite});
   t = valid(0, 0);
   t.coefficients.pop_back();
-  cases.push_back({"wrong size", t, SampleCheck::kBadSize});
+  cases.push_back({"wrong size", t, protocol::SampleCheck::kBadSize});
   t = valid(0, 0);
   t.durations[1] = -0.5;
-  cases.push_back({"negative duration", t, SampleCheck::kBadDuration});
+  cases.push_back({"negative duration", t, protocol::SampleCheck::kBadDuration});
   t = valid(0, 0);
   t.start_time = 1e12;
-  cases.push_back({"absurd start time", t, SampleCheck::kBadTime});
+  cases.push_back({"absurd start time", t, protocol::SampleCheck::kBadTime});
   t = valid(0, 0);
   t.durations.assign(200, 0.1);
   t.coefficients.assign(200 * 18, 0.0);
-  cases.push_back({"oversized", t, SampleCheck::kOversized});
+  cases.push_back({"oversized", t, protocol::SampleCheck::kOversized});
   t = valid(5, 0);
-  cases.push_back({"key is not the sender", t, SampleCheck::kKeyMismatch});
+  cases.push_back({"key is not the sender", t, protocol::SampleCheck::kKeyMismatch});
   for (Case& c : cases) {
     c.sample.seq = ++seq;
-    const RejectionCounts delta = send(*agent_writer_, c.sample);
+    const protocol::RejectionCounts delta = send(*agent_writer_, c.sample);
     EXPECT_EQ(delta.accepted, 0u) << c.name;
     EXPECT_EQ(delta.of(c.expected), 1u) << c.name << ": " << toString(c.expected);
   }
-  EXPECT_EQ(send(*agent_writer_, valid(0, 10), false).of(SampleCheck::kStaleSequence), 1u);
-  EXPECT_EQ(send(*outsider_writer_, valid(1, 50)).of(SampleCheck::kUnknownSender), 1u);
+  EXPECT_EQ(send(*agent_writer_, valid(0, 10), false).of(protocol::SampleCheck::kStaleSequence), 1u);
+  EXPECT_EQ(send(*outsider_writer_, valid(1, 50)).of(protocol::SampleCheck::kUnknownSender), 1u);
   EXPECT_EQ(send(*agent_writer_, valid(0, ++seq)).accepted, 1u);  // still alive and accepting
 
   ASSERT_EQ(accepted_.size(), 2u);
-  for (const AgentTrajectory& a : accepted_) {
+  for (const protocol::AgentTrajectory& a : accepted_) {
     EXPECT_EQ(a.trajectory.check(), planning::TrajectoryCheck::kOk);
   }
-  const RejectionCounts all = receiver_->rejections();
+  const protocol::RejectionCounts all = receiver_->rejections();
   EXPECT_EQ(all.rejected(), cases.size() + 2);
   EXPECT_EQ(receiver_->networkStats().samples_rejected, cases.size() + 2);
 }
@@ -141,7 +141,7 @@ TEST_F(HostileTest, LogsTheFirstDropsAndThenOnlySummaries) {
     bad.seq = 100 + i;
     send(*agent_writer_, bad);
   }
-  EXPECT_EQ(reader_->counts().of(SampleCheck::kNonFinite), 30u);
+  EXPECT_EQ(reader_->counts().of(protocol::SampleCheck::kNonFinite), 30u);
   std::lock_guard<std::mutex> lock(log_mutex_);
   EXPECT_GE(log_.size(), 5u);
   EXPECT_LE(log_.size(), 7u);  // 5 verbatim lines plus at most a summary or two
@@ -157,16 +157,16 @@ TEST(SourceArbiterDdsTest, AnImpostorOfAFlyingAgentIsContestedAndTheAgentKeepsIt
   const uint32_t d = testDomain(6);
   auto agent = make(config(d, 0, 3, 1));
   auto receiver = make(config(d, 1, 3, 1));
-  ParticipantConfig ic = config(d, 2, 3, 1);
-  ic.claimed_index = 0;
-  auto impostor = make(ic);
+  auto impostor_or = Participant::createClaiming(config(d, 2, 3, 1), 0);
+  ASSERT_TRUE(impostor_or.ok()) << impostor_or.error().message;
+  auto impostor = std::move(*impostor_or);
   ASSERT_TRUE(agent && receiver && impostor);
   auto real_writer = std::move(agent->createWriter<RawTrajectory>()).value();
   auto fake_writer = std::move(impostor->createWriter<RawTrajectory>()).value();
-  auto reader = std::move(receiver->createReader<AgentTrajectory>()).value();
+  auto reader = std::move(receiver->createReader<protocol::AgentTrajectory>()).value();
   reader->setSimTime(1.0);
   ASSERT_TRUE(waitUntil([&] { return reader->matchedWriters() == 2; }));
-  std::vector<AgentTrajectory> got;
+  std::vector<protocol::AgentTrajectory> got;
   uint32_t seq = 1;
   ASSERT_TRUE(waitUntil([&] {  // the real agent is heard first
     EXPECT_TRUE(real_writer->publish(valid(0, seq++)).ok());
@@ -177,9 +177,9 @@ TEST(SourceArbiterDdsTest, AnImpostorOfAFlyingAgentIsContestedAndTheAgentKeepsIt
     EXPECT_TRUE(fake_writer->publish(valid(0, 1000 + seq)).ok());
     EXPECT_TRUE(real_writer->publish(valid(0, seq++)).ok());
     reader->take(got);
-    return reader->counts().of(SampleCheck::kContested) >= 3;
+    return reader->counts().of(protocol::SampleCheck::kContested) >= 3;
   }));
-  for (const AgentTrajectory& t : got) {
+  for (const protocol::AgentTrajectory& t : got) {
     EXPECT_LT(t.seq, 1000u) << "an impostor's sample was accepted";
   }
   const size_t before = got.size();
@@ -188,8 +188,8 @@ TEST(SourceArbiterDdsTest, AnImpostorOfAFlyingAgentIsContestedAndTheAgentKeepsIt
     reader->take(got);
     return got.size() > before;
   }));
-  EXPECT_EQ(receiver->rejections().of(SampleCheck::kContested),
-            reader->counts().of(SampleCheck::kContested));
+  EXPECT_EQ(receiver->rejections().of(protocol::SampleCheck::kContested),
+            reader->counts().of(protocol::SampleCheck::kContested));
 }
 
 TEST(EndpointWaitTest, WaitReportsTimeoutDataAndWake) {
@@ -197,18 +197,18 @@ TEST(EndpointWaitTest, WaitReportsTimeoutDataAndWake) {
   auto a = make(config(d, 0, 2, 0));
   auto b = make(config(d, 1, 2, 0));
   ASSERT_TRUE(a && b);
-  auto writer = std::move(a->createWriter<Event>()).value();
-  auto reader = std::move(b->createReader<Event>()).value();
+  auto writer = std::move(a->createWriter<protocol::Event>()).value();
+  auto reader = std::move(b->createReader<protocol::Event>()).value();
   ASSERT_TRUE(
       waitUntil([&] { return writer->matchedReaders() == 1 && reader->matchedWriters() == 1; }));
   EXPECT_EQ(reader->wait(std::chrono::milliseconds(50)), WaitResult::kTimeout);
   EXPECT_EQ(b->waitForData(std::chrono::milliseconds(50)), WaitResult::kTimeout);
-  Event e;
-  e.kind = EventKind::kAgentUp;
+  protocol::Event e;
+  e.kind = protocol::EventKind::kAgentUp;
   ASSERT_TRUE(writer->publish(e).ok());
   EXPECT_EQ(reader->wait(std::chrono::seconds(5)), WaitResult::kData);
   EXPECT_EQ(b->waitForData(std::chrono::seconds(5)), WaitResult::kData);
-  std::vector<Event> got;
+  std::vector<protocol::Event> got;
   EXPECT_EQ(reader->take(got), 1u);
   std::thread waker([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -232,11 +232,11 @@ TEST(EndpointScaleTest, KeepsOneInstancePerAgentForMoreThanTenAgents) {
   }
   auto recorder = make(config(d, kAgents, kAgents + 1, kAgents));
   ASSERT_TRUE(recorder);
-  auto reader = std::move(recorder->createReader<AgentTrajectory>()).value();
+  auto reader = std::move(recorder->createReader<protocol::AgentTrajectory>()).value();
   ASSERT_TRUE(
       waitUntil([&] { return reader->matchedWriters() == kAgents; }, std::chrono::seconds(20)));
   std::set<uint32_t> seen;
-  std::vector<AgentTrajectory> got;
+  std::vector<protocol::AgentTrajectory> got;
   for (uint32_t round = 1; round < 50 && seen.size() < kAgents; ++round) {
     for (uint32_t i = 0; i < kAgents; ++i) {
       ASSERT_TRUE(writers[i]->publish(valid(i, round)).ok());
@@ -244,7 +244,7 @@ TEST(EndpointScaleTest, KeepsOneInstancePerAgentForMoreThanTenAgents) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
     got.clear();
     reader->take(got);
-    for (const AgentTrajectory& t : got) {
+    for (const protocol::AgentTrajectory& t : got) {
       seen.insert(t.agent_id);
     }
   }

@@ -2,10 +2,12 @@
 // participants, discovery is counted, domains are isolated, and bad configurations are refused.
 #include <gtest/gtest.h>
 
+#include "flip_test/seeded_random.hpp"
+
 #include <algorithm>
 #include <random>
 
-#include "dds_test_support.hpp"
+#include "flip_test/dds_test_support.hpp"
 
 namespace flip::transport {
 
@@ -18,7 +20,7 @@ using testing::make;
 using testing::testDomain;
 using testing::waitUntil;
 
-AgentTrajectory sampleTrajectory(std::mt19937& rng) {
+protocol::AgentTrajectory sampleTrajectory(std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-3.0, 3.0);
   const int pieces = 4;
   Eigen::VectorXd durations(pieces);
@@ -29,12 +31,12 @@ AgentTrajectory sampleTrajectory(std::mt19937& rng) {
   for (Eigen::Index i = 0; i < c.size(); ++i) {
     c.data()[i] = u(rng);
   }
-  AgentTrajectory t;
+  protocol::AgentTrajectory t;
   t.agent_id = 0;
   t.seq = 1;
   t.stamp = 2.5;
   t.trajectory = planning::Trajectory(2.75, durations, c);
-  t.planner = PlannerStats{3, 42, 12.5, 1.25, 7, 9};
+  t.planner = protocol::PlannerStats{3, 42, 12.5, 1.25, 7, 9};
   return t;
 }
 
@@ -81,13 +83,13 @@ class ParticipantTest : public ::testing::TestWithParam<EndpointDiscovery> {
 };
 
 TEST_P(ParticipantTest, RoundTripsATrajectoryExactly) {
-  auto [writer, reader] = pair<AgentTrajectory>();
+  auto [writer, reader] = pair<protocol::AgentTrajectory>();
   ASSERT_TRUE(writer && reader);
-  std::mt19937 rng(17);
-  const AgentTrajectory sent = sampleTrajectory(rng);
-  const auto got = exchange(*writer, *reader, sent, [](AgentTrajectory& t) { ++t.seq; });
+  std::mt19937_64 rng = flip_test::seededRng(17);
+  const protocol::AgentTrajectory sent = sampleTrajectory(rng);
+  const auto got = exchange(*writer, *reader, sent, [](protocol::AgentTrajectory& t) { ++t.seq; });
   ASSERT_EQ(got.size(), 1u);
-  const AgentTrajectory& r = got[0];
+  const protocol::AgentTrajectory& r = got[0];
   EXPECT_EQ(r.agent_id, 0u);
   EXPECT_EQ(r.stamp, sent.stamp);
   EXPECT_GT(r.wall_stamp_ns, 0);
@@ -102,78 +104,96 @@ TEST_P(ParticipantTest, RoundTripsATrajectoryExactly) {
 }
 
 TEST_P(ParticipantTest, RoundTripsClockAndGroundTruth) {
-  auto [clock_w, clock_r] = pair<ClockTick>();
+  auto [clock_w, clock_r] = pair<protocol::ClockTick>();
   ASSERT_TRUE(clock_w && clock_r);
-  ClockTick tick{12.5, 1250, 0.01, 0.5, true, true, 0};
-  const auto ticks = exchange(*clock_w, *clock_r, tick, [](ClockTick& t) { ++t.tick; });
+  protocol::ClockTick tick{12.5, 1250, 0.01, 0.5, true, true, 0};
+  const auto ticks = exchange(*clock_w, *clock_r, tick, [](protocol::ClockTick& t) { ++t.tick; });
   ASSERT_EQ(ticks.size(), 1u);
   EXPECT_EQ(ticks[0].sim_time, 12.5);
   EXPECT_EQ(ticks[0].step, 0.01);
   EXPECT_EQ(ticks[0].rate, 0.5);
   EXPECT_TRUE(ticks[0].running && ticks[0].lockstep);
 
-  auto [gt_w, gt_r] = pair<GroundTruth>();
+  auto [gt_w, gt_r] = pair<protocol::GroundTruth>();
   ASSERT_TRUE(gt_w && gt_r);
-  GroundTruth gt;
+  protocol::GroundTruth gt;
   gt.sim_time = 3.0;
   gt.tick = 300;
-  gt.agents.push_back({0, {1, 2, 3}, {0.1, 0.2, 0.3}, kAgentAbnormal | kAgentColliding});
-  const auto truths = exchange(*gt_w, *gt_r, gt, [](GroundTruth& g) { ++g.tick; });
+  gt.agents.push_back({0, {1, 2, 3}, {0.1, 0.2, 0.3}, protocol::kAgentAbnormal | protocol::kAgentColliding});
+  const auto truths = exchange(*gt_w, *gt_r, gt, [](protocol::GroundTruth& g) { ++g.tick; });
   ASSERT_EQ(truths.size(), 1u);
   ASSERT_EQ(truths[0].agents.size(), 1u);
   EXPECT_EQ(truths[0].agents[0].position, Eigen::Vector3d(1, 2, 3));
   EXPECT_EQ(truths[0].agents[0].velocity, Eigen::Vector3d(0.1, 0.2, 0.3));
   EXPECT_TRUE(truths[0].agents[0].abnormal());
-  EXPECT_EQ(truths[0].agents[0].flags, kAgentAbnormal | kAgentColliding);
+  EXPECT_EQ(truths[0].agents[0].flags, protocol::kAgentAbnormal | protocol::kAgentColliding);
 }
 
 TEST_P(ParticipantTest, RoundTripsMapEventsAndCommands) {
-  auto [map_w, map_r] = pair<ObstacleMap>();
+  auto [map_w, map_r] = pair<protocol::ObstacleMap>();
   ASSERT_TRUE(map_w && map_r);
-  ObstacleMap map;
+  protocol::ObstacleMap map;
   map.seed = 99;
   map.resolution = 0.2;
   map.bounds_min = {-5, -5, 0};
   map.bounds_max = {40, 5, 6};
   map.source = "generated:forest";
   map.octomap_binary.resize(300000);  // several UDP fragments
-  std::mt19937 rng(3);
+  std::mt19937_64 rng = flip_test::seededRng(3);
   for (uint8_t& byte : map.octomap_binary) {
     byte = static_cast<uint8_t>(rng());
   }
-  const auto maps = exchange(*map_w, *map_r, map, [](ObstacleMap& m) { ++m.version; });
+  const auto maps = exchange(*map_w, *map_r, map, [](protocol::ObstacleMap& m) { ++m.version; });
   ASSERT_EQ(maps.size(), 1u);
   EXPECT_EQ(maps[0].octomap_binary, map.octomap_binary);
   EXPECT_EQ(maps[0].bounds_max, map.bounds_max);
   EXPECT_EQ(maps[0].source, map.source);
   EXPECT_EQ(maps[0].seed, 99u);
 
-  auto [ev_w, ev_r] = pair<Event>();
+  auto [ev_w, ev_r] = pair<protocol::Event>();
   ASSERT_TRUE(ev_w && ev_r);
-  Event ev;
-  ev.kind = EventKind::kFaultStart;
+  protocol::Event ev;
+  ev.kind = protocol::EventKind::kFaultStart;
   ev.sim_time = 5.0;
   ev.end_time = 5.0;
-  ev.fault_type = FaultType::kDrift;
+  ev.fault = protocol::FaultKind::kDrift;
   ev.position = {1, 1, 2};
   ev.detail = "drift 0.5 m/s";
-  const auto events = exchange(*ev_w, *ev_r, ev, [](Event& e) { ++e.seq; });
+  const auto events = exchange(*ev_w, *ev_r, ev, [](protocol::Event& e) { ++e.seq; });
   ASSERT_EQ(events.size(), 1u);
-  EXPECT_EQ(events[0].kind, EventKind::kFaultStart);
-  EXPECT_EQ(events[0].fault_type, FaultType::kDrift);
+  EXPECT_EQ(events[0].kind, protocol::EventKind::kFaultStart);
+  EXPECT_EQ(events[0].fault, protocol::FaultKind::kDrift);
   EXPECT_EQ(events[0].detail, ev.detail);
 
-  auto [cmd_w, cmd_r] = pair<Command>();
+  auto [cmd_w, cmd_r] = pair<protocol::Command>();
   ASSERT_TRUE(cmd_w && cmd_r);
-  Command cmd;
-  cmd.kind = CommandKind::kFormationChange;
+  protocol::Command cmd;
+  cmd.kind = protocol::CommandKind::kFormationChange;
   cmd.sim_time = 8.0;
   cmd.formation = {{1, 0, 0}};
-  const auto commands = exchange(*cmd_w, *cmd_r, cmd, [](Command& c) { ++c.seq; });
+  const auto commands = exchange(*cmd_w, *cmd_r, cmd, [](protocol::Command& c) { ++c.seq; });
   ASSERT_EQ(commands.size(), 1u);
-  EXPECT_EQ(commands[0].kind, CommandKind::kFormationChange);
+  EXPECT_EQ(commands[0].kind, protocol::CommandKind::kFormationChange);
   ASSERT_EQ(commands[0].formation.size(), 1u);
   EXPECT_EQ(commands[0].formation[0], Eigen::Vector3d(1, 0, 0));
+}
+
+TEST_P(ParticipantTest, AFaultCommandKeepsEveryTypedField) {
+  auto [w, r] = pair<protocol::Command>();
+  ASSERT_TRUE(w && r);
+  protocol::Command cmd;
+  cmd.kind = protocol::CommandKind::kFault;
+  cmd.sim_time = 6.5;
+  cmd.target = 0;
+  cmd.fault.kind = protocol::FaultKind::kWander;
+  cmd.fault.duration_s = 4.25;
+  cmd.fault.drift_velocity_mps = Eigen::Vector3d(0.1, -0.2, 0.3);
+  cmd.fault.wander_speed_mps = 0.7;
+  cmd.fault.wander_radius_m = 2.5;
+  cmd.fault.wander_seed = 0xFEDCBA9876543210ull;
+  const auto got = exchange(*w, *r, cmd, [](protocol::Command& c) { ++c.seq; });
+  ASSERT_EQ(got.size(), 1u);
+  EXPECT_EQ(got[0].fault, cmd.fault);
 }
 
 TEST_P(ParticipantTest, CountsDiscoveredParticipants) {
@@ -199,8 +219,8 @@ TEST(EndpointDiscoveryTest, SimpleAndStaticParticipantsDiscoverEachOtherButNever
   auto fixed = make(cst);
   ASSERT_TRUE(simple && fixed);
   EXPECT_EQ(fixed->config().endpoint_discovery, EndpointDiscovery::kStatic);
-  auto w = simple->createWriter<ClockTick>();
-  auto r = fixed->createReader<ClockTick>();
+  auto w = simple->createWriter<protocol::ClockTick>();
+  auto r = fixed->createReader<protocol::ClockTick>();
   ASSERT_TRUE(w.ok() && r.ok());
   EXPECT_TRUE(waitUntil(
       [&] { return simple->discoveredParticipants() == 1 && fixed->discoveredParticipants() == 1; }));
@@ -223,17 +243,17 @@ TEST(EndpointDiscoveryTest, StaticDiscoveryMatchesEndpointsCreatedLater) {
     return std::all_of(ps.begin(), ps.end(),
                        [](const auto& p) { return p->discoveredParticipants() == 2; });
   }));
-  auto w0 = ps[0]->createWriter<AgentTrajectory>();
-  auto w1 = ps[1]->createWriter<AgentTrajectory>();
-  auto r2 = ps[2]->createReader<AgentTrajectory>();
-  auto map_w = ps[2]->createWriter<ObstacleMap>();
+  auto w0 = ps[0]->createWriter<protocol::AgentTrajectory>();
+  auto w1 = ps[1]->createWriter<protocol::AgentTrajectory>();
+  auto r2 = ps[2]->createReader<protocol::AgentTrajectory>();
+  auto map_w = ps[2]->createWriter<protocol::ObstacleMap>();
   ASSERT_TRUE(w0.ok() && w1.ok() && r2.ok() && map_w.ok());
   EXPECT_TRUE(waitUntil([&] {
     return (*w0)->matchedReaders() == 1 && (*w1)->matchedReaders() == 1 &&
            (*r2)->matchedWriters() == 2;
   }));
   // A transient-local map published before its reader exists reaches the late reader.
-  ObstacleMap map;
+  protocol::ObstacleMap map;
   map.version = 1;
   map.resolution = 0.2;
   map.bounds_min = {0, 0, 0};
@@ -241,9 +261,9 @@ TEST(EndpointDiscoveryTest, StaticDiscoveryMatchesEndpointsCreatedLater) {
   map.source = "generated:forest";
   map.octomap_binary.assign(1000, 7);
   ASSERT_TRUE((*map_w)->publish(map).ok());
-  auto map_r = ps[0]->createReader<ObstacleMap>();
+  auto map_r = ps[0]->createReader<protocol::ObstacleMap>();
   ASSERT_TRUE(map_r.ok());
-  std::vector<ObstacleMap> got;
+  std::vector<protocol::ObstacleMap> got;
   EXPECT_TRUE(waitUntil([&] {
     (*map_r)->take(got);
     return !got.empty();
@@ -259,14 +279,14 @@ TEST(ParticipantIsolationTest, DifferentDomainsDoNotSeeEachOther) {
   auto same = make(config(d, 1, 3, 1));
   auto other = make(config(testDomain(32), 2, 3, 1));
   ASSERT_TRUE(a && same && other);
-  auto writer = std::move(a->createWriter<ClockTick>()).value();
-  auto reader_same = std::move(same->createReader<ClockTick>()).value();
-  auto reader_other = std::move(other->createReader<ClockTick>()).value();
+  auto writer = std::move(a->createWriter<protocol::ClockTick>()).value();
+  auto reader_same = std::move(same->createReader<protocol::ClockTick>()).value();
+  auto reader_other = std::move(other->createReader<protocol::ClockTick>()).value();
   EXPECT_TRUE(waitUntil([&] { return writer->matchedReaders() == 1; }));
-  std::vector<ClockTick> got_same;
-  std::vector<ClockTick> got_other;
+  std::vector<protocol::ClockTick> got_same;
+  std::vector<protocol::ClockTick> got_other;
   for (uint64_t tick = 0; tick < 40; ++tick) {
-    ASSERT_TRUE(writer->publish(ClockTick{0.01 * tick, tick, 0.01, 1.0, true, false, 0}).ok());
+    ASSERT_TRUE(writer->publish(protocol::ClockTick{0.01 * tick, tick, 0.01, 1.0, true, false, 0}).ok());
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
     reader_same->take(got_same);
     reader_other->take(got_other);

@@ -24,6 +24,12 @@ int main(int argc, char** argv) {
   } catch (const std::exception&) {
     role.clear();
   }
+  const auto dds = flip::transport::overridesFromEnvironment();
+  if (!dds) {
+    std::fprintf(stderr, "flip_dds_probe: %s\n", dds.error().message.c_str());
+    return 2;
+  }
+  options.dds = *dds;
   if (role == "child") {
     return flip::tools::runProbeChild(options);
   }

@@ -5,6 +5,8 @@
 #include <cstdint>
 #include <string>
 
+#include "flip/transport/overrides.hpp"
+
 namespace flip::tools {
 
 struct ProbeOptions {
@@ -22,6 +24,7 @@ struct ProbeOptions {
   std::string label = "shipped profile";
   uint32_t batch = 0;        // spawn in batches of this many (0 = all at once)
   double batch_gap_s = 0.0;  // s between batches
+  transport::TransportOverrides dds;  // FLIP_DDS_*, read by main() (children inherit them)
   // Child only.
   uint32_t index = 0;
   int64_t t0_ns = 0;  // CLOCK_REALTIME of the spawn, ns

@@ -12,13 +12,13 @@
 namespace flip::tools {
 namespace {
 
-transport::AgentTrajectory makeTrajectory(uint32_t agent, int pieces, std::mt19937_64& rng) {
+protocol::AgentTrajectory makeTrajectory(uint32_t agent, int pieces, std::mt19937_64& rng) {
   std::uniform_real_distribution<double> u(-5.0, 5.0);
   planning::Coefficients c(6 * pieces, 3);
   for (Eigen::Index i = 0; i < c.size(); ++i) {
     c.data()[i] = u(rng);
   }
-  transport::AgentTrajectory t;
+  protocol::AgentTrajectory t;
   t.agent_id = agent;
   t.trajectory = planning::Trajectory(0.0, Eigen::VectorXd::Constant(pieces, 0.4), c);
   return t;
@@ -53,20 +53,21 @@ int runProbeChild(const ProbeOptions& o) {
     c.emulation.defaults.latency_mean_s = o.latency_ms * 1e-3;
     c.emulation.defaults.latency_jitter_s = o.jitter_ms * 1e-3;
   }
+  o.dds.applyTo(c);
   auto participant = transport::Participant::create(c);
   if (!participant) {
     report["error"] = participant.error().message;
     return write(1);
   }
   report["created_s"] = since_t0(wallNowNs());
-  auto writer = (*participant)->createWriter<transport::AgentTrajectory>();
-  auto reader = (*participant)->createReader<transport::AgentTrajectory>();
+  auto writer = (*participant)->createWriter<protocol::AgentTrajectory>();
+  auto reader = (*participant)->createReader<protocol::AgentTrajectory>();
   if (!writer || !reader) {
     report["error"] = !writer ? writer.error().message : reader.error().message;
     return write(1);
   }
   std::mt19937_64 rng(o.index + 1);
-  transport::AgentTrajectory msg = makeTrajectory(o.index, o.pieces, rng);
+  protocol::AgentTrajectory msg = makeTrajectory(o.index, o.pieces, rng);
   const int64_t period_ns = static_cast<int64_t>(1e9 / o.rate_hz);
   int64_t next_pub = wallNowNs() + static_cast<int64_t>(rng() % static_cast<uint64_t>(period_ns));
   const int64_t stop = o.window_end_ns + 1'500'000'000;
@@ -75,8 +76,8 @@ int runProbeChild(const ProbeOptions& o) {
   uint64_t tx = 0;
   uint64_t rx = 0;
   std::vector<float> latency_ms;
-  std::vector<transport::AgentTrajectory> got;
-  std::vector<transport::ReceiveInfo> infos;
+  std::vector<protocol::AgentTrajectory> got;
+  std::vector<protocol::ReceiveInfo> infos;
   for (int64_t now = wallNowNs(); now < stop; now = wallNowNs()) {
     (*reader)->wait(std::chrono::nanoseconds(std::clamp<int64_t>(next_pub - now, 0, 100'000'000)));
     got.clear();
@@ -105,7 +106,7 @@ int runProbeChild(const ProbeOptions& o) {
       matched_ns = now;
     }
   }
-  const transport::NetworkCounters net = (*participant)->networkCounters();
+  const protocol::NetworkCounters net = (*participant)->networkCounters();
   report["matched_s"] = matched_ns > 0 ? since_t0(matched_ns) : -1.0;
   report["tx"] = tx;
   report["rx"] = rx;

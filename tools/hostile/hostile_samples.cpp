@@ -4,7 +4,8 @@
 #include <algorithm>
 #include <limits>
 
-#include "flip/transport/sender.hpp"
+#include "flip/protocol/run_layout.hpp"
+#include "flip/protocol/sender_id.hpp"
 
 namespace flip::tools {
 namespace {
@@ -71,7 +72,7 @@ transport::RawTrajectory hostileTrajectory(HostileKind kind, uint32_t agent, uin
 
 std::vector<uint8_t> garbageDatagram(uint32_t claimed_index, size_t size, std::mt19937_64& rng) {
   const uint8_t header[8] = {'R', 'T', 'P', 'S', 2, 3, 0x01, 0x0f};
-  const transport::GuidPrefix prefix = transport::makeGuidPrefix(claimed_index, 0xBAD);
+  const protocol::GuidPrefix prefix = protocol::makeGuidPrefix(claimed_index, 0xBAD);
   std::vector<uint8_t> d(sizeof(header) + prefix.size() + size);
   std::copy(std::begin(header), std::end(header), d.begin());
   std::copy(prefix.begin(), prefix.end(), d.begin() + sizeof(header));

@@ -107,10 +107,10 @@ std::unique_ptr<flip::transport::Participant> participant(const Options& o, uint
   c.participant_index = index;
   c.participant_count = o.count;
   c.agent_count = o.agents;
-  c.claimed_index = claim;
   c.endpoint_discovery = o.discovery;
   c.name = "flip_hostile_" + std::to_string(index);
-  auto p = flip::transport::Participant::create(c);
+  auto p = claim >= 0 ? flip::transport::Participant::createClaiming(c, static_cast<uint32_t>(claim))
+                      : flip::transport::Participant::create(c);
   if (!p) {
     std::fprintf(stderr, "flip_hostile: %s\n", p.error().message.c_str());
     return nullptr;
@@ -163,7 +163,7 @@ int main(int argc, char** argv) {
       std::find(o.kinds.begin(), o.kinds.end(), HostileKind::kUnknownSender) != o.kinds.end();
   auto outsider = unknown ? participant(o, o.index + 1, -1) : nullptr;
   auto writer = impostor->createWriter<flip::transport::RawTrajectory>();
-  auto clock = impostor->createReader<flip::transport::ClockTick>();
+  auto clock = impostor->createReader<flip::protocol::ClockTick>();
   auto outsider_writer =
       outsider
           ? outsider->createWriter<flip::transport::RawTrajectory>()
@@ -181,7 +181,7 @@ int main(int argc, char** argv) {
   }
 
   double sim_time = 0.0;
-  std::vector<flip::transport::ClockTick> ticks;
+  std::vector<flip::protocol::ClockTick> ticks;
   auto refreshClock = [&] {
     ticks.clear();
     (*clock)->take(ticks);

@@ -16,7 +16,7 @@ target_link_libraries(flip_launch_lib
   PUBLIC flip::common nlohmann_json::nlohmann_json
   PRIVATE flip::scenario flip_warnings)
 
-add_executable(flip_launch src/main.cpp)
+add_executable(flip_launch main.cpp)
 target_link_libraries(flip_launch PRIVATE flip::launch flip_warnings)
 # build/tools/flip_launch, beside flip_recorder; the children are found relative to it.
 set_target_properties(flip_launch PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)

@@ -140,24 +140,25 @@ void faults(YAML::Emitter& out, const std::vector<FaultSpec>& list) {
     key(out, "agent");
     out << std::to_string(f.agent);
     key(out, "type");
-    out << toString(f.type);
+    out << protocol::toString(f.fault.kind);
     key(out, "at_s");
     number(out, f.at_s);
     if (f.until_s) {
       key(out, "until_s");
       number(out, *f.until_s);
     }
-    if (f.type == FaultType::kDrift || f.type == FaultType::kWander) {
+    const protocol::FaultKind kind = f.fault.kind;
+    if (kind == protocol::FaultKind::kDrift || kind == protocol::FaultKind::kWander) {
       key(out, "params");
       out << YAML::BeginMap;
-      if (f.type == FaultType::kDrift) {
+      if (kind == protocol::FaultKind::kDrift) {
         key(out, "velocity_mps");
-        vec3(out, f.drift_velocity_mps);
+        vec3(out, f.fault.drift_velocity_mps);
       } else {
         key(out, "radius_m");
-        number(out, f.wander_radius_m);
+        number(out, f.fault.wander_radius_m);
         key(out, "speed_mps");
-        number(out, f.wander_speed_mps);
+        number(out, f.fault.wander_speed_mps);
       }
       out << YAML::EndMap;
     }

@@ -56,16 +56,30 @@ std::optional<Endpoint> readEndpoint(const YAML::Node& node, const std::string& 
   return std::nullopt;
 }
 
+// The fault kinds a file may name: every kind but none.
+std::optional<protocol::FaultKind> fileFaultKind(std::string_view name) {
+  const std::optional<protocol::FaultKind> kind = protocol::faultKindFromString(name);
+  return kind == protocol::FaultKind::kNone ? std::nullopt : kind;
+}
+
+std::vector<std::string> fileFaultKindNames() {
+  std::vector<std::string> names;
+  for (uint8_t k = 1; k <= protocol::kMaxFaultKind; ++k) {
+    names.emplace_back(protocol::toString(static_cast<protocol::FaultKind>(k)));
+  }
+  return names;
+}
+
 void readFaultParams(MapReader& r, FaultSpec& fault) {
   MapReader params(r.take("params"), r.field("params"), r.diag());
-  switch (fault.type) {
-    case FaultType::kDrift:
+  switch (fault.fault.kind) {
+    case protocol::FaultKind::kDrift:
       requireKey(params, "velocity_mps", "[vx, vy, vz] in m/s for a drift fault");
-      params.vec3("velocity_mps", fault.drift_velocity_mps);
+      params.vec3("velocity_mps", fault.fault.drift_velocity_mps);
       break;
-    case FaultType::kWander:
-      params.number("radius_m", fault.wander_radius_m, NumberRange::upTo(1000.0));
-      params.number("speed_mps", fault.wander_speed_mps, NumberRange::upTo(100.0));
+    case protocol::FaultKind::kWander:
+      params.number("radius_m", fault.fault.wander_radius_m, NumberRange::upTo(1000.0));
+      params.number("speed_mps", fault.fault.wander_speed_mps, NumberRange::upTo(100.0));
       break;
     default:
       break;
@@ -113,11 +127,11 @@ void readFaults(MapReader& root, std::vector<FaultSpec>& faults) {
     MapReader r(list[i], indexPath("faults", i), root.diag());
     FaultSpec fault;
     requireKey(r, "agent", "the abnormal agent's id");
-    requireKey(r, "type", "hover, drift, wander, ignore_formation, crash or silent");
+    requireKey(r, "type", "hover, drift, wander, ignore_formation, silent or crash");
     requireKey(r, "at_s", "sim time the fault starts, seconds");
     r.integer("agent", fault.agent, NumberRange::integers(0, kMaxAgents - 1));
     const bool type_known =
-        r.choice("type", fault.type, faultTypeFromString, enumNames(FaultType::kSilent));
+        r.choice("type", fault.fault.kind, fileFaultKind, fileFaultKindNames());
     r.number("at_s", fault.at_s, NumberRange::nonNegative());
     if (r.has("until_s")) {
       double until = 0.0;

@@ -53,15 +53,6 @@ constexpr std::array<std::pair<EndpointDiscoveryMode, const char*>, 3> kDiscover
     {EndpointDiscoveryMode::kStatic, "static"},
 }};
 
-constexpr std::array<std::pair<FaultType, const char*>, 6> kFaults{{
-    {FaultType::kHover, "hover"},
-    {FaultType::kDrift, "drift"},
-    {FaultType::kWander, "wander"},
-    {FaultType::kIgnoreFormation, "ignore_formation"},
-    {FaultType::kCrash, "crash"},
-    {FaultType::kSilent, "silent"},
-}};
-
 }  // namespace
 
 const char* toString(FormationShape shape) { return nameOf(kShapes, shape); }
@@ -90,10 +81,6 @@ EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int a
                                                    : EndpointDiscoveryMode::kSimple;
 }
 
-const char* toString(FaultType type) { return nameOf(kFaults, type); }
-std::optional<FaultType> faultTypeFromString(std::string_view name) {
-  return lookup(kFaults, name);
-}
 
 const std::vector<std::string>& plannerParameterNames() { return planning::plannerParamNames(); }
 

@@ -8,8 +8,8 @@ namespace {
 std::array<double, 3> toArray(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 Eigen::Vector3d toVector(const std::array<double, 3>& a) { return {a[0], a[1], a[2]}; }
 
-NetworkStats decodeStats(const wire::NetworkStats_& in) {
-  NetworkStats out;
+protocol::NetworkStats decodeStats(const wire::NetworkStats_& in) {
+  protocol::NetworkStats out;
   out.datagrams_received = in.datagrams_received();
   out.datagrams_dropped = in.datagrams_dropped();
   out.datagrams_delayed = in.datagrams_delayed();
@@ -21,7 +21,7 @@ NetworkStats decodeStats(const wire::NetworkStats_& in) {
 
 }  // namespace
 
-void encode(const NetworkStats& in, wire::NetworkStats_& out) {
+void encode(const protocol::NetworkStats& in, wire::NetworkStats_& out) {
   out.datagrams_received(in.datagrams_received);
   out.datagrams_dropped(in.datagrams_dropped);
   out.datagrams_delayed(in.datagrams_delayed);
@@ -30,7 +30,7 @@ void encode(const NetworkStats& in, wire::NetworkStats_& out) {
   out.samples_rejected(in.samples_rejected);
 }
 
-void encode(const AgentTrajectory& in, wire::Trajectory_& out) {
+void encode(const protocol::AgentTrajectory& in, wire::Trajectory_& out) {
   out.agent_id(in.agent_id);
   out.seq(in.seq);
   out.stamp(in.stamp);
@@ -66,13 +66,13 @@ void encode(const RawTrajectory& in, wire::Trajectory_& out) {
   out.plan_time_ms(in.plan_time_ms);
 }
 
-SampleCheck decode(const wire::Trajectory_& in, const DecodeContext& ctx, AgentTrajectory& out) {
+protocol::SampleCheck decode(const wire::Trajectory_& in, const DecodeContext& ctx, protocol::AgentTrajectory& out) {
   if (in.agent_id() != ctx.sender.index) {
-    return SampleCheck::kKeyMismatch;
+    return protocol::SampleCheck::kKeyMismatch;
   }
   const size_t pieces = in.durations().size();
-  const SampleCheck shape = checkTrajectoryShape(pieces, in.coefficients().size(), ctx.params);
-  if (shape != SampleCheck::kOk) {
+  const protocol::SampleCheck shape = protocol::checkTrajectoryShape(pieces, in.coefficients().size(), ctx.params);
+  if (shape != protocol::SampleCheck::kOk) {
     return shape;
   }
   Eigen::VectorXd durations =
@@ -96,10 +96,10 @@ SampleCheck decode(const wire::Trajectory_& in, const DecodeContext& ctx, AgentT
   out.planner.inliers = in.inliers();
   out.planner.neighbours = in.neighbours();
   out.network = decodeStats(in.network());
-  return checkTrajectory(out, ctx.sender, ctx.receiver_now, ctx.params);
+  return protocol::checkTrajectory(out, ctx.sender, ctx.receiver_now, ctx.params);
 }
 
-void encode(const ClockTick& in, wire::Clock_& out) {
+void encode(const protocol::ClockTick& in, wire::Clock_& out) {
   out.sim_time(in.sim_time);
   out.tick(in.tick);
   out.step(in.step);
@@ -109,7 +109,7 @@ void encode(const ClockTick& in, wire::Clock_& out) {
   out.wall_stamp_ns(in.wall_stamp_ns);
 }
 
-SampleCheck decode(const wire::Clock_& in, const DecodeContext& ctx, ClockTick& out) {
+protocol::SampleCheck decode(const wire::Clock_& in, const DecodeContext& ctx, protocol::ClockTick& out) {
   out.sim_time = in.sim_time();
   out.tick = in.tick();
   out.step = in.step();
@@ -117,10 +117,10 @@ SampleCheck decode(const wire::Clock_& in, const DecodeContext& ctx, ClockTick& 
   out.running = in.running();
   out.lockstep = in.lockstep();
   out.wall_stamp_ns = in.wall_stamp_ns();
-  return checkClock(out, ctx.params);
+  return protocol::checkClock(out, ctx.params);
 }
 
-void encode(const GroundTruth& in, wire::GroundTruth_& out) {
+void encode(const protocol::GroundTruth& in, wire::GroundTruth_& out) {
   out.sim_time(in.sim_time);
   out.tick(in.tick);
   out.wall_stamp_ns(in.wall_stamp_ns);
@@ -134,9 +134,9 @@ void encode(const GroundTruth& in, wire::GroundTruth_& out) {
   }
 }
 
-SampleCheck decode(const wire::GroundTruth_& in, const DecodeContext& ctx, GroundTruth& out) {
+protocol::SampleCheck decode(const wire::GroundTruth_& in, const DecodeContext& ctx, protocol::GroundTruth& out) {
   if (in.agents().size() > ctx.params.max_agents) {
-    return SampleCheck::kOversized;
+    return protocol::SampleCheck::kOversized;
   }
   out.sim_time = in.sim_time();
   out.tick = in.tick();
@@ -144,12 +144,12 @@ SampleCheck decode(const wire::GroundTruth_& in, const DecodeContext& ctx, Groun
   out.agents.resize(in.agents().size());
   for (size_t i = 0; i < out.agents.size(); ++i) {
     const wire::AgentState_& a = in.agents()[i];
-    out.agents[i] = AgentState{a.id(), toVector(a.position()), toVector(a.velocity()), a.flags()};
+    out.agents[i] = protocol::AgentState{a.id(), toVector(a.position()), toVector(a.velocity()), a.flags()};
   }
-  return checkGroundTruth(out, ctx.params);
+  return protocol::checkGroundTruth(out, ctx.params);
 }
 
-void encode(const ObstacleMap& in, wire::ObstacleMap_& out) {
+void encode(const protocol::ObstacleMap& in, wire::ObstacleMap_& out) {
   out.version(in.version);
   out.seed(in.seed);
   out.resolution(in.resolution);
@@ -160,10 +160,10 @@ void encode(const ObstacleMap& in, wire::ObstacleMap_& out) {
   out.octomap_binary(in.octomap_binary);
 }
 
-SampleCheck decode(const wire::ObstacleMap_& in, const DecodeContext& ctx, ObstacleMap& out) {
+protocol::SampleCheck decode(const wire::ObstacleMap_& in, const DecodeContext& ctx, protocol::ObstacleMap& out) {
   if (in.octomap_binary().size() > ctx.params.max_map_bytes ||
       in.source().size() > ctx.params.max_text) {
-    return SampleCheck::kOversized;
+    return protocol::SampleCheck::kOversized;
   }
   out.version = in.version();
   out.seed = in.seed();
@@ -173,42 +173,42 @@ SampleCheck decode(const wire::ObstacleMap_& in, const DecodeContext& ctx, Obsta
   out.source = in.source();
   out.wall_stamp_ns = in.wall_stamp_ns();
   out.octomap_binary = in.octomap_binary();
-  return checkObstacleMap(out, ctx.params);
+  return protocol::checkObstacleMap(out, ctx.params);
 }
 
-void encode(const Event& in, wire::Event_& out) {
+void encode(const protocol::Event& in, wire::Event_& out) {
   out.seq(in.seq);
   out.kind(static_cast<uint8_t>(in.kind));
   out.sim_time(in.sim_time);
   out.end_time(in.end_time);
   out.agent_id(in.agent_id);
   out.other_id(in.other_id);
-  out.fault_type(static_cast<uint8_t>(in.fault_type));
+  out.fault_kind(static_cast<uint8_t>(in.fault));
   out.position(toArray(in.position));
   out.value(in.value);
   out.wall_stamp_ns(in.wall_stamp_ns);
   out.detail(in.detail);
 }
 
-SampleCheck decode(const wire::Event_& in, const DecodeContext& ctx, Event& out) {
+protocol::SampleCheck decode(const wire::Event_& in, const DecodeContext& ctx, protocol::Event& out) {
   if (in.detail().size() > ctx.params.max_text) {
-    return SampleCheck::kOversized;
+    return protocol::SampleCheck::kOversized;
   }
   out.seq = in.seq();
-  out.kind = static_cast<EventKind>(in.kind());
+  out.kind = static_cast<protocol::EventKind>(in.kind());
   out.sim_time = in.sim_time();
   out.end_time = in.end_time();
   out.agent_id = in.agent_id();
   out.other_id = in.other_id();
-  out.fault_type = static_cast<FaultType>(in.fault_type());
+  out.fault = static_cast<protocol::FaultKind>(in.fault_kind());
   out.position = toVector(in.position());
   out.value = in.value();
   out.wall_stamp_ns = in.wall_stamp_ns();
   out.detail = in.detail();
-  return checkEvent(out, ctx.params);
+  return protocol::checkEvent(out, ctx.params);
 }
 
-void encode(const Command& in, wire::Command_& out) {
+void encode(const protocol::Command& in, wire::Command_& out) {
   out.seq(in.seq);
   out.kind(static_cast<uint8_t>(in.kind));
   out.sim_time(in.sim_time);
@@ -220,23 +220,26 @@ void encode(const Command& in, wire::Command_& out) {
       out.formation()[i * 3 + a] = in.formation[i][a];
     }
   }
-  out.fault_type(static_cast<uint8_t>(in.fault_type));
-  out.fault_duration(in.fault_duration);
-  out.fault_params(in.fault_params);
+  wire::Fault_& fault = out.fault();
+  fault.kind(static_cast<uint8_t>(in.fault.kind));
+  fault.duration_s(in.fault.duration_s);
+  fault.drift_velocity_mps(toArray(in.fault.drift_velocity_mps));
+  fault.wander_speed_mps(in.fault.wander_speed_mps);
+  fault.wander_radius_m(in.fault.wander_radius_m);
+  fault.wander_seed(in.fault.wander_seed);
   out.wall_stamp_ns(in.wall_stamp_ns);
 }
 
-SampleCheck decode(const wire::Command_& in, const DecodeContext& ctx, Command& out) {
+protocol::SampleCheck decode(const wire::Command_& in, const DecodeContext& ctx, protocol::Command& out) {
   const size_t values = in.formation().size();
-  if (values / 3 > ctx.params.max_agents ||
-      in.fault_params().size() > ctx.params.max_fault_params) {
-    return SampleCheck::kOversized;
+  if (values / 3 > ctx.params.max_agents) {
+    return protocol::SampleCheck::kOversized;
   }
   if (values % 3 != 0) {
-    return SampleCheck::kBadSize;
+    return protocol::SampleCheck::kBadSize;
   }
   out.seq = in.seq();
-  out.kind = static_cast<CommandKind>(in.kind());
+  out.kind = static_cast<protocol::CommandKind>(in.kind());
   out.sim_time = in.sim_time();
   out.target = in.target();
   out.goal = toVector(in.goal());
@@ -245,11 +248,15 @@ SampleCheck decode(const wire::Command_& in, const DecodeContext& ctx, Command& 
     out.formation[i] = {in.formation()[i * 3], in.formation()[i * 3 + 1],
                         in.formation()[i * 3 + 2]};
   }
-  out.fault_type = static_cast<FaultType>(in.fault_type());
-  out.fault_duration = in.fault_duration();
-  out.fault_params = in.fault_params();
+  const wire::Fault_& fault = in.fault();
+  out.fault.kind = static_cast<protocol::FaultKind>(fault.kind());
+  out.fault.duration_s = fault.duration_s();
+  out.fault.drift_velocity_mps = toVector(fault.drift_velocity_mps());
+  out.fault.wander_speed_mps = fault.wander_speed_mps();
+  out.fault.wander_radius_m = fault.wander_radius_m();
+  out.fault.wander_seed = fault.wander_seed();
   out.wall_stamp_ns = in.wall_stamp_ns();
-  return checkCommand(out, ctx.params);
+  return protocol::checkCommand(out, ctx.params);
 }
 
 }  // namespace flip::transport::detail

@@ -1,5 +1,6 @@
-// The emulated network inside Fast DDS: a ChainingTransport decorator over UDPv4 that runs every
-// received datagram through the process's NetworkEmulator and delays datagrams on its own thread.
+// The emulated network inside Fast DDS: a ChainingTransport layer over UDPv4 (or over the census
+// layer) that runs every received datagram through the process's NetworkEmulator and delays
+// datagrams on its own thread. Sends pass through untouched: impairment is on the receive side.
 #pragma once
 
 #include <fastdds/rtps/transport/ChainingTransport.h>
@@ -17,18 +18,16 @@
 #include <utility>
 #include <vector>
 
-#include "flip/transport/link_model.hpp"
-#include "flip/transport/sender.hpp"
-#include "announcement_gate.hpp"
-#include "heartbeat_gate.hpp"
-#include "rtps_census.hpp"
+#include "flip/protocol/link_model.hpp"
+#include "flip/protocol/run_layout.hpp"
+#include "flip/protocol/sender_id.hpp"
 
 namespace flip::transport::detail {
 
 // State shared by the participant (counters, reconfiguration) and its transport instances.
 class EmulatorHub {
  public:
-  EmulatorHub(NetworkEmulation emulation, uint32_t self_index);
+  EmulatorHub(protocol::NetworkEmulation emulation, uint32_t self_index);
 
   struct Admission {
     bool drop = false;
@@ -38,50 +37,18 @@ class EmulatorHub {
 
   // Local ports on which metatraffic (discovery, heartbeats) arrives; the rest is user data.
   void setMetatrafficPorts(std::vector<uint32_t> ports);
-  // The discovery gates (off until set; a zero interval keeps one off): the announcement gate
-  // and the heartbeat gate, for peers whose metatraffic ports are
-  // first_port + participant_gain * index.
-  void setDiscoveryGates(std::chrono::milliseconds announcement_interval,
-                         std::chrono::milliseconds heartbeat_refresh, uint32_t first_port,
-                         uint32_t participant_gain);
-  // What a datagram to send is to the gates that are on: an SPDP announcement (its hash) or SEDP
-  // heartbeats (writer, last sequence number); nullopt for anything else, user data included.
-  struct GatedDatagram {
-    std::optional<uint64_t> announcement;
-    std::vector<std::pair<uint32_t, int64_t>> heartbeats;
-  };
-  std::optional<GatedDatagram> gatedDatagram(const uint8_t* data, uint32_t size) const;
-  // Removes the destinations such a datagram need not go to: a repeated announcement, or
-  // heartbeats the peer already answered.
-  void gateDiscovery(const GatedDatagram& datagram,
-                     std::vector<eprosima::fastrtps::rtps::Locator_t>& destinations);
 
   Admission decide(const uint8_t* data, uint32_t size, uint32_t local_port,
                    std::chrono::steady_clock::time_point now);
-  void reset(NetworkEmulation emulation);
-  NetworkCounters counters() const;
+  void reset(protocol::NetworkEmulation emulation);
+  protocol::NetworkCounters counters() const;
   void addQueued(int64_t delta) { queued_.fetch_add(delta, std::memory_order_relaxed); }
-
-  RtpsCensus census;  // off unless FLIP_DDS_CENSUS is set
 
  private:
   mutable std::mutex mutex_;
-  NetworkEmulator emulator_;
+  protocol::NetworkEmulator emulator_;
   std::vector<uint32_t> metatraffic_ports_;
   std::map<uint64_t, std::chrono::steady_clock::time_point> last_release_;  // per link and channel
-  bool gatesOn() const {
-    return announcement_gate_on_.load(std::memory_order_relaxed) ||
-           heartbeat_gate_on_.load(std::memory_order_relaxed);
-  }
-  // Whether each gate acts, read without gate_mutex_ on every datagram.
-  std::atomic<bool> announcement_gate_on_{false};
-  std::atomic<bool> heartbeat_gate_on_{false};
-  mutable std::mutex gate_mutex_;
-  AnnouncementGate gate_{std::chrono::milliseconds(0)};
-  std::optional<HeartbeatGate> heartbeat_gate_;  // off when its refresh is 0
-  void noteArrival(const uint8_t* data, uint32_t size, const SenderId& sender);
-  uint32_t gate_first_port_ = 0;
-  uint32_t gate_participant_gain_ = 2;
   std::atomic<int64_t> queued_{0};
 };
 

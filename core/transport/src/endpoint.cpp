@@ -46,7 +46,7 @@ uint64_t writerKey(const eprosima::fastrtps::rtps::GUID_t& guid) {
 // writer of the same topic). DataWriter::get_matched_subscriptions is unsupported in 2.9.
 class MatchCounter : public dds::DataWriterListener, public dds::DataReaderListener {
  public:
-  explicit MatchCounter(const GuidPrefix& own) : own_(own) {}
+  explicit MatchCounter(const protocol::GuidPrefix& own) : own_(own) {}
 
   void on_publication_matched(dds::DataWriter* /*writer*/,
                               const dds::PublicationMatchedStatus& s) override {
@@ -66,12 +66,12 @@ class MatchCounter : public dds::DataWriterListener, public dds::DataReaderListe
     }
   }
 
-  GuidPrefix own_;
+  protocol::GuidPrefix own_;
   std::atomic<int32_t> remote_{0};
 };
 
 template <typename Wire>
-std::string describe(const std::optional<SenderId>& sender, const Wire& sample) {
+std::string describe(const std::optional<protocol::SenderId>& sender, const Wire& sample) {
   std::string text =
       sender ? "from participant " + std::to_string(sender->index) : "from a foreign participant";
   if constexpr (std::is_same_v<Wire, wire::Trajectory_>) {
@@ -117,8 +117,8 @@ struct ReaderImpl {
   dds::WaitSet waitset;  // this reader's condition plus the participant's wake condition
   std::mutex mutex;      // take() is serialised: scratch sample and sequence tracker
   typename Traits::Wire scratch;
-  SequenceTracker sequences;
-  SourceArbiter speakers{kTakeoverAfterNs};  // trajectories: one writer per agent id
+  protocol::SequenceTracker sequences;
+  protocol::SourceArbiter speakers{kTakeoverAfterNs};  // trajectories: one writer per agent id
   std::atomic<double> now{std::numeric_limits<double>::quiet_NaN()};
   AtomicCounts counts;
 
@@ -147,7 +147,7 @@ Status Writer<T>::publish(const T& sample) {
   std::lock_guard<std::mutex> lock(d.mutex);
   detail::encode(sample, d.scratch);
   d.scratch.wall_stamp_ns(detail::wallNowNs());
-  if constexpr (std::is_same_v<T, AgentTrajectory>) {
+  if constexpr (std::is_same_v<T, protocol::AgentTrajectory>) {
     detail::encode(d.core->networkStats(), d.scratch.network());
   }
   const ReturnCode_t rc = d.writer->write(&d.scratch, detail::dds::HANDLE_NIL);
@@ -174,7 +174,7 @@ template <typename T>
 Reader<T>::~Reader() = default;
 
 template <typename T>
-size_t Reader<T>::take(std::vector<T>& out, std::vector<ReceiveInfo>* infos) {
+size_t Reader<T>::take(std::vector<T>& out, std::vector<protocol::ReceiveInfo>* infos) {
   detail::ReaderImpl<T>& d = *impl_;
   std::lock_guard<std::mutex> lock(d.mutex);
   size_t appended = 0;
@@ -188,32 +188,32 @@ size_t Reader<T>::take(std::vector<T>& out, std::vector<ReceiveInfo>* infos) {
                    std::begin(guid.guidPrefix.value))) {
       continue;  // this participant's own sample (its writer matches its reader)
     }
-    const std::optional<SenderId> sender = parseGuidPrefix(guid.guidPrefix.value);
-    SampleCheck check =
-        checkSender(sender, detail::TopicTraits<T>::kAgentsOnly, d.core->validation);
+    const std::optional<protocol::SenderId> sender = protocol::parseGuidPrefix(guid.guidPrefix.value);
+    protocol::SampleCheck check =
+        protocol::checkSender(sender, detail::TopicTraits<T>::kAgentsOnly, d.core->validation);
     T value;
-    if (check == SampleCheck::kOk) {
+    if (check == protocol::SampleCheck::kOk) {
       const detail::DecodeContext ctx{d.core->validation, *sender,
                                       d.now.load(std::memory_order_relaxed)};
       check = detail::decode(d.scratch, ctx, value);
     }
     const uint64_t writer = detail::writerKey(guid);
-    if constexpr (std::is_same_v<T, AgentTrajectory>) {
-      if (check == SampleCheck::kOk) {
+    if constexpr (std::is_same_v<T, protocol::AgentTrajectory>) {
+      if (check == protocol::SampleCheck::kOk) {
         check = d.speakers.admit(value.agent_id, writer, detail::steadyNowNs());
       }
     }
-    if (check == SampleCheck::kOk) {
+    if (check == protocol::SampleCheck::kOk) {
       check = d.sequences.admit(writer, detail::sequenceOf(value));
     }
     d.counts.add(check);
     d.core->counts.add(check);
-    if (check != SampleCheck::kOk) {
+    if (check != protocol::SampleCheck::kOk) {
       d.core->log.report(d.topic + ": " + toString(check), detail::describe(sender, d.scratch));
       continue;
     }
     if (infos != nullptr) {
-      infos->push_back(ReceiveInfo{*sender, info.source_timestamp.to_ns(), detail::wallNowNs()});
+      infos->push_back(protocol::ReceiveInfo{*sender, info.source_timestamp.to_ns(), detail::wallNowNs()});
     }
     out.push_back(std::move(value));
     ++appended;
@@ -236,7 +236,7 @@ void Reader<T>::setSimTime(double now) {
 }
 
 template <typename T>
-RejectionCounts Reader<T>::counts() const {
+protocol::RejectionCounts Reader<T>::counts() const {
   return impl_->counts.snapshot();
 }
 
@@ -323,32 +323,32 @@ const char* toString(WaitResult result) {
   return "unknown";
 }
 
-template class Writer<AgentTrajectory>;
+template class Writer<protocol::AgentTrajectory>;
 template class Writer<RawTrajectory>;
-template class Writer<ClockTick>;
-template class Writer<GroundTruth>;
-template class Writer<ObstacleMap>;
-template class Writer<Event>;
-template class Writer<Command>;
-template class Reader<AgentTrajectory>;
-template class Reader<ClockTick>;
-template class Reader<GroundTruth>;
-template class Reader<ObstacleMap>;
-template class Reader<Event>;
-template class Reader<Command>;
+template class Writer<protocol::ClockTick>;
+template class Writer<protocol::GroundTruth>;
+template class Writer<protocol::ObstacleMap>;
+template class Writer<protocol::Event>;
+template class Writer<protocol::Command>;
+template class Reader<protocol::AgentTrajectory>;
+template class Reader<protocol::ClockTick>;
+template class Reader<protocol::GroundTruth>;
+template class Reader<protocol::ObstacleMap>;
+template class Reader<protocol::Event>;
+template class Reader<protocol::Command>;
 
-template Result<std::unique_ptr<Writer<AgentTrajectory>>> Participant::createWriter();
+template Result<std::unique_ptr<Writer<protocol::AgentTrajectory>>> Participant::createWriter();
 template Result<std::unique_ptr<Writer<RawTrajectory>>> Participant::createWriter();
-template Result<std::unique_ptr<Writer<ClockTick>>> Participant::createWriter();
-template Result<std::unique_ptr<Writer<GroundTruth>>> Participant::createWriter();
-template Result<std::unique_ptr<Writer<ObstacleMap>>> Participant::createWriter();
-template Result<std::unique_ptr<Writer<Event>>> Participant::createWriter();
-template Result<std::unique_ptr<Writer<Command>>> Participant::createWriter();
-template Result<std::unique_ptr<Reader<AgentTrajectory>>> Participant::createReader();
-template Result<std::unique_ptr<Reader<ClockTick>>> Participant::createReader();
-template Result<std::unique_ptr<Reader<GroundTruth>>> Participant::createReader();
-template Result<std::unique_ptr<Reader<ObstacleMap>>> Participant::createReader();
-template Result<std::unique_ptr<Reader<Event>>> Participant::createReader();
-template Result<std::unique_ptr<Reader<Command>>> Participant::createReader();
+template Result<std::unique_ptr<Writer<protocol::ClockTick>>> Participant::createWriter();
+template Result<std::unique_ptr<Writer<protocol::GroundTruth>>> Participant::createWriter();
+template Result<std::unique_ptr<Writer<protocol::ObstacleMap>>> Participant::createWriter();
+template Result<std::unique_ptr<Writer<protocol::Event>>> Participant::createWriter();
+template Result<std::unique_ptr<Writer<protocol::Command>>> Participant::createWriter();
+template Result<std::unique_ptr<Reader<protocol::AgentTrajectory>>> Participant::createReader();
+template Result<std::unique_ptr<Reader<protocol::ClockTick>>> Participant::createReader();
+template Result<std::unique_ptr<Reader<protocol::GroundTruth>>> Participant::createReader();
+template Result<std::unique_ptr<Reader<protocol::ObstacleMap>>> Participant::createReader();
+template Result<std::unique_ptr<Reader<protocol::Event>>> Participant::createReader();
+template Result<std::unique_ptr<Reader<protocol::Command>>> Participant::createReader();
 
 }  // namespace flip::transport

@@ -6,7 +6,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <filesystem>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
@@ -16,8 +15,10 @@
 #include <set>
 #include <sstream>
 
-#include "participant_core.hpp"
 #include "catalogue_file.hpp"
+#include "census_transport.hpp"
+#include "gated_transport.hpp"
+#include "participant_core.hpp"
 #include "static_discovery.hpp"
 #include "topic_traits.hpp"
 
@@ -103,10 +104,10 @@ Status checkPorts(const frtps::PortParameters& port, uint32_t domain, uint32_t c
   return Status::success();
 }
 
-// Wraps every UDPv4 descriptor in the emulated transport and applies an interface override.
+// Stacks the transport layers on every UDPv4 descriptor (bottom up: the census, if on; the
+// emulated network; the discovery gates, if on) and applies an interface override.
 Status prepareTransports(dds::DomainParticipantQos& qos, const ParticipantConfig& config,
-                         const std::shared_ptr<detail::EmulatorHub>& hub,
-                         std::string& self_address) {
+                         const detail::ParticipantCore& core, std::string& self_address) {
   auto& transports = qos.transport().user_transports;
   bool has_udp = false;
   for (auto& descriptor : transports) {
@@ -127,7 +128,15 @@ Status prepareTransports(dds::DomainParticipantQos& qos, const ParticipantConfig
       self_address =
           copy->interfaceWhiteList.empty() ? "0.0.0.0" : copy->interfaceWhiteList.front();
     }
-    descriptor = std::make_shared<detail::EmulatedTransportDescriptor>(copy, hub);
+    std::shared_ptr<rtps::TransportDescriptorInterface> layer = copy;
+    if (core.census) {
+      layer = std::make_shared<detail::CensusTransportDescriptor>(layer, core.census);
+    }
+    layer = std::make_shared<detail::EmulatedTransportDescriptor>(layer, core.hub);
+    if (core.gates) {
+      layer = std::make_shared<detail::GatedTransportDescriptor>(layer, core.gates);
+    }
+    descriptor = layer;
   }
   if (config.emulation.enabled && (!has_udp || qos.transport().use_builtin_transports)) {
     return Error{
@@ -142,7 +151,7 @@ Status prepareTransports(dds::DomainParticipantQos& qos, const ParticipantConfig
 // Participant id, GUID prefix, and (where the profile leaves them empty) the unicast metatraffic
 // locator and the run's initial peers. Returns this participant's metatraffic port.
 uint32_t setIdentityAndPeers(dds::DomainParticipantQos& qos, const ParticipantConfig& config,
-                             const GuidPrefix& prefix, const std::string& self_address) {
+                             const protocol::GuidPrefix& prefix, const std::string& self_address) {
   auto& wire = qos.wire_protocol();
   const frtps::PortParameters& port = wire.port;
   const uint32_t domain = config.domain_id;
@@ -164,19 +173,6 @@ uint32_t setIdentityAndPeers(dds::DomainParticipantQos& qos, const ParticipantCo
     }
   }
   return meta_port;
-}
-
-// A discovery gate's interval: the config's, unless the environment variable (a whole number of
-// milliseconds, 0 = off) overrides it for an experiment.
-std::chrono::milliseconds gateSetting(const char* variable, std::chrono::milliseconds configured) {
-  if (const char* text = std::getenv(variable); text != nullptr) {
-    char* end = nullptr;
-    const long long ms = std::strtoll(text, &end, 10);
-    if (end != text && *end == '\0' && ms >= 0) {
-      return std::chrono::milliseconds(ms);
-    }
-  }
-  return configured;
 }
 
 // The catalogue entries of topic T's writer and reader, with the QoS of the profiles this process
@@ -218,11 +214,11 @@ Status useStaticEndpointDiscovery(dds::DomainParticipantQos& qos, const Particip
                  std::to_string(detail::kStaticMaxParticipants) + " participants"};
   }
   std::vector<detail::StaticEndpoint> endpoints;
-  for (Status s : {addStaticEndpoints<AgentTrajectory>(endpoints),
-                   addStaticEndpoints<ClockTick>(endpoints),
-                   addStaticEndpoints<GroundTruth>(endpoints),
-                   addStaticEndpoints<ObstacleMap>(endpoints), addStaticEndpoints<Event>(endpoints),
-                   addStaticEndpoints<Command>(endpoints)}) {
+  for (Status s : {addStaticEndpoints<protocol::AgentTrajectory>(endpoints),
+                   addStaticEndpoints<protocol::ClockTick>(endpoints),
+                   addStaticEndpoints<protocol::GroundTruth>(endpoints),
+                   addStaticEndpoints<protocol::ObstacleMap>(endpoints), addStaticEndpoints<protocol::Event>(endpoints),
+                   addStaticEndpoints<protocol::Command>(endpoints)}) {
     if (!s) {
       return s;
     }
@@ -247,15 +243,6 @@ Status useStaticEndpointDiscovery(dds::DomainParticipantQos& qos, const Particip
                                              "v1_Reduced");
   qos.name(detail::staticParticipantName(config.participant_index));
   return Status::success();
-}
-
-EndpointDiscovery endpointDiscoverySetting(EndpointDiscovery configured) {
-  if (const char* text = std::getenv("FLIP_DDS_ENDPOINT_DISCOVERY"); text != nullptr) {
-    if (auto parsed = endpointDiscoveryFromString(text)) {
-      return *parsed;
-    }
-  }
-  return configured;
 }
 
 }  // namespace
@@ -289,9 +276,6 @@ Status checkParticipantConfig(const ParticipantConfig& config) {
         << config.participant_count;
     return Error{why.str()};
   }
-  if (config.claimed_index > 0xFFFFFFFFll) {
-    return Error{"claimed_index: must fit 32 bits"};
-  }
   if (config.name.empty()) {
     return Error{"name: must not be empty"};
   }
@@ -306,13 +290,23 @@ Status checkParticipantConfig(const ParticipantConfig& config) {
       }
     }
   }
-  if (Status s = checkNetworkEmulation(config.emulation); !s) {
+  if (Status s = protocol::checkNetworkEmulation(config.emulation); !s) {
     return Error{"emulation." + s.error().message};
   }
   return Status::success();
 }
 
 Result<std::unique_ptr<Participant>> Participant::create(const ParticipantConfig& config) {
+  return make(config, config.participant_index);
+}
+
+Result<std::unique_ptr<Participant>> Participant::createClaiming(const ParticipantConfig& config,
+                                                                 uint32_t claimed_index) {
+  return make(config, claimed_index);
+}
+
+Result<std::unique_ptr<Participant>> Participant::make(const ParticipantConfig& config,
+                                                       uint32_t prefix_index) {
   if (Status s = checkParticipantConfig(config); !s) {
     return s.error();
   }
@@ -332,24 +326,30 @@ Result<std::unique_ptr<Participant>> Participant::create(const ParticipantConfig
     return s.error();
   }
   auto core = std::make_shared<detail::ParticipantCore>(
-      config, config.incarnation != 0 ? config.incarnation : deriveIncarnation());
+      config, config.incarnation != 0 ? config.incarnation : deriveIncarnation(), prefix_index);
+  detail::DiscoveryGateParams gates;
+  gates.announcement_min_interval = config.gates.announcement_min_interval;
+  gates.heartbeat_refresh = config.gates.heartbeat_refresh;
+  gates.first_metatraffic_port = port.getUnicastPort(domain, 0);
+  gates.participant_gain = port.participantIDGain;
+  if (gates.any()) {
+    core->gates = std::make_shared<detail::DiscoveryGates>(gates);
+  }
+  if (!config.census_dir.empty()) {
+    core->census = std::make_shared<detail::RtpsCensus>(config.participant_index, config.census_dir);
+  }
   std::string self_address;
-  if (Status s = prepareTransports(qos, config, core->hub, self_address); !s) {
+  if (Status s = prepareTransports(qos, config, *core, self_address); !s) {
     return s.error();
   }
   qos.name(config.name);
-  core->config.endpoint_discovery = endpointDiscoverySetting(config.endpoint_discovery);
-  if (core->config.endpoint_discovery == EndpointDiscovery::kStatic) {
-    if (Status s = useStaticEndpointDiscovery(qos, core->config); !s) {
+  if (config.endpoint_discovery == EndpointDiscovery::kStatic) {
+    if (Status s = useStaticEndpointDiscovery(qos, config); !s) {
       return s.error();
     }
   }
   const uint32_t meta_port = setIdentityAndPeers(qos, config, core->prefix, self_address);
   core->hub->setMetatrafficPorts({meta_port, port.getMulticastPort(domain)});
-  core->hub->setDiscoveryGates(
-      gateSetting("FLIP_DDS_ANNOUNCEMENT_GATE_MS", config.announcement_min_interval),
-      gateSetting("FLIP_DDS_HEARTBEAT_GATE_MS", config.heartbeat_refresh),
-      port.getUnicastPort(domain, 0), port.participantIDGain);
   core->ports = port;
   core->participant =
       factory->create_participant(domain, qos, &core->listener, dds::StatusMask::none());
@@ -386,14 +386,14 @@ uint32_t Participant::discoveredParticipants() const {
 
 std::vector<uint32_t> Participant::discoveredIndices() const { return core_->listener.alive(); }
 
-NetworkCounters Participant::networkCounters() const { return core_->hub->counters(); }
+protocol::NetworkCounters Participant::networkCounters() const { return core_->networkCounters(); }
 
-RejectionCounts Participant::rejections() const { return core_->counts.snapshot(); }
+protocol::RejectionCounts Participant::rejections() const { return core_->counts.snapshot(); }
 
-NetworkStats Participant::networkStats() const { return core_->networkStats(); }
+protocol::NetworkStats Participant::networkStats() const { return core_->networkStats(); }
 
-Status Participant::setEmulation(const NetworkEmulation& emulation) {
-  if (Status s = checkNetworkEmulation(emulation); !s) {
+Status Participant::setEmulation(const protocol::NetworkEmulation& emulation) {
+  if (Status s = protocol::checkNetworkEmulation(emulation); !s) {
     return Error{"emulation." + s.error().message};
   }
   core_->hub->reset(emulation);
@@ -402,7 +402,7 @@ Status Participant::setEmulation(const NetworkEmulation& emulation) {
 
 const ParticipantConfig& Participant::config() const { return core_->config; }
 
-GuidPrefix Participant::guidPrefix() const { return core_->prefix; }
+protocol::GuidPrefix Participant::guidPrefix() const { return core_->prefix; }
 
 ParticipantPorts Participant::portsOf(uint32_t index) const {
   const frtps::PortParameters& p = core_->ports;

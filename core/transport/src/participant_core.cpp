@@ -10,10 +10,10 @@ void DiscoveryListener::on_participant_discovery(
     dds::DomainParticipant* /*participant*/,
     eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) {
   using Status = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo::DISCOVERY_STATUS;
-  GuidPrefix prefix;
+  protocol::GuidPrefix prefix;
   std::copy(std::begin(info.info.m_guid.guidPrefix.value),
             std::end(info.info.m_guid.guidPrefix.value), prefix.begin());
-  const std::optional<SenderId> sender = parseGuidPrefix(prefix.data());
+  const std::optional<protocol::SenderId> sender = protocol::parseGuidPrefix(prefix.data());
   if (!sender) {
     return;
   }
@@ -41,29 +41,28 @@ std::vector<uint32_t> DiscoveryListener::alive() const {
   return indices;
 }
 
-void AtomicCounts::add(SampleCheck check) {
-  if (check == SampleCheck::kOk) {
+void AtomicCounts::add(protocol::SampleCheck check) {
+  if (check == protocol::SampleCheck::kOk) {
     accepted.fetch_add(1, std::memory_order_relaxed);
   } else {
     by_reason[static_cast<size_t>(check)].fetch_add(1, std::memory_order_relaxed);
   }
 }
 
-RejectionCounts AtomicCounts::snapshot() const {
-  RejectionCounts counts;
+protocol::RejectionCounts AtomicCounts::snapshot() const {
+  protocol::RejectionCounts counts;
   counts.accepted = accepted.load(std::memory_order_relaxed);
-  for (size_t i = 0; i < kSampleCheckCount; ++i) {
+  for (size_t i = 0; i < protocol::kSampleCheckCount; ++i) {
     counts.by_reason[i] = by_reason[i].load(std::memory_order_relaxed);
   }
   return counts;
 }
 
-ParticipantCore::ParticipantCore(const ParticipantConfig& cfg, uint32_t incarnation)
+ParticipantCore::ParticipantCore(const ParticipantConfig& cfg, uint32_t incarnation,
+                                 uint32_t prefix_index)
     : config(cfg),
       validation(cfg.validation),
-      prefix(makeGuidPrefix(
-          cfg.claimed_index >= 0 ? static_cast<uint32_t>(cfg.claimed_index) : cfg.participant_index,
-          incarnation)),
+      prefix(protocol::makeGuidPrefix(prefix_index, incarnation)),
       hub(std::make_shared<EmulatorHub>(cfg.emulation, cfg.participant_index)),
       log(cfg.log) {
   config.incarnation = incarnation;
@@ -100,10 +99,19 @@ Result<dds::Topic*> ParticipantCore::topic(const std::string& name, dds::TypeSup
   return created;
 }
 
-NetworkStats ParticipantCore::networkStats() const {
-  const NetworkCounters net = hub->counters();
-  const RejectionCounts samples = counts.snapshot();
-  NetworkStats stats;
+protocol::NetworkCounters ParticipantCore::networkCounters() const {
+  protocol::NetworkCounters counters = hub->counters();
+  if (gates) {
+    counters.announcements_suppressed = gates->announcementsSuppressed();
+    counters.heartbeats_suppressed = gates->heartbeatsSuppressed();
+  }
+  return counters;
+}
+
+protocol::NetworkStats ParticipantCore::networkStats() const {
+  const protocol::NetworkCounters net = hub->counters();
+  const protocol::RejectionCounts samples = counts.snapshot();
+  protocol::NetworkStats stats;
   stats.datagrams_received = net.total.received;
   stats.datagrams_dropped = net.total.dropped();
   stats.datagrams_delayed = net.total.delayed;

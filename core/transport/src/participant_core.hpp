@@ -19,7 +19,9 @@
 #include <mutex>
 #include <string>
 
+#include "discovery_gates.hpp"
 #include "emulated_transport.hpp"
+#include "rtps_census.hpp"
 #include "flip/common/result.hpp"
 #include "flip/transport/participant.hpp"
 #include "log_limiter.hpp"
@@ -37,30 +39,35 @@ class DiscoveryListener : public dds::DomainParticipantListener {
 
  private:
   mutable std::mutex mutex_;
-  std::map<GuidPrefix, uint32_t> alive_;  // prefix -> participant index
+  std::map<protocol::GuidPrefix, uint32_t> alive_;  // prefix -> participant index
 };
 
 // Accepted / rejected sample counters that many threads update.
 struct AtomicCounts {
   std::atomic<uint64_t> accepted{0};
-  std::array<std::atomic<uint64_t>, kSampleCheckCount> by_reason{};
+  std::array<std::atomic<uint64_t>, protocol::kSampleCheckCount> by_reason{};
 
-  void add(SampleCheck check);
-  RejectionCounts snapshot() const;
+  void add(protocol::SampleCheck check);
+  protocol::RejectionCounts snapshot() const;
 };
 
 struct ParticipantCore {
-  ParticipantCore(const ParticipantConfig& cfg, uint32_t incarnation);
+  // `prefix_index` is the index the GUID prefix carries (config.participant_index except for
+  // Participant::createClaiming).
+  ParticipantCore(const ParticipantConfig& cfg, uint32_t incarnation, uint32_t prefix_index);
   ~ParticipantCore();
 
   // The topic of `name`, created (and its type registered) on first use. Caller holds `mutex`.
   Result<dds::Topic*> topic(const std::string& name, dds::TypeSupport type);
-  NetworkStats networkStats() const;
+  protocol::NetworkCounters networkCounters() const;  // emulated network plus the gates' savings
+  protocol::NetworkStats networkStats() const;
 
   ParticipantConfig config;
-  ValidationParams validation;
-  GuidPrefix prefix;
+  protocol::ValidationParams validation;
+  protocol::GuidPrefix prefix;
   std::shared_ptr<EmulatorHub> hub;
+  std::shared_ptr<DiscoveryGates> gates;  // null when both gates are off
+  std::shared_ptr<RtpsCensus> census;     // null without a census directory
   LogLimiter log;
   AtomicCounts counts;  // all readers, including deleted ones
   DiscoveryListener listener;

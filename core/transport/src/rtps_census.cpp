@@ -1,15 +1,14 @@
 // RTPS census: a tolerant submessage walker and per-bucket counters written as JSON.
 #include "rtps_census.hpp"
 
-#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <utility>
 
 #include "rtps_wire.hpp"
 
 namespace flip::transport::detail {
 namespace {
-
 
 RtpsKind kindOf(uint8_t id) {
   switch (id) {
@@ -70,19 +69,13 @@ const char* kindName(RtpsKind kind) {
   return kNames[static_cast<size_t>(kind)];
 }
 
-RtpsCensus::RtpsCensus(uint32_t self_index)
-    : self_index_(self_index), start_(std::chrono::steady_clock::now()) {
-  if (const char* dir = std::getenv("FLIP_DDS_CENSUS"); dir != nullptr && *dir != '\0') {
-    directory_ = dir;
-    buckets_ = std::vector<Bucket>(kBuckets);
-  }
-}
+RtpsCensus::RtpsCensus(uint32_t self_index, std::string directory)
+    : self_index_(self_index),
+      directory_(std::move(directory)),
+      start_(std::chrono::steady_clock::now()),
+      buckets_(kBuckets) {}
 
-RtpsCensus::~RtpsCensus() {
-  if (enabled()) {
-    write();
-  }
-}
+RtpsCensus::~RtpsCensus() { write(); }
 
 RtpsCensus::Bucket& RtpsCensus::bucketNow() {
   const auto elapsed = std::chrono::duration_cast<std::chrono::seconds>(
@@ -93,9 +86,6 @@ RtpsCensus::Bucket& RtpsCensus::bucketNow() {
 }
 
 void RtpsCensus::onSend(const uint8_t* data, uint32_t size, uint32_t destinations) {
-  if (!enabled()) {
-    return;
-  }
   Bucket& bucket = bucketNow();
   bucket.datagrams_sent.fetch_add(destinations, std::memory_order_relaxed);
   for (const RtpsSubmessage& m : parseSubmessages(data, size)) {
@@ -106,9 +96,6 @@ void RtpsCensus::onSend(const uint8_t* data, uint32_t size, uint32_t destination
 }
 
 void RtpsCensus::onReceive(const uint8_t* data, uint32_t size) {
-  if (!enabled()) {
-    return;
-  }
   Bucket& bucket = bucketNow();
   bucket.datagrams_received.fetch_add(1, std::memory_order_relaxed);
   for (const RtpsSubmessage& m : parseSubmessages(data, size)) {

@@ -1,7 +1,8 @@
 // RTPS traffic census: what a participant sends and receives, by submessage kind and by the
 // builtin or user endpoint family it belongs to. A diagnostic for discovery cost (docs/dds.md),
-// switched on with FLIP_DDS_CENSUS=<dir>: each participant writes <dir>/census-<index>.json at the
-// end, with its counts in 5-second buckets since it was created.
+// on when ParticipantConfig::census_dir is set (FLIP_DDS_CENSUS=<dir>): the participant writes
+// <dir>/census-<index>.json at the end, with its counts in 5-second buckets since it was created.
+// CensusTransport (census_transport.hpp) is the layer that feeds it.
 #pragma once
 
 #include <array>
@@ -35,11 +36,11 @@ class RtpsCensus {
   static constexpr int kBucketSeconds = 5;
   static constexpr int kBuckets = 64;  // 320 s; later traffic lands in the last bucket
 
-  // Enabled when FLIP_DDS_CENSUS names a directory.
-  explicit RtpsCensus(uint32_t self_index);
-  ~RtpsCensus();  // writes the file when enabled
+  RtpsCensus(uint32_t self_index, std::string directory);
+  ~RtpsCensus();  // writes <directory>/census-<index>.json
+  RtpsCensus(const RtpsCensus&) = delete;
+  RtpsCensus& operator=(const RtpsCensus&) = delete;
 
-  bool enabled() const { return !directory_.empty(); }
   // A datagram sent to `destinations` locators, or received.
   void onSend(const uint8_t* data, uint32_t size, uint32_t destinations);
   void onReceive(const uint8_t* data, uint32_t size);

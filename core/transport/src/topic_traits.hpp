@@ -13,7 +13,7 @@ template <typename T>
 struct TopicTraits;
 
 template <>
-struct TopicTraits<AgentTrajectory> {
+struct TopicTraits<protocol::AgentTrajectory> {
   using Wire = wire::Trajectory_;
   using PubSub = wire::Trajectory_PubSubType;
   static constexpr const char* kTopic = "rt/flip/trajectory";
@@ -23,10 +23,10 @@ struct TopicTraits<AgentTrajectory> {
 };
 
 template <>
-struct TopicTraits<RawTrajectory> : TopicTraits<AgentTrajectory> {};
+struct TopicTraits<RawTrajectory> : TopicTraits<protocol::AgentTrajectory> {};
 
 template <>
-struct TopicTraits<ClockTick> {
+struct TopicTraits<protocol::ClockTick> {
   using Wire = wire::Clock_;
   using PubSub = wire::Clock_PubSubType;
   static constexpr const char* kTopic = "rt/flip/clock";
@@ -36,7 +36,7 @@ struct TopicTraits<ClockTick> {
 };
 
 template <>
-struct TopicTraits<GroundTruth> {
+struct TopicTraits<protocol::GroundTruth> {
   using Wire = wire::GroundTruth_;
   using PubSub = wire::GroundTruth_PubSubType;
   static constexpr const char* kTopic = "rt/flip/ground_truth";
@@ -46,7 +46,7 @@ struct TopicTraits<GroundTruth> {
 };
 
 template <>
-struct TopicTraits<ObstacleMap> {
+struct TopicTraits<protocol::ObstacleMap> {
   using Wire = wire::ObstacleMap_;
   using PubSub = wire::ObstacleMap_PubSubType;
   static constexpr const char* kTopic = "rt/flip/map";
@@ -56,7 +56,7 @@ struct TopicTraits<ObstacleMap> {
 };
 
 template <>
-struct TopicTraits<Event> {
+struct TopicTraits<protocol::Event> {
   using Wire = wire::Event_;
   using PubSub = wire::Event_PubSubType;
   static constexpr const char* kTopic = "rt/flip/events";
@@ -66,7 +66,7 @@ struct TopicTraits<Event> {
 };
 
 template <>
-struct TopicTraits<Command> {
+struct TopicTraits<protocol::Command> {
   using Wire = wire::Command_;
   using PubSub = wire::Command_PubSubType;
   static constexpr const char* kTopic = "rt/flip/commands";

@@ -29,6 +29,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/GroundTruth.msg"
   "msg/ObstacleMap.msg"
   "msg/Event.msg"
+  "msg/Fault.msg"
   "msg/Command.msg")
 
 ament_export_dependencies(rosidl_default_runtime)

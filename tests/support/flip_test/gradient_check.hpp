@@ -10,6 +10,8 @@
 #include <sstream>
 #include <string>
 
+#include "flip_test/seeded_random.hpp"
+
 namespace flip_test {
 
 struct GradientCheck {
@@ -54,16 +56,6 @@ inline GradientCheck checkGradient(
     r.max_abs_error = std::max(r.max_abs_error, abs_err);
   }
   return r;
-}
-
-// Seeded generator for reproducible tests.
-inline std::mt19937_64 seededRng(unsigned long long seed) { return std::mt19937_64(seed); }
-
-inline Eigen::VectorXd randomVector(std::mt19937_64& rng, int n, double lo, double hi) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = u(rng);
-  return v;
 }
 
 }  // namespace flip_test

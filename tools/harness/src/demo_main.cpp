@@ -52,8 +52,11 @@ int main(int argc, char** argv) {
   for (int k = 0; k < faults; ++k) {
     flip::harness::Fault f;
     f.agent = (k * 7 + 3) % cfg.formation.agents;
-    f.type = k % 2 == 0 ? flip::harness::FaultType::kFrozen : flip::harness::FaultType::kDrift;
     f.at_s = 4.0;
+    if (k % 2 != 0) {
+      f.fault.kind = flip::protocol::FaultKind::kDrift;
+      f.fault.drift_velocity_mps = Eigen::Vector3d(0.0, 0.6, 0.0);
+    }
     cfg.faults.push_back(f);
   }
   const flip::harness::HarnessReport r = flip::harness::runHarness(cfg);

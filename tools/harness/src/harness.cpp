@@ -1,6 +1,9 @@
 // The in-process FLIP check: agents plan in turn every replanning period on a synthetic clock.
 #include "flip/harness/harness.hpp"
 
+#include "flip/agent/fault_state.hpp"
+#include "flip/agent/motion.hpp"
+
 #include "flip/planning/metrics.hpp"
 #include "flip/world/collision.hpp"
 #include "flip/world/esdf.hpp"
@@ -17,21 +20,6 @@ namespace {
 
 double steadySeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
-
-// A trajectory that stays at p (one piece, zero velocity) from t0 for `duration` seconds.
-planning::Trajectory hoverAt(const Eigen::Vector3d& p, double t0, double duration) {
-  planning::Coefficients c = planning::Coefficients::Zero(6, 3);
-  c.row(0) = p.transpose();
-  return planning::Trajectory(t0, Eigen::VectorXd::Constant(1, duration), c);
-}
-
-// Constant velocity v from p at t0.
-planning::Trajectory driftFrom(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double t0, double duration) {
-  planning::Coefficients c = planning::Coefficients::Zero(6, 3);
-  c.row(0) = p.transpose();
-  c.row(1) = v.transpose();
-  return planning::Trajectory(t0, Eigen::VectorXd::Constant(1, duration), c);
 }
 
 }  // namespace
@@ -110,9 +98,12 @@ HarnessReport runHarness(const HarnessConfig& cfg) {
   planners.reserve(n);
   for (int i = 0; i < n; ++i) {
     goals[i] = cfg.goal_centre + desired.col(i);
-    traj[i] = hoverAt(cfg.start_centre + desired.col(i), 0.0, 3.0 * cfg.replan_period_s);
+    traj[i] =
+        agent::hoverTrajectory(cfg.start_centre + desired.col(i), 0.0, 3.0 * cfg.replan_period_s);
     planners.emplace_back(cfg.planner, &steadySeconds);
   }
+  std::vector<agent::FaultState> fault_states(n);
+  std::vector<bool> fault_started(n, false);
   for (const Fault& f : cfg.faults) {
     if (f.agent >= 0 && f.agent < n) normal[f.agent] = false;
   }
@@ -140,8 +131,14 @@ HarnessReport runHarness(const HarnessConfig& cfg) {
     // like any agent's trajectory (so it never goes stale for the others).
     for (const Fault& f : cfg.faults) {
       if (t < f.at_s || f.agent < 0 || f.agent >= n) continue;
-      const Eigen::Vector3d p = traj[f.agent].positionAt(t);
-      traj[f.agent] = f.type == FaultType::kFrozen ? hoverAt(p, t, 10.0) : driftFrom(p, f.drift_velocity, t, 10.0);
+      const Eigen::Matrix3d state = traj[f.agent].stateAt(t - traj[f.agent].startTime());
+      if (!fault_started[f.agent]) {
+        fault_started[f.agent] = true;
+        fault_states[f.agent].assign(f.fault, f.at_s, state.col(0));
+      }
+      if (auto motion = fault_states[f.agent].motion(state, t, 10.0)) {
+        traj[f.agent] = std::move(*motion);
+      }
     }
     // Each normal agent plans in turn from its committed state, seeing the others' latest plans.
     for (int i = 0; i < n; ++i) {

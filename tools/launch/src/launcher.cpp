@@ -16,7 +16,7 @@ namespace {
 
 constexpr int kExitFailed = 1;
 constexpr int kExitInvalid = 2;
-constexpr int kToolSlots = 1;  // participant indices after the recorder (transport::RunLayout)
+constexpr int kToolSlots = 1;  // participant indices after the recorder (protocol::RunLayout)
 
 std::filesystem::path ownDirectory() {
   std::error_code ec;

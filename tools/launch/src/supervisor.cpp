@@ -304,7 +304,7 @@ std::vector<ChildSpec> childSpecs(const SupervisorParams& p) {
         "--scenario", p.paths.scenario().string(), "--domain",  std::to_string(p.domain),
         "--index",    std::to_string(index),       "--run-dir", p.paths.dir.string()};
   };
-  // Spawn order world, recorder, agents; DDS indices follow transport::RunLayout (agents first).
+  // Spawn order world, recorder, agents; DDS indices follow protocol::RunLayout (agents first).
   std::vector<ChildSpec> specs;
   specs.push_back({"world", p.world_bin, common(p.agents), p.paths.log("world")});
   specs.push_back({"recorder", p.recorder_bin, common(p.agents + 1), p.paths.log("recorder")});

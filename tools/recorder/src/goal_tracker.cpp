@@ -20,14 +20,14 @@ const char* toString(CommandOutcome outcome) {
 GoalTracker::GoalTracker(const Eigen::Vector3d& goal_center, Eigen::Matrix3Xd desired)
     : goal_center_(goal_center), desired_(std::move(desired)) {}
 
-CommandOutcome GoalTracker::add(const transport::Command& command) {
+CommandOutcome GoalTracker::add(const protocol::Command& command) {
   Pending p;
   p.sim_time = command.sim_time;
-  if (command.kind == transport::CommandKind::kGoalChange) {
+  if (command.kind == protocol::CommandKind::kGoalChange) {
     if (!command.goal.allFinite()) return CommandOutcome::kBadGoal;
     p.has_goal = true;
     p.goal = command.goal;
-  } else if (command.kind == transport::CommandKind::kFormationChange) {
+  } else if (command.kind == protocol::CommandKind::kFormationChange) {
     const bool finite = std::all_of(command.formation.begin(), command.formation.end(),
                                     [](const Eigen::Vector3d& q) { return q.allFinite(); });
     if (command.formation.size() != static_cast<size_t>(agents()) || !finite) {
@@ -64,13 +64,13 @@ GoalChange GoalTracker::advanceTo(double t) {
   return change;
 }
 
-GoalReach goalReach(const transport::GroundTruth& sample, const GoalTracker& goals,
+GoalReach goalReach(const protocol::GroundTruth& sample, const GoalTracker& goals,
                     double tolerance_m) {
   GoalReach r;
   const int n = goals.agents();
   r.distance_m.assign(static_cast<size_t>(n), std::numeric_limits<double>::quiet_NaN());
   std::vector<uint8_t> flags(static_cast<size_t>(n), 0);
-  for (const transport::AgentState& a : sample.agents) {
+  for (const protocol::AgentState& a : sample.agents) {
     if (a.id >= static_cast<uint32_t>(n)) continue;
     r.distance_m[a.id] = (a.position - goals.goalOf(static_cast<int>(a.id))).norm();
     flags[a.id] = a.flags;
@@ -78,7 +78,7 @@ GoalReach goalReach(const transport::GroundTruth& sample, const GoalTracker& goa
   for (int i = 0; i < n; ++i) {
     const double d = r.distance_m[static_cast<size_t>(i)];
     const bool normal =
-        (flags[static_cast<size_t>(i)] & (transport::kAgentAbnormal | transport::kAgentDown)) == 0;
+        (flags[static_cast<size_t>(i)] & (protocol::kAgentAbnormal | protocol::kAgentDown)) == 0;
     if (std::isnan(d) || !normal) continue;
     ++r.normal_agents;
     if (d <= tolerance_m) ++r.reached;

@@ -15,31 +15,31 @@ nlohmann::json vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x
 // nlohmann writes NaN as null; keep times readable.
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
-const char* eventName(transport::EventKind kind) {
+const char* eventName(protocol::EventKind kind) {
   switch (kind) {
-    case transport::EventKind::kCollisionObstacle: return "collision_obstacle";
-    case transport::EventKind::kCollisionAgent: return "collision_agent";
-    case transport::EventKind::kFaultStart: return "fault_start";
-    case transport::EventKind::kFaultEnd: return "fault_end";
-    case transport::EventKind::kAgentUp: return "agent_up";
-    case transport::EventKind::kAgentDown: return "agent_down";
+    case protocol::EventKind::kCollisionObstacle: return "collision_obstacle";
+    case protocol::EventKind::kCollisionAgent: return "collision_agent";
+    case protocol::EventKind::kFaultStart: return "fault_start";
+    case protocol::EventKind::kFaultEnd: return "fault_end";
+    case protocol::EventKind::kAgentUp: return "agent_up";
+    case protocol::EventKind::kAgentDown: return "agent_down";
   }
   return "unknown";
 }
 
-const char* commandName(transport::CommandKind kind) {
+const char* commandName(protocol::CommandKind kind) {
   switch (kind) {
-    case transport::CommandKind::kStart: return "start";
-    case transport::CommandKind::kGoalChange: return "goal_change";
-    case transport::CommandKind::kFormationChange: return "formation_change";
-    case transport::CommandKind::kFault: return "fault";
-    case transport::CommandKind::kStop: return "stop";
+    case protocol::CommandKind::kStart: return "start";
+    case protocol::CommandKind::kGoalChange: return "goal_change";
+    case protocol::CommandKind::kFormationChange: return "formation_change";
+    case protocol::CommandKind::kFault: return "fault";
+    case protocol::CommandKind::kStop: return "stop";
   }
   return "unknown";
 }
 
 nlohmann::json agentOrNull(uint32_t id) {
-  return id == transport::kNoAgent ? nlohmann::json() : nlohmann::json(id);
+  return id == protocol::kNoAgent ? nlohmann::json() : nlohmann::json(id);
 }
 
 }  // namespace
@@ -65,7 +65,7 @@ std::string metricsLine(const SampleMetrics& m, double wall_s, const CollisionCo
 
 const char* const kPositionsHeader = "sim_time_s,agent,x,y,z,vx,vy,vz,flags";
 
-std::string positionLine(double sim_time, const transport::AgentState& a) {
+std::string positionLine(double sim_time, const protocol::AgentState& a) {
   CsvLine line;
   line.add(sim_time).add(a.id);
   for (int k = 0; k < 3; ++k) line.add(a.position[k]);
@@ -78,7 +78,7 @@ const char* const kPlanningHeader =
     "sim_time_s,agent,seq,stamp_s,start_time_s,pieces,duration_s,status,iterations,plan_ms,"
     "ofps_ms,inliers,neighbours,age_s,latency_ms";
 
-std::string planningLine(double sim_time, const transport::AgentTrajectory& t,
+std::string planningLine(double sim_time, const protocol::AgentTrajectory& t,
                          const TrajectoryReceipt& receipt) {
   CsvLine line;
   line.add(sim_time).add(t.agent_id).add(t.seq).add(t.stamp).add(t.trajectory.startTime());
@@ -94,7 +94,7 @@ const char* const kNetworkHeader =
     "sim_time_s,participant,datagrams_received,datagrams_dropped,datagrams_delayed,"
     "delay_mean_ms,samples_accepted,samples_rejected";
 
-std::string networkLine(double sim_time, uint32_t participant, const transport::NetworkStats& s) {
+std::string networkLine(double sim_time, uint32_t participant, const protocol::NetworkStats& s) {
   CsvLine line;
   line.add(sim_time).add(participant).add(s.datagrams_received).add(s.datagrams_dropped);
   line.add(s.datagrams_delayed).add(s.delay_mean_ms).add(s.samples_accepted);
@@ -102,7 +102,7 @@ std::string networkLine(double sim_time, uint32_t participant, const transport::
   return line.str();
 }
 
-std::string eventJson(const transport::Event& e, bool counted_start) {
+std::string eventJson(const protocol::Event& e, bool counted_start) {
   nlohmann::ordered_json j;
   j["type"] = "event";
   j["kind"] = eventName(e.kind);
@@ -111,7 +111,7 @@ std::string eventJson(const transport::Event& e, bool counted_start) {
   j["end_time"] = num(e.end_time);
   j["agent"] = e.agent_id;
   j["other"] = agentOrNull(e.other_id);
-  if (e.fault_type != transport::FaultType::kNone) j["fault"] = toString(e.fault_type);
+  if (e.fault != protocol::FaultKind::kNone) j["fault"] = protocol::toString(e.fault);
   j["position"] = vec(e.position);
   j["value"] = num(e.value);
   j["counted_start"] = counted_start;
@@ -119,25 +119,31 @@ std::string eventJson(const transport::Event& e, bool counted_start) {
   return j.dump();
 }
 
-std::string commandJson(const transport::Command& c, const char* outcome) {
+std::string commandJson(const protocol::Command& c, const char* outcome) {
   nlohmann::ordered_json j;
   j["type"] = "command";
   j["kind"] = commandName(c.kind);
   j["seq"] = c.seq;
   j["sim_time"] = num(c.sim_time);
   j["target"] = agentOrNull(c.target);
-  if (c.kind == transport::CommandKind::kGoalChange) j["goal"] = vec(c.goal);
-  if (c.kind == transport::CommandKind::kFormationChange) j["formation_points"] = c.formation.size();
-  if (c.kind == transport::CommandKind::kFault) {
-    j["fault"] = toString(c.fault_type);
-    j["fault_duration"] = num(c.fault_duration);
-    j["fault_params"] = c.fault_params;
+  if (c.kind == protocol::CommandKind::kGoalChange) j["goal"] = vec(c.goal);
+  if (c.kind == protocol::CommandKind::kFormationChange) j["formation_points"] = c.formation.size();
+  if (c.kind == protocol::CommandKind::kFault) {
+    const protocol::Fault& f = c.fault;
+    j["fault"] = protocol::toString(f.kind);
+    j["fault_duration"] = num(f.duration_s);
+    if (f.kind == protocol::FaultKind::kDrift) j["drift_velocity_mps"] = vec(f.drift_velocity_mps);
+    if (f.kind == protocol::FaultKind::kWander) {
+      j["wander_speed_mps"] = num(f.wander_speed_mps);
+      j["wander_radius_m"] = num(f.wander_radius_m);
+      j["wander_seed"] = f.wander_seed;
+    }
   }
   j["outcome"] = outcome;
   return j.dump();
 }
 
-std::string mapJson(const transport::ObstacleMap& map) {
+std::string mapJson(const protocol::ObstacleMap& map) {
   nlohmann::ordered_json j;
   j["type"] = "map";
   j["version"] = map.version;

@@ -3,7 +3,7 @@
 
 #include "flip/recorder/run_statistics.hpp"
 #include "flip/recorder/sample_metrics.hpp"
-#include "flip/transport/messages.hpp"
+#include "flip/protocol/messages.hpp"
 
 #include <Eigen/Core>
 
@@ -16,19 +16,19 @@ std::string metricsLine(const SampleMetrics& m, double wall_s, const CollisionCo
                         const Eigen::Vector3d& goal_center);
 
 extern const char* const kPositionsHeader;
-std::string positionLine(double sim_time, const transport::AgentState& agent);
+std::string positionLine(double sim_time, const protocol::AgentState& agent);
 
 extern const char* const kPlanningHeader;
-std::string planningLine(double sim_time, const transport::AgentTrajectory& trajectory,
+std::string planningLine(double sim_time, const protocol::AgentTrajectory& trajectory,
                          const TrajectoryReceipt& receipt);
 
 extern const char* const kNetworkHeader;
-std::string networkLine(double sim_time, uint32_t participant, const transport::NetworkStats& s);
+std::string networkLine(double sim_time, uint32_t participant, const protocol::NetworkStats& s);
 
 // events.jsonl lines (one JSON object each, "type" first).
-std::string eventJson(const transport::Event& event, bool counted_start);
-std::string commandJson(const transport::Command& command, const char* outcome);
-std::string mapJson(const transport::ObstacleMap& map);
+std::string eventJson(const protocol::Event& event, bool counted_start);
+std::string commandJson(const protocol::Command& command, const char* outcome);
+std::string mapJson(const protocol::ObstacleMap& map);
 
 extern const char* const kAgentsHeader;
 

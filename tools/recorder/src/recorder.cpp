@@ -68,13 +68,13 @@ void Recorder::observeTime(double sim_time, double wall_s, bool running) {
   }
 }
 
-void Recorder::onClock(const transport::ClockTick& tick, double wall_s) {
+void Recorder::onClock(const protocol::ClockTick& tick, double wall_s) {
   if (tick.running) startAt(std::max(0.0, tick.sim_time - tick.step));
   observeTime(tick.sim_time, wall_s, tick.running);
 }
 
-void Recorder::onCommand(const transport::Command& command, double wall_s) {
-  if (command.kind == transport::CommandKind::kStart) {
+void Recorder::onCommand(const protocol::Command& command, double wall_s) {
+  if (command.kind == protocol::CommandKind::kStart) {
     startAt(command.sim_time);
     observeTime(command.sim_time, wall_s, true);
   }
@@ -82,12 +82,12 @@ void Recorder::onCommand(const transport::Command& command, double wall_s) {
   events_->append(detail::commandJson(command, toString(outcome)));
 }
 
-void Recorder::onEvent(const transport::Event& event) {
+void Recorder::onEvent(const protocol::Event& event) {
   const bool counted = collisions_.add(event);
   events_->append(detail::eventJson(event, counted));
 }
 
-void Recorder::onGroundTruth(const transport::GroundTruth& sample, double wall_s) {
+void Recorder::onGroundTruth(const protocol::GroundTruth& sample, double wall_s) {
   if (!started_ && sample.sim_time > 0.0) startAt(0.0);
   observeTime(sample.sim_time, wall_s, true);
   last_sample_ = sample;
@@ -103,8 +103,8 @@ void Recorder::onGroundTruth(const transport::GroundTruth& sample, double wall_s
   next_row_sim_ = period * (std::floor(sample.sim_time / period + kTimeSlack) + 1.0);
 }
 
-void Recorder::onTrajectory(const transport::AgentTrajectory& trajectory,
-                            const transport::ReceiveInfo& info) {
+void Recorder::onTrajectory(const protocol::AgentTrajectory& trajectory,
+                            const protocol::ReceiveInfo& info) {
   TrajectoryReceipt receipt;
   receipt.age_s = sim_time_ - trajectory.stamp;
   const int64_t sent_ns = trajectory.wall_stamp_ns != 0 ? trajectory.wall_stamp_ns
@@ -117,7 +117,7 @@ void Recorder::onTrajectory(const transport::AgentTrajectory& trajectory,
   planning_rows_->append(detail::planningLine(sim_time_, trajectory, receipt));
 }
 
-Status Recorder::onMap(const transport::ObstacleMap& map) {
+Status Recorder::onMap(const protocol::ObstacleMap& map) {
   if (map_version_ != 0 && map.version == map_version_) return Status::success();
   const std::string_view bytes(reinterpret_cast<const char*>(map.octomap_binary.data()),
                                map.octomap_binary.size());

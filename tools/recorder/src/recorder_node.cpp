@@ -1,10 +1,9 @@
 // flip_recorder's participant and wait loop: clock first (the trajectory reader's sim time and
 // message ages use it), then map, commands, events, trajectories and ground truth.
-#include "recorder_node.hpp"
+#include "flip/recorder/recorder_node.hpp"
 
 #include "flip/scenario/loader.hpp"
-#include "flip/scenario_network/network_emulation.hpp"
-#include "flip/transport/sender.hpp"
+#include "flip/participant_setup/participant_setup.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -27,7 +26,8 @@ Status makeReader(transport::Participant& p, std::unique_ptr<transport::Reader<T
 
 }  // namespace
 
-Result<std::unique_ptr<RecorderNode>> RecorderNode::create(const Options& options) {
+Result<std::unique_ptr<RecorderNode>> RecorderNode::create(const Options& options,
+                                                         const transport::TransportOverrides& dds) {
   const Result<scenario::Scenario> loaded = scenario::loadScenario(options.scenario);
   if (!loaded) return loaded.error();
   const scenario::Scenario& s = *loaded;
@@ -45,18 +45,16 @@ Result<std::unique_ptr<RecorderNode>> RecorderNode::create(const Options& option
   if (!recorder) return recorder.error();
   node->recorder_ = std::move(recorder).value();
 
-  const transport::RunLayout layout{static_cast<uint32_t>(n)};
-  transport::ParticipantConfig config;
-  config.domain_id = options.domain;
-  config.participant_index = options.index;
-  config.participant_count = std::max(layout.participantCount(), options.index + 1);
-  config.agent_count = layout.agent_count;
-  config.name = "flip_recorder";
-  const Result<transport::NetworkEmulation> emulation = scenario_network::networkEmulationFor(s);
-  if (!emulation) return emulation.error();
-  config.emulation = *emulation;
-  config.endpoint_discovery = scenario_network::endpointDiscoveryFor(s);
-  auto participant = transport::Participant::create(config);
+  Result<transport::ParticipantConfig> config = participant_setup::participantConfigFor(
+      s, participant_setup::Role::kRecorder, 0, options.domain);
+  if (!config) return config.error();
+  if (options.index != config->participant_index) {
+    return Error{"--index: the recorder is participant " +
+                 std::to_string(config->participant_index) + " (agents.count + 1), got " +
+                 std::to_string(options.index)};
+  }
+  dds.applyTo(*config);
+  auto participant = transport::Participant::create(*config);
   if (!participant) return participant.error();
   node->participant_ = std::move(participant).value();
 
@@ -67,7 +65,7 @@ Result<std::unique_ptr<RecorderNode>> RecorderNode::create(const Options& option
     if (!st) return st.error();
   }
   std::fprintf(stderr, "flip_recorder: %d agents, domain %u, index %u, emulation %s, writing %s\n",
-               n, options.domain, options.index, config.emulation.enabled ? "on" : "off",
+               n, options.domain, options.index, config->emulation.enabled ? "on" : "off",
                options.run_dir.c_str());
   return node;
 }
@@ -80,35 +78,35 @@ void RecorderNode::logLimited(const std::string& message, double wall_s) {
 }
 
 void RecorderNode::drain(double wall_s) {
-  std::vector<transport::ClockTick> ticks;
+  std::vector<protocol::ClockTick> ticks;
   clock_->take(ticks);
-  for (const transport::ClockTick& t : ticks) recorder_->onClock(t, wall_s);
+  for (const protocol::ClockTick& t : ticks) recorder_->onClock(t, wall_s);
   trajectories_->setSimTime(recorder_->simTime());
 
-  std::vector<transport::ObstacleMap> maps;
+  std::vector<protocol::ObstacleMap> maps;
   map_->take(maps);
-  for (const transport::ObstacleMap& m : maps) {
+  for (const protocol::ObstacleMap& m : maps) {
     const Status s = recorder_->onMap(m);
     logLimited(s ? "map v" + std::to_string(m.version) + " (" + m.source + ") received"
                  : s.error().message,
                wall_s);
   }
-  std::vector<transport::Command> commands;
+  std::vector<protocol::Command> commands;
   commands_->take(commands);
-  for (const transport::Command& c : commands) recorder_->onCommand(c, wall_s);
-  std::vector<transport::Event> events;
+  for (const protocol::Command& c : commands) recorder_->onCommand(c, wall_s);
+  std::vector<protocol::Event> events;
   events_->take(events);
-  for (const transport::Event& e : events) recorder_->onEvent(e);
+  for (const protocol::Event& e : events) recorder_->onEvent(e);
 
-  std::vector<transport::AgentTrajectory> trajectories;
-  std::vector<transport::ReceiveInfo> infos;
+  std::vector<protocol::AgentTrajectory> trajectories;
+  std::vector<protocol::ReceiveInfo> infos;
   trajectories_->take(trajectories, &infos);
   for (size_t i = 0; i < trajectories.size(); ++i) {
     recorder_->onTrajectory(trajectories[i], infos[i]);
   }
-  std::vector<transport::GroundTruth> samples;
+  std::vector<protocol::GroundTruth> samples;
   ground_truth_->take(samples);
-  for (const transport::GroundTruth& g : samples) recorder_->onGroundTruth(g, wall_s);
+  for (const protocol::GroundTruth& g : samples) recorder_->onGroundTruth(g, wall_s);
 }
 
 Status RecorderNode::run(const std::atomic<bool>& stop) {

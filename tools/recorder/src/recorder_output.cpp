@@ -33,12 +33,12 @@ Status Recorder::openFiles() {
   return s;
 }
 
-void Recorder::writeRow(const transport::GroundTruth& sample, const SampleMetrics& m,
+void Recorder::writeRow(const protocol::GroundTruth& sample, const SampleMetrics& m,
                         double wall_s) {
   const double since_start = anchor_ ? wall_s - anchor_->first : 0.0;
   metrics_->append(detail::metricsLine(m, since_start, collisions_, goals_.goalCenter()));
   if (!params_.write_positions) return;
-  for (const transport::AgentState& a : sample.agents) {
+  for (const protocol::AgentState& a : sample.agents) {
     positions_->append(detail::positionLine(sample.sim_time, a));
   }
 }
@@ -170,19 +170,19 @@ Progress Recorder::progress(double wall_s) const {
 Status Recorder::writeAgentsFile() const {
   std::string text = std::string(detail::kAgentsHeader) + "\n";
   std::optional<GoalReach> reach;
-  std::vector<const transport::AgentState*> state(static_cast<size_t>(goals_.agents()), nullptr);
+  std::vector<const protocol::AgentState*> state(static_cast<size_t>(goals_.agents()), nullptr);
   if (last_sample_) {
     reach = goalReach(*last_sample_, goals_, params_.goal_tolerance_m);
-    for (const transport::AgentState& a : last_sample_->agents) {
+    for (const protocol::AgentState& a : last_sample_->agents) {
       if (a.id < state.size()) state[a.id] = &a;
     }
   }
   for (int i = 0; i < goals_.agents(); ++i) {
     const AgentPlanning& a = planning_.agent(i);
-    const transport::AgentState* st = state[static_cast<size_t>(i)];
+    const protocol::AgentState* st = state[static_cast<size_t>(i)];
     const double distance = reach ? reach->distance_m[static_cast<size_t>(i)] : kNoValue;
     const bool normal = st != nullptr &&
-                        (st->flags & (transport::kAgentAbnormal | transport::kAgentDown)) == 0;
+                        (st->flags & (protocol::kAgentAbnormal | protocol::kAgentDown)) == 0;
     CsvLine line;
     line.add(i).add(a.trajectories).add(a.plans).add(a.plan_failures);
     line.add(a.plan_ms.mean()).add(a.plan_ms.stddev()).add(a.ofps_ms.mean());

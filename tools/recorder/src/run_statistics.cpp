@@ -2,7 +2,7 @@
 // start counting and the time averages of the metric rows.
 #include "flip/recorder/run_statistics.hpp"
 
-#include "flip/common/agent_status.hpp"
+#include "flip/protocol/agent_status.hpp"
 #include "flip/planning/planner.hpp"
 
 #include <algorithm>
@@ -33,7 +33,7 @@ double RunningStats::stddev() const {
 double RunningStats::min() const { return count_ > 0 ? min_ : kNaN; }
 double RunningStats::max() const { return count_ > 0 ? max_ : kNaN; }
 
-void NetworkTotals::add(const transport::NetworkStats& stats) {
+void NetworkTotals::add(const protocol::NetworkStats& stats) {
   ++processes;
   datagrams_received += stats.datagrams_received;
   datagrams_dropped += stats.datagrams_dropped;
@@ -46,7 +46,7 @@ PlanningStatistics::PlanningStatistics(int agents, size_t max_latency_samples)
     : agents_(static_cast<size_t>(std::max(agents, 0))),
       max_latency_samples_(max_latency_samples) {}
 
-bool PlanningStatistics::add(const transport::AgentTrajectory& trajectory,
+bool PlanningStatistics::add(const protocol::AgentTrajectory& trajectory,
                              const TrajectoryReceipt& receipt) {
   if (trajectory.agent_id >= agents_.size()) return false;
   AgentPlanning& a = agents_[trajectory.agent_id];
@@ -67,7 +67,7 @@ bool PlanningStatistics::add(const transport::AgentTrajectory& trajectory,
   // A hold at the goal (planning::PlanStatus::kHolding) is a success without an optimization:
   // counted as neither a plan nor a failure, so it does not dilute the planning-time statistics.
   const auto status = static_cast<planning::PlanStatus>(trajectory.planner.status);
-  if (isPlanStatusCode(trajectory.planner.status) && status != planning::PlanStatus::kHolding) {
+  if (protocol::isPlanStatusCode(trajectory.planner.status) && status != planning::PlanStatus::kHolding) {
     ++a.plans;
     ++plans_;
     if (!planning::isUsable(status)) {
@@ -94,7 +94,7 @@ double PlanningStatistics::latencyQuantile(double q) const {
   return lo_value + (pos - static_cast<double>(lo)) * (hi_value - lo_value);
 }
 
-NetworkTotals PlanningStatistics::network(const transport::NetworkStats* own) const {
+NetworkTotals PlanningStatistics::network(const protocol::NetworkStats* own) const {
   NetworkTotals totals;
   for (const AgentPlanning& a : agents_) {
     if (a.has_network) totals.add(a.network);
@@ -103,10 +103,10 @@ NetworkTotals PlanningStatistics::network(const transport::NetworkStats* own) co
   return totals;
 }
 
-bool CollisionCounter::add(const transport::Event& event) {
-  const bool obstacle = event.kind == transport::EventKind::kCollisionObstacle;
-  if (!obstacle && event.kind != transport::EventKind::kCollisionAgent) return false;
-  const uint32_t other = obstacle ? transport::kNoAgent : event.other_id;
+bool CollisionCounter::add(const protocol::Event& event) {
+  const bool obstacle = event.kind == protocol::EventKind::kCollisionObstacle;
+  if (!obstacle && event.kind != protocol::EventKind::kCollisionAgent) return false;
+  const uint32_t other = obstacle ? protocol::kNoAgent : event.other_id;
   const Key key{static_cast<uint8_t>(event.kind), std::min(event.agent_id, other),
                 std::max(event.agent_id, other)};
   if (event.end_time > event.sim_time) {

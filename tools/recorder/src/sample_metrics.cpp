@@ -37,7 +37,7 @@ void SampleEvaluator::setObstacles(std::shared_ptr<const world::CollisionWorld> 
   obstacles_ = std::move(obstacles);
 }
 
-SampleMetrics SampleEvaluator::evaluate(const transport::GroundTruth& sample) {
+SampleMetrics SampleEvaluator::evaluate(const protocol::GroundTruth& sample) {
   SampleMetrics m;
   m.sim_time = sample.sim_time;
   const int n = agents();
@@ -45,7 +45,7 @@ SampleMetrics SampleEvaluator::evaluate(const transport::GroundTruth& sample) {
 
   // Scatter the sample into slots by agent id; later duplicates of an id win.
   std::fill(present_.begin(), present_.end(), 0);
-  for (const transport::AgentState& a : sample.agents) {
+  for (const protocol::AgentState& a : sample.agents) {
     if (a.id >= static_cast<uint32_t>(n)) {
       ++m.unknown_agents;
       continue;
@@ -63,11 +63,11 @@ SampleMetrics SampleEvaluator::evaluate(const transport::GroundTruth& sample) {
     if (present_[static_cast<size_t>(i)] == 0) continue;
     const uint8_t f = flags_[static_cast<size_t>(i)];
     all_.push_back(i);
-    m.abnormal_agents += (f & transport::kAgentAbnormal) != 0 ? 1 : 0;
-    m.down_agents += (f & transport::kAgentDown) != 0 ? 1 : 0;
-    m.colliding_agents += (f & transport::kAgentColliding) != 0 ? 1 : 0;
-    if ((f & (transport::kAgentAbnormal | transport::kAgentDown)) == 0) normal_.push_back(i);
-    if ((f & transport::kAgentDown) == 0) {
+    m.abnormal_agents += (f & protocol::kAgentAbnormal) != 0 ? 1 : 0;
+    m.down_agents += (f & protocol::kAgentDown) != 0 ? 1 : 0;
+    m.colliding_agents += (f & protocol::kAgentColliding) != 0 ? 1 : 0;
+    if ((f & (protocol::kAgentAbnormal | protocol::kAgentDown)) == 0) normal_.push_back(i);
+    if ((f & protocol::kAgentDown) == 0) {
       flying_ids_.push_back(i);
       flying_.push_back(positions_.col(i));
     }

@@ -6,11 +6,6 @@ uint8 KIND_GOAL_CHANGE = 2
 uint8 KIND_FORMATION_CHANGE = 3
 uint8 KIND_FAULT = 4
 uint8 KIND_STOP = 5
-uint8 FAULT_HOVER = 1
-uint8 FAULT_DRIFT = 2
-uint8 FAULT_WANDER = 3
-uint8 FAULT_IGNORE_FORMATION = 4
-uint8 FAULT_WRONG_TRAJECTORY = 5
 uint32 ALL_AGENTS = 4294967295
 
 uint32 seq                  # command counter of the publisher, strictly increasing
@@ -19,7 +14,5 @@ float64 sim_time            # s: when the command takes effect
 uint32 target               # agent id, or ALL_AGENTS
 float64[3] goal             # KIND_GOAL_CHANGE: m, new goal of the formation centroid
 float64[] formation         # KIND_FORMATION_CHANGE: x, y, z (m, centroid frame) per agent by id
-uint8 fault_type            # KIND_FAULT: FAULT_*
-float64 fault_duration      # KIND_FAULT: s of sim time, 0 = until the run ends
-float64[] fault_params      # KIND_FAULT: type-specific, at most 16 values
+Fault fault                 # KIND_FAULT: the fault (Fault.msg)
 int64 wall_stamp_ns         # ns since the Unix epoch at publish

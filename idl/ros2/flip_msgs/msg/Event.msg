@@ -14,7 +14,7 @@ float64 sim_time            # s: when it happened
 float64 end_time            # s: when it ended (= sim_time if unknown)
 uint32 agent_id             # the agent concerned
 uint32 other_id             # KIND_COLLISION_AGENT: the other agent; else NO_AGENT
-uint8 fault_type            # KIND_FAULT_*: see Command FAULT_*; else 0
+uint8 fault_kind            # KIND_FAULT_*: the fault's kind (Fault KIND_*); else 0
 float64[3] position         # m: where it happened
 float64 value               # collisions: penetration depth in m; else 0
 int64 wall_stamp_ns         # ns since the Unix epoch at publish

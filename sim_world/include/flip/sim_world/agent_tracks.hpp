@@ -5,7 +5,7 @@
 
 #include "flip/planning/prediction.hpp"
 #include "flip/planning/trajectory.hpp"
-#include "flip/transport/messages.hpp"
+#include "flip/protocol/messages.hpp"
 
 #include <Eigen/Core>
 
@@ -57,7 +57,7 @@ struct AgentTrack {
   uint32_t seq = 0;           // newest accepted seq
   uint32_t source = 0;        // the publisher of the newest accepted one (its incarnation)
   double stamp = -1.0;        // s: AgentTrajectory::stamp of the newest accepted one
-  uint8_t status = 0;         // PlannerStats::status of the newest (flip::AgentStatus codes)
+  uint8_t status = 0;         // PlannerStats::status of the newest (protocol::AgentStatus codes)
   uint32_t neighbours = 0;    // PlannerStats::neighbours of the newest
   double last_heard_s = 0.0;  // sim time of the newest arrival
   Liveness liveness = Liveness::kUnknown;
@@ -83,18 +83,18 @@ class AgentTracks {
   // A trajectory taken at sim time `now` from the process `source` (its incarnation, or any
   // constant for a single source). Sequence numbers are compared within one source: a new source
   // for an agent (a restarted process, which the transport admits only after the previous one
-  // fell silent: transport::SourceArbiter) starts afresh instead of being refused as stale.
-  TrackUpdate update(const transport::AgentTrajectory& sample, double now, uint32_t source = 0);
+  // fell silent: protocol::SourceArbiter) starts afresh instead of being refused as stale.
+  TrackUpdate update(const protocol::AgentTrajectory& sample, double now, uint32_t source = 0);
   // The agent stops where it is at `now` (position held, velocity zero) and stays down.
   void crash(uint32_t agent, double now);
   // Up and down transitions at `now`: kAgentUp when an agent is first heard (or heard again after
   // being down); kAgentDown when it has crashed or, once `started`, nothing came for
   // down_after_s (also if it was never heard). Appends events (seq 0; the publisher numbers
   // them).
-  void updateLiveness(double now, bool started, std::vector<transport::Event>& events);
+  void updateLiveness(double now, bool started, std::vector<protocol::Event>& events);
   // Positions (noise included), velocities and the kAgentDown flag of every agent at `now`, into
   // `out` (resized to N; ids set; the other flags cleared).
-  void sample(double now, std::vector<transport::AgentState>& out);
+  void sample(double now, std::vector<protocol::AgentState>& out);
 
   size_t size() const { return tracks_.size(); }
   const AgentTrack& track(uint32_t agent) const { return tracks_[agent]; }

@@ -3,7 +3,7 @@
 // deepest penetration, when it ends.
 #pragma once
 
-#include "flip/transport/messages.hpp"
+#include "flip/protocol/messages.hpp"
 
 #include <Eigen/Core>
 
@@ -16,9 +16,9 @@ namespace flip::sim_world {
 
 // One contact seen at one tick.
 struct Contact {
-  transport::EventKind kind = transport::EventKind::kCollisionObstacle;  // or kCollisionAgent
+  protocol::EventKind kind = protocol::EventKind::kCollisionObstacle;  // or kCollisionAgent
   uint32_t agent = 0;
-  uint32_t other = transport::kNoAgent;  // kCollisionAgent: the second agent (agent < other)
+  uint32_t other = protocol::kNoAgent;  // kCollisionAgent: the second agent (agent < other)
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // m: the agent (the midpoint for pairs)
   double penetration_m = 0.0;                          // m, >= 0
 };
@@ -35,10 +35,10 @@ class CollisionTracker {
   // (sim_time = its start, end_time = now, the first tick without it; value = the deepest
   // penetration, position where it was deepest) for each that is gone.
   void update(double now, const std::vector<Contact>& contacts,
-              std::vector<transport::Event>& events);
+              std::vector<protocol::Event>& events);
   // Ends every open contact with end_time `end_s` (the run is over; pass the time of the tick
   // that would have come next, so even a contact of the last tick has end_time > sim_time).
-  void closeAll(double end_s, std::vector<transport::Event>& events);
+  void closeAll(double end_s, std::vector<protocol::Event>& events);
 
   bool colliding(uint32_t agent) const;  // in an open contact (after the last update)
   size_t open() const { return open_.size(); }
@@ -52,7 +52,7 @@ class CollisionTracker {
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
     uint64_t seen = 0;  // update() generation that last saw it
   };
-  static transport::Event eventOf(const Key& key, const Open& open, double end_s, bool ended);
+  static protocol::Event eventOf(const Key& key, const Open& open, double end_s, bool ended);
 
   std::map<Key, Open> open_;
   std::vector<uint32_t> colliding_;  // per agent: open contacts

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "flip/sim_world/schedule.hpp"
-#include "flip/transport/messages.hpp"
+#include "flip/protocol/messages.hpp"
 
 #include <limits>
 #include <vector>
@@ -30,7 +30,7 @@ class FinishCondition {
   // `agents`: this tick's ground truth (flags set); normal agents are neither abnormal nor down.
   // `schedule_pending`: a command or fault is still to come (then only the duration ends it).
   // With no normal agent only the duration ends the run.
-  FinishReason update(double now, const std::vector<transport::AgentState>& agents,
+  FinishReason update(double now, const std::vector<protocol::AgentState>& agents,
                       const Goals& goals, bool schedule_pending);
   // Sim time since when every normal agent has been at its goal (NaN when they are not).
   double atGoalSince() const { return at_goal_since_; }

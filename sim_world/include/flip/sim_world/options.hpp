@@ -13,7 +13,7 @@ namespace flip::sim_world {
 struct WorldOptions {
   std::string scenario;  // the run's scenario.yaml
   uint32_t domain = 0;   // DDS domain id of the run
-  uint32_t index = 0;    // this participant's index: must be agents.count (transport::RunLayout)
+  uint32_t index = 0;    // this participant's index: must be agents.count (protocol::RunLayout)
   std::string run_dir;   // where ready.json goes
 };
 

@@ -4,7 +4,7 @@
 
 #include "flip/common/result.hpp"
 #include "flip/scenario/scenario.hpp"
-#include "flip/transport/messages.hpp"
+#include "flip/protocol/messages.hpp"
 
 #include <Eigen/Core>
 
@@ -16,30 +16,27 @@ namespace flip::sim_world {
 
 inline constexpr double kForever = std::numeric_limits<double>::infinity();
 
-// The desired formation of `agents` agents (one column per agent id, centroid at the origin),
-// through planning::makeFormation. Errors are makeFormation's.
-Result<Eigen::Matrix3Xd> desiredFormation(const scenario::FormationSpec& spec, int agents);
-
-// The transport's name for a scenario fault type.
-transport::FaultType toFaultType(scenario::FaultType type);
-
 // One fault of one agent: active on [start_s, end_s).
 struct FaultWindow {
   uint32_t agent = 0;
-  transport::FaultType type = transport::FaultType::kHover;
   double start_s = 0.0;
-  double end_s = kForever;     // kForever: to the end of the run (a crash always is)
-  std::vector<double> params;  // Command::fault_params (docs/runtime.md: drift v; wander speed,
-                               // radius, seed)
+  double end_s = kForever;  // kForever: to the end of the run (a crash always is)
+  protocol::Fault fault;    // as the agent gets it: duration_s and wander_seed filled in
   bool activeAt(double t) const { return t >= start_s && t < end_s; }
+  protocol::FaultKind kind() const { return fault.kind; }
 };
 
-// The Command{kFault} that starts `fault` (target: its agent; fault_duration 0 = forever).
-transport::Command faultCommand(const FaultWindow& fault);
+// The world's window of a scenario fault: the fault's one mapping from file to wire. Its duration
+// is until_s - at_s (0 = forever; a crash always is) and a wander gets a seed from the scenario
+// seed, the agent and `index` (the fault's place in the file).
+FaultWindow faultWindow(const scenario::FaultSpec& spec, uint64_t scenario_seed, size_t index);
+
+// The Command{kFault} that starts `fault` (target: its agent).
+protocol::Command faultCommand(const FaultWindow& fault);
 
 struct Schedule {
   std::vector<FaultWindow> faults;           // sorted by start_s
-  std::vector<transport::Command> commands;  // kGoalChange / kFormationChange, by sim_time
+  std::vector<protocol::Command> commands;  // kGoalChange / kFormationChange, by sim_time
 };
 
 // The scenario's faults and commands. A command with both a goal and a formation gives a goal
@@ -60,7 +57,7 @@ class ScheduleRunner {
 
   // Appends everything due at or before `now` and not issued yet: commands (goal and formation
   // changes, and the kFault command of each starting fault) and fault transitions.
-  void advance(double now, std::vector<transport::Command>& commands,
+  void advance(double now, std::vector<protocol::Command>& commands,
                std::vector<FaultTransition>& transitions);
   // True while a command, a fault start or a finite fault end is still to come.
   bool pending() const;
@@ -85,7 +82,7 @@ struct Goals {
   Eigen::Vector3d goalOf(uint32_t agent) const { return center + formation.col(agent); }
   // kGoalChange replaces the centre; kFormationChange the shape (when it has one point per
   // agent); any other command changes nothing. Returns whether something changed.
-  bool apply(const transport::Command& command);
+  bool apply(const protocol::Command& command);
 };
 
 }  // namespace flip::sim_world

@@ -13,7 +13,7 @@
 #include "flip/sim_world/lockstep.hpp"
 #include "flip/sim_world/readiness.hpp"
 #include "flip/sim_world/schedule.hpp"
-#include "flip/transport/messages.hpp"
+#include "flip/protocol/messages.hpp"
 #include "flip/world/collision.hpp"
 
 #include <octomap/OcTree.h>
@@ -38,17 +38,14 @@ struct WorldSetup {
   std::shared_ptr<const octomap::OcTree> tree;  // the map; null = no obstacles
 };
 
-// The planner parameters with the scenario's overrides (replan period, prediction rule).
-Result<planning::PlannerParams> plannerParamsFor(const scenario::Scenario& scenario);
-
 // Everything WorldSim needs from the scenario and the map; errors name the field.
 Result<WorldSetup> setupFromScenario(const scenario::Scenario& scenario,
                                      std::shared_ptr<const octomap::OcTree> tree);
 
 struct TickOutput {
-  transport::GroundTruth ground_truth;       // sim_time, tick and every agent's state
-  std::vector<transport::Event> events;      // seq 0: the publisher numbers them
-  std::vector<transport::Command> commands;  // due goal, formation and fault commands
+  protocol::GroundTruth ground_truth;       // sim_time, tick and every agent's state
+  std::vector<protocol::Event> events;      // seq 0: the publisher numbers them
+  std::vector<protocol::Command> commands;  // due goal, formation and fault commands
   FinishReason finish = FinishReason::kNotYet;
 };
 
@@ -65,15 +62,15 @@ class WorldSim {
 
   // A trajectory taken now (sim time of the last tick, 0 before the start) from `source` (the
   // publishing process's incarnation; AgentTracks::update).
-  TrackUpdate onTrajectory(const transport::AgentTrajectory& sample, uint32_t source = 0);
+  TrackUpdate onTrajectory(const protocol::AgentTrajectory& sample, uint32_t source = 0);
   // Before the start: agents appearing (kAgentUp) into `events`.
-  void idle(std::vector<transport::Event>& events);
+  void idle(std::vector<protocol::Event>& events);
   // Starts the clock: the next tick() is tick 0 at sim time 0.
   void start();
   // Runs the next tick at sim time tick / tick_hz (call start() first).
   const TickOutput& tick();
   // The run is over: closes open collisions (end_time = the next tick's time) into `events`.
-  void finish(std::vector<transport::Event>& events);
+  void finish(std::vector<protocol::Event>& events);
 
   bool started() const { return started_; }
   double now() const { return now_; }             // sim time of the last tick (0 before)

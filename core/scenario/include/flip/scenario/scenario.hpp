@@ -12,6 +12,8 @@
 #include <string_view>
 #include <vector>
 
+#include "flip/protocol/messages.hpp"
+
 namespace flip::scenario {
 
 // Desired formation shapes, generated from spacing_m and the agent count by flip::planning's
@@ -148,22 +150,16 @@ struct NetworkSpec {
 };
 
 // The link model for packets from `from` to `to` (both concrete, never kAny): the first matching
-// override, else the default (the order flip::transport::NetworkEmulation::rules uses too).
+// override, else the default (the order flip::protocol::NetworkEmulation::rules uses too).
 LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to);
 
-enum class FaultType { kHover, kDrift, kWander, kIgnoreFormation, kCrash, kSilent };
-const char* toString(FaultType type);
-std::optional<FaultType> faultTypeFromString(std::string_view name);
-
-// An abnormal agent, injected by the world (and, for kSilent, by the agent's own transport).
+// An abnormal agent: the world assigns `fault` to `agent` at at_s (a Command) and flags it. The
+// fault's kind and parameters come from the file; its duration and wander seed are the world's.
 struct FaultSpec {
-  int agent = 0;  // agent id in [0, agents.count)
-  FaultType type = FaultType::kHover;
+  int agent = 0;                  // agent id in [0, agents.count)
   double at_s = 0.0;              // sim time the fault starts, seconds
   std::optional<double> until_s;  // sim time it ends; none = until the end of the run
-  Eigen::Vector3d drift_velocity_mps = Eigen::Vector3d::Zero();  // kDrift: constant velocity, m/s
-  double wander_radius_m = 3.0;   // kWander: random walk bounded by this radius, metres
-  double wander_speed_mps = 1.0;  // kWander: speed of the walk, m/s
+  protocol::Fault fault{protocol::FaultKind::kHover};
   bool operator==(const FaultSpec&) const = default;
 };
 

@@ -9,8 +9,9 @@
 #include <vector>
 
 #include "flip/common/result.hpp"
-#include "flip/transport/sender.hpp"
-#include "flip/transport/validation.hpp"
+#include "flip/protocol/run_layout.hpp"
+#include "flip/protocol/sender_id.hpp"
+#include "flip/protocol/validation.hpp"
 
 namespace flip::transport {
 
@@ -20,13 +21,6 @@ enum class WaitResult {
   kWoken,    // Participant::wake() was called
 };
 const char* toString(WaitResult result);
-
-// Metadata of an accepted sample.
-struct ReceiveInfo {
-  SenderId sender;              // the publishing participant
-  int64_t source_wall_ns = 0;   // DDS source timestamp (sender's CLOCK_REALTIME), ns
-  int64_t receive_wall_ns = 0;  // receiver's CLOCK_REALTIME when taken, ns
-};
 
 namespace detail {
 template <typename T>
@@ -65,13 +59,13 @@ class Reader {
   // Takes every available sample and never blocks. Appends the accepted ones to `out` (and their
   // metadata to `infos` if given); drops, counts and logs (rate-limited) the invalid ones. Samples
   // of this reader's own participant are skipped silently. Returns the number appended.
-  size_t take(std::vector<T>& out, std::vector<ReceiveInfo>* infos = nullptr);
+  size_t take(std::vector<T>& out, std::vector<protocol::ReceiveInfo>* infos = nullptr);
   // Blocks until this reader has data, Participant::wake() is called, or the timeout passes.
   // One thread at a time (a Fast DDS WaitSet has a single waiter).
   WaitResult wait(std::chrono::nanoseconds timeout);
   // The receiver's sim time (s) for the trajectory start-time window; NaN (the default) skips it.
   void setSimTime(double now);
-  RejectionCounts counts() const;   // accepted and dropped by reason, since creation
+  protocol::RejectionCounts counts() const;   // accepted and dropped by reason, since creation
   uint32_t matchedWriters() const;  // writers of other participants currently matched
   const std::string& topic() const;
 

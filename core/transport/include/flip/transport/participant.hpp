@@ -14,10 +14,11 @@
 
 #include "flip/common/result.hpp"
 #include "flip/transport/endpoint.hpp"
-#include "flip/transport/link_model.hpp"
-#include "flip/transport/messages.hpp"
-#include "flip/transport/sender.hpp"
-#include "flip/transport/validation.hpp"
+#include "flip/protocol/link_model.hpp"
+#include "flip/protocol/messages.hpp"
+#include "flip/protocol/run_layout.hpp"
+#include "flip/protocol/sender_id.hpp"
+#include "flip/protocol/validation.hpp"
 
 namespace flip::transport {
 
@@ -33,6 +34,17 @@ enum class EndpointDiscovery : uint8_t {
 };
 const char* toString(EndpointDiscovery discovery);
 std::optional<EndpointDiscovery> endpointDiscoveryFromString(std::string_view name);
+
+// The discovery gates (docs/dds.md, "Discovery gates"): both only touch builtin discovery
+// traffic between the run's participants. Zero switches a gate off.
+struct DiscoveryGateSettings {
+  // Send an unchanged participant announcement to a peer at most once per this interval once it
+  // talks endpoint discovery with us, a sixth of it before.
+  std::chrono::milliseconds announcement_min_interval{3000};
+  // Suppress SEDP heartbeats to a peer that acknowledged everything they announce, after its
+  // first, letting one through per this interval.
+  std::chrono::milliseconds heartbeat_refresh{10000};
+};
 
 struct ParticipantConfig {
   // DDS domain of the run; the launcher gives every run its own so runs never see each other.
@@ -59,26 +71,19 @@ struct ParticipantConfig {
   std::vector<std::string> interfaces;
   // GUID prefix nonce; 0 derives one from the pid and the clock (a restart is a new participant).
   uint32_t incarnation = 0;
-  // Test tools only (flip_hostile): the index the GUID prefix claims, to impersonate an agent.
-  // Negative (the default): participant_index.
-  int64_t claimed_index = -1;
-  // SEDP or the run's static catalogue; FLIP_DDS_ENDPOINT_DISCOVERY (simple, static) overrides
-  // it for an experiment. With kStatic the DDS participant name is fixed by the index
-  // ("flip_participant_<index>"): the catalogue is looked up by name.
+  // SEDP or the run's static catalogue. With kStatic the DDS participant name is fixed by the
+  // index ("flip_participant_<index>"): the catalogue is looked up by name.
   EndpointDiscovery endpoint_discovery = EndpointDiscovery::kSimple;
   // Impairment of every datagram this process receives (off by default).
-  NetworkEmulation emulation;
-  // Send an unchanged participant announcement to a peer at most once per this interval once it
-  // talks endpoint discovery with us, a sixth of it before (docs/dds.md, "Announcement gate").
-  // Zero sends every copy Fast DDS asks for. FLIP_DDS_ANNOUNCEMENT_GATE_MS overrides it.
-  std::chrono::milliseconds announcement_min_interval{3000};
-  // Suppress SEDP heartbeats to a peer that acknowledged everything they announce, after its
-  // first, letting one through per this interval (docs/dds.md, "Heartbeat gate"). Zero sends
-  // every heartbeat. FLIP_DDS_HEARTBEAT_GATE_MS overrides it.
-  std::chrono::milliseconds heartbeat_refresh{10000};
+  protocol::NetworkEmulation emulation;
+  // Thinning of Fast DDS 2.9's repeated discovery traffic (docs/dds.md, "Discovery gates").
+  DiscoveryGateSettings gates;
+  // Directory for this participant's RTPS census (docs/dds.md, "RTPS census"); empty = no census
+  // layer at all.
+  std::string census_dir;
   // Sample checks of this process's readers; agent_count and participant_count are filled from
   // the fields above when left 0.
-  ValidationParams validation;
+  protocol::ValidationParams validation;
   // Sink for the transport's rate-limited warnings (dropped samples); empty = stderr.
   std::function<void(std::string_view)> log;
 };
@@ -102,6 +107,10 @@ class Participant {
   // Creates the participant (discovery starts at once). Errors name the cause, e.g.
   // "participant 3 in domain 4: could not create (ports in use by another run?)".
   static Result<std::unique_ptr<Participant>> create(const ParticipantConfig& config);
+  // Test tools only (flip_hostile, impersonation tests): as create(), but the GUID prefix claims
+  // participant index `claimed_index` instead of config.participant_index.
+  static Result<std::unique_ptr<Participant>> createClaiming(const ParticipantConfig& config,
+                                                             uint32_t claimed_index);
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;
@@ -126,20 +135,22 @@ class Participant {
   uint32_t discoveredParticipants() const;
   std::vector<uint32_t> discoveredIndices() const;  // their participant indices, ascending
 
-  NetworkCounters networkCounters() const;  // emulated network, this process's receive side
-  RejectionCounts rejections() const;       // validation, summed over this participant's readers
-  NetworkStats networkStats() const;        // both, in the compact form trajectories carry
+  protocol::NetworkCounters networkCounters() const;  // emulated network, this process's receive side
+  protocol::RejectionCounts rejections() const;       // validation, summed over this participant's readers
+  protocol::NetworkStats networkStats() const;        // both, in the compact form trajectories carry
 
   // Replaces the impairment at run time (e.g. a partition at sim time t); link states restart.
-  Status setEmulation(const NetworkEmulation& emulation);
+  Status setEmulation(const protocol::NetworkEmulation& emulation);
 
   const ParticipantConfig& config() const;
-  GuidPrefix guidPrefix() const;
+  protocol::GuidPrefix guidPrefix() const;
   // Ports of participant `index` of this participant's domain.
   ParticipantPorts portsOf(uint32_t index) const;
 
  private:
   explicit Participant(std::shared_ptr<detail::ParticipantCore> core);
+  static Result<std::unique_ptr<Participant>> make(const ParticipantConfig& config,
+                                                   uint32_t prefix_index);
   std::shared_ptr<detail::ParticipantCore> core_;
 };
 

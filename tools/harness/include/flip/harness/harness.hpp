@@ -5,6 +5,7 @@
 
 #include "flip/planning/formations.hpp"
 #include "flip/planning/planner.hpp"
+#include "flip/protocol/messages.hpp"
 #include "flip/world/forest.hpp"
 
 #include <Eigen/Core>
@@ -16,16 +17,12 @@
 
 namespace flip::harness {
 
-enum class FaultType {
-  kFrozen,    // stops where it is and hovers (a stuck agent)
-  kDrift,     // flies a constant velocity, ignoring everything
-};
-
+// An abnormal agent from `at_s` on: it acts `fault` out as a flip_agent would (agent::FaultState)
+// and republishes its motion every period, so it never goes stale for the others.
 struct Fault {
   int agent = 0;
-  FaultType type = FaultType::kFrozen;
-  double at_s = 0.0;                                          // sim time the fault starts
-  Eigen::Vector3d drift_velocity = Eigen::Vector3d(0.0, 0.6, 0.0);  // m/s, kDrift only
+  double at_s = 0.0;  // sim time the fault starts
+  protocol::Fault fault{protocol::FaultKind::kHover};
 };
 
 struct HarnessConfig {

@@ -56,7 +56,7 @@ struct RunReport {
 int exitCode(const RunReport& report);
 
 // The children of a run, in start order: world, recorder, agents. Their --index is the DDS
-// participant index of flip::transport::RunLayout: agent i -> i, world -> N, recorder -> N + 1
+// participant index of flip::protocol::RunLayout: agent i -> i, world -> N, recorder -> N + 1
 // (N + 2 onwards belong to tools such as the hostile publisher).
 std::vector<ChildSpec> childSpecs(const SupervisorParams& params);
 

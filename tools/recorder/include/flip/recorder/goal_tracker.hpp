@@ -3,7 +3,7 @@
 #pragma once
 
 #include "flip/scenario/formation.hpp"
-#include "flip/transport/messages.hpp"
+#include "flip/protocol/messages.hpp"
 
 #include <Eigen/Core>
 
@@ -33,7 +33,7 @@ class GoalTracker {
   // desired: 3 x N, centroid frame, column i = agent i.
   GoalTracker(const Eigen::Vector3d& goal_center, Eigen::Matrix3Xd desired);
 
-  CommandOutcome add(const transport::Command& command);
+  CommandOutcome add(const protocol::Command& command);
   // Applies the queued commands with sim_time <= t, in sim_time order (ties: arrival order).
   GoalChange advanceTo(double t);
 
@@ -69,7 +69,7 @@ struct GoalReach {
 };
 
 // Agents of `sample` that are normal and within tolerance_m of their goal. Ids >= N are ignored.
-GoalReach goalReach(const transport::GroundTruth& sample, const GoalTracker& goals,
+GoalReach goalReach(const protocol::GroundTruth& sample, const GoalTracker& goals,
                     double tolerance_m = 0.5);
 
 }  // namespace flip::recorder

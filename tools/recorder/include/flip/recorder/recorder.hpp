@@ -8,8 +8,8 @@
 #include "flip/recorder/run_statistics.hpp"
 #include "flip/recorder/sample_metrics.hpp"
 #include "flip/recorder/summary.hpp"
-#include "flip/transport/endpoint.hpp"
-#include "flip/transport/messages.hpp"
+#include "flip/protocol/sender_id.hpp"
+#include "flip/protocol/messages.hpp"
 
 #include <Eigen/Core>
 
@@ -56,17 +56,17 @@ class Recorder {
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
 
-  void onClock(const transport::ClockTick& tick, double wall_s);
+  void onClock(const protocol::ClockTick& tick, double wall_s);
   // Writes a metric row (and N position rows) when the sample reaches the next row time.
-  void onGroundTruth(const transport::GroundTruth& sample, double wall_s);
-  void onTrajectory(const transport::AgentTrajectory& trajectory,
-                    const transport::ReceiveInfo& info);
-  void onEvent(const transport::Event& event);
-  void onCommand(const transport::Command& command, double wall_s);
+  void onGroundTruth(const protocol::GroundTruth& sample, double wall_s);
+  void onTrajectory(const protocol::AgentTrajectory& trajectory,
+                    const protocol::ReceiveInfo& info);
+  void onEvent(const protocol::Event& event);
+  void onCommand(const protocol::Command& command, double wall_s);
   // Builds the obstacles for the clearance from the map's octree bytes. Errors name the map.
-  Status onMap(const transport::ObstacleMap& map);
+  Status onMap(const protocol::ObstacleMap& map);
   // The recorder's own participant counters (counted once, like each agent's).
-  void setOwnNetwork(const transport::NetworkStats& stats) { own_network_ = stats; }
+  void setOwnNetwork(const protocol::NetworkStats& stats) { own_network_ = stats; }
 
   // Periodic work: flushes, network.csv rows, progress.json, interim summary.json. Call it at
   // least a few times a wall second. Returns the first file error (the others still run).
@@ -91,7 +91,7 @@ class Recorder {
   void startAt(double sim_time);
   // Advances simTime(); running observations after the start also extend the time span.
   void observeTime(double sim_time, double wall_s, bool running);
-  void writeRow(const transport::GroundTruth& sample, const SampleMetrics& m, double wall_s);
+  void writeRow(const protocol::GroundTruth& sample, const SampleMetrics& m, double wall_s);
   void writeNetworkRows();
   Status writeAgentsFile() const;
   Status flushAll();
@@ -115,11 +115,11 @@ class Recorder {
   std::optional<std::pair<double, double>> anchor_;  // (wall, sim) of the first running time
   std::pair<double, double> latest_{0.0, 0.0};        // (wall, sim) of the latest running time
   std::deque<std::pair<double, double>> window_;      // (wall, sim) for the progress RTF
-  std::optional<transport::GroundTruth> last_sample_;
+  std::optional<protocol::GroundTruth> last_sample_;
   SampleMetrics last_row_;
   std::optional<SampleMetrics> final_row_;
   uint32_t map_version_ = 0;
-  std::optional<transport::NetworkStats> own_network_;
+  std::optional<protocol::NetworkStats> own_network_;
   std::vector<uint64_t> network_written_;  // per agent: trajectories count at the last row
   uint64_t own_network_written_ = ~uint64_t{0};
   double last_flush_s_ = -1.0;

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "flip/recorder/sample_metrics.hpp"
-#include "flip/transport/messages.hpp"
+#include "flip/protocol/messages.hpp"
 
 #include <cstdint>
 #include <limits>
@@ -55,7 +55,7 @@ struct AgentPlanning {
   uint32_t last_seq = 0;
   uint8_t last_status = 0;
   bool has_network = false;
-  transport::NetworkStats network;  // the latest received (counters are cumulative)
+  protocol::NetworkStats network;  // the latest received (counters are cumulative)
 };
 
 // Sums of NetworkStats over processes (each counted once, with its latest counters).
@@ -67,7 +67,7 @@ struct NetworkTotals {
   uint64_t samples_accepted = 0;
   uint64_t samples_rejected = 0;   // by validation
   uint64_t messagesDropped() const { return datagrams_dropped + samples_rejected; }
-  void add(const transport::NetworkStats& stats);
+  void add(const protocol::NetworkStats& stats);
 };
 
 class PlanningStatistics {
@@ -77,7 +77,7 @@ class PlanningStatistics {
   explicit PlanningStatistics(int agents, size_t max_latency_samples = size_t{1} << 21);
 
   // False (ignored) when agent_id is out of range.
-  bool add(const transport::AgentTrajectory& trajectory, const TrajectoryReceipt& receipt);
+  bool add(const protocol::AgentTrajectory& trajectory, const TrajectoryReceipt& receipt);
 
   int agents() const { return static_cast<int>(agents_.size()); }
   const AgentPlanning& agent(int id) const { return agents_[static_cast<size_t>(id)]; }
@@ -89,7 +89,7 @@ class PlanningStatistics {
   // q in [0, 1] of the kept wall latencies (ms), linear between order statistics; NaN if none.
   double latencyQuantile(double q) const;
   // The agents' latest counters, plus `own` (the recorder's) when given.
-  NetworkTotals network(const transport::NetworkStats* own = nullptr) const;
+  NetworkTotals network(const protocol::NetworkStats* own = nullptr) const;
 
  private:
   std::vector<AgentPlanning> agents_;
@@ -108,7 +108,7 @@ class PlanningStatistics {
 class CollisionCounter {
  public:
   // True when `event` is a collision start that was counted.
-  bool add(const transport::Event& event);
+  bool add(const protocol::Event& event);
   int obstacleCollisions() const { return obstacle_; }
   int agentCollisions() const { return agent_; }
   int total() const { return obstacle_ + agent_; }

@@ -3,7 +3,7 @@
 #pragma once
 
 #include "flip/planning/metrics.hpp"
-#include "flip/transport/messages.hpp"
+#include "flip/protocol/messages.hpp"
 #include "flip/world/collision.hpp"
 
 #include <Eigen/Core>
@@ -74,7 +74,7 @@ class SampleEvaluator {
   bool hasObstacles() const { return obstacles_ != nullptr; }
   int agents() const { return static_cast<int>(desired_.cols()); }
 
-  SampleMetrics evaluate(const transport::GroundTruth& sample);
+  SampleMetrics evaluate(const protocol::GroundTruth& sample);
 
  private:
   SampleMetricsParams params_;

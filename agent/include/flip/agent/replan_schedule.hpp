@@ -1,0 +1,26 @@
+// When the agent replans on the sim clock: every period P at instants k P + phase, the phase
+// spreading the agents over the period (docs/runtime.md, "Replanning"). Pure.
+#pragma once
+
+namespace flip::agent {
+
+class ReplanSchedule {
+ public:
+  // `phase_s` in [0, period_s): agent i of N uses P i / N in paced runs, 0 in lockstep.
+  ReplanSchedule(double period_s, double phase_s) : period_s_(period_s), phase_s_(phase_s) {}
+
+  bool due(double now) const { return now + 1e-9 >= next_s_; }
+  // After a replan at `now`: the next instant of the schedule strictly after it (a slow cycle
+  // skips the instants it missed).
+  void advanceAfter(double now);
+  // One period from `now`, off the grid (the stopped agent's slow heartbeat).
+  void delay(double now) { next_s_ = now + period_s_; }
+  double next() const { return next_s_; }
+
+ private:
+  double period_s_;
+  double phase_s_;
+  double next_s_ = 0.0;
+};
+
+}  // namespace flip::agent

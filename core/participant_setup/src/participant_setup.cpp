@@ -1,0 +1,129 @@
+// The scenario's run layout, endpoint discovery and network section as a ParticipantConfig.
+#include "flip/participant_setup/participant_setup.hpp"
+
+#include <string>
+#include <utility>
+
+#include "flip/protocol/run_layout.hpp"
+
+namespace flip::participant_setup {
+
+const char* toString(Role role) {
+  switch (role) {
+    case Role::kAgent:
+      return "agent";
+    case Role::kWorld:
+      return "world";
+    case Role::kRecorder:
+      return "recorder";
+    case Role::kTool:
+      return "tool";
+  }
+  return "unknown";
+}
+
+Result<transport::ParticipantConfig> participantConfigFor(const scenario::Scenario& scenario,
+                                                          Role role, uint32_t index,
+                                                          uint32_t domain) {
+  const auto agents = static_cast<uint32_t>(scenario.agents.count);
+  const protocol::RunLayout layout{agents};
+  transport::ParticipantConfig config;
+  config.domain_id = domain;
+  config.participant_count = layout.participantCount();
+  config.agent_count = agents;
+  switch (role) {
+    case Role::kAgent:
+      if (index >= agents) {
+        return Error{"agent " + std::to_string(index) + ": not below agents.count " +
+                     std::to_string(agents)};
+      }
+      config.participant_index = layout.agentIndex(index);
+      config.name = "flip_agent_" + std::to_string(index);
+      break;
+    case Role::kWorld:
+      config.participant_index = layout.worldIndex();
+      config.name = "flip_world";
+      break;
+    case Role::kRecorder:
+      config.participant_index = layout.recorderIndex();
+      config.name = "flip_recorder";
+      break;
+    case Role::kTool:
+      if (index >= layout.tool_count) {
+        return Error{"tool " + std::to_string(index) + ": the run layout has " +
+                     std::to_string(layout.tool_count) + " tool slot(s)"};
+      }
+      config.participant_index = layout.toolIndex(index);
+      config.name = "flip_tool_" + std::to_string(index);
+      break;
+  }
+  Result<protocol::NetworkEmulation> emulation = toNetworkEmulation(scenario.network, agents);
+  if (!emulation) {
+    return emulation.error();
+  }
+  config.emulation = std::move(*emulation);
+  config.endpoint_discovery =
+      toEndpointDiscovery(scenario.network.endpoint_discovery, scenario.agents.count);
+  return config;
+}
+
+uint32_t participantIndex(const scenario::Endpoint& endpoint, uint32_t agent_count) {
+  const protocol::RunLayout layout{agent_count};
+  switch (endpoint.kind) {
+    case scenario::Endpoint::Kind::kAgent:
+      return layout.agentIndex(static_cast<uint32_t>(endpoint.agent_id));
+    case scenario::Endpoint::Kind::kWorld:
+      return layout.worldIndex();
+    case scenario::Endpoint::Kind::kRecorder:
+      return layout.recorderIndex();
+    case scenario::Endpoint::Kind::kAny:
+      break;
+  }
+  return protocol::kAnyParticipant;
+}
+
+protocol::LinkParams toLinkParams(const scenario::LinkSpec& link) {
+  protocol::LinkParams params;
+  params.latency_mean_s = link.latency_ms / 1000.0;
+  params.latency_jitter_s = link.jitter_ms / 1000.0;
+  params.loss = link.loss;
+  if (link.gilbert_elliott) {
+    params.burst_enter = link.gilbert_elliott->p_good_to_bad;
+    params.burst_exit = link.gilbert_elliott->p_bad_to_good;
+    params.burst_loss = link.gilbert_elliott->loss_in_bad;
+  } else {
+    params.burst_enter = 0.0;
+  }
+  params.keep_order = true;
+  return params;
+}
+
+Result<protocol::NetworkEmulation> toNetworkEmulation(const scenario::NetworkSpec& network,
+                                                      uint32_t agent_count) {
+  protocol::NetworkEmulation emulation;
+  emulation.seed = network.seed;
+  emulation.defaults = toLinkParams(network.default_link);
+  emulation.enabled = emulation.defaults.impaired();
+  for (const scenario::LinkOverride& link : network.links) {
+    protocol::LinkRule rule;
+    rule.from = participantIndex(link.from, agent_count);
+    rule.to = participantIndex(link.to, agent_count);
+    rule.params = toLinkParams(link.link);
+    emulation.enabled = emulation.enabled || rule.params.impaired();
+    emulation.rules.push_back(std::move(rule));
+  }
+  if (Status s = protocol::checkNetworkEmulation(emulation); !s) {
+    return Error{"network: " + s.error().message};
+  }
+  return emulation;
+}
+
+transport::EndpointDiscovery toEndpointDiscovery(scenario::EndpointDiscoveryMode mode,
+                                                 int agent_count) {
+  return scenario::resolveEndpointDiscovery(mode, agent_count) ==
+                 scenario::EndpointDiscoveryMode::kStatic
+             ? transport::EndpointDiscovery::kStatic
+             : transport::EndpointDiscovery::kSimple;
+}
+
+}  // namespace flip::participant_setup

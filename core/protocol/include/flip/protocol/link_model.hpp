@@ -1,0 +1,135 @@
+// Emulated network links (pure: no DDS, no clock): per link sender -> receiver, a latency with
+// jitter, independent loss and Gilbert-Elliott bursty loss, deterministic in (seed, link, channel).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <vector>
+
+#include "flip/common/result.hpp"
+
+namespace flip::protocol {
+
+inline constexpr uint32_t kAnyParticipant = 0xFFFFFFFFu;
+
+struct LinkParams {
+  // s, mean one-way delay added to every datagram; 0 = none. 0.1 models a congested Wi-Fi hop.
+  double latency_mean_s = 0.0;
+  // s, standard deviation of a normal added to the mean (truncated at 0); like netem it can
+  // reorder datagrams when it exceeds the gap between them.
+  double latency_jitter_s = 0.0;
+  // Probability in [0, 1] that a datagram is dropped, independently of the others.
+  double loss = 0.0;
+  // Gilbert-Elliott bursts: per datagram, P(good -> bad); 0 = no bursts.
+  double burst_enter = 0.0;
+  // Per datagram, P(bad -> good); the mean burst lasts 1 / burst_exit datagrams.
+  double burst_exit = 1.0;
+  // Loss probability while in the bad state (1 = every datagram of a burst is lost).
+  double burst_loss = 1.0;
+  // true: a datagram never overtakes an earlier one of the same link (jitter only delays, as on
+  // a real link, and a CPU stall that bunches datagrams cannot reorder them); false: netem-like
+  // reordering when the jitter exceeds the gap (DDS then drops the older best-effort sample).
+  bool keep_order = true;
+
+  bool impaired() const;
+  // Long-run fraction of datagrams lost, from the parameters.
+  double expectedLoss() const;
+};
+
+// Errors name the field: "latency_jitter_s: must be finite and >= 0, got -1".
+Status checkLinkParams(const LinkParams& params);
+
+// Parameters for links matching from -> to (participant indices, or kAnyParticipant).
+struct LinkRule {
+  uint32_t from = kAnyParticipant;
+  uint32_t to = kAnyParticipant;
+  LinkParams params;
+};
+
+struct NetworkEmulation {
+  bool enabled = false;            // false: every datagram passes untouched (still counted)
+  uint64_t seed = 1;               // scenario seed; each link derives its own stream from it
+  LinkParams defaults;             // every link no rule matches
+  std::vector<LinkRule> rules;     // first match wins; e.g. {3, kAny, loss 1} cuts agent 3 off
+  bool impair_metatraffic = true;  // false: discovery and heartbeats pass unimpaired
+  bool impair_foreign = false;     // true: also impair datagrams from non-FLIP participants
+
+  const LinkParams& paramsFor(uint32_t from, uint32_t to) const;
+};
+Status checkNetworkEmulation(const NetworkEmulation& emulation);
+
+// What DDS traffic a datagram belongs to: discovery/heartbeats, or user data.
+enum class Channel : uint8_t { kMetatraffic = 0, kUserData = 1 };
+
+struct Verdict {
+  bool drop = false;       // the datagram is lost
+  bool burst = false;      // lost in a Gilbert-Elliott burst (else independently)
+  double delay_s = 0.0;    // s to hold it back before delivery (0 = deliver now)
+  bool keep_order = true;  // LinkParams::keep_order of its link
+};
+
+// One direction of one link on one channel. Two models with the same arguments give the same
+// verdict sequence.
+class LinkModel {
+ public:
+  LinkModel(const LinkParams& params, uint64_t seed, uint32_t from, uint32_t to, Channel channel);
+
+  Verdict next();  // verdict for the next datagram on this link
+  bool inBurst() const { return bad_; }
+
+ private:
+  double uniform();  // [0, 1)
+  double normal();   // standard normal (Box-Muller)
+
+  LinkParams params_;
+  uint64_t state_[4];
+  bool bad_ = false;
+  std::optional<double> spare_normal_;
+};
+
+struct LinkCounters {
+  uint64_t received = 0;       // datagrams seen
+  uint64_t dropped_loss = 0;   // dropped independently
+  uint64_t dropped_burst = 0;  // dropped in a burst
+  uint64_t delayed = 0;        // delivered with a delay > 0
+  double delay_sum_s = 0.0;    // s, sum of the delays applied
+
+  uint64_t dropped() const { return dropped_loss + dropped_burst; }
+  double delayMean() const {
+    return delayed > 0 ? delay_sum_s / static_cast<double>(delayed) : 0.0;
+  }
+};
+
+struct NetworkCounters {
+  LinkCounters total;                          // all senders
+  std::map<uint32_t, LinkCounters> by_sender;  // FLIP senders by participant index
+  uint64_t foreign = 0;  // datagrams from non-FLIP senders (passed unless impair_foreign)
+  uint64_t queued = 0;   // datagrams waiting in the delay queue now
+  // Sends this process's discovery gates saved (not losses: copies a peer did not need).
+  uint64_t announcements_suppressed = 0;
+  uint64_t heartbeats_suppressed = 0;
+};
+
+// The receiving side of one process: one LinkModel per (sender, channel). Not thread-safe.
+class NetworkEmulator {
+ public:
+  NetworkEmulator(NetworkEmulation emulation, uint32_t self_index);
+
+  // Verdict for a datagram from `sender` (nullopt = foreign); updates the counters.
+  Verdict onDatagram(const std::optional<uint32_t>& sender, Channel channel);
+  const NetworkCounters& counters() const { return counters_; }
+  const NetworkEmulation& emulation() const { return emulation_; }
+  // New parameters; link states restart, counters are kept.
+  void reset(NetworkEmulation emulation);
+
+ private:
+  LinkModel& model(uint32_t sender, Channel channel);
+
+  NetworkEmulation emulation_;
+  uint32_t self_;
+  std::map<uint64_t, LinkModel> models_;  // key: sender << 1 | channel
+  NetworkCounters counters_;
+};
+
+}  // namespace flip::protocol

@@ -1,0 +1,94 @@
+// The gates' classification, per-destination decision and arrival bookkeeping.
+#include "discovery_gates.hpp"
+
+#include <algorithm>
+
+namespace flip::transport::detail {
+
+DiscoveryGates::DiscoveryGates(const DiscoveryGateParams& params) : params_(params) {
+  params_.participant_gain = std::max<uint32_t>(1, params_.participant_gain);
+  if (params_.announcement_min_interval.count() > 0) {
+    announcements_.emplace(params_.announcement_min_interval);
+  }
+  if (params_.heartbeat_refresh.count() > 0) {
+    // One heartbeat still goes after the first ACKNACK: it ends a reader's preemptive ACKNACKs.
+    heartbeats_.emplace(params_.heartbeat_refresh, 1);
+  }
+}
+
+std::optional<DiscoveryGates::Outgoing> DiscoveryGates::classify(const uint8_t* data,
+                                                                 uint32_t size) const {
+  Outgoing d;
+  if (announcements_) {
+    d.announcement = spdpAnnouncementHash(data, size);
+    if (d.announcement) {
+      return d;
+    }
+  }
+  if (heartbeats_) {
+    d.heartbeats = sedpHeartbeats(data, size);
+    if (!d.heartbeats.empty()) {
+      return d;
+    }
+  }
+  return std::nullopt;
+}
+
+std::optional<uint32_t> DiscoveryGates::peerOfPort(uint32_t port) const {
+  const uint32_t first = params_.first_metatraffic_port;
+  if (port < first || (port - first) % params_.participant_gain != 0) {
+    return std::nullopt;
+  }
+  return (port - first) / params_.participant_gain;
+}
+
+bool DiscoveryGates::allow(const Outgoing& datagram, uint32_t ipv4, uint32_t port,
+                           Clock::time_point now) {
+  const std::optional<uint32_t> peer = peerOfPort(port);
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (datagram.announcement) {
+    const uint64_t destination = (uint64_t{ipv4} << 32) | port;
+    return !announcements_ || announcements_->allow(destination, peer, *datagram.announcement, now);
+  }
+  if (!peer || !heartbeats_) {
+    return true;
+  }
+  bool needed = false;  // the datagram goes if any of its heartbeats is news to the peer
+  for (const auto& [writer, last] : datagram.heartbeats) {
+    needed = heartbeats_->allow(*peer, writer, last, now) || needed;
+  }
+  return needed;
+}
+
+void DiscoveryGates::onArrival(const uint8_t* data, uint32_t size, uint32_t index,
+                               uint32_t incarnation) {
+  const bool announcement = spdpAnnouncementHash(data, size).has_value();
+  std::vector<std::pair<uint32_t, int64_t>> acks;
+  if (!announcement && heartbeats_) {
+    acks = sedpAckNacks(data, size);
+  }
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (const auto& [writer, base] : acks) {
+    heartbeats_->onAckNack(index, incarnation, writer, base);
+  }
+  if (!announcements_) {
+    return;
+  }
+  if (announcement) {
+    announcements_->announcementFrom(index, incarnation);
+  } else {
+    announcements_->knownBy(index, incarnation);  // endpoint discovery or data: it has ours
+  }
+}
+
+uint64_t DiscoveryGates::announcementsSuppressed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return announcements_ ? announcements_->suppressed() : 0;
+}
+
+uint64_t DiscoveryGates::heartbeatsSuppressed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return heartbeats_ ? heartbeats_->suppressed() : 0;
+}
+
+}  // namespace flip::transport::detail

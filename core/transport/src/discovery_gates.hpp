@@ -1,0 +1,66 @@
+// The two discovery gates as one component: which outgoing datagrams they act on, which copies of
+// those a peer still needs, and what arriving traffic tells them (a peer's announcement, its
+// ACKNACKs, its endpoint traffic). Pure: bytes, ports and times in, decisions out; thread-safe.
+// GatedTransport (gated_transport.hpp) is the transport layer around it (docs/dds.md).
+#pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <mutex>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "announcement_gate.hpp"
+#include "heartbeat_gate.hpp"
+
+namespace flip::transport::detail {
+
+struct DiscoveryGateParams {
+  // Announcement gate (AnnouncementGate's min_interval); zero = off.
+  std::chrono::milliseconds announcement_min_interval{0};
+  // Heartbeat gate (HeartbeatGate's refresh); zero = off.
+  std::chrono::milliseconds heartbeat_refresh{0};
+  // Unicast metatraffic port of participant 0 and the port step per participant index: a
+  // destination port maps to a run participant when it is first_port + gain * index.
+  uint32_t first_metatraffic_port = 0;
+  uint32_t participant_gain = 2;
+
+  bool any() const { return announcement_min_interval.count() > 0 || heartbeat_refresh.count() > 0; }
+};
+
+class DiscoveryGates {
+ public:
+  using Clock = std::chrono::steady_clock;
+
+  explicit DiscoveryGates(const DiscoveryGateParams& params);
+
+  // What an outgoing datagram is to the gates that are on: an SPDP announcement (its hash) or
+  // SEDP heartbeats only (writer, last sequence number each).
+  struct Outgoing {
+    std::optional<uint64_t> announcement;
+    std::vector<std::pair<uint32_t, int64_t>> heartbeats;
+  };
+  // nullopt for anything the gates leave alone (user data included).
+  std::optional<Outgoing> classify(const uint8_t* data, uint32_t size) const;
+
+  // May the copy of `datagram` to `ipv4` (network byte order as read) and `port` go? Records the
+  // copies that go. Heartbeats to a port outside the run's layout always go.
+  bool allow(const Outgoing& datagram, uint32_t ipv4, uint32_t port, Clock::time_point now);
+
+  // A datagram from run participant (index, incarnation) reached Fast DDS.
+  void onArrival(const uint8_t* data, uint32_t size, uint32_t index, uint32_t incarnation);
+
+  uint64_t announcementsSuppressed() const;
+  uint64_t heartbeatsSuppressed() const;
+
+ private:
+  std::optional<uint32_t> peerOfPort(uint32_t port) const;
+
+  DiscoveryGateParams params_;
+  mutable std::mutex mutex_;
+  std::optional<AnnouncementGate> announcements_;  // off when its interval is 0
+  std::optional<HeartbeatGate> heartbeats_;        // off when its refresh is 0
+};
+
+}  // namespace flip::transport::detail

@@ -1,0 +1,77 @@
+// Tests of the FLIP GUID prefix encoding and of reading a datagram's sender from its RTPS header.
+#include "flip/protocol/run_layout.hpp"
+#include "flip/protocol/sender_id.hpp"
+
+#include <gtest/gtest.h>
+
+#include "flip_test/seeded_random.hpp"
+
+#include <algorithm>
+#include <random>
+#include <vector>
+
+namespace flip::protocol {
+namespace {
+
+std::vector<uint8_t> rtpsDatagram(const GuidPrefix& prefix, size_t payload) {
+  const uint8_t header[8] = {'R', 'T', 'P', 'S', 2, 3, 0x01, 0x0f};
+  std::vector<uint8_t> d(8 + prefix.size() + payload, 0xAB);
+  std::copy(std::begin(header), std::end(header), d.begin());
+  std::copy(prefix.begin(), prefix.end(), d.begin() + 8);
+  return d;
+}
+
+TEST(SenderTest, PrefixRoundTripsIndexAndIncarnation) {
+  std::mt19937_64 rng = flip_test::seededRng(7);
+  for (int i = 0; i < 100; ++i) {
+    const uint32_t index = rng();
+    const uint32_t incarnation = rng();
+    const GuidPrefix prefix = makeGuidPrefix(index, incarnation);
+    const std::optional<SenderId> id = parseGuidPrefix(prefix.data());
+    ASSERT_TRUE(id.has_value());
+    EXPECT_EQ(id->index, index);
+    EXPECT_EQ(id->incarnation, incarnation);
+  }
+}
+
+TEST(SenderTest, ParticipantsDifferInTheProcessBytesFastDdsCompares) {
+  // Fast DDS treats GUIDs equal in bytes 0..7 as one process and may skip the transport.
+  const GuidPrefix a = makeGuidPrefix(3, 9);
+  const GuidPrefix b = makeGuidPrefix(4, 9);
+  EXPECT_FALSE(std::equal(a.begin(), a.begin() + 8, b.begin()));
+}
+
+TEST(SenderTest, ForeignPrefixIsNotASender) {
+  GuidPrefix prefix = makeGuidPrefix(1, 2);
+  prefix[0] = 0x01;  // an eProsima-generated prefix starts with the vendor id
+  prefix[1] = 0x0f;
+  EXPECT_FALSE(parseGuidPrefix(prefix.data()).has_value());
+}
+
+TEST(SenderTest, DatagramSenderReadsHeaderBytes8To19) {
+  const std::vector<uint8_t> d = rtpsDatagram(makeGuidPrefix(42, 77), 64);
+  const std::optional<SenderId> id = datagramSender(d.data(), d.size());
+  ASSERT_TRUE(id.has_value());
+  EXPECT_EQ(id->index, 42u);
+  EXPECT_EQ(id->incarnation, 77u);
+}
+
+TEST(SenderTest, ShortOrNonRtpsDatagramsHaveNoSender) {
+  std::vector<uint8_t> d = rtpsDatagram(makeGuidPrefix(1, 1), 0);
+  EXPECT_FALSE(datagramSender(d.data(), d.size() - 1).has_value());
+  EXPECT_FALSE(datagramSender(nullptr, 100).has_value());
+  d[0] = 'X';
+  EXPECT_FALSE(datagramSender(d.data(), d.size()).has_value());
+}
+
+TEST(SenderTest, RunLayoutPutsAgentsFirstThenWorldRecorderAndTools) {
+  const RunLayout layout{120, 2};
+  EXPECT_EQ(layout.agentIndex(7), 7u);
+  EXPECT_EQ(layout.worldIndex(), 120u);
+  EXPECT_EQ(layout.recorderIndex(), 121u);
+  EXPECT_EQ(layout.toolIndex(1), 123u);
+  EXPECT_EQ(layout.participantCount(), 124u);
+}
+
+}  // namespace
+}  // namespace flip::protocol
