@@ -6,12 +6,13 @@ add_library(flip_agent_lib STATIC
   src/mission.cpp
   src/motion.cpp
   src/obstacle_field.cpp
+  src/options.cpp
   src/prestart_broadcast.cpp
   src/replan_schedule.cpp)
 add_library(flip::agent ALIAS flip_agent_lib)
 target_include_directories(flip_agent_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(flip_agent_lib
-  PUBLIC flip::planning flip::protocol flip::world
+  PUBLIC flip::planning flip::protocol flip::world flip::command_line
   PRIVATE flip_warnings)
 
 add_executable(flip_agent main.cpp src/agent_node.cpp)

@@ -15,7 +15,7 @@ add_library(flip_sim_world STATIC
 add_library(flip::sim_world ALIAS flip_sim_world)
 target_include_directories(flip_sim_world PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(flip_sim_world
-  PUBLIC flip::world flip::scenario flip::planning flip::protocol flip::common
+  PUBLIC flip::world flip::scenario flip::planning flip::protocol flip::common flip::command_line
   PRIVATE flip_warnings)
 
 # The executable is named flip_world; the target is not (core/world's library owns that name).

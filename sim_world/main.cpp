@@ -17,12 +17,16 @@
 int main(int argc, char** argv) {
   using namespace flip;
   const std::vector<std::string> args(argv + 1, argv + argc);
-  Result<sim_world::WorldOptions> options = sim_world::parseWorldOptions(args);
-  if (!options) {
-    const bool help = options.error().message == sim_world::worldUsage();
-    std::fprintf(help ? stdout : stderr, "%s\n", options.error().message.c_str());
-    return help ? 0 : 2;
+  const auto parsed = sim_world::parseWorldOptions(args);
+  if (!parsed) {
+    std::fprintf(stderr, "%s\n", parsed.error().message.c_str());
+    return 2;
   }
+  if (const auto* help = std::get_if<cli::HelpRequested>(&*parsed)) {
+    std::fputs(help->text.c_str(), stdout);
+    return 0;
+  }
+  const auto* options = std::get_if<sim_world::WorldOptions>(&*parsed);
   Result<transport::TransportOverrides> dds = transport::overridesFromEnvironment();
   if (!dds) {
     std::fprintf(stderr, "flip_world: %s\n", dds.error().message.c_str());

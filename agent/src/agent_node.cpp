@@ -55,7 +55,8 @@ AgentNode::AgentNode(const AgentOptions& options, const scenario::Scenario& scen
 
 AgentNode::~AgentNode() = default;
 
-Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options) {
+Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options,
+                                                     const transport::TransportOverrides& dds) {
   auto loaded = scenario::loadScenario(options.scenario);
   if (!loaded) return loaded.error();
   const scenario::Scenario& sc = *loaded;
@@ -84,7 +85,7 @@ Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options
                  std::to_string(options.agent_id) + " is participant " +
                  std::to_string(config->participant_index)};
   }
-  options.dds.applyTo(*config);
+  dds.applyTo(*config);
 
   const Eigen::Vector3d start =
       scenario::startPosition(sc.agents, *desired, static_cast<int>(options.agent_id));

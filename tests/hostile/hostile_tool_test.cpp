@@ -1,6 +1,8 @@
 // Runs the real flip_hostile process against a receiving participant: every hostile kind is
 // dropped and counted by its reason, garbage datagrams crash nothing, legit samples still pass.
 #include <gtest/gtest.h>
+
+#include "flip_test/temp_dir.hpp"
 #include <unistd.h>
 
 #include <filesystem>
@@ -37,8 +39,8 @@ TEST(HostileToolTest, EveryHostileKindIsDroppedAndCountedAndNothingCrashes) {
   auto reader = std::move(receiver->createReader<protocol::AgentTrajectory>()).value();
   reader->setSimTime(0.0);
 
-  const std::filesystem::path log = std::filesystem::temp_directory_path() /
-                                    ("flip-hostile-tool-" + std::to_string(getpid()) + ".log");
+  const flip_test::TempDir temp("hostile");
+  const std::filesystem::path log = temp / "hostile.log";
   ChildProcess child({FLIP_HOSTILE_EXE, "--domain", std::to_string(d), "--index", "3", "--count",
                       "5", "--agents", "2", "--impersonate", "1", "--rate", "100", "--duration",
                       "2"},
@@ -53,7 +55,6 @@ TEST(HostileToolTest, EveryHostileKindIsDroppedAndCountedAndNothingCrashes) {
   }
   ASSERT_TRUE(status) << "flip_hostile did not finish";
   const std::string report = readFile(log);
-  std::filesystem::remove(log);
   EXPECT_TRUE(status->success()) << status->describe() << "\n" << report;
   EXPECT_NE(report.find("\"garbage\""), std::string::npos) << report;
   reader->take(got);

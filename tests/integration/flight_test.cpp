@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "flip_test/child_process.hpp"
+#include "flip_test/temp_dir.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -37,12 +38,6 @@ using flip::testing::ChildProcess;
 // The launcher gets 30 s to tear its run down when a test gives up on it (its agents die with it:
 // they have PR_SET_PDEATHSIG).
 constexpr auto kLauncherGrace = std::chrono::seconds(30);
-
-fs::path freshRunDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("flip-it-" + name + "-" + std::to_string(getpid()));
-  fs::remove_all(dir);
-  return dir;
-}
 
 json readJson(const fs::path& file) {
   std::ifstream in(file);
@@ -103,7 +98,8 @@ void checkCompleteRun(const fs::path& run, int agents, double edist_bound) {
 }
 
 TEST(FlightTest, Smoke20FliesTwentyAgentProcessesToTheGoalInFormation) {
-  const fs::path run = freshRunDir("smoke20");
+  const flip_test::TempDir temp("flight_smoke20");
+  const fs::path run = temp / "run";
   ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--out", run.string(),
                   "--quiet"},
                         {}, kLauncherGrace);
@@ -113,11 +109,11 @@ TEST(FlightTest, Smoke20FliesTwentyAgentProcessesToTheGoalInFormation) {
   checkCompleteRun(run, 20, kNominalEdistBound);
   const json summary = readJson(run / "summary.json");
   EXPECT_EQ(summary.value("messages_dropped", -1), 0);  // no impairment configured
-  fs::remove_all(run);
 }
 
 TEST(FlightTest, Smoke20LossyArrivesAndTheRecorderShowsTheDrops) {
-  const fs::path run = freshRunDir("lossy");
+  const flip_test::TempDir temp("flight_lossy");
+  const fs::path run = temp / "run";
   ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20_lossy.yaml", "--out",
                   run.string(), "--quiet"},
                         {}, kLauncherGrace);
@@ -129,13 +125,13 @@ TEST(FlightTest, Smoke20LossyArrivesAndTheRecorderShowsTheDrops) {
   EXPECT_GT(summary.value("messages_dropped", 0), 1000);  // 20 % of thousands of datagrams
   EXPECT_GT(summary.value("messages_delayed", 0), 1000);
   EXPECT_GT(summary.value("latency_p50_ms", 0.0), 90.0);   // the 100 ms emulated latency shows
-  fs::remove_all(run);
 }
 
 // This flight also runs the static endpoint discovery (the catalogue auto picks from 80 agents up),
 // so CI flies both protocols with 20 processes; the hostile tool joins with the run's protocol.
 TEST(FlightTest, HostileTrajectoriesAreDroppedAndCountedWhileTheSwarmFlies) {
-  const fs::path run = freshRunDir("hostile");
+  const flip_test::TempDir temp("flight_hostile");
+  const fs::path run = temp / "run";
   ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--out", run.string(),
                   "--quiet", "--set", "network.endpoint_discovery=static"},
                         {}, kLauncherGrace);
@@ -164,7 +160,6 @@ TEST(FlightTest, HostileTrajectoriesAreDroppedAndCountedWhileTheSwarmFlies) {
   std::ifstream scenario_copy(run / "scenario.yaml");
   const std::string flown((std::istreambuf_iterator<char>(scenario_copy)), std::istreambuf_iterator<char>());
   EXPECT_NE(flown.find("endpoint_discovery: static"), std::string::npos);
-  fs::remove_all(run);
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/temp_dir.hpp"
+
 #include <unistd.h>
 
 namespace flip::launch {
@@ -13,10 +15,9 @@ class DomainLeaseTest : public ::testing::Test {
  protected:
   void SetUp() override {
     params_.lock_dir =
-        std::filesystem::temp_directory_path() / ("flip_domain_lease_" + std::to_string(getpid()));
-    std::filesystem::remove_all(params_.lock_dir);
+        temp_.path() / "leases";
   }
-  void TearDown() override { std::filesystem::remove_all(params_.lock_dir); }
+  flip_test::TempDir temp_{"domain_lease"};
   DomainLeaseParams params_;
 };
 

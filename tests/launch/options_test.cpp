@@ -6,8 +6,21 @@
 namespace flip::launch {
 namespace {
 
+LaunchOptions parsed(const std::vector<std::string>& args) {
+  const auto o = parseCommandLine(args);
+  EXPECT_TRUE(o.ok()) << o.error().message;
+  const auto* options = o.ok() ? std::get_if<LaunchOptions>(&*o) : nullptr;
+  EXPECT_NE(options, nullptr);
+  return options != nullptr ? *options : LaunchOptions{};
+}
+
+bool isHelp(const std::vector<std::string>& args) {
+  const auto o = parseCommandLine(args);
+  return o.ok() && std::holds_alternative<cli::HelpRequested>(*o);
+}
+
 TEST(OptionsTest, ParsesARunWithEveryOption) {
-  const auto o = parseCommandLine({"run",       "s.yaml",
+  const LaunchOptions o = parsed({"run",       "s.yaml",
                                    "--agents",  "40",
                                    "--out",     "runs/x",
                                    "--set",     "network.default.loss=0.2",
@@ -20,30 +33,33 @@ TEST(OptionsTest, ParsesARunWithEveryOption) {
                                    "/w",        "--recorder-bin",
                                    "/r",        "--lock-dir",
                                    "/l"});
-  ASSERT_TRUE(o.ok()) << o.error().message;
-  EXPECT_EQ(o->command, Command::kRun);
-  EXPECT_EQ(o->scenario, "s.yaml");
-  EXPECT_EQ(o->agents, 40);
-  EXPECT_EQ(o->out, std::filesystem::path("runs/x"));
-  EXPECT_EQ(o->sets, (std::vector<std::string>{"network.default.loss=0.2", "seed=3"}));
-  EXPECT_EQ(o->timeout_s, 90.0);
-  EXPECT_EQ(o->grace_s, 2.5);
-  EXPECT_EQ(o->domain, 42);
-  EXPECT_TRUE(o->quiet);
-  EXPECT_EQ(o->agent_bin, "/a");
-  EXPECT_EQ(o->world_bin, "/w");
-  EXPECT_EQ(o->recorder_bin, "/r");
-  EXPECT_EQ(o->lock_dir, "/l");
+  EXPECT_EQ(o.command, Command::kRun);
+  EXPECT_EQ(o.scenario, "s.yaml");
+  EXPECT_EQ(o.agents, 40);
+  EXPECT_EQ(o.out, std::filesystem::path("runs/x"));
+  EXPECT_EQ(o.sets, (std::vector<std::string>{"network.default.loss=0.2", "seed=3"}));
+  EXPECT_EQ(o.timeout_s, 90.0);
+  EXPECT_EQ(o.grace_s, 2.5);
+  EXPECT_EQ(o.domain, 42);
+  EXPECT_TRUE(o.quiet);
+  EXPECT_EQ(o.agent_bin, "/a");
+  EXPECT_EQ(o.world_bin, "/w");
+  EXPECT_EQ(o.recorder_bin, "/r");
+  EXPECT_EQ(o.lock_dir, "/l");
 }
 
 TEST(OptionsTest, DefaultsLeaveTheScenarioInCharge) {
-  const auto o = parseCommandLine({"check", "s.yaml"});
-  ASSERT_TRUE(o.ok());
-  EXPECT_EQ(o->command, Command::kCheck);
-  EXPECT_FALSE(o->agents || o->out || o->timeout_s || o->domain);
-  EXPECT_EQ(o->grace_s, 5.0);
-  EXPECT_EQ(parseCommandLine({})->command, Command::kHelp);
-  EXPECT_EQ(parseCommandLine({"--help"})->command, Command::kHelp);
+  const LaunchOptions o = parsed({"check", "s.yaml", "--set", "seed=2", "--agents", "3"});
+  EXPECT_EQ(o.command, Command::kCheck);
+  EXPECT_EQ(o.sets, (std::vector<std::string>{"seed=2"}));
+  EXPECT_EQ(parsed({"run", "s.yaml", "--timeout", "5", "--timeout", "7"}).timeout_s, 7.0);
+  EXPECT_EQ(o.agents, 3);
+  EXPECT_FALSE(o.out || o.timeout_s || o.domain);
+  EXPECT_EQ(o.grace_s, 5.0);
+  EXPECT_TRUE(isHelp({}));
+  EXPECT_TRUE(isHelp({"help"}));
+  EXPECT_TRUE(isHelp({"--help"}));
+  EXPECT_TRUE(isHelp({"run", "--help"}));
 }
 
 TEST(OptionsTest, RejectsMistakesWithAMessage) {
@@ -51,20 +67,22 @@ TEST(OptionsTest, RejectsMistakesWithAMessage) {
     const auto o = parseCommandLine(args);
     return o.ok() ? std::string("accepted") : o.error().message;
   };
-  EXPECT_EQ(message({"fly", "s.yaml"}),
-            "flip_launch: unknown command 'fly' (expected run or check)");
-  EXPECT_EQ(message({"run"}), "flip_launch: missing SCENARIO (a .yaml file)");
-  EXPECT_EQ(message({"run", "a.yaml", "b.yaml"}), "flip_launch: unexpected argument 'b.yaml'");
-  EXPECT_EQ(message({"run", "s.yaml", "--agents", "0"}),
-            "flip_launch: --agents: expected an integer >= 1, got 0");
-  EXPECT_EQ(message({"run", "s.yaml", "--agents", "4x"}),
-            "flip_launch: --agents: expected an integer >= 1, got 4x");
-  EXPECT_EQ(message({"run", "s.yaml", "--timeout", "-1"}),
-            "flip_launch: --timeout: expected seconds > 0, got -1");
-  EXPECT_EQ(message({"run", "s.yaml", "--domain", "300"}),
-            "flip_launch: --domain: expected 0..115, got 300");
-  EXPECT_EQ(message({"run", "s.yaml", "--set"}), "flip_launch: --set: expected a value");
-  EXPECT_EQ(message({"run", "s.yaml", "--fast", "1"}), "flip_launch: unknown option '--fast'");
+  const std::pair<std::vector<std::string>, std::string> cases[] = {
+      {{"fly", "s.yaml"}, "flip_launch: unknown command 'fly' (expected run, check or help)"},
+      {{"run"}, "flip_launch: scenario is required"},
+      {{"run", "a.yaml", "b.yaml"}, "flip_launch: The following argument was not expected: b.yaml"},
+      {{"run", "s.yaml", "--agents", "0"}, "flip_launch: --agents: Value 0 not in range 1 to 1000"},
+      {{"run", "s.yaml", "--agents", "4x"}, "flip_launch: --agents: Value 4x not in range"},
+      {{"run", "s.yaml", "--timeout", "-1"}, "flip_launch: --timeout: Value -1 not in range"},
+      {{"run", "s.yaml", "--domain", "300"}, "flip_launch: --domain: Value 300 not in range 0 to 115"},
+      {{"run", "s.yaml", "--set"}, "flip_launch: --set: 1 required TEXT missing"},
+      {{"run", "s.yaml", "--fast", "1"}, "flip_launch: The following arguments were not expected"},
+      {{"check", "s.yaml", "--out", "d"}, "flip_launch: The following arguments were not expected"},
+  };
+  for (const auto& [args, expected] : cases) {
+    const std::string got = message(args);
+    EXPECT_EQ(got.rfind(expected, 0), 0u) << got;
+  }
 }
 
 }  // namespace

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/temp_dir.hpp"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -26,13 +28,10 @@ bool alive(pid_t pid) {
 class ProcessGroupTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("flip_group_" + std::to_string(getpid()));
-    std::filesystem::create_directories(dir_);
     ASSERT_TRUE(group_.open().ok());
   }
   void TearDown() override {
     group_.killAll(5.0);
-    std::filesystem::remove_all(dir_);
   }
   std::size_t sh(const std::string& name, const std::string& script) {
     const auto index = group_.spawn({name, "/bin/sh", {"-c", script}, dir_ / (name + ".log")});
@@ -57,7 +56,8 @@ class ProcessGroupTest : public ::testing::Test {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
   }
-  std::filesystem::path dir_;
+  flip_test::TempDir temp_{"group"};
+  const std::filesystem::path dir_ = temp_.path();
   ProcessGroup group_;
 };
 

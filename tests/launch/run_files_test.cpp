@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/temp_dir.hpp"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -15,16 +17,14 @@ namespace {
 class RunFilesTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() / ("flip_run_files_" + std::to_string(getpid()));
-    std::filesystem::create_directories(dir_);
     previous_ = std::filesystem::current_path();
     std::filesystem::current_path(dir_);
   }
   void TearDown() override {
     std::filesystem::current_path(previous_);
-    std::filesystem::remove_all(dir_);
   }
-  std::filesystem::path dir_;
+  flip_test::TempDir temp_{"run_files"};
+  const std::filesystem::path dir_ = temp_.path();
   std::filesystem::path previous_;
 };
 

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/temp_dir.hpp"
+
 #include <fcntl.h>
 #include <sys/mman.h>
 #include <unistd.h>
@@ -23,9 +25,8 @@ TEST(ShmCleanerTest, RecognisesFastDdsNames) {
 }
 
 TEST(ShmCleanerTest, RemovesOnlyStaleFastDdsFiles) {
-  const auto dir = std::filesystem::canonical(std::filesystem::temp_directory_path()) /
-                   ("flip_shm_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
+  const flip_test::TempDir temp("shm");
+  const auto dir = std::filesystem::canonical(temp.path());
   for (const char* name : {"fastrtps_stale", "fast_datasharing_stale", "fastrtps_open",
                            "fastrtps_mapped", "unrelated"}) {
     std::ofstream(dir / name) << std::string(4096, 'x');
@@ -49,7 +50,6 @@ TEST(ShmCleanerTest, RemovesOnlyStaleFastDdsFiles) {
   munmap(mapped, 4096);
   ::close(open_fd);
   EXPECT_EQ(cleanStaleShm(dir).removed, 2) << "released files are stale now";
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -5,6 +5,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/temp_dir.hpp"
+
 #include <fcntl.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -58,11 +60,6 @@ bool waitUntil(const std::function<bool()>& done, double seconds) {
 class SupervisorTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    static int counter = 0;
-    dir_ = fs::temp_directory_path() /
-           ("flip_supervisor_" + std::to_string(getpid()) + "_" + std::to_string(counter++));
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
     scenario_ = dir_ / "fake.yaml";
     std::ofstream(scenario_) << "name: fake\nduration_s: 5\nagents: {count: 4}\n"
                                 "world: {map: {kind: empty}}\n";
@@ -79,7 +76,6 @@ class SupervisorTest : public ::testing::Test {
       }
     }
     for (pid_t pid : survivors()) kill(pid, SIGKILL);
-    fs::remove_all(dir_);
   }
 
   // Starts flip_launch with the fake children and `env` added; output goes to <run>.out.
@@ -204,7 +200,8 @@ class SupervisorTest : public ::testing::Test {
     return out;
   }
 
-  fs::path dir_;
+  flip_test::TempDir temp_{"supervisor"};
+  const fs::path dir_ = temp_.path();
   fs::path scenario_;
   std::vector<fs::path> runs_;
 };

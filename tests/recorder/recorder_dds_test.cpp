@@ -10,6 +10,8 @@
 #include "flip/world/map_io.hpp"
 
 #include <gtest/gtest.h>
+
+#include "flip_test/temp_dir.hpp"
 #include <nlohmann/json.hpp>
 #include <unistd.h>
 
@@ -37,21 +39,6 @@ bool waitUntil(const std::function<bool()>& done, std::chrono::milliseconds time
 
 using flip::testing::ChildProcess;
 
-class TempRun {
- public:
-  TempRun() {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("flip_recorder_dds_" + std::to_string(getpid()) + "_" + std::to_string(++count_));
-    std::filesystem::create_directories(dir_);
-  }
-  ~TempRun() { std::filesystem::remove_all(dir_); }
-  const std::filesystem::path& dir() const { return dir_; }
-
- private:
-  static inline int count_ = 0;
-  std::filesystem::path dir_;
-};
-
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p);
   return std::string(std::istreambuf_iterator<char>(in), {});
@@ -71,10 +58,10 @@ scenario::Scenario testScenario() {
   return s;
 }
 
-std::vector<std::string> recorderArgs(const TempRun& run, uint32_t domain) {
-  return {FLIP_RECORDER_EXE, "--scenario", (run.dir() / "scenario.yaml").string(),
+std::vector<std::string> recorderArgs(const flip_test::TempDir& run, uint32_t domain) {
+  return {FLIP_RECORDER_EXE, "--scenario", (run.path() / "scenario.yaml").string(),
           "--domain", std::to_string(domain), "--index", std::to_string(kAgents + 1),
-          "--run-dir", run.dir().string()};
+          "--run-dir", run.path().string()};
 }
 
 std::unique_ptr<transport::Participant> participant(uint32_t domain, uint32_t index) {
@@ -118,11 +105,11 @@ protocol::ObstacleMap wallMap() {
 }
 
 TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
-  TempRun run;
+  flip_test::TempDir run("recorder_dds");
   const scenario::Scenario sc = testScenario();
-  std::ofstream(run.dir() / "scenario.yaml") << scenario::toYaml(sc);
+  std::ofstream(run.path() / "scenario.yaml") << scenario::toYaml(sc);
   const uint32_t domain = flip::testing::leaseTestDomain(0);
-  ChildProcess child(recorderArgs(run, domain), run.dir() / "recorder.log");
+  ChildProcess child(recorderArgs(run, domain), run.path() / "recorder.log");
   ASSERT_TRUE(child.started());
 
   auto world = participant(domain, kAgents);
@@ -149,7 +136,7 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
         return all;
       },
       20s);
-  ASSERT_TRUE(matched) << slurp(run.dir() / "recorder.log");
+  ASSERT_TRUE(matched) << slurp(run.path() / "recorder.log");
   ASSERT_TRUE(map->publish(wallMap()).ok());
 
   protocol::Command start;
@@ -213,9 +200,9 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
   const auto status = child.terminate(10s);
   ASSERT_TRUE(status.has_value()) << "flip_recorder did not stop on SIGTERM";
   EXPECT_TRUE(status->success()) << status->describe() << "\n"
-                                 << slurp(run.dir() / "recorder.log");
+                                 << slurp(run.path() / "recorder.log");
 
-  const nlohmann::json s = nlohmann::json::parse(slurp(run.dir() / "summary.json"));
+  const nlohmann::json s = nlohmann::json::parse(slurp(run.path() / "summary.json"));
   EXPECT_EQ(s["final"], true);
   EXPECT_EQ(s["agents"], kAgents);
   EXPECT_EQ(s["agents_reached_goal"], kAgents);
@@ -225,7 +212,7 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
   EXPECT_NEAR(s["e_dist_normal_mean"].get<double>(), 0.0, 1e-6);
   EXPECT_NEAR(s["e_dist_final"].get<double>(), 0.0, 1e-6);
   EXPECT_GE(s["plans"].get<int>(), kAgents)  // best effort: most, not necessarily all
-      << slurp(run.dir() / "recorder.log");
+      << slurp(run.path() / "recorder.log");
   EXPECT_LE(s["plans"].get<int>(), plans_published);
   EXPECT_NEAR(s["t_plan_mean_ms"].get<double>(), 7.5, 1e-9);
   EXPECT_NEAR(s["t_plan_std_ms"].get<double>(), 0.0, 1e-9);
@@ -240,29 +227,29 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
   const int rows = s["rows"].get<int>();
   EXPECT_GE(rows, 10);
   EXPECT_LE(rows, 21);
-  EXPECT_EQ(lineCount(run.dir() / "metrics.csv"), 1u + static_cast<size_t>(rows));
-  EXPECT_EQ(lineCount(run.dir() / "positions.csv"), 1u + static_cast<size_t>(rows) * kAgents);
-  EXPECT_GE(lineCount(run.dir() / "planning.csv"), 1u + s["plans"].get<size_t>());
-  EXPECT_EQ(lineCount(run.dir() / "agents.csv"), 1u + kAgents);
-  const std::string event_log = slurp(run.dir() / "events.jsonl");
+  EXPECT_EQ(lineCount(run.path() / "metrics.csv"), 1u + static_cast<size_t>(rows));
+  EXPECT_EQ(lineCount(run.path() / "positions.csv"), 1u + static_cast<size_t>(rows) * kAgents);
+  EXPECT_GE(lineCount(run.path() / "planning.csv"), 1u + s["plans"].get<size_t>());
+  EXPECT_EQ(lineCount(run.path() / "agents.csv"), 1u + kAgents);
+  const std::string event_log = slurp(run.path() / "events.jsonl");
   EXPECT_NE(event_log.find("\"kind\":\"collision_obstacle\""), std::string::npos) << event_log;
   EXPECT_NE(event_log.find("\"kind\":\"start\""), std::string::npos) << event_log;
   EXPECT_NE(event_log.find("\"type\":\"map\""), std::string::npos) << event_log;
-  EXPECT_TRUE(nlohmann::json::parse(slurp(run.dir() / "progress.json"))["started"].get<bool>());
+  EXPECT_TRUE(nlohmann::json::parse(slurp(run.path() / "progress.json"))["started"].get<bool>());
 }
 
 TEST(RecorderDdsTest, SigtermBeforeAnyDataStillWritesASummaryAndExitsZero) {
-  TempRun run;
-  std::ofstream(run.dir() / "scenario.yaml") << scenario::toYaml(testScenario());
-  ChildProcess child(recorderArgs(run, flip::testing::leaseTestDomain(1)), run.dir() / "recorder.log");
+  flip_test::TempDir run("recorder_dds");
+  std::ofstream(run.path() / "scenario.yaml") << scenario::toYaml(testScenario());
+  ChildProcess child(recorderArgs(run, flip::testing::leaseTestDomain(1)), run.path() / "recorder.log");
   ASSERT_TRUE(child.started());
-  ASSERT_TRUE(waitUntil([&] { return std::filesystem::exists(run.dir() / "progress.json"); }, 20s))
-      << slurp(run.dir() / "recorder.log");
+  ASSERT_TRUE(waitUntil([&] { return std::filesystem::exists(run.path() / "progress.json"); }, 20s))
+      << slurp(run.path() / "recorder.log");
   const auto status = child.terminate(10s);
   ASSERT_TRUE(status.has_value());
   EXPECT_TRUE(status->success()) << status->describe() << "\n"
-                                 << slurp(run.dir() / "recorder.log");
-  const nlohmann::json s = nlohmann::json::parse(slurp(run.dir() / "summary.json"));
+                                 << slurp(run.path() / "recorder.log");
+  const nlohmann::json s = nlohmann::json::parse(slurp(run.path() / "summary.json"));
   EXPECT_EQ(s["agents"], kAgents);
   EXPECT_EQ(s["rows"], 0);
   EXPECT_TRUE(s["e_dist_mean"].is_null());
@@ -270,13 +257,13 @@ TEST(RecorderDdsTest, SigtermBeforeAnyDataStillWritesASummaryAndExitsZero) {
 }
 
 TEST(RecorderDdsTest, BadArgumentsExitWithStatusTwo) {
-  TempRun run;
-  ChildProcess child({FLIP_RECORDER_EXE, "--domain", "x"}, run.dir() / "recorder.log");
+  flip_test::TempDir run("recorder_dds");
+  ChildProcess child({FLIP_RECORDER_EXE, "--domain", "x"}, run.path() / "recorder.log");
   ASSERT_TRUE(child.started());
   const auto status = child.waitExit(10s);
   ASSERT_TRUE(status.has_value());
   EXPECT_EQ(status->code, 2) << status->describe();
-  EXPECT_NE(slurp(run.dir() / "recorder.log").find("--domain"), std::string::npos);
+  EXPECT_NE(slurp(run.path() / "recorder.log").find("--domain"), std::string::npos);
 }
 
 }  // namespace

@@ -7,6 +7,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/temp_dir.hpp"
+
 #include "flip_test/seeded_random.hpp"
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -21,21 +23,6 @@ namespace flip::recorder {
 namespace {
 
 constexpr int kAgents = 8;
-
-class TempDir {
- public:
-  TempDir() {
-    path_ = std::filesystem::temp_directory_path() /
-            ("flip_recorder_test_" + std::to_string(getpid()) + "_" + std::to_string(++count_));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() { std::filesystem::remove_all(path_); }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  static inline int count_ = 0;
-  std::filesystem::path path_;
-};
 
 std::vector<std::string> lines(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -80,7 +67,7 @@ protocol::ClockTick tickAt(double t, bool running = true) {
 }
 
 struct Fixture {
-  TempDir dir;
+  flip_test::TempDir dir{"recorder"};
   std::unique_ptr<Recorder> recorder;
   Fixture(double summary_period_s = 0.0) {
     RecorderParams params;
@@ -274,7 +261,7 @@ TEST(RecorderTest, RefusesBadParametersAndAnUnwritableDirectory) {
   RecorderParams params;
   params.run_dir = "/nonexistent/flip/run";
   EXPECT_FALSE(Recorder::create(params, Eigen::Vector3d::Zero(), cube()).ok());
-  TempDir dir;
+  flip_test::TempDir dir("recorder");
   params.run_dir = dir.path();
   params.rate_hz = 0.0;
   EXPECT_FALSE(Recorder::create(params, Eigen::Vector3d::Zero(), cube()).ok());

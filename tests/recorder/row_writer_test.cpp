@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/temp_dir.hpp"
+
 #include "flip_test/seeded_random.hpp"
 #include <nlohmann/json.hpp>
 #include <unistd.h>
@@ -18,21 +20,6 @@
 namespace flip::recorder {
 namespace {
 
-class TempDir {
- public:
-  TempDir() {
-    path_ = std::filesystem::temp_directory_path() /
-            ("flip_recorder_writer_" + std::to_string(getpid()) + "_" + std::to_string(++count_));
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() { std::filesystem::remove_all(path_); }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  static inline int count_ = 0;
-  std::filesystem::path path_;
-};
-
 std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream s;
@@ -41,7 +28,7 @@ std::string slurp(const std::filesystem::path& p) {
 }
 
 TEST(RowWriterTest, WritesTheHeaderAtOnceAndRowsOnlyWhenFlushed) {
-  TempDir dir;
+  flip_test::TempDir dir("row_writer");
   auto w = RowWriter::open(dir.path() / "a.csv", "x,y");
   ASSERT_TRUE(w.ok()) << w.error().message;
   EXPECT_EQ(slurp(dir.path() / "a.csv"), "x,y\n");
@@ -57,7 +44,7 @@ TEST(RowWriterTest, WritesTheHeaderAtOnceAndRowsOnlyWhenFlushed) {
 }
 
 TEST(RowWriterTest, FlushIfDueKeepsThePeriod) {
-  TempDir dir;
+  flip_test::TempDir dir("row_writer");
   auto w = std::move(RowWriter::open(dir.path() / "b.csv", "")).value();
   w->append("first");
   ASSERT_TRUE(w->flushIfDue(10.0, 1.0).ok());  // the first call always flushes
@@ -71,14 +58,14 @@ TEST(RowWriterTest, FlushIfDueKeepsThePeriod) {
 }
 
 TEST(RowWriterTest, ReportsAFileThatCannotBeCreated) {
-  TempDir dir;
+  flip_test::TempDir dir("row_writer");
   const auto w = RowWriter::open(dir.path() / "missing" / "c.csv", "h");
   ASSERT_FALSE(w.ok());
   EXPECT_NE(w.error().message.find("missing/c.csv: cannot open"), std::string::npos);
 }
 
 TEST(RowWriterTest, ConcurrentReaderSeesOnlyCompleteRowsInOrder) {
-  TempDir dir;
+  flip_test::TempDir dir("row_writer");
   const auto path = dir.path() / "rows.csv";
   auto w = std::move(RowWriter::open(path, "k,a,b,c")).value();
   std::atomic<bool> done{false};
@@ -129,7 +116,7 @@ TEST(RowWriterTest, ConcurrentReaderSeesOnlyCompleteRowsInOrder) {
 }
 
 TEST(WriteFileAtomicallyTest, ReaderSeesTheOldOrTheNewFileNeverAMix) {
-  TempDir dir;
+  flip_test::TempDir dir("row_writer");
   const auto path = dir.path() / "progress.json";
   ASSERT_TRUE(writeFileAtomically(path, "{\"n\": 0}\n").ok());
   std::atomic<bool> done{false};

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/temp_dir.hpp"
+
 #include <unistd.h>
 #include <algorithm>
 #include <cmath>
@@ -303,9 +305,8 @@ TEST(LoaderTest, ResolvesTheForestAndTheOctomapPath) {
 }
 
 TEST(LoaderTest, LoadScenarioNamesTheFileAndChecksTheOctomapExists) {
-  const auto dir =
-      std::filesystem::temp_directory_path() / ("flip_loader_" + std::to_string(getpid()));
-  std::filesystem::create_directories(dir);
+  const flip_test::TempDir temp("loader");
+  const std::filesystem::path& dir = temp.path();
   const auto file = dir / "bad.yaml";
   std::ofstream(file)
       << "agents: {count: -3}\nworld: {map: {kind: octomap, octomap_file: no.bt}}\n";
@@ -320,7 +321,6 @@ TEST(LoaderTest, LoadScenarioNamesTheFileAndChecksTheOctomapExists) {
   std::ofstream(dir / "no.bt") << "x";
   EXPECT_TRUE(loadScenario(file, overrides({"agents.count=3"})).ok());
   EXPECT_FALSE(loadScenario(dir / "missing.yaml").ok());
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

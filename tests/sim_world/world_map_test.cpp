@@ -7,6 +7,8 @@
 #include "world_test_support.hpp"
 
 #include <gtest/gtest.h>
+
+#include "flip_test/temp_dir.hpp"
 #include <unistd.h>
 
 #include <filesystem>
@@ -131,8 +133,8 @@ TEST(WorldMapTest, AnEmptyMapHasNoObstacleAndCoversTheFlight) {
 TEST(WorldMapTest, AnOctomapFileIsLoadedAndAMissingOneIsAnErrorNamingIt) {
   const Result<WorldMap> forest = buildWorldMap(forestScenario(2));
   ASSERT_TRUE(forest.ok());
-  const std::filesystem::path file = std::filesystem::temp_directory_path() /
-                                     ("flip_world_map_" + std::to_string(getpid()) + ".bt");
+  const flip_test::TempDir temp("world_map");
+  const std::filesystem::path file = temp / "forest.bt";
   ASSERT_TRUE(world::saveOctree(*forest->tree, file.string()).ok());
   scenario::Scenario s = smallScenario(8);
   s.world.map.kind = scenario::MapKind::kOctomap;

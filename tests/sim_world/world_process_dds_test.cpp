@@ -12,6 +12,8 @@
 #include "world_test_support.hpp"
 
 #include <gtest/gtest.h>
+
+#include "flip_test/temp_dir.hpp"
 #include <signal.h>
 #include <unistd.h>
 
@@ -60,16 +62,10 @@ std::unique_ptr<T> must(Result<std::unique_ptr<T>> r) {
 }
 
 struct RunDir {
-  fs::path dir;
-  fs::path scenario;
-  explicit RunDir(const scenario::Scenario& s) {
-    dir = fs::temp_directory_path() / ("flip_world_dds_" + std::to_string(getpid()) + "_" + s.name);
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    scenario = dir / "scenario.yaml";
-    std::ofstream(scenario) << scenario::toYaml(s);
-  }
-  ~RunDir() { fs::remove_all(dir); }
+  flip_test::TempDir temp{"world_dds"};
+  fs::path dir = temp.path();
+  fs::path scenario = dir / "scenario.yaml";
+  explicit RunDir(const scenario::Scenario& s) { std::ofstream(scenario) << scenario::toYaml(s); }
 };
 
 scenario::Scenario flightScenario() {

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/temp_dir.hpp"
+
 #include <fstream>
 #include <sstream>
 
@@ -22,8 +24,8 @@ bool alive(pid_t pid) {
 }
 
 TEST(ChildProcessTest, ReportsTheExitCodeAndTheLog) {
-  const std::filesystem::path log =
-      std::filesystem::temp_directory_path() / ("flip-child-test-" + std::to_string(getpid()));
+  const flip_test::TempDir temp("child");
+  const std::filesystem::path log = temp / "child.log";
   ChildProcess child({"/bin/sh", "-c", "echo out; echo err >&2; exit 3"}, log);
   ASSERT_TRUE(child.started());
   const auto status = child.waitExit(10s);
@@ -35,7 +37,6 @@ TEST(ChildProcessTest, ReportsTheExitCodeAndTheLog) {
   std::stringstream text;
   text << std::ifstream(log).rdbuf();
   EXPECT_EQ(text.str(), "out\nerr\n");
-  std::filesystem::remove(log);
 }
 
 TEST(ChildProcessTest, AMissingProgramExitsWith127) {
@@ -59,8 +60,8 @@ TEST(ChildProcessTest, TerminateSendsSigtermAndRunsInItsOwnGroup) {
 }
 
 TEST(ChildProcessTest, KillEndsTheWholeGroupIncludingGrandchildren) {
-  const std::filesystem::path pid_file =
-      std::filesystem::temp_directory_path() / ("flip-child-pid-" + std::to_string(getpid()));
+  const flip_test::TempDir temp("child");
+  const std::filesystem::path pid_file = temp / "grandchild.pid";
   pid_t grandchild = -1;
   {
     // The shell ignores SIGTERM, so only the group SIGKILL ends it and its sleeping child.
@@ -81,7 +82,6 @@ TEST(ChildProcessTest, KillEndsTheWholeGroupIncludingGrandchildren) {
     std::this_thread::sleep_for(10ms);
   }
   EXPECT_TRUE(gone);
-  std::filesystem::remove(pid_file);
 }
 
 }  // namespace

@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include "flip_test/temp_dir.hpp"
+
 #include <unistd.h>
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
@@ -106,10 +108,8 @@ std::string contents(const std::string& path) {
 }
 
 TEST(CatalogueFileTest, WritesOnceReusesAndRepairsAFileOfTheSameName) {
-  const std::filesystem::path dir =
-      std::filesystem::temp_directory_path() / ("flip-catalogue-test-" + std::to_string(getpid()));
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
+  const flip_test::TempDir temp("catalogue");
+  const std::filesystem::path& dir = temp.path();
   const std::string xml = staticDiscoveryXml(twoTopics(), 4);
   const auto first = sharedCatalogueFile(xml, dir);
   ASSERT_TRUE(first.ok()) << first.error().message;
@@ -133,7 +133,6 @@ TEST(CatalogueFileTest, WritesOnceReusesAndRepairsAFileOfTheSameName) {
                           std::filesystem::directory_iterator()),
             2);
   EXPECT_FALSE(sharedCatalogueFile(xml, dir / "missing").ok());
-  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 #include "flip/world/map_io.hpp"
 
 #include <gtest/gtest.h>
+
+#include "flip_test/temp_dir.hpp"
 #include <unistd.h>
 
 #include <cstdlib>
@@ -37,18 +39,12 @@ std::shared_ptr<octomap::OcTree> sampleTree() {
 
 class MapIoTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    std::string pattern = (std::filesystem::temp_directory_path() / "flip_map_io_XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string path(const std::string& name) const { return (dir_ / name).string(); }
+  std::string path(const std::string& name) const { return temp_.file(name); }
   void writeText(const std::string& name, const std::string& text) const {
     std::ofstream(path(name), std::ios::binary) << text;
   }
 
-  std::filesystem::path dir_;
+  flip_test::TempDir temp_{"map_io"};
 };
 
 TEST_F(MapIoTest, BtFileRoundTripKeepsOccupancy) {

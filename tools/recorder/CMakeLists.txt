@@ -17,7 +17,7 @@ add_library(flip::recorder ALIAS flip_recorder_lib)
 target_include_directories(flip_recorder_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # No DDS here: flip::protocol has the messages the recorder reads.
 target_link_libraries(flip_recorder_lib
-  PUBLIC flip::common flip::planning flip::world flip::scenario flip::protocol Eigen3::Eigen
+  PUBLIC flip::common flip::command_line flip::planning flip::world flip::scenario flip::protocol Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json flip_warnings)
 
 # The node (participant and wait loop) and main.cpp.

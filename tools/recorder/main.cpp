@@ -13,11 +13,16 @@ void onSignal(int) { g_stop.store(true); }
 
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
-  const auto options = flip::recorder::parseOptions(args);
-  if (!options) {
-    std::fprintf(stderr, "%s\n%s", options.error().message.c_str(), flip::recorder::kUsage);
+  const auto parsed = flip::recorder::parseOptions(args);
+  if (!parsed) {
+    std::fprintf(stderr, "%s\n", parsed.error().message.c_str());
     return 2;
   }
+  if (const auto* help = std::get_if<flip::cli::HelpRequested>(&*parsed)) {
+    std::fputs(help->text.c_str(), stdout);
+    return 0;
+  }
+  const auto* options = std::get_if<flip::recorder::Options>(&*parsed);
   const auto dds = flip::transport::overridesFromEnvironment();
   if (!dds) {
     std::fprintf(stderr, "flip_recorder: %s\n", dds.error().message.c_str());

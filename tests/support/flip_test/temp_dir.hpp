@@ -1,10 +1,12 @@
-// A fresh temporary directory for one test, removed with everything in it when the object goes.
+// A fresh temporary directory for one test, removed with everything in it when the object goes,
+// unless the test has failed by then: the directory is kept for inspection and its path printed.
 // Made with mkdtemp under the system temporary directory, so parallel tests never share one.
 #pragma once
 
 #include <gtest/gtest.h>
 #include <stdlib.h>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -24,6 +26,10 @@ class TempDir {
     path_ = pattern;
   }
   ~TempDir() {
+    if (::testing::Test::HasFailure()) {
+      std::fprintf(stderr, "kept %s for inspection\n", path_.c_str());
+      return;
+    }
     std::error_code ignored;
     std::filesystem::remove_all(path_, ignored);
   }

@@ -84,10 +84,6 @@ ChildBinaries resolveBinaries(const LaunchOptions& o) {
 }
 
 int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
-  if (o.command == Command::kHelp) {
-    out << usage();
-    return 0;
-  }
   const auto scenario = load(o);
   if (!scenario) {
     err << scenario.error().message;

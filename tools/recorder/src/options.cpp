@@ -1,59 +1,34 @@
-// Parsing flip_recorder's arguments.
+// flip_recorder's options as a CLI11 app.
 #include "flip/recorder/options.hpp"
 
-#include <charconv>
+#include "flip/common/cli_app.hpp"
 
 namespace flip::recorder {
-namespace {
 
-Result<uint32_t> parseIndex(const std::string& name, const std::string& text, uint32_t max) {
-  uint32_t value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || value > max) {
-    return Error{"flip_recorder: " + name + ": expected an integer in [0, " + std::to_string(max) +
-                 "], got '" + text + "'"};
-  }
-  return value;
-}
-
-}  // namespace
-
-Result<Options> parseOptions(const std::vector<std::string>& args) {
+Result<cli::Parsed<Options>> parseOptions(const std::vector<std::string>& args) {
   Options o;
-  bool has_scenario = false;
-  bool has_domain = false;
-  bool has_index = false;
-  bool has_dir = false;
-  for (size_t i = 0; i < args.size(); ++i) {
-    const std::string& key = args[i];
-    if (key == "--no-positions") {
-      o.positions = false;
-      continue;
-    }
-    const bool known =
-        key == "--scenario" || key == "--domain" || key == "--index" || key == "--run-dir";
-    if (!known) return Error{"flip_recorder: unknown argument '" + key + "'"};
-    if (i + 1 >= args.size()) return Error{"flip_recorder: " + key + ": missing value"};
-    const std::string& value = args[++i];
-    if (key == "--scenario") {
-      o.scenario = value;
-      has_scenario = true;
-    } else if (key == "--run-dir") {
-      o.run_dir = value;
-      has_dir = true;
-    } else {
-      const Result<uint32_t> v = parseIndex(key, value, key == "--domain" ? 232 : 100000);
-      if (!v) return v.error();
-      (key == "--domain" ? o.domain : o.index) = *v;
-      (key == "--domain" ? has_domain : has_index) = true;
-    }
+  bool no_positions = false;
+  CLI::App app{"The FLIP recorder: writes a run's time series, events and summary.json.\n"
+               "Started by flip_launch (docs/processes.md, tools/recorder/README.md).",
+               "flip_recorder"};
+  app.add_option("--scenario", o.scenario, "the run's scenario.yaml")->required();
+  app.add_option("--domain", o.domain, "the run's DDS domain id")
+      ->required()
+      ->check(CLI::Range(0u, 232u));
+  app.add_option("--index", o.index, "this participant's index in the run (agents.count + 1)")
+      ->required()
+      ->check(CLI::Range(0u, 100000u));
+  app.add_option("--run-dir", o.run_dir, "where the files go (must exist)")->required();
+  app.add_flag("--no-positions", no_positions, "leave out the positions.csv rows");
+  auto parsed = cli::parse(app, args);
+  if (!parsed) {
+    return parsed.error();
   }
-  if (!has_scenario) return Error{"flip_recorder: --scenario: required"};
-  if (!has_domain) return Error{"flip_recorder: --domain: required"};
-  if (!has_index) return Error{"flip_recorder: --index: required"};
-  if (!has_dir) return Error{"flip_recorder: --run-dir: required"};
-  return o;
+  if (*parsed) {
+    return cli::Parsed<Options>(**parsed);
+  }
+  o.positions = !no_positions;
+  return cli::Parsed<Options>(o);
 }
 
 }  // namespace flip::recorder

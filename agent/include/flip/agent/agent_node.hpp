@@ -13,6 +13,7 @@
 #include <string>
 
 #include "flip/agent/mission.hpp"
+#include "flip/agent/options.hpp"
 #include "flip/agent/prestart_broadcast.hpp"
 #include "flip/agent/replan_schedule.hpp"
 #include "flip/common/result.hpp"
@@ -24,15 +25,6 @@
 
 namespace flip::agent {
 
-struct AgentOptions {
-  std::filesystem::path scenario;  // the run's scenario.yaml
-  uint32_t domain = 0;             // DDS domain of the run
-  uint32_t index = 0;              // participant index (must equal agent_id: RunLayout)
-  uint32_t agent_id = 0;
-  std::filesystem::path run_dir;
-  transport::TransportOverrides dds;  // FLIP_DDS_* read by main()
-};
-
 // Plans and their outcome, for the log.
 struct PlanCounters {
   std::uint64_t plans = 0;
@@ -42,8 +34,10 @@ struct PlanCounters {
 
 class AgentNode {
  public:
-  // Loads the scenario, builds the planner and the DDS participant. Errors name the cause.
-  static Result<std::unique_ptr<AgentNode>> create(const AgentOptions& options);
+  // Loads the scenario, builds the planner and the DDS participant (with `dds`, the FLIP_DDS_*
+  // overrides main() read). Errors name the cause.
+  static Result<std::unique_ptr<AgentNode>> create(const AgentOptions& options,
+                                                   const transport::TransportOverrides& dds);
   ~AgentNode();
 
   // Runs until `stop` becomes true; returns the process exit code (0 = clean stop).

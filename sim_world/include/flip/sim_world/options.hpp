@@ -1,12 +1,13 @@
-// Command line of flip_world (docs/processes.md section 2):
+// Command line of flip_world (docs/processes.md section 2), through CLI11:
 //   flip_world --scenario RUN/scenario.yaml --domain D --index N --run-dir RUN
 #pragma once
-
-#include "flip/common/result.hpp"
 
 #include <cstdint>
 #include <string>
 #include <vector>
+
+#include "flip/common/command_line.hpp"
+#include "flip/common/result.hpp"
 
 namespace flip::sim_world {
 
@@ -17,10 +18,8 @@ struct WorldOptions {
   std::string run_dir;   // where ready.json goes
 };
 
-// Every argument is required, once. Errors name the argument ("--domain: expected an integer in
-// [0, 232], got 'x'"); "--help" gives an Error whose message is the usage text.
-Result<WorldOptions> parseWorldOptions(const std::vector<std::string>& args);
-
-const char* worldUsage();
+// Every option is required, once. Errors name the option ("flip_world: --domain: Value 300 not
+// in range 0 to 232 ..."); --help gives the usage text.
+Result<cli::Parsed<WorldOptions>> parseWorldOptions(const std::vector<std::string>& args);
 
 }  // namespace flip::sim_world

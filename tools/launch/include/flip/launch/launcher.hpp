@@ -17,7 +17,7 @@ struct ChildBinaries {
 };
 ChildBinaries resolveBinaries(const LaunchOptions& options);
 
-// Executes options.command; returns the process exit status (see usage()).
+// Executes options.command; returns the process exit status (flip_launch --help lists them).
 int runLauncher(const LaunchOptions& options, std::ostream& out, std::ostream& err);
 
 }  // namespace flip::launch

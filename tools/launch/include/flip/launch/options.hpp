@@ -1,19 +1,21 @@
-// Command line of flip_launch: `run SCENARIO [options]` and `check SCENARIO [options]`.
+// Command line of flip_launch, through CLI11: `run SCENARIO [options]`, `check SCENARIO [options]`,
+// `help`.
 #pragma once
-
-#include "flip/common/result.hpp"
 
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "flip/common/command_line.hpp"
+#include "flip/common/result.hpp"
+
 namespace flip::launch {
 
-enum class Command { kRun, kCheck, kHelp };
+enum class Command { kRun, kCheck };
 
 struct LaunchOptions {
-  Command command = Command::kHelp;
+  Command command = Command::kRun;
   std::filesystem::path scenario;            // the YAML file as given
   std::vector<std::string> sets;             // --set key=value, in order
   std::optional<int> agents;                 // --agents N (same as --set agents.count=N)
@@ -30,10 +32,8 @@ struct LaunchOptions {
   bool quiet = false;  // --quiet: no progress line, only events and the summary
 };
 
-// Parses argv (without the program name). Errors read "flip_launch: --agents: expected ...".
-Result<LaunchOptions> parseCommandLine(const std::vector<std::string>& args);
-
-// The usage text printed by `flip_launch help` and on usage errors.
-std::string usage();
+// Parses argv (without the program name); no arguments, `help`, -h and --help give the usage.
+// Errors name the option: "flip_launch: --agents: Value 0 not in range 1 to 1000 ...".
+Result<cli::Parsed<LaunchOptions>> parseCommandLine(const std::vector<std::string>& args);
 
 }  // namespace flip::launch

@@ -1,12 +1,13 @@
-// flip_recorder's command line (docs/processes.md section 2).
+// flip_recorder's command line (docs/processes.md section 2), through CLI11.
 #pragma once
-
-#include "flip/common/result.hpp"
 
 #include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
+
+#include "flip/common/command_line.hpp"
+#include "flip/common/result.hpp"
 
 namespace flip::recorder {
 
@@ -18,11 +19,8 @@ struct Options {
   bool positions = true;           // --no-positions: skip positions.csv rows
 };
 
-inline constexpr const char* kUsage =
-    "usage: flip_recorder --scenario FILE --domain D --index K --run-dir DIR [--no-positions]\n";
-
-// Every argument is required except --no-positions. Errors name the argument:
-// "flip_recorder: --domain: expected an integer in [0, 232], got x".
-Result<Options> parseOptions(const std::vector<std::string>& args);
+// Every option is required except --no-positions. Errors name the option:
+// "flip_recorder: --domain: Value 300 not in range 0 to 232 ...".
+Result<cli::Parsed<Options>> parseOptions(const std::vector<std::string>& args);
 
 }  // namespace flip::recorder

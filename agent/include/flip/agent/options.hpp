@@ -1,0 +1,26 @@
+// flip_agent's command line (docs/processes.md section 2), through CLI11:
+//   flip_agent --scenario RUN/scenario.yaml --domain D --index K --agent-id K --run-dir RUN
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "flip/common/command_line.hpp"
+#include "flip/common/result.hpp"
+
+namespace flip::agent {
+
+struct AgentOptions {
+  std::filesystem::path scenario;  // the run's scenario.yaml
+  uint32_t domain = 0;             // DDS domain of the run
+  uint32_t index = 0;              // participant index (must equal agent_id: RunLayout)
+  uint32_t agent_id = 0;
+  std::filesystem::path run_dir;
+};
+
+// --scenario and --agent-id are required; errors name the option.
+Result<cli::Parsed<AgentOptions>> parseAgentOptions(const std::vector<std::string>& args);
+
+}  // namespace flip::agent
