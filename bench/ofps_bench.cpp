@@ -26,7 +26,7 @@ using planning::Sim3;
 using planning::Trajectory;
 
 constexpr double kT0 = 100.0;           // first stamp, absolute s
-constexpr double kStampDt = 0.1;        // stamp spacing, s (algorithms.md 5.3)
+constexpr double kStampDt = 0.1;        // stamp spacing, s
 constexpr double kPieceDuration = 0.5;  // s per quintic piece
 constexpr double kMinOutlierGap = 0.5;  // m: outliers stay this far from their true spot
 

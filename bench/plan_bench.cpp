@@ -48,8 +48,9 @@ int runPlanBench(int argc, char** argv) {
   // A forest ahead of the formation (anchor density 0.12 per square metre), the formation itself
   // standing in a clearing.
   world::ForestParams forest;
-  forest.region = world::Aabb{Eigen::Vector3d(-half.x() - 2.0, -half.y() - 8.0, 0.0),
-                              Eigen::Vector3d(half.x() + 14.0, half.y() + 8.0, 2.0 * half.z() + 3.0)};
+  forest.region =
+      world::Aabb{Eigen::Vector3d(-half.x() - 2.0, -half.y() - 8.0, 0.0),
+                  Eigen::Vector3d(half.x() + 14.0, half.y() + 8.0, 2.0 * half.z() + 3.0)};
   const Eigen::Vector3d extent = forest.region.extent();
   forest.cylinder_density_per_m2 = 0.12;
   forest.floor_to_ceiling = true;
@@ -57,12 +58,15 @@ int runPlanBench(int argc, char** argv) {
   forest.radius_min_m = 0.2;
   forest.radius_max_m = 0.4;
   forest.seed = seed;
-  forest.keep_out.push_back({centre - half - Eigen::Vector3d::Constant(0.8), centre + half + Eigen::Vector3d::Constant(0.8)});
+  forest.keep_out.push_back({centre - half - Eigen::Vector3d::Constant(0.8),
+                             centre + half + Eigen::Vector3d::Constant(0.8)});
   const world::Forest map = world::generateForest(forest);
   world::EsdfParams esdf_params;
-  esdf_params.bounds = world::Aabb{Eigen::Vector3d(std::floor(forest.region.min.x()) - 2.0, std::floor(forest.region.min.y()) - 2.0, 0.0),
-                                   Eigen::Vector3d(std::ceil(forest.region.max.x()) + 4.0, std::ceil(forest.region.max.y()) + 2.0,
-                                                   std::ceil(forest.region.max.z()))};
+  esdf_params.bounds = world::Aabb{
+      Eigen::Vector3d(std::floor(forest.region.min.x()) - 2.0,
+                      std::floor(forest.region.min.y()) - 2.0, 0.0),
+      Eigen::Vector3d(std::ceil(forest.region.max.x()) + 4.0,
+                      std::ceil(forest.region.max.y()) + 2.0, std::ceil(forest.region.max.z()))};
   esdf_params.ceiling_enabled = true;
   esdf_params.ceiling_z_m = esdf_params.bounds.max.z();
   const world::EsdfBuild esdf = world::EsdfMap::build(*map.tree, esdf_params);
@@ -132,7 +136,8 @@ int runPlanBench(int argc, char** argv) {
       .add("optimize_mean_ms", optimize.mean())
       .add("iterations_mean", iterations / repeats)
       .add("ok_ratio", static_cast<double>(ok) / repeats)
-      .add("mean_ofp_tracking_error_m", formation_samples > 0 ? formation_err / formation_samples : NAN)
+      .add("mean_ofp_tracking_error_m",
+           formation_samples > 0 ? formation_err / formation_samples : NAN)
       .add("min_agent_distance_m", min_agent)
       .add("min_obstacle_distance_m", min_obstacle)
       .print();

@@ -138,9 +138,10 @@ int main(int argc, char** argv) {
     std::fputs("recorder_measure: the Recorder run failed\n", stderr);
     return 1;
   }
-  std::printf("{\"agents\": %d, \"samples\": %d, \"evaluate_ms\": %.3f, "
-              "\"evaluate_no_clearance_ms\": %.3f, \"recorder_row_ms\": %.3f, "
-              "\"checksum\": %.6g}\n",
-              agents, samples, full_ms, bare_ms, row_ms, sum_full + sum_bare);
+  std::printf(
+      "{\"agents\": %d, \"samples\": %d, \"evaluate_ms\": %.3f, "
+      "\"evaluate_no_clearance_ms\": %.3f, \"recorder_row_ms\": %.3f, "
+      "\"checksum\": %.6g}\n",
+      agents, samples, full_ms, bare_ms, row_ms, sum_full + sum_bare);
   return 0;
 }

@@ -177,8 +177,10 @@ int measureCollision(int agents, int ticks, double max_clearance, std::uint64_t 
   const int side = static_cast<int>(std::ceil(std::cbrt(static_cast<double>(agents))));
   std::vector<Eigen::Vector3d> base;
   for (int i = 0; i < agents; ++i) {
-    base.emplace_back(-16.0 + (i % side), -0.5 * side + ((i / side) % side),
-                      1.0 + 0.8 * (i / (side * side)));
+    const int column = i % side;
+    const int row = (i / side) % side;
+    const int layer = i / (side * side);
+    base.emplace_back(-16.0 + column, -0.5 * side + row, 1.0 + 0.8 * layer);
   }
   flip::world::SwarmCheckParams params;
   params.max_clearance_m = max_clearance;

@@ -15,7 +15,10 @@
 #include <vector>
 
 int main(int argc, char** argv) {
-  using namespace flip;
+  namespace cli = flip::cli;
+  namespace sim_world = flip::sim_world;
+  namespace transport = flip::transport;
+  using flip::Result;
   const std::vector<std::string> args(argv + 1, argv + argc);
   const auto parsed = sim_world::parseWorldOptions(args);
   if (!parsed) {
@@ -45,7 +48,7 @@ int main(int argc, char** argv) {
     std::perror("flip_world: signalfd");
     return 1;
   }
-  Result<scenario::Scenario> scenario = scenario::loadScenario(options->scenario);
+  Result<flip::scenario::Scenario> scenario = flip::scenario::loadScenario(options->scenario);
   if (!scenario) {
     std::fprintf(stderr, "flip_world: %s\n", scenario.error().message.c_str());
     return 2;

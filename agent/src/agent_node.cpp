@@ -24,7 +24,7 @@ double steadySeconds() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
-constexpr double kHoverDuration = 10.0;  // s, hover trajectories before start and while abnormal
+constexpr double kHoverDuration = 10.0;     // s, hover trajectories before start and while abnormal
 constexpr double kStatusLogPeriodS = 10.0;  // wall s between the progress lines of the log
 
 }  // namespace
@@ -45,10 +45,10 @@ AgentNode::AgentNode(const AgentOptions& options, const scenario::Scenario& scen
       params_(params),
       planner_(std::make_unique<planning::Planner>(params, &steadySeconds)),
       mission_(std::move(mission)),
-      schedule_(params.replan_period_s, scenario.world.clock.lockstep
-                                            ? 0.0
-                                            : params.replan_period_s * options.agent_id /
-                                                  scenario.agents.count),
+      schedule_(params.replan_period_s,
+                scenario.world.clock.lockstep
+                    ? 0.0
+                    : params.replan_period_s * options.agent_id / scenario.agents.count),
       prestart_(scenario.agents.count),
       created_s_(steadySeconds()),
       lockstep_(scenario.world.clock.lockstep) {}
@@ -168,8 +168,8 @@ void AgentNode::takeInputs() {
   for (const protocol::Command& c : commands) {
     if (!mission_.apply(c, stateAt(sim_time_).col(0))) continue;
     if (c.kind == protocol::CommandKind::kFault) {
-      log(std::string("fault ") + protocol::toString(c.fault.kind) + " at t = " +
-          std::to_string(c.sim_time));
+      log(std::string("fault ") + protocol::toString(c.fault.kind) +
+          " at t = " + std::to_string(c.sim_time));
     } else if (c.kind == protocol::CommandKind::kStop) {
       committed_ = hoverTrajectory(stateAt(sim_time_).col(0), sim_time_, kHoverDuration);
     }

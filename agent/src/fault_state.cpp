@@ -10,8 +10,8 @@ using protocol::FaultKind;
 void FaultState::assign(const protocol::Fault& fault, double start_s,
                         const Eigen::Vector3d& position) {
   fault_ = fault;
-  end_s_ = fault.duration_s > 0.0 ? start_s + fault.duration_s
-                                  : std::numeric_limits<double>::infinity();
+  end_s_ =
+      fault.duration_s > 0.0 ? start_s + fault.duration_s : std::numeric_limits<double>::infinity();
   origin_ = position;
   wander_step_ = 0;
 }
@@ -33,8 +33,8 @@ bool FaultState::plans() const {
   return fault_.kind == FaultKind::kNone || fault_.kind == FaultKind::kIgnoreFormation;
 }
 
-std::optional<planning::Trajectory> FaultState::motion(const Eigen::Matrix3d& state,
-                                                       double t_start, double horizon_s) {
+std::optional<planning::Trajectory> FaultState::motion(const Eigen::Matrix3d& state, double t_start,
+                                                       double horizon_s) {
   switch (fault_.kind) {
     case FaultKind::kHover:
       return hoverTrajectory(state.col(0), t_start, horizon_s);

@@ -15,9 +15,9 @@ constexpr int kN = planning::Trajectory::kCoeffsPerPiece;
 
 // Coefficients of p(s + a) for the quintic with ascending coefficients c (6 x 3).
 Eigen::Matrix<double, 6, 3> shiftPolynomial(const Eigen::Matrix<double, 6, 3>& c, double a) {
-  static constexpr double kBinomial[6][6] = {{1, 0, 0, 0, 0, 0},  {1, 1, 0, 0, 0, 0},
-                                             {1, 2, 1, 0, 0, 0},  {1, 3, 3, 1, 0, 0},
-                                             {1, 4, 6, 4, 1, 0},  {1, 5, 10, 10, 5, 1}};
+  static constexpr double kBinomial[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0},
+                                             {1, 2, 1, 0, 0, 0}, {1, 3, 3, 1, 0, 0},
+                                             {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
   Eigen::Matrix<double, 6, 3> out = Eigen::Matrix<double, 6, 3>::Zero();
   for (int j = 0; j < 6; ++j) {
     double power = 1.0;  // a^(j - k), k from j down to 0
@@ -54,8 +54,9 @@ planning::Trajectory driftTrajectory(const Eigen::Vector3d& p, const Eigen::Vect
   return planning::Trajectory(t0, Eigen::VectorXd::Constant(1, duration), c);
 }
 
-planning::Trajectory restToRestTrajectory(const Eigen::Matrix3d& state, const Eigen::Vector3d& target,
-                                          double speed, double t0, double duration) {
+planning::Trajectory restToRestTrajectory(const Eigen::Matrix3d& state,
+                                          const Eigen::Vector3d& target, double speed, double t0,
+                                          double duration) {
   const double move = std::max(1.0, (target - state.col(0)).norm() / std::max(speed, 1e-3));
   Eigen::Matrix3d tail = Eigen::Matrix3d::Zero();
   tail.col(0) = target;
@@ -72,7 +73,8 @@ planning::Trajectory restToRestTrajectory(const Eigen::Matrix3d& state, const Ei
   return planning::Trajectory(t0, T, c);
 }
 
-Eigen::Vector3d wanderTarget(const Eigen::Vector3d& centre, double radius, std::uint64_t seed, std::uint64_t k) {
+Eigen::Vector3d wanderTarget(const Eigen::Vector3d& centre, double radius, std::uint64_t seed,
+                             std::uint64_t k) {
   const std::uint64_t a = splitmix(seed * 0x100000001B3ULL + 2 * k);
   const std::uint64_t b = splitmix(seed * 0x100000001B3ULL + 2 * k + 1);
   const double r = radius * std::sqrt(unit(a));

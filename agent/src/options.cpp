@@ -7,9 +7,10 @@ namespace flip::agent {
 
 Result<cli::Parsed<AgentOptions>> parseAgentOptions(const std::vector<std::string>& args) {
   AgentOptions o;
-  CLI::App app{"One FLIP agent: plans its trajectory among the others' and flies it.\n"
-               "Started by flip_launch (docs/processes.md, docs/runtime.md).",
-               "flip_agent"};
+  CLI::App app{
+      "One FLIP agent: plans its trajectory among the others' and flies it.\n"
+      "Started by flip_launch (docs/processes.md, docs/runtime.md).",
+      "flip_agent"};
   app.add_option("--scenario", o.scenario, "the run's scenario.yaml")->required();
   app.add_option("--agent-id", o.agent_id, "this agent's id, below agents.count")
       ->required()

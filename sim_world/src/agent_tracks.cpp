@@ -11,20 +11,28 @@ namespace flip::sim_world {
 
 const char* toString(TrackUpdate update) {
   switch (update) {
-    case TrackUpdate::kAccepted: return "accepted";
-    case TrackUpdate::kUnknownAgent: return "unknown_agent";
-    case TrackUpdate::kInvalid: return "invalid";
-    case TrackUpdate::kStale: return "stale";
-    case TrackUpdate::kIgnoredCrashed: return "ignored_crashed";
+    case TrackUpdate::kAccepted:
+      return "accepted";
+    case TrackUpdate::kUnknownAgent:
+      return "unknown_agent";
+    case TrackUpdate::kInvalid:
+      return "invalid";
+    case TrackUpdate::kStale:
+      return "stale";
+    case TrackUpdate::kIgnoredCrashed:
+      return "ignored_crashed";
   }
   return "unknown";
 }
 
 const char* toString(Liveness liveness) {
   switch (liveness) {
-    case Liveness::kUnknown: return "unknown";
-    case Liveness::kUp: return "up";
-    case Liveness::kDown: return "down";
+    case Liveness::kUnknown:
+      return "unknown";
+    case Liveness::kUp:
+      return "up";
+    case Liveness::kDown:
+      return "down";
   }
   return "invalid";
 }

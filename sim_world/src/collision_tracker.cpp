@@ -6,7 +6,7 @@
 namespace flip::sim_world {
 
 protocol::Event CollisionTracker::eventOf(const Key& key, const Open& open, double end_s,
-                                           bool ended) {
+                                          bool ended) {
   protocol::Event e;
   e.kind = static_cast<protocol::EventKind>(std::get<0>(key));
   e.agent_id = std::get<1>(key);

@@ -7,9 +7,12 @@ namespace flip::sim_world {
 
 const char* toString(FinishReason reason) {
   switch (reason) {
-    case FinishReason::kNotYet: return "not_yet";
-    case FinishReason::kDuration: return "duration";
-    case FinishReason::kGoalsReached: return "goals_reached";
+    case FinishReason::kNotYet:
+      return "not_yet";
+    case FinishReason::kDuration:
+      return "duration";
+    case FinishReason::kGoalsReached:
+      return "goals_reached";
   }
   return "unknown";
 }

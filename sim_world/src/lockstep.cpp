@@ -7,9 +7,12 @@ namespace flip::sim_world {
 
 const char* toString(GateState state) {
   switch (state) {
-    case GateState::kOpen: return "open";
-    case GateState::kHolding: return "holding";
-    case GateState::kTimedOut: return "timed_out";
+    case GateState::kOpen:
+      return "open";
+    case GateState::kHolding:
+      return "holding";
+    case GateState::kTimedOut:
+      return "timed_out";
   }
   return "unknown";
 }

@@ -21,7 +21,8 @@ ReadyCheck checkReady(const AgentTracks& tracks, bool recorder_matched) {
       continue;
     }
     ++c.heard;
-    if (t.status == protocol::toCode(protocol::AgentStatus::kReady) && t.neighbours + 1 == c.agents) {
+    if (t.status == protocol::toCode(protocol::AgentStatus::kReady) &&
+        t.neighbours + 1 == c.agents) {
       ++c.ready_agents;
     }
   }

@@ -14,17 +14,17 @@
 #include <unistd.h>
 
 #include <chrono>
-#include <cstring>
 #include <cmath>
+#include <cstring>
 #include <string_view>
 #include <utility>
 
 namespace flip::sim_world {
 namespace {
 
-constexpr double kIdlePeriodS = 0.2;     // wall s between clock samples before the start
-constexpr double kStopLingerS = 0.5;     // wall s between the stop command and the exit
-constexpr double kHoldPollS = 0.002;     // wall s between trajectory polls while holding
+constexpr double kIdlePeriodS = 0.2;  // wall s between clock samples before the start
+constexpr double kStopLingerS = 0.5;  // wall s between the stop command and the exit
+constexpr double kHoldPollS = 0.002;  // wall s between trajectory polls while holding
 
 double threadCpu() {
   timespec ts{};

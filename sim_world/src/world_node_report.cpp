@@ -101,7 +101,7 @@ void WorldNode::logStatus(bool flying) {
       "log lines suppressed %llu",
       sim_->now(), rate_.window(now, sim_->now()), scenario_.world.clock.real_time_factor,
       rate_.overall(now, sim_->now()), sim_->tracks().upCount(), scenario_.agents.count,
-      static_cast<unsigned long long>(c.obstacle + c.agent),
+      static_cast<unsigned long long>(c.obstacle) + static_cast<unsigned long long>(c.agent),
       static_cast<unsigned long long>(c.obstacle), static_cast<unsigned long long>(c.agent),
       sim_->collisions().open(), tick_ms, 100.0 * cpu_share,
       static_cast<unsigned long long>(net.total.dropped()),

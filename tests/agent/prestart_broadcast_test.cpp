@@ -19,9 +19,9 @@ TEST(PreStartBroadcastTest, AChangeWaitsForTheGapAndAnUnchangedStateForTheRefres
   const PreStartState ready{101, 59, 61};
   EXPECT_TRUE(b.due(waiting, 10.0));  // the first always goes
   EXPECT_FALSE(b.due(waiting, 11.0));
-  EXPECT_FALSE(b.due(ready, 11.9));   // changed, but within the gap
+  EXPECT_FALSE(b.due(ready, 11.9));  // changed, but within the gap
   EXPECT_TRUE(b.due(ready, 12.0));
-  EXPECT_FALSE(b.due(ready, 16.9));   // unchanged: only the refresh
+  EXPECT_FALSE(b.due(ready, 16.9));  // unchanged: only the refresh
   EXPECT_TRUE(b.due(ready, 17.0));
   EXPECT_FALSE(b.due(ready, 18.0));
   EXPECT_TRUE(b.due(PreStartState{101, 59, 62}, 19.0));

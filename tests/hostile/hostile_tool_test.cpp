@@ -2,8 +2,8 @@
 // dropped and counted by its reason, garbage datagrams crash nothing, legit samples still pass.
 #include <gtest/gtest.h>
 
-#include "flip_test/temp_dir.hpp"
 #include <unistd.h>
+#include "flip_test/temp_dir.hpp"
 
 #include <filesystem>
 #include <fstream>
@@ -11,9 +11,9 @@
 #include <optional>
 #include <string>
 
+#include "flip/transport/raw_trajectory.hpp"
 #include "flip_test/child_process.hpp"
 #include "flip_test/dds_test_support.hpp"
-#include "flip/transport/raw_trajectory.hpp"
 
 namespace flip::transport {
 namespace {
@@ -41,10 +41,10 @@ TEST(HostileToolTest, EveryHostileKindIsDroppedAndCountedAndNothingCrashes) {
 
   const flip_test::TempDir temp("hostile");
   const std::filesystem::path log = temp / "hostile.log";
-  ChildProcess child({FLIP_HOSTILE_EXE, "--domain", std::to_string(d), "--index", "3", "--count",
-                      "5", "--agents", "2", "--impersonate", "1", "--rate", "100", "--duration",
-                      "2"},
-                     log);
+  ChildProcess child(
+      {FLIP_HOSTILE_EXE, "--domain", std::to_string(d), "--index", "3", "--count", "5", "--agents",
+       "2", "--impersonate", "1", "--rate", "100", "--duration", "2"},
+      log);
   std::vector<protocol::AgentTrajectory> got;
   const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
   std::optional<flip::testing::ExitStatus> status;
@@ -61,8 +61,9 @@ TEST(HostileToolTest, EveryHostileKindIsDroppedAndCountedAndNothingCrashes) {
 
   const protocol::RejectionCounts c = reader->counts();
   for (protocol::SampleCheck reason :
-       {protocol::SampleCheck::kNonFinite, protocol::SampleCheck::kBadSize, protocol::SampleCheck::kBadDuration,
-        protocol::SampleCheck::kBadTime, protocol::SampleCheck::kOversized, protocol::SampleCheck::kKeyMismatch,
+       {protocol::SampleCheck::kNonFinite, protocol::SampleCheck::kBadSize,
+        protocol::SampleCheck::kBadDuration, protocol::SampleCheck::kBadTime,
+        protocol::SampleCheck::kOversized, protocol::SampleCheck::kKeyMismatch,
         protocol::SampleCheck::kStaleSequence, protocol::SampleCheck::kUnknownSender}) {
     EXPECT_GE(c.of(reason), 5u) << toString(reason);
   }

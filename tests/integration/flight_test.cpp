@@ -64,8 +64,9 @@ bool alive(pid_t pid) { return kill(pid, 0) == 0; }
 
 // The checks every successful flight must pass.
 void checkCompleteRun(const fs::path& run, int agents, double edist_bound) {
-  for (const char* f : {"scenario.yaml", "ready.json", "progress.json", "summary.json", "processes.json",
-                        "metrics.csv", "positions.csv", "planning.csv", "network.csv", "events.jsonl"}) {
+  for (const char* f :
+       {"scenario.yaml", "ready.json", "progress.json", "summary.json", "processes.json",
+        "metrics.csv", "positions.csv", "planning.csv", "network.csv", "events.jsonl"}) {
     EXPECT_TRUE(fs::exists(run / f)) << f;
   }
   EXPECT_GT(csvRows(run / "metrics.csv"), 50u);  // >= 5 sim seconds at 10 Hz
@@ -100,8 +101,8 @@ void checkCompleteRun(const fs::path& run, int agents, double edist_bound) {
 TEST(FlightTest, Smoke20FliesTwentyAgentProcessesToTheGoalInFormation) {
   const flip_test::TempDir temp("flight_smoke20");
   const fs::path run = temp / "run";
-  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--out", run.string(),
-                  "--quiet"},
+  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml",
+                         "--out", run.string(), "--quiet"},
                         {}, kLauncherGrace);
   const auto launched = launcher.waitExit(std::chrono::seconds(300));
   ASSERT_TRUE(launched) << "flip run did not finish";
@@ -114,9 +115,10 @@ TEST(FlightTest, Smoke20FliesTwentyAgentProcessesToTheGoalInFormation) {
 TEST(FlightTest, Smoke20LossyArrivesAndTheRecorderShowsTheDrops) {
   const flip_test::TempDir temp("flight_lossy");
   const fs::path run = temp / "run";
-  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20_lossy.yaml", "--out",
-                  run.string(), "--quiet"},
-                        {}, kLauncherGrace);
+  ChildProcess launcher(
+      {FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20_lossy.yaml", "--out",
+       run.string(), "--quiet"},
+      {}, kLauncherGrace);
   const auto launched = launcher.waitExit(std::chrono::seconds(300));
   ASSERT_TRUE(launched) << "flip run did not finish";
   EXPECT_EQ(launched->code, 0) << launched->describe();
@@ -124,7 +126,7 @@ TEST(FlightTest, Smoke20LossyArrivesAndTheRecorderShowsTheDrops) {
   const json summary = readJson(run / "summary.json");
   EXPECT_GT(summary.value("messages_dropped", 0), 1000);  // 20 % of thousands of datagrams
   EXPECT_GT(summary.value("messages_delayed", 0), 1000);
-  EXPECT_GT(summary.value("latency_p50_ms", 0.0), 90.0);   // the 100 ms emulated latency shows
+  EXPECT_GT(summary.value("latency_p50_ms", 0.0), 90.0);  // the 100 ms emulated latency shows
 }
 
 // This flight also runs the static endpoint discovery (the catalogue auto picks from 80 agents up),
@@ -132,9 +134,10 @@ TEST(FlightTest, Smoke20LossyArrivesAndTheRecorderShowsTheDrops) {
 TEST(FlightTest, HostileTrajectoriesAreDroppedAndCountedWhileTheSwarmFlies) {
   const flip_test::TempDir temp("flight_hostile");
   const fs::path run = temp / "run";
-  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--out", run.string(),
-                  "--quiet", "--set", "network.endpoint_discovery=static"},
-                        {}, kLauncherGrace);
+  ChildProcess launcher(
+      {FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--out",
+       run.string(), "--quiet", "--set", "network.endpoint_discovery=static"},
+      {}, kLauncherGrace);
   // Wait until the swarm is flying, then learn the run's domain.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!fs::exists(run / "ready.json") && std::chrono::steady_clock::now() < deadline) {
@@ -145,9 +148,10 @@ TEST(FlightTest, HostileTrajectoriesAreDroppedAndCountedWhileTheSwarmFlies) {
   const int domain = processes.value("domain_id", -1);
   ASSERT_GE(domain, 0);
   const int agents = 20;
-  ChildProcess hostile({FLIP_HOSTILE_BIN, "--domain", std::to_string(domain), "--index", std::to_string(agents + 2),
-                 "--count", std::to_string(agents + 4), "--agents", std::to_string(agents), "--impersonate", "5",
-                 "--duration", "8", "--rate", "20", "--endpoint-discovery", "static"});
+  ChildProcess hostile({FLIP_HOSTILE_BIN, "--domain", std::to_string(domain), "--index",
+                        std::to_string(agents + 2), "--count", std::to_string(agents + 4),
+                        "--agents", std::to_string(agents), "--impersonate", "5", "--duration", "8",
+                        "--rate", "20", "--endpoint-discovery", "static"});
   const auto hostile_exit = hostile.waitExit(std::chrono::seconds(60));
   ASSERT_TRUE(hostile_exit);
   EXPECT_EQ(hostile_exit->code, 0) << hostile_exit->describe();
@@ -158,7 +162,8 @@ TEST(FlightTest, HostileTrajectoriesAreDroppedAndCountedWhileTheSwarmFlies) {
   const json summary = readJson(run / "summary.json");
   EXPECT_GT(summary.value("samples_rejected", 0), 0);
   std::ifstream scenario_copy(run / "scenario.yaml");
-  const std::string flown((std::istreambuf_iterator<char>(scenario_copy)), std::istreambuf_iterator<char>());
+  const std::string flown((std::istreambuf_iterator<char>(scenario_copy)),
+                          std::istreambuf_iterator<char>());
   EXPECT_NE(flown.find("endpoint_discovery: static"), std::string::npos);
 }
 

@@ -13,10 +13,7 @@ namespace {
 
 class DomainLeaseTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    params_.lock_dir =
-        temp_.path() / "leases";
-  }
+  void SetUp() override { params_.lock_dir = temp_.path() / "leases"; }
   flip_test::TempDir temp_{"domain_lease"};
   DomainLeaseParams params_;
 };

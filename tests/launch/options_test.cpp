@@ -21,18 +21,18 @@ bool isHelp(const std::vector<std::string>& args) {
 
 TEST(OptionsTest, ParsesARunWithEveryOption) {
   const LaunchOptions o = parsed({"run",       "s.yaml",
-                                   "--agents",  "40",
-                                   "--out",     "runs/x",
-                                   "--set",     "network.default.loss=0.2",
-                                   "--timeout", "90",
-                                   "--set",     "seed=3",
-                                   "--grace",   "2.5",
-                                   "--domain",  "42",
-                                   "--quiet",   "--agent-bin",
-                                   "/a",        "--world-bin",
-                                   "/w",        "--recorder-bin",
-                                   "/r",        "--lock-dir",
-                                   "/l"});
+                                  "--agents",  "40",
+                                  "--out",     "runs/x",
+                                  "--set",     "network.default.loss=0.2",
+                                  "--timeout", "90",
+                                  "--set",     "seed=3",
+                                  "--grace",   "2.5",
+                                  "--domain",  "42",
+                                  "--quiet",   "--agent-bin",
+                                  "/a",        "--world-bin",
+                                  "/w",        "--recorder-bin",
+                                  "/r",        "--lock-dir",
+                                  "/l"});
   EXPECT_EQ(o.command, Command::kRun);
   EXPECT_EQ(o.scenario, "s.yaml");
   EXPECT_EQ(o.agents, 40);
@@ -74,7 +74,8 @@ TEST(OptionsTest, RejectsMistakesWithAMessage) {
       {{"run", "s.yaml", "--agents", "0"}, "flip_launch: --agents: Value 0 not in range 1 to 1000"},
       {{"run", "s.yaml", "--agents", "4x"}, "flip_launch: --agents: Value 4x not in range"},
       {{"run", "s.yaml", "--timeout", "-1"}, "flip_launch: --timeout: Value -1 not in range"},
-      {{"run", "s.yaml", "--domain", "300"}, "flip_launch: --domain: Value 300 not in range 0 to 115"},
+      {{"run", "s.yaml", "--domain", "300"},
+       "flip_launch: --domain: Value 300 not in range 0 to 115"},
       {{"run", "s.yaml", "--set"}, "flip_launch: --set: 1 required TEXT missing"},
       {{"run", "s.yaml", "--fast", "1"}, "flip_launch: The following arguments were not expected"},
       {{"check", "s.yaml", "--out", "d"}, "flip_launch: The following arguments were not expected"},

@@ -27,12 +27,8 @@ bool alive(pid_t pid) {
 
 class ProcessGroupTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    ASSERT_TRUE(group_.open().ok());
-  }
-  void TearDown() override {
-    group_.killAll(5.0);
-  }
+  void SetUp() override { ASSERT_TRUE(group_.open().ok()); }
+  void TearDown() override { group_.killAll(5.0); }
   std::size_t sh(const std::string& name, const std::string& script) {
     const auto index = group_.spawn({name, "/bin/sh", {"-c", script}, dir_ / (name + ".log")});
     EXPECT_TRUE(index.ok()) << index.error().message;

@@ -20,9 +20,7 @@ class RunFilesTest : public ::testing::Test {
     previous_ = std::filesystem::current_path();
     std::filesystem::current_path(dir_);
   }
-  void TearDown() override {
-    std::filesystem::current_path(previous_);
-  }
+  void TearDown() override { std::filesystem::current_path(previous_); }
   flip_test::TempDir temp_{"run_files"};
   const std::filesystem::path dir_ = temp_.path();
   std::filesystem::path previous_;

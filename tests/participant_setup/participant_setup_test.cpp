@@ -13,18 +13,10 @@ namespace {
 
 using scenario::Endpoint;
 
-Endpoint agent(int id) {
-  return Endpoint{Endpoint::Kind::kAgent, id};
-}
-Endpoint world() {
-  return Endpoint{Endpoint::Kind::kWorld, -1};
-}
-Endpoint recorder() {
-  return Endpoint{Endpoint::Kind::kRecorder, -1};
-}
-Endpoint any() {
-  return Endpoint{Endpoint::Kind::kAny, -1};
-}
+Endpoint agent(int id) { return Endpoint{Endpoint::Kind::kAgent, id}; }
+Endpoint world() { return Endpoint{Endpoint::Kind::kWorld, -1}; }
+Endpoint recorder() { return Endpoint{Endpoint::Kind::kRecorder, -1}; }
+Endpoint any() { return Endpoint{Endpoint::Kind::kAny, -1}; }
 
 TEST(ParticipantSetupTest, EndpointsFollowTheRunLayout) {
   EXPECT_EQ(participantIndex(agent(3), 10), 3u);
@@ -72,10 +64,14 @@ TEST(ParticipantSetupTest, EveryLinkMatchesTheScenarioLookup) {
   const int n = 5;
   auto endpoint = [&]() {
     switch (kind(rng)) {
-      case 0: return agent(static_cast<int>(rng() % n));
-      case 1: return world();
-      case 2: return recorder();
-      default: return any();
+      case 0:
+        return agent(static_cast<int>(rng() % n));
+      case 1:
+        return world();
+      case 2:
+        return recorder();
+      default:
+        return any();
     }
   };
   for (int trial = 0; trial < 30; ++trial) {
@@ -129,9 +125,9 @@ TEST(ParticipantSetupTest, EveryRoleGetsItsPlaceInTheRunLayout) {
     uint32_t participant;
     const char* name;
   };
-  for (const Row& row : {Row{Role::kAgent, 7, 7, "flip_agent_7"}, Row{Role::kWorld, 0, 20, "flip_world"},
-                         Row{Role::kRecorder, 0, 21, "flip_recorder"},
-                         Row{Role::kTool, 0, 22, "flip_tool_0"}}) {
+  for (const Row& row :
+       {Row{Role::kAgent, 7, 7, "flip_agent_7"}, Row{Role::kWorld, 0, 20, "flip_world"},
+        Row{Role::kRecorder, 0, 21, "flip_recorder"}, Row{Role::kTool, 0, 22, "flip_tool_0"}}) {
     const auto c = participantConfigFor(s, row.role, row.index, 42);
     ASSERT_TRUE(c.ok()) << toString(row.role) << ": " << c.error().message;
     EXPECT_EQ(c->participant_index, row.participant) << toString(row.role);

@@ -222,10 +222,14 @@ TEST(FormationsTest, RejectsBadSpacing) {
 
 TEST(FormationsTest, RejectsCountsTheShapeCannotTake) {
   const std::vector<std::pair<FormationShape, int>> bad = {
-      {FormationShape::kCube, 0},      {FormationShape::kRandom, -3},
-      {FormationShape::kHeart, 2},     {FormationShape::kCone, 3},
-      {FormationShape::kRectangle, 2}, {FormationShape::kRectangle, 21},
-      {FormationShape::kRocket, 20},   {FormationShape::kRocket, 121},
+      {FormationShape::kCube, 0},
+      {FormationShape::kRandom, -3},
+      {FormationShape::kHeart, 2},
+      {FormationShape::kCone, 3},
+      {FormationShape::kRectangle, 2},
+      {FormationShape::kRectangle, 21},
+      {FormationShape::kRocket, 20},
+      {FormationShape::kRocket, 121},
       {FormationShape::kCube, kMaxFormationAgents + 1}};
   for (const auto& [shape, n] : bad) {
     FormationSpec spec;

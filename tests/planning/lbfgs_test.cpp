@@ -263,10 +263,10 @@ TEST(LbfgsTest, TreatsNonFiniteTrialPointsAsTooFar) {
 
 TEST(LbfgsTest, NamesEveryStatusAndClassifiesUsability) {
   const LbfgsStatus all[] = {
-      LbfgsStatus::kConverged,      LbfgsStatus::kStalled,           LbfgsStatus::kCanceled,
-      LbfgsStatus::kMaxIterations,  LbfgsStatus::kInvalidParameters, LbfgsStatus::kNonFiniteStart,
-      LbfgsStatus::kLineSearchFailed, LbfgsStatus::kMinStepReached,  LbfgsStatus::kMaxStepReached,
-      LbfgsStatus::kRoundingLimit,  LbfgsStatus::kNotDescent};
+      LbfgsStatus::kConverged,        LbfgsStatus::kStalled,           LbfgsStatus::kCanceled,
+      LbfgsStatus::kMaxIterations,    LbfgsStatus::kInvalidParameters, LbfgsStatus::kNonFiniteStart,
+      LbfgsStatus::kLineSearchFailed, LbfgsStatus::kMinStepReached,    LbfgsStatus::kMaxStepReached,
+      LbfgsStatus::kRoundingLimit,    LbfgsStatus::kNotDescent};
   std::set<std::string> names;
   for (LbfgsStatus s : all) names.insert(toString(s));
   EXPECT_EQ(names.size(), std::size(all));

@@ -64,8 +64,7 @@ TEST(FormationErrorTest, IsZeroForAnySim3OfTheDesiredFormation) {
 TEST(FormationErrorTest, DoesNotChangeWhenTheActualSwarmIsMoved) {
   std::mt19937_64 rng = flip_test::seededRng(2);
   const Eigen::Matrix3Xd desired = shape(FormationShape::kCube);
-  const Eigen::Matrix3Xd actual =
-      desired + flatten3(flip_test::randomVector(rng, 60, -0.4, 0.4));
+  const Eigen::Matrix3Xd actual = desired + flatten3(flip_test::randomVector(rng, 60, -0.4, 0.4));
   const double reference = formationError(actual, desired).value;
   EXPECT_GT(reference, 0.05);
   for (int trial = 0; trial < 10; ++trial) {
@@ -143,7 +142,7 @@ TEST(FormationErrorTest, SubsetIgnoresAbnormalAgents) {
 
 TEST(FormationErrorTest, ReportsBadSelectionsAndSizes) {
   const Eigen::Matrix3Xd desired = shape(FormationShape::kCube);
-  const Eigen::Matrix3Xd actual = desired;
+  const Eigen::Matrix3Xd& actual = desired;  // the swarm exactly in formation
   EXPECT_EQ(formationErrorSubset(actual, desired, {0, 1, 20}).status,
             FormationErrorStatus::kBadSelection);
   EXPECT_EQ(formationErrorSubset(actual, desired, {0, -1, 2}).status,
@@ -267,8 +266,8 @@ TEST(LaplacianDistanceTest, GradientHasNoTranslationRotationOrScaleComponent) {
     torque += p.col(i).cross(g.col(i));
     radial += p.col(i).dot(g.col(i));
   }
-  EXPECT_LT(torque.norm(), 1e-10 * size);       // rotation
-  EXPECT_LT(std::abs(radial), 1e-10 * size);    // uniform scale
+  EXPECT_LT(torque.norm(), 1e-10 * size);     // rotation
+  EXPECT_LT(std::abs(radial), 1e-10 * size);  // uniform scale
 }
 
 TEST(LaplacianDistanceTest, ReportsBadInput) {

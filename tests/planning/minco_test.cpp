@@ -5,8 +5,8 @@
 
 #include "flip_test/gradient_check.hpp"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include <atomic>
 #include <cmath>
@@ -21,10 +21,11 @@ void noteAllocation() {
 }
 }  // namespace
 
+// glibc's own allocator entry points, so the counting hooks below can forward to them.
 extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t count, std::size_t size);
-void* __libc_realloc(void* ptr, std::size_t size);
+void* __libc_malloc(std::size_t size);                     // NOLINT(bugprone-reserved-identifier)
+void* __libc_calloc(std::size_t count, std::size_t size);  // NOLINT(bugprone-reserved-identifier)
+void* __libc_realloc(void* ptr, std::size_t size);         // NOLINT(bugprone-reserved-identifier)
 void* malloc(std::size_t size) noexcept {
   noteAllocation();
   return __libc_malloc(size);
@@ -60,8 +61,8 @@ Problem randomProblem(unsigned long long seed, int pieces) {
   p.q.resize(3, pieces - 1);
   for (int i = 0; i < pieces - 1; ++i) {
     const double s = (i + 1.0) / pieces;
-    p.q.col(i) = (1.0 - s) * p.head.col(0) + s * p.tail.col(0) +
-                 flip_test::randomVector(rng, 3, -1.5, 1.5);
+    p.q.col(i) =
+        (1.0 - s) * p.head.col(0) + s * p.tail.col(0) + flip_test::randomVector(rng, 3, -1.5, 1.5);
   }
   p.T = flip_test::randomVector(rng, pieces, 0.5, 2.0);
   return p;

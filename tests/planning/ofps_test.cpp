@@ -103,10 +103,9 @@ struct Swarm {
   }
   // Replaces slot's trajectory (e.g. by a frozen or stale one).
   void replace(int slot, Trajectory trajectory) {
+    storage.push_back(std::move(trajectory));
     for (Neighbor& nb : neighbors) {
-      if (nb.slot != slot) continue;
-      storage.push_back(std::move(trajectory));
-      nb.trajectory = &storage.back();
+      if (nb.slot == slot) nb.trajectory = &storage.back();
     }
   }
   Eigen::Vector3d truth(double t) const {

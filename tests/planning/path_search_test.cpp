@@ -70,7 +70,8 @@ TEST(PathSearchTest, MovesABlockedGoalToTheNearestFreeCell) {
   field.add(6.0, 0.0, 0.5);
   PathSearch search;
   const auto r = search.search(field, {0, 0, 1}, {6, 0, 1});
-  ASSERT_TRUE(r.status == PathStatus::kOk || r.status == PathStatus::kStraightLine) << toString(r.status);
+  ASSERT_TRUE(r.status == PathStatus::kOk || r.status == PathStatus::kStraightLine)
+      << toString(r.status);
   EXPECT_GE(field.distance(r.points.back(), nullptr), PathSearchParams{}.clearance_m);
   EXPECT_LT((r.points.back() - Eigen::Vector3d(6, 0, 1)).norm(), 1.5);
 }

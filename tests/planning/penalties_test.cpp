@@ -14,7 +14,8 @@ constexpr int kPieces = 3;
 // A sphere obstacle: exact signed distance and gradient.
 class SphereField final : public DistanceField {
  public:
-  SphereField(Eigen::Vector3d centre, double radius) : centre_(std::move(centre)), radius_(radius) {}
+  SphereField(Eigen::Vector3d centre, double radius)
+      : centre_(std::move(centre)), radius_(radius) {}
   double distance(const Eigen::Vector3d& p, Eigen::Vector3d* grad) const override {
     const Eigen::Vector3d d = p - centre_;
     const double n = d.norm();
@@ -35,11 +36,12 @@ Eigen::VectorXd randomPoint(unsigned long long seed) {
   c.array() *= 0.3;
   for (int i = 0; i < kPieces; ++i) {
     c.middleRows(6 * i + 3, 3) *= 0.2;  // keep jerk moderate so FD noise stays small
-    c(6 * i + 0, 0) += 1.0 * i;  // start of piece i near x = i
-    c(6 * i + 1, 0) += 1.0;      // velocity along x
+    c(6 * i + 0, 0) += 1.0 * i;         // start of piece i near x = i
+    c(6 * i + 1, 0) += 1.0;             // velocity along x
   }
   Eigen::Map<Coefficients>(x.data(), 6 * kPieces, 3) = c;
-  for (int i = 0; i < kPieces; ++i) x[18 * kPieces + i] = 0.8 + 0.15 * i + 0.03 * x[18 * kPieces + i];
+  for (int i = 0; i < kPieces; ++i)
+    x[18 * kPieces + i] = 0.8 + 0.15 * i + 0.03 * x[18 * kPieces + i];
   return x;
 }
 
@@ -68,9 +70,10 @@ TEST(FormationPenaltyTest, GradientMatchesFiniteDifferences) {
   }
   for (const double huber : {0.0, 0.5}) {
     for (unsigned long long seed = 1; seed <= 5; ++seed) {
-      const auto r = checkTerm(
-          [&](const TrajectoryView& v, GradientSink g) { return formationPenalty(v, targets, 300.0, huber, g); },
-          randomPoint(seed));
+      const auto r =
+          checkTerm([&](const TrajectoryView& v,
+                        GradientSink g) { return formationPenalty(v, targets, 300.0, huber, g); },
+                    randomPoint(seed));
       EXPECT_LT(r.max_rel_error, 1e-5) << "huber " << huber << ": " << r.describe();
     }
   }

@@ -109,9 +109,7 @@ TEST(PlannerTest, FollowsItsOptimalFormationPosition) {
   // Three neighbours hover in a triangle; the desired formation puts us at the fourth corner of a
   // square. Our own goal is elsewhere, so only the formation term pulls us towards the corner.
   Eigen::Matrix3Xd desired(3, 5);
-  desired << 0, 2, 0, 2, 1,
-             0, 0, 2, 2, 1,
-             0, 0, 0, 0, 1;
+  desired << 0, 2, 0, 2, 1, 0, 0, 2, 2, 1, 0, 0, 0, 0, 1;
   std::vector<Trajectory> hover;
   for (int k = 0; k < 5; ++k) {
     if (k == 3) continue;

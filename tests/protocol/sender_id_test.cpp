@@ -1,6 +1,6 @@
 // Tests of the FLIP GUID prefix encoding and of reading a datagram's sender from its RTPS header.
-#include "flip/protocol/run_layout.hpp"
 #include "flip/protocol/sender_id.hpp"
+#include "flip/protocol/run_layout.hpp"
 
 #include <gtest/gtest.h>
 

@@ -8,7 +8,8 @@ namespace flip::recorder {
 namespace {
 
 std::vector<std::string> launcherArgs() {
-  return {"--scenario", "/run/scenario.yaml", "--domain", "7", "--index", "21", "--run-dir", "/run"};
+  return {"--scenario", "/run/scenario.yaml", "--domain", "7", "--index",
+          "21",         "--run-dir",          "/run"};
 }
 
 Options parsed(const std::vector<std::string>& args) {
@@ -49,7 +50,8 @@ TEST(RecorderOptionsTest, NamesTheArgumentAtFault) {
        "flip_recorder: --domain: Value x not in range 0 to 232"},
       {{"--scenario", "s.yaml", "--domain", "3", "--index", "-1", "--run-dir", "/r"},
        "flip_recorder: --index: Value -1 not in range"},
-      {{"--domain", "3", "--index", "1", "--run-dir", "/r"}, "flip_recorder: --scenario is required"},
+      {{"--domain", "3", "--index", "1", "--run-dir", "/r"},
+       "flip_recorder: --scenario is required"},
       {{"--scenario", "s.yaml", "--domain", "3", "--index", "1", "--run-dir"},
        "flip_recorder: --run-dir: 1 required TEXT missing"},
       {{"--scenario", "s.yaml", "--domain", "3", "--index", "1", "--run-dir", "/r", "--agents"},

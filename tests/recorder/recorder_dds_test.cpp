@@ -4,16 +4,16 @@
 #include "flip/scenario/formation.hpp"
 #include "flip/scenario/loader.hpp"
 #include "flip/transport/participant.hpp"
-#include "flip_test/child_process.hpp"
-#include "flip_test/test_domain.hpp"
 #include "flip/world/forest.hpp"
 #include "flip/world/map_io.hpp"
+#include "flip_test/child_process.hpp"
+#include "flip_test/test_domain.hpp"
 
 #include <gtest/gtest.h>
 
-#include "flip_test/temp_dir.hpp"
-#include <nlohmann/json.hpp>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
+#include "flip_test/temp_dir.hpp"
 
 #include <chrono>
 #include <fstream>
@@ -25,8 +25,6 @@ namespace {
 
 using namespace std::chrono_literals;
 constexpr uint32_t kAgents = 4;
-
-
 
 bool waitUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout) {
   const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -44,7 +42,6 @@ std::string slurp(const std::filesystem::path& p) {
   return std::string(std::istreambuf_iterator<char>(in), {});
 }
 
-
 size_t lineCount(const std::filesystem::path& p) {
   const std::string text = slurp(p);
   return static_cast<size_t>(std::count(text.begin(), text.end(), '\n'));
@@ -59,9 +56,15 @@ scenario::Scenario testScenario() {
 }
 
 std::vector<std::string> recorderArgs(const flip_test::TempDir& run, uint32_t domain) {
-  return {FLIP_RECORDER_EXE, "--scenario", (run.path() / "scenario.yaml").string(),
-          "--domain", std::to_string(domain), "--index", std::to_string(kAgents + 1),
-          "--run-dir", run.path().string()};
+  return {FLIP_RECORDER_EXE,
+          "--scenario",
+          (run.path() / "scenario.yaml").string(),
+          "--domain",
+          std::to_string(domain),
+          "--index",
+          std::to_string(kAgents + 1),
+          "--run-dir",
+          run.path().string()};
 }
 
 std::unique_ptr<transport::Participant> participant(uint32_t domain, uint32_t index) {
@@ -92,7 +95,8 @@ std::unique_ptr<transport::Writer<T>> writer(transport::Participant& p) {
 // A wall at x in [40, 40.4] (the formation hovers near x = 30).
 protocol::ObstacleMap wallMap() {
   world::ObstacleSet set;
-  set.boxes.push_back(world::Aabb{Eigen::Vector3d(40.0, -5.0, 0.0), Eigen::Vector3d(40.4, 5.0, 4.0)});
+  set.boxes.push_back(
+      world::Aabb{Eigen::Vector3d(40.0, -5.0, 0.0), Eigen::Vector3d(40.4, 5.0, 4.0)});
   const auto tree = world::rasterize(
       set, 0.1, world::Aabb{Eigen::Vector3d(-10, -10, 0), Eigen::Vector3d(50, 10, 5)});
   const std::string bytes = world::serializeOctree(*tree);
@@ -241,7 +245,8 @@ TEST(RecorderDdsTest, RecordsAFedFlightAndWritesTheSummaryOnSigterm) {
 TEST(RecorderDdsTest, SigtermBeforeAnyDataStillWritesASummaryAndExitsZero) {
   flip_test::TempDir run("recorder_dds");
   std::ofstream(run.path() / "scenario.yaml") << scenario::toYaml(testScenario());
-  ChildProcess child(recorderArgs(run, flip::testing::leaseTestDomain(1)), run.path() / "recorder.log");
+  ChildProcess child(recorderArgs(run, flip::testing::leaseTestDomain(1)),
+                     run.path() / "recorder.log");
   ASSERT_TRUE(child.started());
   ASSERT_TRUE(waitUntil([&] { return std::filesystem::exists(run.path() / "progress.json"); }, 20s))
       << slurp(run.path() / "recorder.log");

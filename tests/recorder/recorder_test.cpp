@@ -9,9 +9,9 @@
 
 #include "flip_test/temp_dir.hpp"
 
-#include "flip_test/seeded_random.hpp"
-#include <nlohmann/json.hpp>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
+#include "flip_test/seeded_random.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -45,7 +45,7 @@ Eigen::Matrix3Xd cube() {
 
 // The formation centred at `center`, agent `odd` displaced by `offset`.
 protocol::GroundTruth formationAt(double t, const Eigen::Vector3d& center, int odd = -1,
-                                   const Eigen::Vector3d& offset = Eigen::Vector3d::Zero()) {
+                                  const Eigen::Vector3d& offset = Eigen::Vector3d::Zero()) {
   const Eigen::Matrix3Xd d = cube();
   protocol::GroundTruth g;
   g.sim_time = t;
@@ -69,7 +69,7 @@ protocol::ClockTick tickAt(double t, bool running = true) {
 struct Fixture {
   flip_test::TempDir dir{"recorder"};
   std::unique_ptr<Recorder> recorder;
-  Fixture(double summary_period_s = 0.0) {
+  explicit Fixture(double summary_period_s = 0.0) {
     RecorderParams params;
     params.run_dir = dir.path();
     params.rate_hz = 10.0;
@@ -118,11 +118,11 @@ TEST(RecorderTest, RecordsRowsAtTheRateOnlyAfterTheStart) {
   EXPECT_NEAR(s["min_agent_distance_m"].get<double>(), planning::minPairwiseDistance(cube()), 1e-9);
   EXPECT_TRUE(s["min_obstacle_clearance_m"].is_null());  // no map
   EXPECT_EQ(s["processes_crashed"], 0);
-  for (const char* key : {"agents_reached_goal", "collisions_obstacle", "collisions_agent",
-                          "e_dist_normal_mean", "t_plan_mean_ms", "t_plan_std_ms",
-                          "wall_duration_s", "messages_dropped", "laplacian_mean",
-                          "latency_p50_ms", "latency_p99_ms", "messages_delayed", "plans",
-                          "plan_failures", "normal_agents"}) {
+  for (const char* key :
+       {"agents_reached_goal", "collisions_obstacle", "collisions_agent", "e_dist_normal_mean",
+        "t_plan_mean_ms", "t_plan_std_ms", "wall_duration_s", "messages_dropped", "laplacian_mean",
+        "latency_p50_ms", "latency_p99_ms", "messages_delayed", "plans", "plan_failures",
+        "normal_agents"}) {
     EXPECT_TRUE(s.contains(key)) << key;
   }
 }
@@ -132,8 +132,8 @@ TEST(RecorderTest, AbnormalAgentRaisesOnlyTheAllAgentError) {
   Recorder& r = *f.recorder;
   r.onClock(tickAt(0.02), 0.0);
   for (int k = 1; k <= 50; ++k) {
-    protocol::GroundTruth g = formationAt(0.02 * k, Eigen::Vector3d(0, 0, 2), 2,
-                                           Eigen::Vector3d(3, 0, 0));
+    protocol::GroundTruth g =
+        formationAt(0.02 * k, Eigen::Vector3d(0, 0, 2), 2, Eigen::Vector3d(3, 0, 0));
     g.agents[2].flags = protocol::kAgentAbnormal;
     r.onGroundTruth(g, 0.02 * k);
   }

@@ -6,9 +6,9 @@
 
 #include "flip_test/temp_dir.hpp"
 
-#include "flip_test/seeded_random.hpp"
-#include <nlohmann/json.hpp>
 #include <unistd.h>
+#include <nlohmann/json.hpp>
+#include "flip_test/seeded_random.hpp"
 
 #include <atomic>
 #include <charconv>

@@ -3,8 +3,8 @@
 // quantiles, and collision start counting.
 #include "flip/recorder/run_statistics.hpp"
 
-#include "flip/protocol/agent_status.hpp"
 #include "flip/planning/planner.hpp"
+#include "flip/protocol/agent_status.hpp"
 
 #include <gtest/gtest.h>
 
@@ -65,7 +65,8 @@ TEST(PlanningStatisticsTest, CountsOnlyReplansAfterTheStartAndTheirFailures) {
   PlanningStatistics stats(3);
   TrajectoryReceipt before;
   before.after_start = false;
-  EXPECT_TRUE(stats.add(trajectory(0, 1, protocol::toCode(protocol::AgentStatus::kReady), 0.0), before));
+  EXPECT_TRUE(
+      stats.add(trajectory(0, 1, protocol::toCode(protocol::AgentStatus::kReady), 0.0), before));
   EXPECT_TRUE(stats.add(trajectory(1, 1, 0, 99.0), before));  // a replan, but before the start
 
   std::vector<double> plan_times;
@@ -77,7 +78,8 @@ TEST(PlanningStatisticsTest, CountsOnlyReplansAfterTheStartAndTheirFailures) {
   for (uint32_t seq = 2; seq < 60; ++seq) {
     const uint32_t id = seq % 3;
     agent0_trajectories += id == 0 ? 1 : 0;
-    const uint8_t status = seq % 7 == 0 ? 3 : (seq % 11 == 0 ? protocol::toCode(protocol::AgentStatus::kAbnormal) : 0);
+    const uint8_t status =
+        seq % 7 == 0 ? 3 : (seq % 11 == 0 ? protocol::toCode(protocol::AgentStatus::kAbnormal) : 0);
     const double t = ms(rng);
     stats.add(trajectory(id, seq, status, t), after);
     if (protocol::isPlanStatusCode(status)) {
@@ -160,8 +162,7 @@ TEST(PlanningStatisticsTest, LatencyQuantilesInterpolateTheOrderStatistics) {
   EXPECT_TRUE(std::isnan(PlanningStatistics(1).latencyQuantile(0.5)));
 }
 
-protocol::Event collision(protocol::EventKind kind, uint32_t a, uint32_t b, double t,
-                           double end) {
+protocol::Event collision(protocol::EventKind kind, uint32_t a, uint32_t b, double t, double end) {
   protocol::Event e;
   e.kind = kind;
   e.agent_id = a;
@@ -179,7 +180,7 @@ TEST(CollisionCounterTest, CountsEachContactOnceFromItsStartEvent) {
   EXPECT_EQ(c.open(), 1u);
   EXPECT_FALSE(c.add(collision(EventKind::kCollisionAgent, 3, 5, 1.0, 1.4)));  // its end
   EXPECT_EQ(c.open(), 0u);
-  EXPECT_TRUE(c.add(collision(EventKind::kCollisionAgent, 3, 5, 2.0, 2.0)));   // a new one
+  EXPECT_TRUE(c.add(collision(EventKind::kCollisionAgent, 3, 5, 2.0, 2.0)));  // a new one
   EXPECT_TRUE(c.add(collision(EventKind::kCollisionObstacle, 3, protocol::kNoAgent, 2.0, 2.0)));
   EXPECT_TRUE(c.add(collision(EventKind::kCollisionObstacle, 4, protocol::kNoAgent, 2.0, 2.0)));
   // A start at a new time while the old contact is open: its end was lost, so it is new.

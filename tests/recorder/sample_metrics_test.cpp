@@ -82,8 +82,8 @@ TEST(SampleEvaluatorTest, CollapsedSwarmScoresTheDesiredMeanRadius) {
   const Eigen::Matrix3Xd desired = cube(20);
   Eigen::Matrix3Xd collapsed(3, 20);
   for (int i = 0; i < 20; ++i) {
-    collapsed.col(i) = Eigen::Vector3d(5.0, 1.0, 2.0) +
-                       Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
+    collapsed.col(i) =
+        Eigen::Vector3d(5.0, 1.0, 2.0) + Eigen::Vector3d(noise(rng), noise(rng), noise(rng));
   }
   SampleEvaluator evaluator;
   ASSERT_TRUE(evaluator.setDesired(desired));
@@ -130,7 +130,7 @@ TEST(SampleEvaluatorTest, AbnormalAndDownAgentsAreExcludedFromTheNormalError) {
 TEST(SampleEvaluatorTest, MissingAgentsAreLeftOutAndUnknownIdsCounted) {
   const Eigen::Matrix3Xd desired = cube(10);
   protocol::GroundTruth g = sampleOf(desired);
-  g.agents.erase(g.agents.begin());  // drops agent 9
+  g.agents.erase(g.agents.begin());                                     // drops agent 9
   g.agents[0].position.x() = std::numeric_limits<double>::quiet_NaN();  // agent 8
   protocol::AgentState stranger;
   stranger.id = 10;

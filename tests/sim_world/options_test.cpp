@@ -31,8 +31,7 @@ TEST(WorldOptionsTest, RejectsMissingUnknownRepeatedAndMalformedArguments) {
     std::string message;
   };
   const std::vector<Case> cases = {
-      {{"--scenario", "s", "--domain", "1", "--index", "2"},
-       "flip_world: --run-dir is required"},
+      {{"--scenario", "s", "--domain", "1", "--index", "2"}, "flip_world: --run-dir is required"},
       {{"--scenario", "s", "--domain", "x", "--index", "2", "--run-dir", "r"},
        "flip_world: --domain: Value x not in range 0 to 232"},
       {{"--scenario", "s", "--domain", "300", "--index", "2", "--run-dir", "r"},

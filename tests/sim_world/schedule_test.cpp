@@ -1,6 +1,6 @@
 // Faults and timed commands from a scenario: windows, kFault commands, once-only issuing, goals.
-#include "flip/scenario/formation.hpp"
 #include "flip/sim_world/schedule.hpp"
+#include "flip/scenario/formation.hpp"
 
 #include "flip/planning/formations.hpp"
 #include "world_test_support.hpp"

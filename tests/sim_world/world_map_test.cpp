@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "flip_test/temp_dir.hpp"
 #include <unistd.h>
+#include "flip_test/temp_dir.hpp"
 
 #include <filesystem>
 

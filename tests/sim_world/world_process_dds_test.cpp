@@ -1,21 +1,21 @@
 // The real flip_world process over loopback DDS, with its two agents and the recorder played by
 // this test through the transport: map, ready.json, clock, ground truth, a scripted collision, a
 // fault command at its time, the stop, exit 0; and a clean exit on SIGTERM during discovery.
-#include "flip/scenario/formation.hpp"
 #include "flip/protocol/agent_status.hpp"
+#include "flip/scenario/formation.hpp"
 #include "flip/scenario/loader.hpp"
 #include "flip/sim_world/schedule.hpp"
 #include "flip/transport/participant.hpp"
+#include "flip/world/map_io.hpp"
 #include "flip_test/child_process.hpp"
 #include "flip_test/test_domain.hpp"
-#include "flip/world/map_io.hpp"
 #include "world_test_support.hpp"
 
 #include <gtest/gtest.h>
 
-#include "flip_test/temp_dir.hpp"
 #include <signal.h>
 #include <unistd.h>
+#include "flip_test/temp_dir.hpp"
 
 #include <chrono>
 #include <cmath>
@@ -31,8 +31,6 @@ namespace fs = std::filesystem;
 using namespace std::chrono_literals;
 using testing::hover;
 using testing::line;
-
-
 
 using flip::testing::ChildProcess;
 

@@ -8,8 +8,8 @@
 
 #include <gtest/gtest.h>
 
-#include "flip_test/seeded_random.hpp"
 #include <time.h>
+#include "flip_test/seeded_random.hpp"
 
 #include <random>
 
@@ -278,8 +278,8 @@ TEST(WorldSimTest, ATickOf120AgentsInAForestCostsAFractionOfItsPeriod) {
       "[ bench    ] 120 agents, %d ticks: mean %.3f ms, max %.3f ms thread CPU per tick "
       "(%.1f %% of one core at 50 Hz); %llu collision contacts started, %llu events\n",
       ticks, mean_ms, 1e3 * worst, mean_ms / 20.0 * 100.0,
-      static_cast<unsigned long long>(sim.collisions().counts().obstacle +
-                                      sim.collisions().counts().agent),
+      static_cast<unsigned long long>(sim.collisions().counts().obstacle) +
+          static_cast<unsigned long long>(sim.collisions().counts().agent),
       static_cast<unsigned long long>(contacts));
   EXPECT_GT(sim.collisions().counts().obstacle, 0u);  // the forest is in the way: checks ran
   EXPECT_LT(mean_ms, 2.0);  // 10 % of a 20 ms period, with margin for a loaded machine

@@ -2,8 +2,8 @@
 #pragma once
 
 #include "flip/planning/trajectory.hpp"
-#include "flip/scenario/scenario.hpp"
 #include "flip/protocol/messages.hpp"
+#include "flip/scenario/scenario.hpp"
 
 #include <Eigen/Core>
 
@@ -58,8 +58,8 @@ inline planning::Trajectory randomTrajectory(std::mt19937_64& rng, const Eigen::
 }
 
 inline protocol::AgentTrajectory sample(uint32_t agent, uint32_t seq, double stamp,
-                                         planning::Trajectory trajectory, uint8_t status = 0,
-                                         uint32_t neighbours = 0) {
+                                        planning::Trajectory trajectory, uint8_t status = 0,
+                                        uint32_t neighbours = 0) {
   protocol::AgentTrajectory t;
   t.agent_id = agent;
   t.seq = seq;

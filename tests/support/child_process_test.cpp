@@ -65,9 +65,9 @@ TEST(ChildProcessTest, KillEndsTheWholeGroupIncludingGrandchildren) {
   pid_t grandchild = -1;
   {
     // The shell ignores SIGTERM, so only the group SIGKILL ends it and its sleeping child.
-    ChildProcess child({"/bin/sh", "-c",
-                        "trap '' TERM; sleep 60 & echo $! > " + pid_file.string() + "; wait"},
-                       {}, 200ms);
+    ChildProcess child(
+        {"/bin/sh", "-c", "trap '' TERM; sleep 60 & echo $! > " + pid_file.string() + "; wait"}, {},
+        200ms);
     for (int i = 0; i < 500 && grandchild <= 0; ++i) {
       std::ifstream(pid_file) >> grandchild;
       std::this_thread::sleep_for(10ms);

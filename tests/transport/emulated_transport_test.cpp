@@ -7,8 +7,8 @@
 #include <fstream>
 #include <set>
 
-#include "flip_test/dds_test_support.hpp"
 #include "flip/transport/raw_trajectory.hpp"
+#include "flip_test/dds_test_support.hpp"
 
 namespace flip::transport {
 namespace {
@@ -26,7 +26,7 @@ const std::string& deepReaderProfile() {
     ~Remover() { std::remove(file.c_str()); }
   };
   static const Remover written{[] {
-    const std::string file =
+    std::string file =
         ::testing::TempDir() + "flip_deep_reader_" + std::to_string(getpid()) + ".xml";
     std::ofstream out(file);
     out << R"(<?xml version="1.0" encoding="UTF-8" ?>

@@ -5,8 +5,8 @@
 #include <mutex>
 #include <set>
 
-#include "flip_test/dds_test_support.hpp"
 #include "flip/transport/raw_trajectory.hpp"
+#include "flip_test/dds_test_support.hpp"
 
 namespace flip::transport {
 namespace {
@@ -54,7 +54,8 @@ class HostileTest : public ::testing::Test {
 
   // Publishes until the reader has counted one more sample (best effort may lose one), then
   // returns the counts' change. `bump` refreshes the sample between attempts.
-  protocol::RejectionCounts send(Writer<RawTrajectory>& writer, RawTrajectory t, bool bump_seq = true) {
+  protocol::RejectionCounts send(Writer<RawTrajectory>& writer, RawTrajectory t,
+                                 bool bump_seq = true) {
     const protocol::RejectionCounts before = reader_->counts();
     for (int attempt = 0; attempt < 20; ++attempt) {
       EXPECT_TRUE(writer.publish(t).ok());
@@ -121,7 +122,8 @@ TEST_F(HostileTest, DropsEachKindOfBadTrajectoryAndCountsItByReason) {
     EXPECT_EQ(delta.accepted, 0u) << c.name;
     EXPECT_EQ(delta.of(c.expected), 1u) << c.name << ": " << toString(c.expected);
   }
-  EXPECT_EQ(send(*agent_writer_, valid(0, 10), false).of(protocol::SampleCheck::kStaleSequence), 1u);
+  EXPECT_EQ(send(*agent_writer_, valid(0, 10), false).of(protocol::SampleCheck::kStaleSequence),
+            1u);
   EXPECT_EQ(send(*outsider_writer_, valid(1, 50)).of(protocol::SampleCheck::kUnknownSender), 1u);
   EXPECT_EQ(send(*agent_writer_, valid(0, ++seq)).accepted, 1u);  // still alive and accepting
 

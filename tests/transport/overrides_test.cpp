@@ -44,8 +44,8 @@ TEST(OverridesTest, EverySwitchReachesTheConfig) {
 }
 
 TEST(OverridesTest, EmptyValuesCountAsUnset) {
-  const auto o = overridesFromEnvironment(
-      env({{"FLIP_DDS_ENDPOINT_DISCOVERY", ""}, {"FLIP_DDS_CENSUS", ""}}));
+  const auto o =
+      overridesFromEnvironment(env({{"FLIP_DDS_ENDPOINT_DISCOVERY", ""}, {"FLIP_DDS_CENSUS", ""}}));
   ASSERT_TRUE(o.ok());
   EXPECT_FALSE(o->endpoint_discovery.has_value());
   EXPECT_FALSE(o->census_dir.has_value());

@@ -119,7 +119,8 @@ TEST_P(ParticipantTest, RoundTripsClockAndGroundTruth) {
   protocol::GroundTruth gt;
   gt.sim_time = 3.0;
   gt.tick = 300;
-  gt.agents.push_back({0, {1, 2, 3}, {0.1, 0.2, 0.3}, protocol::kAgentAbnormal | protocol::kAgentColliding});
+  gt.agents.push_back(
+      {0, {1, 2, 3}, {0.1, 0.2, 0.3}, protocol::kAgentAbnormal | protocol::kAgentColliding});
   const auto truths = exchange(*gt_w, *gt_r, gt, [](protocol::GroundTruth& g) { ++g.tick; });
   ASSERT_EQ(truths.size(), 1u);
   ASSERT_EQ(truths[0].agents.size(), 1u);
@@ -222,8 +223,9 @@ TEST(EndpointDiscoveryTest, SimpleAndStaticParticipantsDiscoverEachOtherButNever
   auto w = simple->createWriter<protocol::ClockTick>();
   auto r = fixed->createReader<protocol::ClockTick>();
   ASSERT_TRUE(w.ok() && r.ok());
-  EXPECT_TRUE(waitUntil(
-      [&] { return simple->discoveredParticipants() == 1 && fixed->discoveredParticipants() == 1; }));
+  EXPECT_TRUE(waitUntil([&] {
+    return simple->discoveredParticipants() == 1 && fixed->discoveredParticipants() == 1;
+  }));
   EXPECT_FALSE(waitUntil([&] { return (*w)->matchedReaders() > 0 || (*r)->matchedWriters() > 0; },
                          std::chrono::milliseconds(1500)));
 }
@@ -286,7 +288,8 @@ TEST(ParticipantIsolationTest, DifferentDomainsDoNotSeeEachOther) {
   std::vector<protocol::ClockTick> got_same;
   std::vector<protocol::ClockTick> got_other;
   for (uint64_t tick = 0; tick < 40; ++tick) {
-    ASSERT_TRUE(writer->publish(protocol::ClockTick{0.01 * tick, tick, 0.01, 1.0, true, false, 0}).ok());
+    ASSERT_TRUE(
+        writer->publish(protocol::ClockTick{0.01 * tick, tick, 0.01, 1.0, true, false, 0}).ok());
     std::this_thread::sleep_for(std::chrono::milliseconds(25));
     reader_same->take(got_same);
     reader_other->take(got_other);
@@ -310,7 +313,7 @@ TEST(ParticipantIsolationTest, AFullDomainStaysInsideItsPortRange) {
 }
 
 TEST(ParticipantConfigTest, RefusesInvalidConfigurationsWithTheField) {
-  auto expectError = [](ParticipantConfig c, const std::string& field) {
+  auto expectError = [](const ParticipantConfig& c, const std::string& field) {
     Result<std::unique_ptr<Participant>> p = Participant::create(c);
     ASSERT_FALSE(p.ok()) << field;
     EXPECT_EQ(p.error().message.rfind(field, 0), 0u) << p.error().message;

@@ -108,7 +108,8 @@ TEST_P(Ros2MsgsTest, MsgListsTheIdlFieldsInOrderWithTheSameTypes) {
 
 INSTANTIATE_TEST_SUITE_P(AllTypes, Ros2MsgsTest,
                          ::testing::Values("NetworkStats", "Trajectory", "Clock", "AgentState",
-                                           "GroundTruth", "ObstacleMap", "Event", "Fault", "Command"));
+                                           "GroundTruth", "ObstacleMap", "Event", "Fault",
+                                           "Command"));
 
 TEST(Ros2KeyedTrajectoryTest, KeyedIdlMatchesTheFlipIdl) {
   const auto flip = idlFields(std::string(FLIP_IDL_DIR) + "/flip_msgs/Trajectory.idl");

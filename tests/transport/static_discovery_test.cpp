@@ -82,13 +82,15 @@ TEST(StaticDiscoveryTest, UserIdsOfDifferentParticipantsNeverCollide) {
 
 TEST(StaticDiscoveryTest, FastDdsAcceptsTheCatalogue) {
   std::string uri = "data://" + staticDiscoveryXml(twoTopics(), 3);
-  EXPECT_EQ(eprosima::fastdds::dds::DomainParticipantFactory::get_instance()
-                ->check_xml_static_discovery(uri),
-            ReturnCode_t::RETCODE_OK);
+  EXPECT_EQ(
+      eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->check_xml_static_discovery(
+          uri),
+      ReturnCode_t::RETCODE_OK);
   std::string broken = "data://<staticdiscovery><participant>";
-  EXPECT_NE(eprosima::fastdds::dds::DomainParticipantFactory::get_instance()
-                ->check_xml_static_discovery(broken),
-            ReturnCode_t::RETCODE_OK);
+  EXPECT_NE(
+      eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->check_xml_static_discovery(
+          broken),
+      ReturnCode_t::RETCODE_OK);
 }
 
 TEST(StaticDiscoveryTest, RefusesSlotsOutOfRangeRepeatedSlotsAndTooManyParticipants) {
@@ -97,8 +99,7 @@ TEST(StaticDiscoveryTest, RefusesSlotsOutOfRangeRepeatedSlotsAndTooManyParticipa
   EXPECT_THROW(staticDiscoveryXml(endpoints, 2), std::invalid_argument);
   endpoints[2].slot = 1;
   EXPECT_THROW(staticDiscoveryXml(endpoints, 2), std::invalid_argument);
-  EXPECT_THROW(staticDiscoveryXml(twoTopics(), kStaticMaxParticipants + 1),
-               std::invalid_argument);
+  EXPECT_THROW(staticDiscoveryXml(twoTopics(), kStaticMaxParticipants + 1), std::invalid_argument);
   EXPECT_NO_THROW(staticDiscoveryXml(twoTopics(), 0));
 }
 

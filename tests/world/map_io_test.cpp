@@ -3,8 +3,8 @@
 
 #include <gtest/gtest.h>
 
-#include "flip_test/temp_dir.hpp"
 #include <unistd.h>
+#include "flip_test/temp_dir.hpp"
 
 #include <cstdlib>
 #include <filesystem>

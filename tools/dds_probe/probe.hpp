@@ -22,8 +22,8 @@ struct ProbeOptions {
   double jitter_ms = 0.0;
   std::string out_dir;  // per-child results; empty = a temporary directory
   std::string label = "shipped profile";
-  uint32_t batch = 0;        // spawn in batches of this many (0 = all at once)
-  double batch_gap_s = 0.0;  // s between batches
+  uint32_t batch = 0;                 // spawn in batches of this many (0 = all at once)
+  double batch_gap_s = 0.0;           // s between batches
   transport::TransportOverrides dds;  // FLIP_DDS_*, read by main() (children inherit them)
   // Child only.
   uint32_t index = 0;

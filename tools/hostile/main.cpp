@@ -77,8 +77,7 @@ bool parse(int argc, char** argv, Options& o) {
         return false;
       }
       o.discovery = *discovery;
-    }
-    else if (key == "--kinds") {
+    } else if (key == "--kinds") {
       std::stringstream list(value);
       std::string name;
       while (std::getline(list, name, ',')) {
@@ -109,8 +108,9 @@ std::unique_ptr<flip::transport::Participant> participant(const Options& o, uint
   c.agent_count = o.agents;
   c.endpoint_discovery = o.discovery;
   c.name = "flip_hostile_" + std::to_string(index);
-  auto p = claim >= 0 ? flip::transport::Participant::createClaiming(c, static_cast<uint32_t>(claim))
-                      : flip::transport::Participant::create(c);
+  auto p = claim >= 0
+               ? flip::transport::Participant::createClaiming(c, static_cast<uint32_t>(claim))
+               : flip::transport::Participant::create(c);
   if (!p) {
     std::fprintf(stderr, "flip_hostile: %s\n", p.error().message.c_str());
     return nullptr;
@@ -194,8 +194,7 @@ int main(int argc, char** argv) {
   // newer than. Sequence 1 too: a world or agent that already heard the real agent drops it as
   // stale, so the impostor never teleports a flying agent (with 1000 it once froze agent 5 in a
   // flight test: the world then refused the real agent's lower sequence numbers).
-  flip::transport::RawTrajectory parked =
-      flip::tools::validTrajectory(o.impersonate, 1, sim_time);
+  flip::transport::RawTrajectory parked = flip::tools::validTrajectory(o.impersonate, 1, sim_time);
   for (int row : {0, 6, 12}) {
     parked.coefficients[row * 3] = 1e4;
   }

@@ -110,7 +110,7 @@ Result<protocol::NetworkEmulation> toNetworkEmulation(const scenario::NetworkSpe
     rule.to = participantIndex(link.to, agent_count);
     rule.params = toLinkParams(link.link);
     emulation.enabled = emulation.enabled || rule.params.impaired();
-    emulation.rules.push_back(std::move(rule));
+    emulation.rules.push_back(rule);
   }
   if (Status s = protocol::checkNetworkEmulation(emulation); !s) {
     return Error{"network: " + s.error().message};

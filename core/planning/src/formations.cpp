@@ -67,9 +67,9 @@ Eigen::Matrix3Xd cube(int n, double d) {
 // right one gets the odd one) and spaced evenly in arc length on each. Scaled so the closest pair
 // is d apart.
 Eigen::Matrix3Xd heart(int n, double d) {
-  constexpr double kRadius = 0.5;                    // half-disc radius (half the side)
-  const double arc_len = kPi * kRadius;              // each half-disc's arc
-  const double half_len = arc_len + 1.0;             // dent -> tip along one side
+  constexpr double kRadius = 0.5;         // half-disc radius (half the side)
+  const double arc_len = kPi * kRadius;   // each half-disc's arc
+  const double half_len = arc_len + 1.0;  // dent -> tip along one side
   const double r2 = std::sqrt(0.5);
   const Eigen::Vector2d centre(0.5 * r2, 1.5 * r2);  // centre of the right half-disc
   const Eigen::Vector2d corner(r2, r2);              // right corner of the square
@@ -233,11 +233,15 @@ Result<Eigen::Matrix3Xd> explicitPoints(const FormationSpec& spec) {
 // Smallest agent count each generated shape accepts.
 int minimumAgents(FormationShape shape) {
   switch (shape) {
-    case FormationShape::kHeart: return 3;
-    case FormationShape::kCone: return 4;
-    case FormationShape::kRectangle: return 4;
-    case FormationShape::kRocket: return 120;
-    default: return 1;
+    case FormationShape::kHeart:
+      return 3;
+    case FormationShape::kCone:
+    case FormationShape::kRectangle:
+      return 4;
+    case FormationShape::kRocket:
+      return 120;
+    default:
+      return 1;
   }
 }
 
@@ -245,13 +249,20 @@ int minimumAgents(FormationShape shape) {
 
 const char* toString(FormationShape shape) {
   switch (shape) {
-    case FormationShape::kCube: return "cube";
-    case FormationShape::kHeart: return "heart";
-    case FormationShape::kCone: return "cone";
-    case FormationShape::kRandom: return "random";
-    case FormationShape::kRectangle: return "rectangle";
-    case FormationShape::kRocket: return "rocket";
-    case FormationShape::kExplicit: return "explicit";
+    case FormationShape::kCube:
+      return "cube";
+    case FormationShape::kHeart:
+      return "heart";
+    case FormationShape::kCone:
+      return "cone";
+    case FormationShape::kRandom:
+      return "random";
+    case FormationShape::kRectangle:
+      return "rectangle";
+    case FormationShape::kRocket:
+      return "rocket";
+    case FormationShape::kExplicit:
+      return "explicit";
   }
   return "unknown";
 }
@@ -286,9 +297,12 @@ Result<Eigen::Matrix3Xd> makeFormation(const FormationSpec& spec) {
                                      ", got " + std::to_string(n));
   }
   switch (spec.shape) {
-    case FormationShape::kCube: return centred(cube(n, d));
-    case FormationShape::kHeart: return centred(heart(n, d));
-    case FormationShape::kCone: return centred(cone(n, d));
+    case FormationShape::kCube:
+      return centred(cube(n, d));
+    case FormationShape::kHeart:
+      return centred(heart(n, d));
+    case FormationShape::kCone:
+      return centred(cone(n, d));
     case FormationShape::kRandom: {
       Result<Eigen::Matrix3Xd> p = randomBox(n, d, spec.seed);
       if (!p.ok()) return p;
@@ -302,7 +316,8 @@ Result<Eigen::Matrix3Xd> makeFormation(const FormationSpec& spec) {
     case FormationShape::kRocket:
       if (n != 120) return specError(spec.shape, "agents: must be 120, got " + std::to_string(n));
       return centred(rocket(d));
-    case FormationShape::kExplicit: break;
+    case FormationShape::kExplicit:
+      break;
   }
   return specError(spec.shape, "unknown shape");
 }

@@ -13,8 +13,8 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
 bool validParams(const LbfgsParams& p) {
-  const double reals[] = {p.g_epsilon, p.delta, p.min_step, p.max_step, p.f_dec_coeff,
-                          p.s_curv_coeff, p.cautious_factor, p.machine_prec};
+  const double reals[] = {p.g_epsilon,   p.delta,        p.min_step,        p.max_step,
+                          p.f_dec_coeff, p.s_curv_coeff, p.cautious_factor, p.machine_prec};
   for (double r : reals) {
     if (!std::isfinite(r)) return false;
   }
@@ -132,17 +132,28 @@ bool gradientTestMet(const Eigen::VectorXd& x, const Eigen::VectorXd& g, double 
 
 const char* toString(LbfgsStatus status) {
   switch (status) {
-    case LbfgsStatus::kConverged: return "converged";
-    case LbfgsStatus::kStalled: return "stalled";
-    case LbfgsStatus::kCanceled: return "canceled";
-    case LbfgsStatus::kMaxIterations: return "maximum iterations reached";
-    case LbfgsStatus::kInvalidParameters: return "invalid parameters";
-    case LbfgsStatus::kNonFiniteStart: return "non-finite cost or gradient at the start point";
-    case LbfgsStatus::kLineSearchFailed: return "line search failed";
-    case LbfgsStatus::kMinStepReached: return "line search step below min_step";
-    case LbfgsStatus::kMaxStepReached: return "line search step above max_step";
-    case LbfgsStatus::kRoundingLimit: return "line search bracket at rounding limit";
-    case LbfgsStatus::kNotDescent: return "search direction is not a descent direction";
+    case LbfgsStatus::kConverged:
+      return "converged";
+    case LbfgsStatus::kStalled:
+      return "stalled";
+    case LbfgsStatus::kCanceled:
+      return "canceled";
+    case LbfgsStatus::kMaxIterations:
+      return "maximum iterations reached";
+    case LbfgsStatus::kInvalidParameters:
+      return "invalid parameters";
+    case LbfgsStatus::kNonFiniteStart:
+      return "non-finite cost or gradient at the start point";
+    case LbfgsStatus::kLineSearchFailed:
+      return "line search failed";
+    case LbfgsStatus::kMinStepReached:
+      return "line search step below min_step";
+    case LbfgsStatus::kMaxStepReached:
+      return "line search step above max_step";
+    case LbfgsStatus::kRoundingLimit:
+      return "line search bracket at rounding limit";
+    case LbfgsStatus::kNotDescent:
+      return "search direction is not a descent direction";
   }
   return "unknown";
 }

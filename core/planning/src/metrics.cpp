@@ -89,12 +89,18 @@ LaplacianStatus checkPoints(const Eigen::Matrix3Xd& points) {
 
 const char* toString(FormationErrorStatus status) {
   switch (status) {
-    case FormationErrorStatus::kOk: return "ok";
-    case FormationErrorStatus::kDegenerate: return "degenerate (coincident or collinear agents)";
-    case FormationErrorStatus::kTooFewAgents: return "fewer than 3 agents selected";
-    case FormationErrorStatus::kSizeMismatch: return "actual, desired and selection sizes differ";
-    case FormationErrorStatus::kBadSelection: return "agent index out of range or repeated";
-    case FormationErrorStatus::kNonFinite: return "non-finite position";
+    case FormationErrorStatus::kOk:
+      return "ok";
+    case FormationErrorStatus::kDegenerate:
+      return "degenerate (coincident or collinear agents)";
+    case FormationErrorStatus::kTooFewAgents:
+      return "fewer than 3 agents selected";
+    case FormationErrorStatus::kSizeMismatch:
+      return "actual, desired and selection sizes differ";
+    case FormationErrorStatus::kBadSelection:
+      return "agent index out of range or repeated";
+    case FormationErrorStatus::kNonFinite:
+      return "non-finite position";
   }
   return "unknown";
 }
@@ -149,13 +155,20 @@ double FormationErrorAverage::mean() const { return samples_ > 0 ? sum_ / sample
 
 const char* toString(LaplacianStatus status) {
   switch (status) {
-    case LaplacianStatus::kOk: return "ok";
-    case LaplacianStatus::kTooFewAgents: return "fewer than 2 agents";
-    case LaplacianStatus::kSizeMismatch: return "positions and desired sizes differ";
-    case LaplacianStatus::kNonFinite: return "non-finite position";
-    case LaplacianStatus::kDegenerate: return "degenerate (all agents coincide)";
-    case LaplacianStatus::kBadAgent: return "agent index out of range";
-    case LaplacianStatus::kNoDesired: return "no desired formation set";
+    case LaplacianStatus::kOk:
+      return "ok";
+    case LaplacianStatus::kTooFewAgents:
+      return "fewer than 2 agents";
+    case LaplacianStatus::kSizeMismatch:
+      return "positions and desired sizes differ";
+    case LaplacianStatus::kNonFinite:
+      return "non-finite position";
+    case LaplacianStatus::kDegenerate:
+      return "degenerate (all agents coincide)";
+    case LaplacianStatus::kBadAgent:
+      return "agent index out of range";
+    case LaplacianStatus::kNoDesired:
+      return "no desired formation set";
   }
   return "unknown";
 }

@@ -235,8 +235,8 @@ void MincoS3::propagateGrad(const Coefficients& grad_c, const Eigen::VectorXd& g
       const Eigen::RowVector3d snap = pieceDerivative(c, t, 4);
       const Eigen::RowVector3d crackle = 120.0 * c.row(5);
       dot = adjoint_.row(r).dot(snap) + adjoint_.row(r + 1).dot(crackle) +
-            (adjoint_.row(r + 2) + adjoint_.row(r + 3)).dot(vel) +
-            adjoint_.row(r + 4).dot(acc) + adjoint_.row(r + 5).dot(jerk);
+            (adjoint_.row(r + 2) + adjoint_.row(r + 3)).dot(vel) + adjoint_.row(r + 4).dot(acc) +
+            adjoint_.row(r + 5).dot(jerk);
     } else {
       const int r = 6 * m - 3;
       dot = adjoint_.row(r).dot(vel) + adjoint_.row(r + 1).dot(acc) + adjoint_.row(r + 2).dot(jerk);

@@ -10,32 +10,46 @@ namespace flip::planning {
 
 const char* toString(OfpsFallback fallback) {
   switch (fallback) {
-    case OfpsFallback::kTranslate: return "translate";
-    case OfpsFallback::kHoldModel: return "hold model";
-    case OfpsFallback::kNone: return "none";
+    case OfpsFallback::kTranslate:
+      return "translate";
+    case OfpsFallback::kHoldModel:
+      return "hold model";
+    case OfpsFallback::kNone:
+      return "none";
   }
   return "unknown";
 }
 
 const char* toString(OfpsStatus status) {
   switch (status) {
-    case OfpsStatus::kOk: return "ok";
-    case OfpsStatus::kEmptyFormation: return "empty desired formation";
-    case OfpsStatus::kNonFiniteDesired: return "non-finite desired formation";
-    case OfpsStatus::kBadSelfSlot: return "own slot outside the formation";
-    case OfpsStatus::kNonFiniteStamp: return "non-finite time stamp";
-    case OfpsStatus::kInvalidParameters: return "invalid parameters";
+    case OfpsStatus::kOk:
+      return "ok";
+    case OfpsStatus::kEmptyFormation:
+      return "empty desired formation";
+    case OfpsStatus::kNonFiniteDesired:
+      return "non-finite desired formation";
+    case OfpsStatus::kBadSelfSlot:
+      return "own slot outside the formation";
+    case OfpsStatus::kNonFiniteStamp:
+      return "non-finite time stamp";
+    case OfpsStatus::kInvalidParameters:
+      return "invalid parameters";
   }
   return "unknown";
 }
 
 const char* toString(OfpsStampStatus status) {
   switch (status) {
-    case OfpsStampStatus::kRegistered: return "registered";
-    case OfpsStampStatus::kFallbackRobust: return "fallback: robust fit";
-    case OfpsStampStatus::kFallbackTranslation: return "fallback: translation";
-    case OfpsStampStatus::kFallbackHold: return "fallback: hold model";
-    case OfpsStampStatus::kNoTarget: return "no target";
+    case OfpsStampStatus::kRegistered:
+      return "registered";
+    case OfpsStampStatus::kFallbackRobust:
+      return "fallback: robust fit";
+    case OfpsStampStatus::kFallbackTranslation:
+      return "fallback: translation";
+    case OfpsStampStatus::kFallbackHold:
+      return "fallback: hold model";
+    case OfpsStampStatus::kNoTarget:
+      return "no target";
   }
   return "unknown";
 }

@@ -14,12 +14,18 @@ constexpr std::uint8_t kUnknown = 0, kFree = 1, kBlocked = 2, kClosed = 4;
 
 const char* toString(PathStatus status) {
   switch (status) {
-    case PathStatus::kOk: return "ok";
-    case PathStatus::kStraightLine: return "straight line";
-    case PathStatus::kGoalBlocked: return "goal blocked";
-    case PathStatus::kNoPath: return "no path";
-    case PathStatus::kTooManyExpansions: return "too many expansions";
-    case PathStatus::kInvalidInput: return "invalid input";
+    case PathStatus::kOk:
+      return "ok";
+    case PathStatus::kStraightLine:
+      return "straight line";
+    case PathStatus::kGoalBlocked:
+      return "goal blocked";
+    case PathStatus::kNoPath:
+      return "no path";
+    case PathStatus::kTooManyExpansions:
+      return "too many expansions";
+    case PathStatus::kInvalidInput:
+      return "invalid input";
   }
   return "unknown";
 }
@@ -42,7 +48,8 @@ Eigen::Vector3d PathSearch::centre(int idx) const {
 
 bool PathSearch::cellFree(const DistanceField& field, int idx) {
   std::uint8_t& s = state_[idx];
-  if ((s & 3) == kUnknown) s |= field.distance(centre(idx), nullptr) >= params_.clearance_m ? kFree : kBlocked;
+  if ((s & 3) == kUnknown)
+    s |= field.distance(centre(idx), nullptr) >= params_.clearance_m ? kFree : kBlocked;
   return (s & 3) == kFree;
 }
 
@@ -147,7 +154,8 @@ PathResult PathSearch::search(const DistanceField& field, const Eigen::Vector3d&
           if (x < 0 || y < 0 || z < 0 || x >= nx_ || y >= ny_ || z >= nz_) continue;
           const int nb = index(x, y, z);
           if ((state_[nb] & kClosed) || !cellFree(field, nb)) continue;
-          const float step = static_cast<float>(res * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)));
+          const float step =
+              static_cast<float>(res * std::sqrt(static_cast<double>(dx * dx + dy * dy + dz * dz)));
           const float g = g_[cur] + step;
           if (g < g_[nb]) {
             g_[nb] = g;

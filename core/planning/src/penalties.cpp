@@ -81,7 +81,8 @@ double formationPenalty(const TrajectoryView& traj, const std::vector<FormationT
   return cost;
 }
 
-IntegralPenaltyBreakdown integralPenalties(const TrajectoryView& traj, const IntegralPenaltyParams& params,
+IntegralPenaltyBreakdown integralPenalties(const TrajectoryView& traj,
+                                           const IntegralPenaltyParams& params,
                                            const DistanceField* field, const SwarmPredictor* swarm,
                                            GradientSink grad) {
   IntegralPenaltyBreakdown out;
@@ -132,7 +133,8 @@ IntegralPenaltyBreakdown integralPenalties(const TrajectoryView& traj, const Int
         swarm->forEachNear(t_abs, p, params.swarm_clearance * params.swarm_z_scale,
                            [&](int /*slot*/, const Eigen::Vector3d& q, const Eigen::Vector3d& vq) {
                              const Eigen::Vector3d d = p - q;
-                             const double e2 = d.x() * d.x() + d.y() * d.y() + d.z() * d.z() * inv_zs2;
+                             const double e2 =
+                                 d.x() * d.x() + d.y() * d.y() + d.z() * d.z() * inv_zs2;
                              double de = 0.0;
                              const double cost = cubic(c2 - e2, params.swarm_weight, &de);
                              if (cost <= 0.0) return;
@@ -161,10 +163,10 @@ IntegralPenaltyBreakdown integralPenalties(const TrajectoryView& traj, const Int
 
       // cost += omega * (T / kappa) * P(sigma(j T / kappa), t0 + sum_{l<i} T_l + j T / kappa)
       auto gc = grad.coeffs.middleRows<kN>(kN * i);
-      gc.noalias() += (omega * dt) * (basis.b[0].transpose() * gp.transpose() +
-                                      basis.b[1].transpose() * gv.transpose() +
-                                      basis.b[2].transpose() * ga.transpose() +
-                                      basis.b[3].transpose() * gj.transpose());
+      gc.noalias() +=
+          (omega * dt) *
+          (basis.b[0].transpose() * gp.transpose() + basis.b[1].transpose() * gv.transpose() +
+           basis.b[2].transpose() * ga.transpose() + basis.b[3].transpose() * gj.transpose());
       const double alpha = static_cast<double>(j) / kappa;
       const double along = gp.dot(v) + gv.dot(a) + ga.dot(jk) + gj.dot(sn) + dpen_dtime;
       grad.durations[i] += omega * (penalty / kappa + dt * alpha * along);

@@ -17,14 +17,22 @@ constexpr double kGuessDeviation = 2.5;
 
 const char* toString(PlanStatus status) {
   switch (status) {
-    case PlanStatus::kOk: return "ok";
-    case PlanStatus::kHolding: return "holding";
-    case PlanStatus::kInvalidInput: return "invalid input";
-    case PlanStatus::kOptimizerFailed: return "optimizer failed";
-    case PlanStatus::kNonFinite: return "non-finite trajectory";
-    case PlanStatus::kLimitsViolated: return "limits violated";
-    case PlanStatus::kObstacleCollision: return "obstacle collision";
-    case PlanStatus::kAgentCollision: return "agent collision";
+    case PlanStatus::kOk:
+      return "ok";
+    case PlanStatus::kHolding:
+      return "holding";
+    case PlanStatus::kInvalidInput:
+      return "invalid input";
+    case PlanStatus::kOptimizerFailed:
+      return "optimizer failed";
+    case PlanStatus::kNonFinite:
+      return "non-finite trajectory";
+    case PlanStatus::kLimitsViolated:
+      return "limits violated";
+    case PlanStatus::kObstacleCollision:
+      return "obstacle collision";
+    case PlanStatus::kAgentCollision:
+      return "agent collision";
   }
   return "unknown";
 }
@@ -32,20 +40,27 @@ const char* toString(PlanStatus status) {
 Status validateParams(const PlannerParams& p) {
   std::ostringstream errors;
   auto positive = [&](const char* name, double v) {
-    if (!(v > 0.0) || !std::isfinite(v)) errors << "planner." << name << ": must be a finite number > 0, got " << v << "\n";
+    if (!(v > 0.0) || !std::isfinite(v))
+      errors << "planner." << name << ": must be a finite number > 0, got " << v << "\n";
   };
   auto nonNegative = [&](const char* name, double v) {
-    if (!(v >= 0.0) || !std::isfinite(v)) errors << "planner." << name << ": must be a finite number >= 0, got " << v << "\n";
+    if (!(v >= 0.0) || !std::isfinite(v))
+      errors << "planner." << name << ": must be a finite number >= 0, got " << v << "\n";
   };
   positive("max_vel", p.max_vel);
   positive("max_acc", p.max_acc);
   positive("max_jerk", p.max_jerk);
   positive("cruise_speed", p.cruise_speed);
-  if (p.cruise_speed > p.max_vel) errors << "planner.cruise_speed: must not exceed max_vel (" << p.max_vel << "), got " << p.cruise_speed << "\n";
+  if (p.cruise_speed > p.max_vel)
+    errors << "planner.cruise_speed: must not exceed max_vel (" << p.max_vel << "), got "
+           << p.cruise_speed << "\n";
   positive("horizon_m", p.horizon_m);
   positive("piece_length_m", p.piece_length_m);
-  if (p.max_pieces < 2 || p.max_pieces > Trajectory::kMaxPieces) errors << "planner.max_pieces: must be in [2, " << Trajectory::kMaxPieces << "], got " << p.max_pieces << "\n";
-  if (p.samples_per_piece < 1 || p.samples_per_piece > 64) errors << "planner.samples_per_piece: must be in [1, 64], got " << p.samples_per_piece << "\n";
+  if (p.max_pieces < 2 || p.max_pieces > Trajectory::kMaxPieces)
+    errors << "planner.max_pieces: must be in [2, " << Trajectory::kMaxPieces << "], got "
+           << p.max_pieces << "\n";
+  if (p.samples_per_piece < 1 || p.samples_per_piece > 64)
+    errors << "planner.samples_per_piece: must be in [1, 64], got " << p.samples_per_piece << "\n";
   nonNegative("w_formation", p.w_formation);
   nonNegative("w_effort", p.w_effort);
   nonNegative("w_time", p.w_time);
@@ -57,7 +72,8 @@ Status validateParams(const PlannerParams& p) {
   nonNegative("swarm_clearance", p.swarm_clearance);
   positive("swarm_z_scale", p.swarm_z_scale);
   positive("agent_radius", p.agent_radius);
-  if (p.formation_stamps < 1 || p.formation_stamps > 1000) errors << "planner.formation_stamps: must be in [1, 1000], got " << p.formation_stamps << "\n";
+  if (p.formation_stamps < 1 || p.formation_stamps > 1000)
+    errors << "planner.formation_stamps: must be in [1, 1000], got " << p.formation_stamps << "\n";
   positive("formation_stamp_dt", p.formation_stamp_dt);
   positive("validation_dt", p.validation_dt);
   nonNegative("limit_tolerance", p.limit_tolerance);
@@ -65,9 +81,15 @@ Status validateParams(const PlannerParams& p) {
   positive("hold_duration_s", p.hold_duration_s);
   positive("replan_period_s", p.replan_period_s);
   nonNegative("replan_lead_s", p.replan_lead_s);
-  if (!(p.ofps.ransac.inlier_threshold_m > 0.0)) errors << "planner.ransac_threshold: must be > 0, got " << p.ofps.ransac.inlier_threshold_m << "\n";
-  if (!(p.ofps.ransac.confidence > 0.0 && p.ofps.ransac.confidence < 1.0)) errors << "planner.ransac_confidence: must be in (0, 1), got " << p.ofps.ransac.confidence << "\n";
-  if (p.ofps.ransac.max_iterations < 1) errors << "planner.ransac_max_iterations: must be >= 1, got " << p.ofps.ransac.max_iterations << "\n";
+  if (!(p.ofps.ransac.inlier_threshold_m > 0.0))
+    errors << "planner.ransac_threshold: must be > 0, got " << p.ofps.ransac.inlier_threshold_m
+           << "\n";
+  if (!(p.ofps.ransac.confidence > 0.0 && p.ofps.ransac.confidence < 1.0))
+    errors << "planner.ransac_confidence: must be in (0, 1), got " << p.ofps.ransac.confidence
+           << "\n";
+  if (p.ofps.ransac.max_iterations < 1)
+    errors << "planner.ransac_max_iterations: must be >= 1, got " << p.ofps.ransac.max_iterations
+           << "\n";
   const std::string text = errors.str();
   if (text.empty()) return Status::success();
   return Error{text.substr(0, text.size() - 1)};
@@ -79,8 +101,8 @@ struct Planner::Problem {
   Eigen::Matrix3d head = Eigen::Matrix3d::Zero();
   Eigen::Matrix3d tail = Eigen::Matrix3d::Zero();
   int pieces = 2;
-  Eigen::Matrix3Xd q0;          // initial inner waypoints
-  Eigen::VectorXd T0;           // initial durations
+  Eigen::Matrix3Xd q0;  // initial inner waypoints
+  Eigen::VectorXd T0;   // initial durations
   std::vector<FormationTarget> targets;
   const DistanceField* field = nullptr;
   const SwarmPredictor* swarm = nullptr;
@@ -93,10 +115,11 @@ struct Planner::Problem {
 };
 
 Planner::Planner(PlannerParams params, PlannerClock clock)
-    : params_(std::move(params)), clock_(clock), path_search_(params_.path_search) {}
+    : params_(params), clock_(clock), path_search_(params_.path_search) {}
 
 bool Planner::checkInput(const PlannerInput& in) const {
-  if (!std::isfinite(in.start_time) || !in.start_state.allFinite() || !in.goal.allFinite()) return false;
+  if (!std::isfinite(in.start_time) || !in.start_state.allFinite() || !in.goal.allFinite())
+    return false;
   if (in.desired_formation != nullptr) {
     const auto& f = *in.desired_formation;
     if (!f.allFinite() || in.self_slot < 0 || in.self_slot >= f.cols()) return false;
@@ -130,10 +153,12 @@ PathStatus Planner::initialGuess(const PlannerInput& in, Problem& pb) {
   std::vector<Eigen::Vector3d> static_agents;
   const double look_ahead = params_.formation_stamps * params_.formation_stamp_dt;
   for (const Neighbor& nb : in.neighbors) {
-    if (nb.trajectory == nullptr || !isFresh(*nb.trajectory, in.start_time, params_.prediction)) continue;
+    if (nb.trajectory == nullptr || !isFresh(*nb.trajectory, in.start_time, params_.prediction))
+      continue;
     const auto a = predictPosition(*nb.trajectory, in.start_time, params_.prediction);
     const auto b = predictPosition(*nb.trajectory, in.start_time + look_ahead, params_.prediction);
-    if (a && b && (*a - *b).norm() < kStaticAgentTravel && (*a - p0).norm() < params_.horizon_m + 2.0) {
+    if (a && b && (*a - *b).norm() < kStaticAgentTravel &&
+        (*a - p0).norm() < params_.horizon_m + 2.0) {
       static_agents.push_back(*a);
     }
   }
@@ -145,15 +170,18 @@ PathStatus Planner::initialGuess(const PlannerInput& in, Problem& pb) {
   if (in.field != nullptr || any_static) {
     const PathResult found = path_search_.search(guide, p0, target);
     path_status = found.status;
-    if (found.status == PathStatus::kOk || found.status == PathStatus::kStraightLine) path = found.points;
+    if (found.status == PathStatus::kOk || found.status == PathStatus::kStraightLine)
+      path = found.points;
   }
   target = path.back();
 
   // Arc-length resampling of the path into M pieces.
   std::vector<double> cum{0.0};
-  for (size_t i = 1; i < path.size(); ++i) cum.push_back(cum.back() + (path[i] - path[i - 1]).norm());
+  for (size_t i = 1; i < path.size(); ++i)
+    cum.push_back(cum.back() + (path[i] - path[i - 1]).norm());
   const double length = std::max(cum.back(), 1e-3);
-  pb.pieces = std::clamp(static_cast<int>(std::ceil(length / params_.piece_length_m)), 2, params_.max_pieces);
+  pb.pieces = std::clamp(static_cast<int>(std::ceil(length / params_.piece_length_m)), 2,
+                         params_.max_pieces);
   auto pointAt = [&](double s) {
     size_t k = 1;
     while (k + 1 < cum.size() && cum[k] < s) ++k;
@@ -193,7 +221,8 @@ double Planner::cost(const Eigen::VectorXd& x, Eigen::VectorXd& grad, Problem& p
   const TrajectoryView view{minco_.coeffs(), durations_, pb.t0};
   GradientSink sink{grad_c_, grad_t_};
   pb.last_penalties = integralPenalties(view, pb.integral, pb.field, pb.swarm, sink);
-  pb.last_formation = formationPenalty(view, pb.targets, pb.w_formation, params_.formation_huber_m, sink);
+  pb.last_formation =
+      formationPenalty(view, pb.targets, pb.w_formation, params_.formation_huber_m, sink);
   total += pb.last_penalties.total() + pb.last_formation;
 
   minco_.propagateGrad(grad_c_, grad_t_, grad_q_, grad_t_total_);
@@ -206,7 +235,8 @@ double Planner::cost(const Eigen::VectorXd& x, Eigen::VectorXd& grad, Problem& p
   return total;
 }
 
-PlanStatus Planner::validate(const Trajectory& traj, const Problem& pb, PlanDiagnostics& diag) const {
+PlanStatus Planner::validate(const Trajectory& traj, const Problem& pb,
+                             PlanDiagnostics& diag) const {
   if (traj.check() != TrajectoryCheck::kOk) return PlanStatus::kNonFinite;
   const double dt = params_.validation_dt;
   const int steps = std::max(1, static_cast<int>(std::ceil(traj.duration() / dt)));
@@ -221,14 +251,17 @@ PlanStatus Planner::validate(const Trajectory& traj, const Problem& pb, PlanDiag
     if (pb.field != nullptr) min_obstacle = std::min(min_obstacle, pb.field->distance(p, nullptr));
     pb.swarm->forEachNear(
         pb.t0 + t, p, 2.0 * params_.agent_radius + 1.0,
-        [&](int, const Eigen::Vector3d& q, const Eigen::Vector3d&) { min_agent = std::min(min_agent, (p - q).norm()); },
+        [&](int, const Eigen::Vector3d& q, const Eigen::Vector3d&) {
+          min_agent = std::min(min_agent, (p - q).norm());
+        },
         /*include_far=*/true);
   }
   diag.max_speed = max_speed;
   diag.min_obstacle_distance = min_obstacle;
   diag.min_agent_distance = min_agent;
   const double tol = 1.0 + params_.limit_tolerance;
-  if (max_speed > params_.max_vel * tol || max_acc > params_.max_acc * tol) return PlanStatus::kLimitsViolated;
+  if (max_speed > params_.max_vel * tol || max_acc > params_.max_acc * tol)
+    return PlanStatus::kLimitsViolated;
   if (min_obstacle < params_.agent_radius) return PlanStatus::kObstacleCollision;
   if (min_agent < 2.0 * params_.agent_radius) return PlanStatus::kAgentCollision;
   return PlanStatus::kOk;
@@ -251,9 +284,10 @@ PlanResult Planner::plan(const PlannerInput& in) {
   // 1. OFPS over the formation stamps (paper Eq. 7-10), own agent excluded.
   if (params_.formation_enabled && in.desired_formation != nullptr) {
     std::vector<double> stamps(params_.formation_stamps + 1);
-    for (int m = 0; m <= params_.formation_stamps; ++m) stamps[m] = in.start_time + m * params_.formation_stamp_dt;
-    result.ofps = computeOfps(*in.desired_formation, in.self_slot, in.neighbors, stamps, params_.prediction,
-                              params_.ofps, &ofps_state_);
+    for (int m = 0; m <= params_.formation_stamps; ++m)
+      stamps[m] = in.start_time + m * params_.formation_stamp_dt;
+    result.ofps = computeOfps(*in.desired_formation, in.self_slot, in.neighbors, stamps,
+                              params_.prediction, params_.ofps, &ofps_state_);
     double inliers = 0.0;
     for (const OfpsStamp& s : result.ofps.stamps) {
       if (!s.valid) continue;
@@ -310,7 +344,8 @@ PlanResult Planner::plan(const PlannerInput& in) {
   for (int attempt = 0; attempt < 2; ++attempt) {
     ++diag.attempts;
     const LbfgsResult opt = lbfgsMinimize(
-        x, [&](const Eigen::VectorXd& xx, Eigen::VectorXd& g) { return cost(xx, g, pb); }, params_.lbfgs);
+        x, [&](const Eigen::VectorXd& xx, Eigen::VectorXd& g) { return cost(xx, g, pb); },
+        params_.lbfgs);
     diag.lbfgs_status = opt.status;
     diag.iterations += opt.iterations;
     diag.evaluations += opt.evaluations;

@@ -17,24 +17,60 @@ struct Entry {
   std::function<bool&(PlannerParams&)> bref;   // booleans
 };
 
-#define FLIP_D(field) Entry{#field, [](PlannerParams& p) -> double& { return p.field; }, nullptr, nullptr}
-#define FLIP_I(field) Entry{#field, nullptr, [](PlannerParams& p) -> int& { return p.field; }, nullptr}
-#define FLIP_B(field) Entry{#field, nullptr, nullptr, [](PlannerParams& p) -> bool& { return p.field; }}
+#define FLIP_D(field)                                                              \
+  Entry {                                                                          \
+#field, [](PlannerParams & p) -> double& { return p.field; }, nullptr, nullptr \
+  }
+#define FLIP_I(field)                                                           \
+  Entry {                                                                       \
+#field, nullptr, [](PlannerParams & p) -> int& { return p.field; }, nullptr \
+  }
+#define FLIP_B(field)                                                            \
+  Entry {                                                                        \
+#field, nullptr, nullptr, [](PlannerParams & p) -> bool& { return p.field; } \
+  }
 
 const std::vector<Entry>& table() {
   static const std::vector<Entry> entries = {
-      FLIP_D(max_vel), FLIP_D(max_acc), FLIP_D(max_jerk), FLIP_D(cruise_speed), FLIP_D(horizon_m),
-      FLIP_D(piece_length_m), FLIP_I(max_pieces), FLIP_I(samples_per_piece), FLIP_D(w_formation),
-      FLIP_D(w_effort), FLIP_D(w_time), FLIP_D(w_obstacle), FLIP_D(w_swarm), FLIP_D(w_feasibility),
-      FLIP_D(formation_huber_m), FLIP_D(obstacle_clearance), FLIP_D(swarm_clearance), FLIP_D(swarm_z_scale),
-      FLIP_D(agent_radius), FLIP_B(formation_enabled), FLIP_I(formation_stamps), FLIP_D(formation_stamp_dt),
-      FLIP_D(validation_dt), FLIP_D(limit_tolerance), FLIP_D(goal_tolerance_m), FLIP_D(hold_duration_s),
-      FLIP_D(replan_period_s), FLIP_D(replan_lead_s),
-      Entry{"ransac_threshold", [](PlannerParams& p) -> double& { return p.ofps.ransac.inlier_threshold_m; }, nullptr, nullptr},
-      Entry{"ransac_confidence", [](PlannerParams& p) -> double& { return p.ofps.ransac.confidence; }, nullptr, nullptr},
-      Entry{"ransac_max_iterations", nullptr, [](PlannerParams& p) -> int& { return p.ofps.ransac.max_iterations; }, nullptr},
-      Entry{"prediction_max_age_s", [](PlannerParams& p) -> double& { return p.prediction.max_age_s; }, nullptr, nullptr},
-      Entry{"lbfgs_max_iterations", nullptr, [](PlannerParams& p) -> int& { return p.lbfgs.max_iterations; }, nullptr},
+      FLIP_D(max_vel),
+      FLIP_D(max_acc),
+      FLIP_D(max_jerk),
+      FLIP_D(cruise_speed),
+      FLIP_D(horizon_m),
+      FLIP_D(piece_length_m),
+      FLIP_I(max_pieces),
+      FLIP_I(samples_per_piece),
+      FLIP_D(w_formation),
+      FLIP_D(w_effort),
+      FLIP_D(w_time),
+      FLIP_D(w_obstacle),
+      FLIP_D(w_swarm),
+      FLIP_D(w_feasibility),
+      FLIP_D(formation_huber_m),
+      FLIP_D(obstacle_clearance),
+      FLIP_D(swarm_clearance),
+      FLIP_D(swarm_z_scale),
+      FLIP_D(agent_radius),
+      FLIP_B(formation_enabled),
+      FLIP_I(formation_stamps),
+      FLIP_D(formation_stamp_dt),
+      FLIP_D(validation_dt),
+      FLIP_D(limit_tolerance),
+      FLIP_D(goal_tolerance_m),
+      FLIP_D(hold_duration_s),
+      FLIP_D(replan_period_s),
+      FLIP_D(replan_lead_s),
+      Entry{"ransac_threshold",
+            [](PlannerParams& p) -> double& { return p.ofps.ransac.inlier_threshold_m; }, nullptr,
+            nullptr},
+      Entry{"ransac_confidence",
+            [](PlannerParams& p) -> double& { return p.ofps.ransac.confidence; }, nullptr, nullptr},
+      Entry{"ransac_max_iterations", nullptr,
+            [](PlannerParams& p) -> int& { return p.ofps.ransac.max_iterations; }, nullptr},
+      Entry{"prediction_max_age_s",
+            [](PlannerParams& p) -> double& { return p.prediction.max_age_s; }, nullptr, nullptr},
+      Entry{"lbfgs_max_iterations", nullptr,
+            [](PlannerParams& p) -> int& { return p.lbfgs.max_iterations; }, nullptr},
   };
   return entries;
 }
@@ -73,7 +109,8 @@ Status setPlannerParam(PlannerParams& params, const std::string& name, double va
     }
     e->iref(params) = static_cast<int>(std::lround(value));
   } else {
-    if (value != 0.0 && value != 1.0) return Error{"planner." + name + ": must be 0 or 1 (or false/true)"};
+    if (value != 0.0 && value != 1.0)
+      return Error{"planner." + name + ": must be 0 or 1 (or false/true)"};
     e->bref(params) = value != 0.0;
   }
   return Status::success();

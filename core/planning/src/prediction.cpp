@@ -13,7 +13,8 @@ bool unusable(const Trajectory& trajectory, double t_abs) {
 }  // namespace
 
 bool isFresh(const Trajectory& trajectory, double now, const PredictionRule& rule) {
-  return !trajectory.empty() && std::isfinite(now) && now - trajectory.startTime() <= rule.max_age_s;
+  return !trajectory.empty() && std::isfinite(now) &&
+         now - trajectory.startTime() <= rule.max_age_s;
 }
 
 std::optional<Eigen::Vector3d> predictPosition(const Trajectory& trajectory, double t_abs,
@@ -26,7 +27,8 @@ std::optional<Eigen::Vector3d> predictPosition(const Trajectory& trajectory, dou
   return trajectory.position(end) + beyond * trajectory.velocity(end);
 }
 
-Eigen::Vector3d predictVelocity(const Trajectory& trajectory, double t_abs, const PredictionRule& rule) {
+Eigen::Vector3d predictVelocity(const Trajectory& trajectory, double t_abs,
+                                const PredictionRule& rule) {
   if (unusable(trajectory, t_abs)) return Eigen::Vector3d::Zero();
   const double t_rel = t_abs - trajectory.startTime();
   if (t_rel <= trajectory.duration()) return trajectory.velocity(t_rel);

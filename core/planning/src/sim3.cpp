@@ -14,13 +14,20 @@ namespace flip::planning {
 
 const char* toString(Sim3Status status) {
   switch (status) {
-    case Sim3Status::kOk: return "ok";
-    case Sim3Status::kTooFewPoints: return "fewer than 3 correspondences";
-    case Sim3Status::kSizeMismatch: return "src and dst sizes differ";
-    case Sim3Status::kNonFinite: return "non-finite input";
-    case Sim3Status::kDegenerate: return "degenerate (coincident or collinear) points";
-    case Sim3Status::kNoConsensus: return "no consensus";
-    case Sim3Status::kInvalidParameters: return "invalid parameters";
+    case Sim3Status::kOk:
+      return "ok";
+    case Sim3Status::kTooFewPoints:
+      return "fewer than 3 correspondences";
+    case Sim3Status::kSizeMismatch:
+      return "src and dst sizes differ";
+    case Sim3Status::kNonFinite:
+      return "non-finite input";
+    case Sim3Status::kDegenerate:
+      return "degenerate (coincident or collinear) points";
+    case Sim3Status::kNoConsensus:
+      return "no consensus";
+    case Sim3Status::kInvalidParameters:
+      return "invalid parameters";
   }
   return "unknown";
 }
@@ -58,7 +65,7 @@ Sim3Status solveMoments(const Moments& m, bool with_scale, bool check_degenerate
   Eigen::Matrix3d u_s = u;
   u_s.col(2) *= d;
   out.rotation.noalias() = u_s * v.transpose();
-  const Eigen::Vector3d sv = svd.singularValues();
+  const Eigen::Vector3d& sv = svd.singularValues();
   out.scale = with_scale ? (sv[0] + sv[1] + d * sv[2]) / sum_xx : 1.0;
   out.translation = m.mean_y - out.scale * (out.rotation * m.mean_x);
   if (check_degenerate && (isDegenerateCloud(m.sxx, m.n) || isDegenerateCloud(m.syy, m.n))) {

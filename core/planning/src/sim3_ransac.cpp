@@ -1,6 +1,6 @@
-// RANSAC Sim(3) (FLIP Eq. 9, algorithms.md 5.2): seeded 3-point samples rejected when degenerate
-// in either cloud, structure-of-arrays scoring that vectorises, MSAC tie-break, adaptive count,
-// warm start, refit and re-classification; no allocation per iteration.
+// RANSAC Sim(3) (FLIP Eq. 9, docs/planner.md step 1): seeded 3-point samples rejected when
+// degenerate in either cloud, structure-of-arrays scoring that vectorises, MSAC tie-break, adaptive
+// count, warm start, refit and re-classification; no allocation per iteration.
 #include "flip/planning/sim3.hpp"
 
 #include "sim3_detail.hpp"
@@ -228,7 +228,7 @@ const Sim3Estimate& Sim3Ransac::estimate(const Eigen::Matrix3Xd& src, const Eige
   const double* base = soa_.data();
   const Soa p{{base, base + n, base + 2 * n}, {base + 3 * n, base + 4 * n, base + 5 * n}, n};
 
-  // Steps 2-5 of algorithms.md 5.2: hypotheses, scoring, adaptive iteration count. The residuals
+  // The RANSAC loop proper: hypotheses, scoring, adaptive iteration count. The residuals
   // of the best hypothesis are kept (r2_best_) for the tie-break and the first classification.
   int best_inliers = -1;
   double best_cost = std::numeric_limits<double>::quiet_NaN();  // computed on a tie only

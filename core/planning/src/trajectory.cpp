@@ -8,11 +8,16 @@ namespace flip::planning {
 
 const char* toString(TrajectoryCheck check) {
   switch (check) {
-    case TrajectoryCheck::kOk: return "ok";
-    case TrajectoryCheck::kNoPieces: return "no pieces";
-    case TrajectoryCheck::kSizeMismatch: return "coefficient count is not 6 x 3 per piece";
-    case TrajectoryCheck::kNonFinite: return "non-finite value";
-    case TrajectoryCheck::kBadDuration: return "piece duration out of range";
+    case TrajectoryCheck::kOk:
+      return "ok";
+    case TrajectoryCheck::kNoPieces:
+      return "no pieces";
+    case TrajectoryCheck::kSizeMismatch:
+      return "coefficient count is not 6 x 3 per piece";
+    case TrajectoryCheck::kNonFinite:
+      return "non-finite value";
+    case TrajectoryCheck::kBadDuration:
+      return "piece duration out of range";
   }
   return "unknown";
 }
@@ -57,9 +62,9 @@ PieceTime Trajectory::locate(double t_rel) const {
 
 Eigen::Matrix<double, 1, 6> basisRow(double t, int order) {
   // Falling factorials k! / (k - order)! for k = 0..5 and order = 0..5.
-  static constexpr double kFactor[6][6] = {{1, 1, 1, 1, 1, 1},     {0, 1, 2, 3, 4, 5},
-                                           {0, 0, 2, 6, 12, 20},   {0, 0, 0, 6, 24, 60},
-                                           {0, 0, 0, 0, 24, 120},  {0, 0, 0, 0, 0, 120}};
+  static constexpr double kFactor[6][6] = {{1, 1, 1, 1, 1, 1},    {0, 1, 2, 3, 4, 5},
+                                           {0, 0, 2, 6, 12, 20},  {0, 0, 0, 6, 24, 60},
+                                           {0, 0, 0, 0, 24, 120}, {0, 0, 0, 0, 0, 120}};
   Eigen::Matrix<double, 1, 6> row = Eigen::Matrix<double, 1, 6>::Zero();
   if (order < 0 || order > 5) return row;
   double power = 1.0;  // t^(k - order)
@@ -73,9 +78,9 @@ Eigen::Matrix<double, 1, 6> basisRow(double t, int order) {
 Eigen::Vector3d Trajectory::derivativeInPiece(int piece, double local, int order) const {
   // Horner's scheme on the order-th derivative (same value as basisRow(local, order) * piece rows,
   // without std::pow: this runs for every neighbour at every OFPS stamp and penalty sample).
-  static constexpr double kFalling[6][6] = {{1, 1, 1, 1, 1, 1},     {0, 1, 2, 3, 4, 5},
-                                            {0, 0, 2, 6, 12, 20},   {0, 0, 0, 6, 24, 60},
-                                            {0, 0, 0, 0, 24, 120},  {0, 0, 0, 0, 0, 120}};
+  static constexpr double kFalling[6][6] = {{1, 1, 1, 1, 1, 1},    {0, 1, 2, 3, 4, 5},
+                                            {0, 0, 2, 6, 12, 20},  {0, 0, 0, 6, 24, 60},
+                                            {0, 0, 0, 0, 24, 120}, {0, 0, 0, 0, 0, 120}};
   Eigen::Vector3d r = Eigen::Vector3d::Zero();
   if (order < 0 || order >= kCoeffsPerPiece) return r;
   const int row0 = kCoeffsPerPiece * piece;

@@ -41,7 +41,18 @@ void readTopLevel(MapReader& root, Scenario& s) {
 }  // namespace detail
 
 ParseOutcome parseScenario(const ParseInput& input) {
-  using namespace detail;
+  using detail::applyOverrides;
+  using detail::Diagnostics;
+  using detail::MapReader;
+  using detail::readAgents;
+  using detail::readCommands;
+  using detail::readFaults;
+  using detail::readNetwork;
+  using detail::readPlanner;
+  using detail::readRecorder;
+  using detail::readTopLevel;
+  using detail::readWorld;
+  using detail::validateAcrossFields;
   Diagnostics diag(input.source, input.overrides);
   YAML::Node doc;
   try {

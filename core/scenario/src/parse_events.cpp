@@ -130,8 +130,7 @@ void readFaults(MapReader& root, std::vector<FaultSpec>& faults) {
     requireKey(r, "type", "hover, drift, wander, ignore_formation, silent or crash");
     requireKey(r, "at_s", "sim time the fault starts, seconds");
     r.integer("agent", fault.agent, NumberRange::integers(0, kMaxAgents - 1));
-    const bool type_known =
-        r.choice("type", fault.fault.kind, fileFaultKind, fileFaultKindNames());
+    const bool type_known = r.choice("type", fault.fault.kind, fileFaultKind, fileFaultKindNames());
     r.number("at_s", fault.at_s, NumberRange::nonNegative());
     if (r.has("until_s")) {
       double until = 0.0;

@@ -81,7 +81,6 @@ EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int a
                                                    : EndpointDiscoveryMode::kSimple;
 }
 
-
 const std::vector<std::string>& plannerParameterNames() { return planning::plannerParamNames(); }
 
 bool Endpoint::matches(const Endpoint& concrete) const {

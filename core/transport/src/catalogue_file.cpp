@@ -19,8 +19,7 @@ bool holds(const std::filesystem::path& path, const std::string& xml) {
   }
   std::ifstream in(path, std::ios::binary);
   std::string existing(xml.size(), '\0');
-  return in.read(existing.data(), static_cast<std::streamsize>(existing.size())) &&
-         existing == xml;
+  return in.read(existing.data(), static_cast<std::streamsize>(existing.size())) && existing == xml;
 }
 
 }  // namespace

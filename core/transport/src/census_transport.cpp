@@ -41,8 +41,7 @@ void CensusTransport::receive(rtps::TransportReceiverInterface* next_receiver,
                               const frtps::Locator_t& local_locator,
                               const frtps::Locator_t& remote_locator) {
   census_->onReceive(receive_buffer, receive_buffer_size);
-  next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator,
-                                remote_locator);
+  next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
 }
 
 }  // namespace flip::transport::detail

@@ -66,12 +66,14 @@ void encode(const RawTrajectory& in, wire::Trajectory_& out) {
   out.plan_time_ms(in.plan_time_ms);
 }
 
-protocol::SampleCheck decode(const wire::Trajectory_& in, const DecodeContext& ctx, protocol::AgentTrajectory& out) {
+protocol::SampleCheck decode(const wire::Trajectory_& in, const DecodeContext& ctx,
+                             protocol::AgentTrajectory& out) {
   if (in.agent_id() != ctx.sender.index) {
     return protocol::SampleCheck::kKeyMismatch;
   }
   const size_t pieces = in.durations().size();
-  const protocol::SampleCheck shape = protocol::checkTrajectoryShape(pieces, in.coefficients().size(), ctx.params);
+  const protocol::SampleCheck shape =
+      protocol::checkTrajectoryShape(pieces, in.coefficients().size(), ctx.params);
   if (shape != protocol::SampleCheck::kOk) {
     return shape;
   }
@@ -109,7 +111,8 @@ void encode(const protocol::ClockTick& in, wire::Clock_& out) {
   out.wall_stamp_ns(in.wall_stamp_ns);
 }
 
-protocol::SampleCheck decode(const wire::Clock_& in, const DecodeContext& ctx, protocol::ClockTick& out) {
+protocol::SampleCheck decode(const wire::Clock_& in, const DecodeContext& ctx,
+                             protocol::ClockTick& out) {
   out.sim_time = in.sim_time();
   out.tick = in.tick();
   out.step = in.step();
@@ -134,7 +137,8 @@ void encode(const protocol::GroundTruth& in, wire::GroundTruth_& out) {
   }
 }
 
-protocol::SampleCheck decode(const wire::GroundTruth_& in, const DecodeContext& ctx, protocol::GroundTruth& out) {
+protocol::SampleCheck decode(const wire::GroundTruth_& in, const DecodeContext& ctx,
+                             protocol::GroundTruth& out) {
   if (in.agents().size() > ctx.params.max_agents) {
     return protocol::SampleCheck::kOversized;
   }
@@ -144,7 +148,8 @@ protocol::SampleCheck decode(const wire::GroundTruth_& in, const DecodeContext& 
   out.agents.resize(in.agents().size());
   for (size_t i = 0; i < out.agents.size(); ++i) {
     const wire::AgentState_& a = in.agents()[i];
-    out.agents[i] = protocol::AgentState{a.id(), toVector(a.position()), toVector(a.velocity()), a.flags()};
+    out.agents[i] =
+        protocol::AgentState{a.id(), toVector(a.position()), toVector(a.velocity()), a.flags()};
   }
   return protocol::checkGroundTruth(out, ctx.params);
 }
@@ -160,7 +165,8 @@ void encode(const protocol::ObstacleMap& in, wire::ObstacleMap_& out) {
   out.octomap_binary(in.octomap_binary);
 }
 
-protocol::SampleCheck decode(const wire::ObstacleMap_& in, const DecodeContext& ctx, protocol::ObstacleMap& out) {
+protocol::SampleCheck decode(const wire::ObstacleMap_& in, const DecodeContext& ctx,
+                             protocol::ObstacleMap& out) {
   if (in.octomap_binary().size() > ctx.params.max_map_bytes ||
       in.source().size() > ctx.params.max_text) {
     return protocol::SampleCheck::kOversized;
@@ -190,7 +196,8 @@ void encode(const protocol::Event& in, wire::Event_& out) {
   out.detail(in.detail);
 }
 
-protocol::SampleCheck decode(const wire::Event_& in, const DecodeContext& ctx, protocol::Event& out) {
+protocol::SampleCheck decode(const wire::Event_& in, const DecodeContext& ctx,
+                             protocol::Event& out) {
   if (in.detail().size() > ctx.params.max_text) {
     return protocol::SampleCheck::kOversized;
   }
@@ -230,7 +237,8 @@ void encode(const protocol::Command& in, wire::Command_& out) {
   out.wall_stamp_ns(in.wall_stamp_ns);
 }
 
-protocol::SampleCheck decode(const wire::Command_& in, const DecodeContext& ctx, protocol::Command& out) {
+protocol::SampleCheck decode(const wire::Command_& in, const DecodeContext& ctx,
+                             protocol::Command& out) {
   const size_t values = in.formation().size();
   if (values / 3 > ctx.params.max_agents) {
     return protocol::SampleCheck::kOversized;

@@ -12,8 +12,8 @@
 #include <cstdint>
 
 #include "flip/protocol/messages.hpp"
-#include "flip/transport/raw_trajectory.hpp"
 #include "flip/protocol/validation.hpp"
+#include "flip/transport/raw_trajectory.hpp"
 
 namespace flip::transport::detail {
 
@@ -35,12 +35,18 @@ void encode(const protocol::Event& in, wire::Event_& out);
 void encode(const protocol::Command& in, wire::Command_& out);
 
 // kOk and `out` filled, or the reason the sample is invalid (`out` is then unspecified).
-protocol::SampleCheck decode(const wire::Trajectory_& in, const DecodeContext& ctx, protocol::AgentTrajectory& out);
-protocol::SampleCheck decode(const wire::Clock_& in, const DecodeContext& ctx, protocol::ClockTick& out);
-protocol::SampleCheck decode(const wire::GroundTruth_& in, const DecodeContext& ctx, protocol::GroundTruth& out);
-protocol::SampleCheck decode(const wire::ObstacleMap_& in, const DecodeContext& ctx, protocol::ObstacleMap& out);
-protocol::SampleCheck decode(const wire::Event_& in, const DecodeContext& ctx, protocol::Event& out);
-protocol::SampleCheck decode(const wire::Command_& in, const DecodeContext& ctx, protocol::Command& out);
+protocol::SampleCheck decode(const wire::Trajectory_& in, const DecodeContext& ctx,
+                             protocol::AgentTrajectory& out);
+protocol::SampleCheck decode(const wire::Clock_& in, const DecodeContext& ctx,
+                             protocol::ClockTick& out);
+protocol::SampleCheck decode(const wire::GroundTruth_& in, const DecodeContext& ctx,
+                             protocol::GroundTruth& out);
+protocol::SampleCheck decode(const wire::ObstacleMap_& in, const DecodeContext& ctx,
+                             protocol::ObstacleMap& out);
+protocol::SampleCheck decode(const wire::Event_& in, const DecodeContext& ctx,
+                             protocol::Event& out);
+protocol::SampleCheck decode(const wire::Command_& in, const DecodeContext& ctx,
+                             protocol::Command& out);
 
 // The sequence number that must grow per writer.
 inline uint64_t sequenceOf(const protocol::AgentTrajectory& m) { return m.seq; }

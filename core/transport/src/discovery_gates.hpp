@@ -26,7 +26,9 @@ struct DiscoveryGateParams {
   uint32_t first_metatraffic_port = 0;
   uint32_t participant_gain = 2;
 
-  bool any() const { return announcement_min_interval.count() > 0 || heartbeat_refresh.count() > 0; }
+  bool any() const {
+    return announcement_min_interval.count() > 0 || heartbeat_refresh.count() > 0;
+  }
 };
 
 class DiscoveryGates {

@@ -30,7 +30,8 @@ EmulatorHub::Admission EmulatorHub::decide(const uint8_t* data, uint32_t size, u
   std::lock_guard<std::mutex> lock(mutex_);
   const bool meta = std::find(metatraffic_ports_.begin(), metatraffic_ports_.end(), local_port) !=
                     metatraffic_ports_.end();
-  const protocol::Channel channel = meta ? protocol::Channel::kMetatraffic : protocol::Channel::kUserData;
+  const protocol::Channel channel =
+      meta ? protocol::Channel::kMetatraffic : protocol::Channel::kUserData;
   const protocol::Verdict verdict = emulator_.onDatagram(sender, channel);
   Admission admission;
   admission.drop = verdict.drop;
@@ -40,8 +41,8 @@ EmulatorHub::Admission EmulatorHub::decide(const uint8_t* data, uint32_t size, u
   admission.release = now + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
                                 std::chrono::duration<double>(verdict.delay_s));
   if (verdict.keep_order) {
-    const uint64_t link =
-        (uint64_t{sender.value_or(protocol::kAnyParticipant)} << 1) | static_cast<uint64_t>(channel);
+    const uint64_t link = (uint64_t{sender.value_or(protocol::kAnyParticipant)} << 1) |
+                          static_cast<uint64_t>(channel);
     auto& last = last_release_[link];
     admission.release = std::max(admission.release, last);
     last = admission.release;

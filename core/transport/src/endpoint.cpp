@@ -188,7 +188,8 @@ size_t Reader<T>::take(std::vector<T>& out, std::vector<protocol::ReceiveInfo>* 
                    std::begin(guid.guidPrefix.value))) {
       continue;  // this participant's own sample (its writer matches its reader)
     }
-    const std::optional<protocol::SenderId> sender = protocol::parseGuidPrefix(guid.guidPrefix.value);
+    const std::optional<protocol::SenderId> sender =
+        protocol::parseGuidPrefix(guid.guidPrefix.value);
     protocol::SampleCheck check =
         protocol::checkSender(sender, detail::TopicTraits<T>::kAgentsOnly, d.core->validation);
     T value;
@@ -213,7 +214,8 @@ size_t Reader<T>::take(std::vector<T>& out, std::vector<protocol::ReceiveInfo>* 
       continue;
     }
     if (infos != nullptr) {
-      infos->push_back(protocol::ReceiveInfo{*sender, info.source_timestamp.to_ns(), detail::wallNowNs()});
+      infos->push_back(
+          protocol::ReceiveInfo{*sender, info.source_timestamp.to_ns(), detail::wallNowNs()});
     }
     out.push_back(std::move(value));
     ++appended;
@@ -266,9 +268,8 @@ Result<std::unique_ptr<Writer<T>>> Participant::createWriter() {
     return Error{std::string(Traits::kTopic) + ": no data_writer profile '" + Traits::kProfile +
                  "'"};
   }
-  qos.endpoint().user_defined_id =
-      detail::staticUserId(core_->config.participant_index,
-                           detail::endpointSlot(Traits::kTopicSlot, /*writer=*/true));
+  qos.endpoint().user_defined_id = detail::staticUserId(
+      core_->config.participant_index, detail::endpointSlot(Traits::kTopicSlot, /*writer=*/true));
   impl->writer = core_->publisher->create_datawriter(
       *topic, qos, &impl->matches, detail::dds::StatusMask::publication_matched());
   if (impl->writer == nullptr) {
@@ -295,9 +296,8 @@ Result<std::unique_ptr<Reader<T>>> Participant::createReader() {
     return Error{std::string(Traits::kTopic) + ": no data_reader profile '" + Traits::kProfile +
                  "'"};
   }
-  qos.endpoint().user_defined_id =
-      detail::staticUserId(core_->config.participant_index,
-                           detail::endpointSlot(Traits::kTopicSlot, /*writer=*/false));
+  qos.endpoint().user_defined_id = detail::staticUserId(
+      core_->config.participant_index, detail::endpointSlot(Traits::kTopicSlot, /*writer=*/false));
   impl->reader = core_->subscriber->create_datareader(
       *topic, qos, &impl->matches, detail::dds::StatusMask::subscription_matched());
   if (impl->reader == nullptr) {

@@ -62,8 +62,7 @@ void GatedTransport::receive(rtps::TransportReceiverInterface* next_receiver,
           protocol::datagramSender(receive_buffer, receive_buffer_size)) {
     gates_->onArrival(receive_buffer, receive_buffer_size, sender->index, sender->incarnation);
   }
-  next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator,
-                                remote_locator);
+  next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
 }
 
 }  // namespace flip::transport::detail

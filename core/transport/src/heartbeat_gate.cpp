@@ -32,13 +32,13 @@ void HeartbeatGate::onAckNack(uint32_t peer, uint32_t incarnation, uint32_t writ
     s.incarnation = incarnation;
   }
   s.acked_below = base;  // the latest answer, not the highest: a re-created reader starts at 1
-
 }
 
 bool HeartbeatGate::allow(uint32_t peer, uint32_t writer, int64_t last, Clock::time_point now) {
   auto it = state_.find({peer, writer});
   if (it == state_.end() || contested_.count(peer) != 0) {
-    return true;  // never answered (suppressing these too measured slower: docs/dds.md), or contested
+    return true;  // never answered (suppressing these too measured slower: docs/dds.md), or
+                  // contested
   }
   State& s = it->second;
   const bool holds_all = s.acked_below > last;

@@ -3,8 +3,8 @@
 // send advances the iterators it is given).
 #pragma once
 
-#include <fastdds/rtps/common/LocatorsIterator.hpp>
 #include <fastdds/rtps/common/Locator.h>
+#include <fastdds/rtps/common/LocatorsIterator.hpp>
 
 #include <cstddef>
 #include <vector>

@@ -6,8 +6,7 @@
 namespace flip::transport {
 namespace {
 
-Result<std::optional<std::chrono::milliseconds>> milliseconds(const char* name,
-                                                              const char* text) {
+Result<std::optional<std::chrono::milliseconds>> milliseconds(const char* name, const char* text) {
   if (text == nullptr || *text == '\0') {
     return std::optional<std::chrono::milliseconds>{};
   }

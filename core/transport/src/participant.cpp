@@ -5,12 +5,12 @@
 #include <fastrtps/utils/IPLocator.h>
 #include <unistd.h>
 
+#include <fastrtps/xmlparser/XMLProfileManager.h>
 #include <algorithm>
-#include <filesystem>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/domain/qos/DomainParticipantQos.hpp>
 #include <fastdds/dds/log/Log.hpp>
-#include <fastrtps/xmlparser/XMLProfileManager.h>
+#include <filesystem>
 #include <regex>
 #include <set>
 #include <sstream>
@@ -217,7 +217,8 @@ Status useStaticEndpointDiscovery(dds::DomainParticipantQos& qos, const Particip
   for (Status s : {addStaticEndpoints<protocol::AgentTrajectory>(endpoints),
                    addStaticEndpoints<protocol::ClockTick>(endpoints),
                    addStaticEndpoints<protocol::GroundTruth>(endpoints),
-                   addStaticEndpoints<protocol::ObstacleMap>(endpoints), addStaticEndpoints<protocol::Event>(endpoints),
+                   addStaticEndpoints<protocol::ObstacleMap>(endpoints),
+                   addStaticEndpoints<protocol::Event>(endpoints),
                    addStaticEndpoints<protocol::Command>(endpoints)}) {
     if (!s) {
       return s;
@@ -336,7 +337,8 @@ Result<std::unique_ptr<Participant>> Participant::make(const ParticipantConfig& 
     core->gates = std::make_shared<detail::DiscoveryGates>(gates);
   }
   if (!config.census_dir.empty()) {
-    core->census = std::make_shared<detail::RtpsCensus>(config.participant_index, config.census_dir);
+    core->census =
+        std::make_shared<detail::RtpsCensus>(config.participant_index, config.census_dir);
   }
   std::string self_address;
   if (Status s = prepareTransports(qos, config, *core, self_address); !s) {

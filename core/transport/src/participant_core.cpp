@@ -83,7 +83,7 @@ ParticipantCore::~ParticipantCore() {
   }
 }
 
-Result<dds::Topic*> ParticipantCore::topic(const std::string& name, dds::TypeSupport type) {
+Result<dds::Topic*> ParticipantCore::topic(const std::string& name, const dds::TypeSupport& type) {
   if (auto it = topics.find(name); it != topics.end()) {
     return it->second;
   }

@@ -21,10 +21,10 @@
 
 #include "discovery_gates.hpp"
 #include "emulated_transport.hpp"
-#include "rtps_census.hpp"
 #include "flip/common/result.hpp"
 #include "flip/transport/participant.hpp"
 #include "log_limiter.hpp"
+#include "rtps_census.hpp"
 
 namespace flip::transport::detail {
 
@@ -58,7 +58,7 @@ struct ParticipantCore {
   ~ParticipantCore();
 
   // The topic of `name`, created (and its type registered) on first use. Caller holds `mutex`.
-  Result<dds::Topic*> topic(const std::string& name, dds::TypeSupport type);
+  Result<dds::Topic*> topic(const std::string& name, const dds::TypeSupport& type);
   protocol::NetworkCounters networkCounters() const;  // emulated network plus the gates' savings
   protocol::NetworkStats networkStats() const;
 

@@ -12,30 +12,41 @@ namespace {
 
 RtpsKind kindOf(uint8_t id) {
   switch (id) {
-    case 0x15: return RtpsKind::kData;
-    case 0x16: return RtpsKind::kDataFrag;
+    case 0x15:
+      return RtpsKind::kData;
+    case 0x16:
+      return RtpsKind::kDataFrag;
     case 0x07:
-    case 0x13: return RtpsKind::kHeartbeat;  // HEARTBEAT, HEARTBEAT_FRAG
+    case 0x13:
+      return RtpsKind::kHeartbeat;  // HEARTBEAT, HEARTBEAT_FRAG
     case 0x06:
-    case 0x12: return RtpsKind::kAckNack;    // ACKNACK, NACK_FRAG
-    case 0x08: return RtpsKind::kGap;
-    default: return RtpsKind::kOther;
+    case 0x12:
+      return RtpsKind::kAckNack;  // ACKNACK, NACK_FRAG
+    case 0x08:
+      return RtpsKind::kGap;
+    default:
+      return RtpsKind::kOther;
   }
 }
 
 RtpsFamily familyOf(const uint8_t* writer_id) {
-  const uint32_t key = (uint32_t{writer_id[0]} << 16) | (uint32_t{writer_id[1]} << 8) |
-                       uint32_t{writer_id[2]};
+  const uint32_t key =
+      (uint32_t{writer_id[0]} << 16) | (uint32_t{writer_id[1]} << 8) | uint32_t{writer_id[2]};
   const uint8_t kind = writer_id[3];
   if ((kind & 0xc0) != 0xc0) {
     return RtpsFamily::kUser;
   }
   switch (key) {
-    case 0x000100: return RtpsFamily::kSpdp;
-    case 0x000003: return RtpsFamily::kSedpPublications;
-    case 0x000004: return RtpsFamily::kSedpSubscriptions;
-    case 0x000200: return RtpsFamily::kLiveliness;
-    default: return RtpsFamily::kOtherBuiltin;
+    case 0x000100:
+      return RtpsFamily::kSpdp;
+    case 0x000003:
+      return RtpsFamily::kSedpPublications;
+    case 0x000004:
+      return RtpsFamily::kSedpSubscriptions;
+    case 0x000200:
+      return RtpsFamily::kLiveliness;
+    default:
+      return RtpsFamily::kOtherBuiltin;
   }
 }
 
@@ -58,14 +69,14 @@ std::vector<RtpsSubmessage> parseSubmessages(const uint8_t* data, uint32_t size)
 }
 
 const char* familyName(RtpsFamily family) {
-  static constexpr const char* kNames[] = {"spdp", "sedp_pub", "sedp_sub", "liveliness",
-                                           "other_builtin", "user"};
+  static constexpr const char* kNames[] = {"spdp",       "sedp_pub",      "sedp_sub",
+                                           "liveliness", "other_builtin", "user"};
   return kNames[static_cast<size_t>(family)];
 }
 
 const char* kindName(RtpsKind kind) {
-  static constexpr const char* kNames[] = {"data", "data_frag", "heartbeat", "acknack", "gap",
-                                           "other"};
+  static constexpr const char* kNames[] = {"data",    "data_frag", "heartbeat",
+                                           "acknack", "gap",       "other"};
   return kNames[static_cast<size_t>(kind)];
 }
 
@@ -78,9 +89,9 @@ RtpsCensus::RtpsCensus(uint32_t self_index, std::string directory)
 RtpsCensus::~RtpsCensus() { write(); }
 
 RtpsCensus::Bucket& RtpsCensus::bucketNow() {
-  const auto elapsed = std::chrono::duration_cast<std::chrono::seconds>(
-                           std::chrono::steady_clock::now() - start_)
-                           .count();
+  const auto elapsed =
+      std::chrono::duration_cast<std::chrono::seconds>(std::chrono::steady_clock::now() - start_)
+          .count();
   const auto index = std::min<long long>(elapsed / kBucketSeconds, kBuckets - 1);
   return buckets_[static_cast<size_t>(index)];
 }

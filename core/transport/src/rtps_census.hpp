@@ -15,8 +15,15 @@
 namespace flip::transport::detail {
 
 // What one RTPS submessage is about. The family is judged by the writer entity id.
-enum class RtpsFamily : uint8_t { kSpdp, kSedpPublications, kSedpSubscriptions, kLiveliness,
-                                  kOtherBuiltin, kUser, kCount };
+enum class RtpsFamily : uint8_t {
+  kSpdp,
+  kSedpPublications,
+  kSedpSubscriptions,
+  kLiveliness,
+  kOtherBuiltin,
+  kUser,
+  kCount
+};
 enum class RtpsKind : uint8_t { kData, kDataFrag, kHeartbeat, kAckNack, kGap, kOther, kCount };
 
 struct RtpsSubmessage {

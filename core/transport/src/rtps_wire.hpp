@@ -34,8 +34,8 @@ struct WireSubmessage {
     const uint8_t* p = body + at;
     return little_endian ? uint32_t{p[0]} | (uint32_t{p[1]} << 8) | (uint32_t{p[2]} << 16) |
                                (uint32_t{p[3]} << 24)
-                         : (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) |
-                               (uint32_t{p[2]} << 8) | uint32_t{p[3]};
+                         : (uint32_t{p[0]} << 24) | (uint32_t{p[1]} << 16) | (uint32_t{p[2]} << 8) |
+                               uint32_t{p[3]};
   }
   // A sequence number: int32 high, uint32 low.
   int64_t sequence(uint32_t at) const {
@@ -45,13 +45,16 @@ struct WireSubmessage {
   std::optional<uint32_t> writerIdOffset() const {
     switch (id) {
       case rtps_id::kData:
-      case rtps_id::kDataFrag: return 8;  // extraFlags, octetsToInlineQos, readerId
+      case rtps_id::kDataFrag:
+        return 8;  // extraFlags, octetsToInlineQos, readerId
       case rtps_id::kAckNack:
       case rtps_id::kHeartbeat:
       case rtps_id::kGap:
       case rtps_id::kNackFrag:
-      case rtps_id::kHeartbeatFrag: return 4;  // readerId
-      default: return std::nullopt;
+      case rtps_id::kHeartbeatFrag:
+        return 4;  // readerId
+      default:
+        return std::nullopt;
     }
   }
   const uint8_t* writerId() const {
@@ -96,8 +99,8 @@ bool forEachSubmessage(const uint8_t* data, uint32_t size, Visit&& visit) {
 // Submessages that only decorate a datagram (time, destination, padding, vendor extensions such
 // as Fast DDS's statistics) and never change what it carries.
 inline bool isDecoration(uint8_t id) {
-  return id == rtps_id::kInfoTimestamp || id == rtps_id::kInfoDestination ||
-         id == rtps_id::kPad || id >= rtps_id::kVendorSpecific;
+  return id == rtps_id::kInfoTimestamp || id == rtps_id::kInfoDestination || id == rtps_id::kPad ||
+         id >= rtps_id::kVendorSpecific;
 }
 
 // The builtin SEDP writers (publications, subscriptions) and the SPDP writer.

@@ -33,8 +33,7 @@ class ChildProcess {
  public:
   // argv[0] is the executable's path. An empty `log` keeps the test's stdout and stderr. A
   // program that cannot be executed exits with code 127.
-  explicit ChildProcess(const std::vector<std::string>& argv,
-                        const std::filesystem::path& log = {},
+  explicit ChildProcess(const std::vector<std::string>& argv, const std::filesystem::path& log = {},
                         std::chrono::milliseconds grace = std::chrono::seconds(10))
       : grace_(grace) {
     std::vector<char*> args;

@@ -42,7 +42,7 @@ class TempDir {
   std::string file(const std::string& name) const { return (path_ / name).string(); }
   // Writes `text` to path() / name (binary, replaced) and returns that path.
   std::filesystem::path write(const std::string& name, const std::string& text) const {
-    const std::filesystem::path p = path_ / name;
+    std::filesystem::path p = path_ / name;
     std::ofstream(p, std::ios::binary | std::ios::trunc) << text;
     return p;
   }

@@ -1,5 +1,6 @@
 // flip_demo: runs the in-process FLIP check and prints its report as one JSON line.
-// Usage: flip_demo [--agents N] [--faults K] [--seed S] [--obstacles K] [--obstacle-spacing M] [--set planner_param=value ...]
+// Usage: flip_demo [--agents N] [--faults K] [--seed S] [--obstacles K] [--obstacle-spacing M]
+// [--set planner_param=value ...]
 #include "flip/harness/harness.hpp"
 #include "flip/planning/planner_params.hpp"
 
@@ -33,16 +34,19 @@ int main(int argc, char** argv) {
     } else if (arg == "--set") {
       const std::string kv = next();
       const auto eq = kv.find('=');
-      const flip::Status st = eq == std::string::npos
-                                  ? flip::Status(flip::Error{"--set " + kv + ": expected name=value"})
-                                  : flip::planning::setPlannerParam(cfg.planner, kv.substr(0, eq),
-                                                                   std::strtod(kv.c_str() + eq + 1, nullptr));
+      const flip::Status st =
+          eq == std::string::npos
+              ? flip::Status(flip::Error{"--set " + kv + ": expected name=value"})
+              : flip::planning::setPlannerParam(cfg.planner, kv.substr(0, eq),
+                                                std::strtod(kv.c_str() + eq + 1, nullptr));
       if (!st.ok()) {
         std::fprintf(stderr, "flip_demo: %s\n", st.error().message.c_str());
         return 2;
       }
     } else if (arg == "--help" || arg == "-h") {
-      std::printf("usage: flip_demo [--agents N] [--faults K] [--seed S] [--obstacles K] [--obstacle-spacing M] [--set planner_param=value ...]\n");
+      std::printf(
+          "usage: flip_demo [--agents N] [--faults K] [--seed S] [--obstacles K] "
+          "[--obstacle-spacing M] [--set planner_param=value ...]\n");
       return 0;
     } else {
       std::fprintf(stderr, "flip_demo: unknown argument '%s'\n", arg.c_str());
@@ -68,9 +72,14 @@ int main(int argc, char** argv) {
     for (double d : r.goal_distance_m) std::cerr << ' ' << d;
     std::cerr << "\nfailures per agent:";
     for (size_t i = 0; i < r.plan_failures_per_agent.size(); ++i) {
-      if (r.plan_failures_per_agent[i] > 0) std::cerr << ' ' << i << ':' << r.plan_failures_per_agent[i] << '(' << r.last_failure[i] << ')';
+      if (r.plan_failures_per_agent[i] > 0)
+        std::cerr << ' ' << i << ':' << r.plan_failures_per_agent[i] << '(' << r.last_failure[i]
+                  << ')';
     }
     std::cerr << '\n';
   }
-  return r.reached_goal == r.normal_agents && r.obstacle_collision_samples == 0 && r.agent_collision_samples == 0 ? 0 : 1;
+  return r.reached_goal == r.normal_agents && r.obstacle_collision_samples == 0 &&
+                 r.agent_collision_samples == 0
+             ? 0
+             : 1;
 }

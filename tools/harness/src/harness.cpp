@@ -41,16 +41,18 @@ std::string HarnessReport::toJson() const {
   std::ostringstream os;
   os.precision(6);
   os << "{\"agents\":" << agents << ",\"normal_agents\":" << normal_agents
-     << ",\"reached_goal\":" << reached_goal << ",\"obstacle_collision_samples\":" << obstacle_collision_samples
+     << ",\"reached_goal\":" << reached_goal
+     << ",\"obstacle_collision_samples\":" << obstacle_collision_samples
      << ",\"agent_collision_samples\":" << agent_collision_samples
      << ",\"abnormal_pair_collision_samples\":" << abnormal_pair_collision_samples
      << ",\"min_agent_distance_m\":" << min_agent_distance_m
-     << ",\"min_obstacle_clearance_m\":" << min_obstacle_clearance_m << ",\"e_dist_mean\":" << e_dist_mean
-     << ",\"e_dist_normal_mean\":" << e_dist_normal_mean << ",\"e_dist_normal_final\":" << e_dist_normal_final
+     << ",\"min_obstacle_clearance_m\":" << min_obstacle_clearance_m
+     << ",\"e_dist_mean\":" << e_dist_mean << ",\"e_dist_normal_mean\":" << e_dist_normal_mean
+     << ",\"e_dist_normal_final\":" << e_dist_normal_final
      << ",\"e_dist_normal_max\":" << e_dist_normal_max << ",\"plan_ms_mean\":" << plan_ms_mean
-     << ",\"plan_ms_max\":" << plan_ms_max << ",\"plans\":" << plans << ",\"plan_failures\":" << plan_failures
-     << ",\"sim_time_s\":" << sim_time_s << ",\"forest\":\"" << forest_status << "\",\"obstacles\":" << obstacles
-     << "}";
+     << ",\"plan_ms_max\":" << plan_ms_max << ",\"plans\":" << plans
+     << ",\"plan_failures\":" << plan_failures << ",\"sim_time_s\":" << sim_time_s
+     << ",\"forest\":\"" << forest_status << "\",\"obstacles\":" << obstacles << "}";
   return os.str();
 }
 
@@ -67,19 +69,24 @@ HarnessReport runHarness(const HarnessConfig& cfg) {
 
   // The map: a seeded forest with the start and goal areas kept free, its ESDF and FCL world.
   world::ForestParams forest_params = cfg.forest;
-  const Eigen::Vector3d half = desired.rowwise().maxCoeff().cwiseMax(-desired.rowwise().minCoeff()) +
-                               Eigen::Vector3d::Constant(1.0);
+  const Eigen::Vector3d half =
+      desired.rowwise().maxCoeff().cwiseMax(-desired.rowwise().minCoeff()) +
+      Eigen::Vector3d::Constant(1.0);
   forest_params.keep_out.push_back({cfg.start_centre - half, cfg.start_centre + half});
   forest_params.keep_out.push_back({cfg.goal_centre - half, cfg.goal_centre + half});
   const world::Forest forest = world::generateForest(forest_params);
   report.forest_status = world::toString(forest.status);
-  report.obstacles = static_cast<int>(forest.obstacles.cylinders.size() + forest.obstacles.rings.size());
+  report.obstacles =
+      static_cast<int>(forest.obstacles.cylinders.size() + forest.obstacles.rings.size());
   if (forest.tree == nullptr) return report;
   world::EsdfParams esdf_params;
-  const Eigen::Vector3d lo = cfg.start_centre.cwiseMin(cfg.goal_centre) - half - Eigen::Vector3d(6, 6, 0);
-  const Eigen::Vector3d hi = cfg.start_centre.cwiseMax(cfg.goal_centre) + half + Eigen::Vector3d(6, 6, 0);
-  esdf_params.bounds = world::Aabb{Eigen::Vector3d(std::floor(lo.x()), std::floor(lo.y()), 0.0),
-                                   Eigen::Vector3d(std::ceil(hi.x()), std::ceil(hi.y()), cfg.ceiling_m)};
+  const Eigen::Vector3d lo =
+      cfg.start_centre.cwiseMin(cfg.goal_centre) - half - Eigen::Vector3d(6, 6, 0);
+  const Eigen::Vector3d hi =
+      cfg.start_centre.cwiseMax(cfg.goal_centre) + half + Eigen::Vector3d(6, 6, 0);
+  esdf_params.bounds =
+      world::Aabb{Eigen::Vector3d(std::floor(lo.x()), std::floor(lo.y()), 0.0),
+                  Eigen::Vector3d(std::ceil(hi.x()), std::ceil(hi.y()), cfg.ceiling_m)};
   esdf_params.resolution_m = cfg.esdf_resolution_m;
   esdf_params.ceiling_enabled = true;
   esdf_params.ceiling_z_m = cfg.ceiling_m;
@@ -188,10 +195,13 @@ HarnessReport runHarness(const HarnessConfig& cfg) {
           ++report.abnormal_pair_collision_samples;
         }
       }
-      report.min_agent_distance_m = std::min(report.min_agent_distance_m, c.closest_pair.distance_m);
-      report.min_obstacle_clearance_m = std::min(report.min_obstacle_clearance_m, c.min_obstacle_clearance_m);
+      report.min_agent_distance_m =
+          std::min(report.min_agent_distance_m, c.closest_pair.distance_m);
+      report.min_obstacle_clearance_m =
+          std::min(report.min_obstacle_clearance_m, c.min_obstacle_clearance_m);
       e_all.add(planning::formationError(positions, desired));
-      const planning::FormationError en = planning::formationErrorSubset(positions, desired, normal_ids);
+      const planning::FormationError en =
+          planning::formationErrorSubset(positions, desired, normal_ids);
       e_normal.add(en);
       if (planning::hasValue(en.status)) {
         report.e_dist_normal_final = en.value;
@@ -201,12 +211,14 @@ HarnessReport runHarness(const HarnessConfig& cfg) {
     t += cfg.replan_period_s;
     report.e_dist_normal_series.push_back(report.e_dist_normal_final);
     int reached = 0;
-    for (int i : normal_ids) reached += (traj[i].positionAt(t) - goals[i]).norm() < cfg.goal_tolerance_m;
+    for (int i : normal_ids)
+      reached += (traj[i].positionAt(t) - goals[i]).norm() < cfg.goal_tolerance_m;
     report.reached_goal = reached;
     done = reached == report.normal_agents;
   }
   report.sim_time_s = t;
-  for (int i = 0; i < n; ++i) report.goal_distance_m.push_back((traj[i].positionAt(t) - goals[i]).norm());
+  for (int i = 0; i < n; ++i)
+    report.goal_distance_m.push_back((traj[i].positionAt(t) - goals[i]).norm());
   report.e_dist_mean = e_all.mean();
   report.e_dist_normal_mean = e_normal.mean();
   report.plan_ms_mean = report.plans > 0 ? plan_ms_sum / report.plans : 0.0;

@@ -18,9 +18,10 @@ void addScenarioOptions(CLI::App& command, LaunchOptions& o) {
   command.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   command.add_option("scenario", o.scenario, "the scenario file (docs/scenario_format.md)")
       ->required();
-  command.add_option("--set", o.sets,
-                     "key=value: override a scenario field by dotted path (agents.count=40, "
-                     "network.default.loss=0.2, faults[0].at_s=5); repeatable")
+  command
+      .add_option("--set", o.sets,
+                  "key=value: override a scenario field by dotted path (agents.count=40, "
+                  "network.default.loss=0.2, faults[0].at_s=5); repeatable")
       ->allow_extra_args(false)
       ->take_all();
   command.add_option("--agents", o.agents, "same as --set agents.count=N")
@@ -34,9 +35,10 @@ Result<cli::Parsed<LaunchOptions>> parseCommandLine(const std::vector<std::strin
   CLI::App app{kDescription, "flip_launch"};
   app.require_subcommand(1);
   CLI::App* run = app.add_subcommand(
-      "run", "validate SCENARIO, start flip_world, flip_recorder and N flip_agent processes in "
-             "one process group, show progress, enforce the wall timeout, tear everything down "
-             "and print the summary");
+      "run",
+      "validate SCENARIO, start flip_world, flip_recorder and N flip_agent processes in "
+      "one process group, show progress, enforce the wall timeout, tear everything down "
+      "and print the summary");
   CLI::App* check =
       app.add_subcommand("check", "validate SCENARIO only and list every problem (exit 2)");
   CLI::App* help = app.add_subcommand("help", "this text");

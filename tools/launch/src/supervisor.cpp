@@ -227,8 +227,8 @@ RunReport Run::execute() {
   char took[32];
   std::snprintf(took, sizeof(took), " in %.2f s", elapsed());
   event("started " + std::to_string(group_.records().size()) + " processes" + took + " in group " +
-        std::to_string(group_.pgid()) + " on DDS domain " + std::to_string(p_.domain) +
-        " (" + p_.endpoint_discovery + " endpoint discovery); logs in " + p_.paths.logs().string());
+        std::to_string(group_.pgid()) + " on DDS domain " + std::to_string(p_.domain) + " (" +
+        p_.endpoint_discovery + " endpoint discovery); logs in " + p_.paths.logs().string());
 
   bool orderly = false;
   for (;;) {

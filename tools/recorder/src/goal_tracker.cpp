@@ -9,10 +9,14 @@ namespace flip::recorder {
 
 const char* toString(CommandOutcome outcome) {
   switch (outcome) {
-    case CommandOutcome::kQueued: return "queued";
-    case CommandOutcome::kIgnored: return "ignored";
-    case CommandOutcome::kBadFormation: return "bad_formation";
-    case CommandOutcome::kBadGoal: return "bad_goal";
+    case CommandOutcome::kQueued:
+      return "queued";
+    case CommandOutcome::kIgnored:
+      return "ignored";
+    case CommandOutcome::kBadFormation:
+      return "bad_formation";
+    case CommandOutcome::kBadGoal:
+      return "bad_goal";
   }
   return "unknown";
 }
@@ -35,7 +39,8 @@ CommandOutcome GoalTracker::add(const protocol::Command& command) {
     }
     p.has_formation = true;
     p.formation.resize(3, agents());
-    for (int i = 0; i < agents(); ++i) p.formation.col(i) = command.formation[static_cast<size_t>(i)];
+    for (int i = 0; i < agents(); ++i)
+      p.formation.col(i) = command.formation[static_cast<size_t>(i)];
   } else {
     return CommandOutcome::kIgnored;
   }

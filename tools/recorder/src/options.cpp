@@ -8,9 +8,10 @@ namespace flip::recorder {
 Result<cli::Parsed<Options>> parseOptions(const std::vector<std::string>& args) {
   Options o;
   bool no_positions = false;
-  CLI::App app{"The FLIP recorder: writes a run's time series, events and summary.json.\n"
-               "Started by flip_launch (docs/processes.md, tools/recorder/README.md).",
-               "flip_recorder"};
+  CLI::App app{
+      "The FLIP recorder: writes a run's time series, events and summary.json.\n"
+      "Started by flip_launch (docs/processes.md, tools/recorder/README.md).",
+      "flip_recorder"};
   app.add_option("--scenario", o.scenario, "the run's scenario.yaml")->required();
   app.add_option("--domain", o.domain, "the run's DDS domain id")
       ->required()

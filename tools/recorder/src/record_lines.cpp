@@ -10,30 +10,43 @@
 namespace flip::recorder::detail {
 namespace {
 
-nlohmann::json vec(const Eigen::Vector3d& v) { return nlohmann::json::array({v.x(), v.y(), v.z()}); }
+nlohmann::json vec(const Eigen::Vector3d& v) {
+  return nlohmann::json::array({v.x(), v.y(), v.z()});
+}
 
 // nlohmann writes NaN as null; keep times readable.
 nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 const char* eventName(protocol::EventKind kind) {
   switch (kind) {
-    case protocol::EventKind::kCollisionObstacle: return "collision_obstacle";
-    case protocol::EventKind::kCollisionAgent: return "collision_agent";
-    case protocol::EventKind::kFaultStart: return "fault_start";
-    case protocol::EventKind::kFaultEnd: return "fault_end";
-    case protocol::EventKind::kAgentUp: return "agent_up";
-    case protocol::EventKind::kAgentDown: return "agent_down";
+    case protocol::EventKind::kCollisionObstacle:
+      return "collision_obstacle";
+    case protocol::EventKind::kCollisionAgent:
+      return "collision_agent";
+    case protocol::EventKind::kFaultStart:
+      return "fault_start";
+    case protocol::EventKind::kFaultEnd:
+      return "fault_end";
+    case protocol::EventKind::kAgentUp:
+      return "agent_up";
+    case protocol::EventKind::kAgentDown:
+      return "agent_down";
   }
   return "unknown";
 }
 
 const char* commandName(protocol::CommandKind kind) {
   switch (kind) {
-    case protocol::CommandKind::kStart: return "start";
-    case protocol::CommandKind::kGoalChange: return "goal_change";
-    case protocol::CommandKind::kFormationChange: return "formation_change";
-    case protocol::CommandKind::kFault: return "fault";
-    case protocol::CommandKind::kStop: return "stop";
+    case protocol::CommandKind::kStart:
+      return "start";
+    case protocol::CommandKind::kGoalChange:
+      return "goal_change";
+    case protocol::CommandKind::kFormationChange:
+      return "formation_change";
+    case protocol::CommandKind::kFault:
+      return "fault";
+    case protocol::CommandKind::kStop:
+      return "stop";
   }
   return "unknown";
 }

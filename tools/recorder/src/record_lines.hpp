@@ -1,9 +1,9 @@
 // Private to the recorder: the header and the text of each line of its files.
 #pragma once
 
+#include "flip/protocol/messages.hpp"
 #include "flip/recorder/run_statistics.hpp"
 #include "flip/recorder/sample_metrics.hpp"
-#include "flip/protocol/messages.hpp"
 
 #include <Eigen/Core>
 

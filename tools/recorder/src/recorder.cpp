@@ -107,8 +107,8 @@ void Recorder::onTrajectory(const protocol::AgentTrajectory& trajectory,
                             const protocol::ReceiveInfo& info) {
   TrajectoryReceipt receipt;
   receipt.age_s = sim_time_ - trajectory.stamp;
-  const int64_t sent_ns = trajectory.wall_stamp_ns != 0 ? trajectory.wall_stamp_ns
-                                                        : info.source_wall_ns;
+  const int64_t sent_ns =
+      trajectory.wall_stamp_ns != 0 ? trajectory.wall_stamp_ns : info.source_wall_ns;
   if (sent_ns != 0 && info.receive_wall_ns != 0) {
     receipt.latency_ms = static_cast<double>(info.receive_wall_ns - sent_ns) * 1e-6;
   }

@@ -2,8 +2,8 @@
 // message ages use it), then map, commands, events, trajectories and ground truth.
 #include "flip/recorder/recorder_node.hpp"
 
-#include "flip/scenario/loader.hpp"
 #include "flip/participant_setup/participant_setup.hpp"
+#include "flip/scenario/loader.hpp"
 
 #include <chrono>
 #include <cstdio>
@@ -12,8 +12,7 @@ namespace flip::recorder {
 namespace {
 
 double wallNow() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch())
-      .count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
 }
 
 template <typename T>
@@ -26,8 +25,8 @@ Status makeReader(transport::Participant& p, std::unique_ptr<transport::Reader<T
 
 }  // namespace
 
-Result<std::unique_ptr<RecorderNode>> RecorderNode::create(const Options& options,
-                                                         const transport::TransportOverrides& dds) {
+Result<std::unique_ptr<RecorderNode>> RecorderNode::create(
+    const Options& options, const transport::TransportOverrides& dds) {
   const Result<scenario::Scenario> loaded = scenario::loadScenario(options.scenario);
   if (!loaded) return loaded.error();
   const scenario::Scenario& s = *loaded;
@@ -126,7 +125,7 @@ Status RecorderNode::run(const std::atomic<bool>& stop) {
   const double now = wallNow();
   drain(now);
   recorder_->setOwnNetwork(participant_->networkStats());
-  const Status s = recorder_->finish(now);
+  Status s = recorder_->finish(now);
   std::fprintf(stderr, "flip_recorder: stopped after %d rows, summary %s\n", recorder_->rows(),
                s ? "written" : s.error().message.c_str());
   return s;

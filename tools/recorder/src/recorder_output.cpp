@@ -65,8 +65,8 @@ void Recorder::writeNetworkRows() {
 
 Status Recorder::flushAll() {
   Status first;
-  for (RowWriter* w : {metrics_.get(), positions_.get(), planning_rows_.get(),
-                       network_rows_.get(), events_.get()}) {
+  for (RowWriter* w : {metrics_.get(), positions_.get(), planning_rows_.get(), network_rows_.get(),
+                       events_.get()}) {
     keepFirst(first, w->flush());
   }
   return first;
@@ -82,8 +82,8 @@ Status Recorder::tick(double wall_s) {
   }
   if (last_progress_s_ < 0.0 || wall_s - last_progress_s_ >= params_.progress_period_s) {
     last_progress_s_ = wall_s;
-    keepFirst(first, writeFileAtomically(params_.run_dir / "progress.json",
-                                         toJson(progress(wall_s))));
+    keepFirst(first,
+              writeFileAtomically(params_.run_dir / "progress.json", toJson(progress(wall_s))));
   }
   if (params_.summary_period_s > 0.0 && started_ &&
       (last_summary_s_ < 0.0 || wall_s - last_summary_s_ >= params_.summary_period_s)) {
@@ -101,8 +101,8 @@ Status Recorder::finish(double wall_s) {
   }
   writeNetworkRows();
   Status first = flushAll();
-  keepFirst(first, writeFileAtomically(params_.run_dir / "progress.json",
-                                       toJson(progress(wall_s))));
+  keepFirst(first,
+            writeFileAtomically(params_.run_dir / "progress.json", toJson(progress(wall_s))));
   keepFirst(first, writeAgentsFile());
   RunSummary s = summary();
   s.final = true;
@@ -181,8 +181,8 @@ Status Recorder::writeAgentsFile() const {
     const AgentPlanning& a = planning_.agent(i);
     const protocol::AgentState* st = state[static_cast<size_t>(i)];
     const double distance = reach ? reach->distance_m[static_cast<size_t>(i)] : kNoValue;
-    const bool normal = st != nullptr &&
-                        (st->flags & (protocol::kAgentAbnormal | protocol::kAgentDown)) == 0;
+    const bool normal =
+        st != nullptr && (st->flags & (protocol::kAgentAbnormal | protocol::kAgentDown)) == 0;
     CsvLine line;
     line.add(i).add(a.trajectories).add(a.plans).add(a.plan_failures);
     line.add(a.plan_ms.mean()).add(a.plan_ms.stddev()).add(a.ofps_ms.mean());

@@ -2,8 +2,8 @@
 // start counting and the time averages of the metric rows.
 #include "flip/recorder/run_statistics.hpp"
 
-#include "flip/protocol/agent_status.hpp"
 #include "flip/planning/planner.hpp"
+#include "flip/protocol/agent_status.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -67,7 +67,8 @@ bool PlanningStatistics::add(const protocol::AgentTrajectory& trajectory,
   // A hold at the goal (planning::PlanStatus::kHolding) is a success without an optimization:
   // counted as neither a plan nor a failure, so it does not dilute the planning-time statistics.
   const auto status = static_cast<planning::PlanStatus>(trajectory.planner.status);
-  if (protocol::isPlanStatusCode(trajectory.planner.status) && status != planning::PlanStatus::kHolding) {
+  if (protocol::isPlanStatusCode(trajectory.planner.status) &&
+      status != planning::PlanStatus::kHolding) {
     ++a.plans;
     ++plans_;
     if (!planning::isUsable(status)) {

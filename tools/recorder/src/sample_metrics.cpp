@@ -8,10 +8,14 @@ namespace flip::recorder {
 
 const char* toString(SampleStatus status) {
   switch (status) {
-    case SampleStatus::kOk: return "ok";
-    case SampleStatus::kMissingAgents: return "missing_agents";
-    case SampleStatus::kNoDesired: return "no_desired";
-    case SampleStatus::kEmpty: return "empty";
+    case SampleStatus::kOk:
+      return "ok";
+    case SampleStatus::kMissingAgents:
+      return "missing_agents";
+    case SampleStatus::kNoDesired:
+      return "no_desired";
+    case SampleStatus::kEmpty:
+      return "empty";
   }
   return "unknown";
 }

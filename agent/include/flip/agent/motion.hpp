@@ -19,12 +19,14 @@ planning::Trajectory driftTrajectory(const Eigen::Vector3d& p, const Eigen::Vect
 
 // A minimum-jerk piece from `state` (p, v, a columns) at t0 to a rest at `target`, taking the
 // distance at `speed` (at least 1 s), followed by a hover at the target until t0 + duration.
-planning::Trajectory restToRestTrajectory(const Eigen::Matrix3d& state, const Eigen::Vector3d& target,
-                                          double speed, double t0, double duration);
+planning::Trajectory restToRestTrajectory(const Eigen::Matrix3d& state,
+                                          const Eigen::Vector3d& target, double speed, double t0,
+                                          double duration);
 
 // A wander target: uniform in a disc of `radius` around `centre` (same height), draw `k` of the
 // stream `seed` (deterministic, platform independent).
-Eigen::Vector3d wanderTarget(const Eigen::Vector3d& centre, double radius, std::uint64_t seed, std::uint64_t k);
+Eigen::Vector3d wanderTarget(const Eigen::Vector3d& centre, double radius, std::uint64_t seed,
+                             std::uint64_t k);
 
 // The part of `traj` between absolute times t_from and t_to (clamped to its span; a hold piece
 // covers any remainder) followed by `next`, which must start at t_to. Keeps what the agent flies

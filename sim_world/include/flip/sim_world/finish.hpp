@@ -2,8 +2,8 @@
 // once every normal agent has stayed near its goal for a while and nothing is scheduled any more.
 #pragma once
 
-#include "flip/sim_world/schedule.hpp"
 #include "flip/protocol/messages.hpp"
+#include "flip/sim_world/schedule.hpp"
 
 #include <limits>
 #include <vector>

@@ -3,8 +3,8 @@
 #pragma once
 
 #include "flip/common/result.hpp"
-#include "flip/scenario/scenario.hpp"
 #include "flip/protocol/messages.hpp"
+#include "flip/scenario/scenario.hpp"
 
 #include <Eigen/Core>
 
@@ -35,7 +35,7 @@ FaultWindow faultWindow(const scenario::FaultSpec& spec, uint64_t scenario_seed,
 protocol::Command faultCommand(const FaultWindow& fault);
 
 struct Schedule {
-  std::vector<FaultWindow> faults;           // sorted by start_s
+  std::vector<FaultWindow> faults;          // sorted by start_s
   std::vector<protocol::Command> commands;  // kGoalChange / kFormationChange, by sim_time
 };
 

@@ -3,8 +3,8 @@
 #pragma once
 
 #include "flip/common/result.hpp"
-#include "flip/scenario/scenario.hpp"
 #include "flip/protocol/messages.hpp"
+#include "flip/scenario/scenario.hpp"
 #include "flip/world/aabb.hpp"
 #include "flip/world/forest.hpp"
 
@@ -31,7 +31,7 @@ struct MapParams {
 
 struct WorldMap {
   std::shared_ptr<octomap::OcTree> tree;  // never null; no occupied leaf for an empty map
-  protocol::ObstacleMap message;         // ready to publish (version 1)
+  protocol::ObstacleMap message;          // ready to publish (version 1)
   std::string summary;                    // one line for the log, e.g. "forest seed 20: 30/30 ..."
   bool incomplete = false;                // a forest with fewer obstacles than asked for
 };

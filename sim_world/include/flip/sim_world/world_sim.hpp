@@ -6,6 +6,7 @@
 
 #include "flip/common/result.hpp"
 #include "flip/planning/planner.hpp"
+#include "flip/protocol/messages.hpp"
 #include "flip/scenario/scenario.hpp"
 #include "flip/sim_world/agent_tracks.hpp"
 #include "flip/sim_world/collision_tracker.hpp"
@@ -13,7 +14,6 @@
 #include "flip/sim_world/lockstep.hpp"
 #include "flip/sim_world/readiness.hpp"
 #include "flip/sim_world/schedule.hpp"
-#include "flip/protocol/messages.hpp"
 #include "flip/world/collision.hpp"
 
 #include <octomap/OcTree.h>

@@ -1,5 +1,6 @@
 // Result<T>: a value or an error message naming its source, for data that comes from outside
-// (scenario files, command lines, DDS samples). std::expected is avoided: it breaks clang-14 tooling.
+// (scenario files, command lines, DDS samples). std::expected is avoided: it breaks clang-14
+// tooling.
 #pragma once
 
 #include <optional>
@@ -16,8 +17,8 @@ struct Error {
 template <typename T>
 class [[nodiscard]] Result {
  public:
-  Result(T value) : data_(std::move(value)) {}             // NOLINT(google-explicit-constructor)
-  Result(Error error) : data_(std::move(error)) {}         // NOLINT(google-explicit-constructor)
+  Result(T value) : data_(std::move(value)) {}      // NOLINT(google-explicit-constructor)
+  Result(Error error) : data_(std::move(error)) {}  // NOLINT(google-explicit-constructor)
 
   bool ok() const { return std::holds_alternative<T>(data_); }
   explicit operator bool() const { return ok(); }

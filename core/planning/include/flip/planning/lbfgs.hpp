@@ -24,17 +24,17 @@ struct LbfgsParams {
 };
 
 enum class LbfgsStatus {
-  kConverged,           // gradient test met
-  kStalled,             // delta test met: relative decrease over `past` iterations below delta
-  kCanceled,            // the progress callback asked to stop
-  kMaxIterations,       // max_iterations reached; x is the best point so far (usable)
-  kInvalidParameters,   // a parameter is out of range; x untouched
-  kNonFiniteStart,      // cost or gradient at the start point is NaN or infinite
-  kLineSearchFailed,    // max_linesearch evaluations without a weak-Wolfe point
-  kMinStepReached,      // the step fell below min_step
-  kMaxStepReached,      // the step exceeded max_step
-  kRoundingLimit,       // relative width of the bracket below machine precision
-  kNotDescent,          // the search direction is not a descent direction
+  kConverged,          // gradient test met
+  kStalled,            // delta test met: relative decrease over `past` iterations below delta
+  kCanceled,           // the progress callback asked to stop
+  kMaxIterations,      // max_iterations reached; x is the best point so far (usable)
+  kInvalidParameters,  // a parameter is out of range; x untouched
+  kNonFiniteStart,     // cost or gradient at the start point is NaN or infinite
+  kLineSearchFailed,   // max_linesearch evaluations without a weak-Wolfe point
+  kMinStepReached,     // the step fell below min_step
+  kMaxStepReached,     // the step exceeded max_step
+  kRoundingLimit,      // relative width of the bracket below machine precision
+  kNotDescent,         // the search direction is not a descent direction
 };
 const char* toString(LbfgsStatus status);
 // Statuses after which x holds a point no worse than the start and the result may be used.
@@ -48,9 +48,9 @@ bool isUsable(LbfgsStatus status);
 
 struct LbfgsResult {
   LbfgsStatus status = LbfgsStatus::kInvalidParameters;
-  double cost = 0.0;      // f at the returned x
-  int iterations = 0;     // completed iterations
-  int evaluations = 0;    // cost function calls
+  double cost = 0.0;    // f at the returned x
+  int iterations = 0;   // completed iterations
+  int evaluations = 0;  // cost function calls
 };
 
 // Returns f(x) and writes its gradient into grad (already sized like x).

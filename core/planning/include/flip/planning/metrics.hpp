@@ -13,13 +13,13 @@
 namespace flip::planning {
 
 enum class FormationErrorStatus {
-  kOk,             // value and alignment valid
-  kDegenerate,     // value valid, alignment not unique: the selected actual or desired points are
-                   // coincident or collinear (a collapsed swarm lands here, with a large value)
-  kTooFewAgents,   // fewer than 3 selected agents: any 1 or 2 points fit exactly; value is NaN
-  kSizeMismatch,   // actual and desired (or the mask) have different agent counts; value is NaN
-  kBadSelection,   // an index is out of range or repeated; value is NaN
-  kNonFinite,      // NaN or infinity in a selected column; value is NaN
+  kOk,            // value and alignment valid
+  kDegenerate,    // value valid, alignment not unique: the selected actual or desired points are
+                  // coincident or collinear (a collapsed swarm lands here, with a large value)
+  kTooFewAgents,  // fewer than 3 selected agents: any 1 or 2 points fit exactly; value is NaN
+  kSizeMismatch,  // actual and desired (or the mask) have different agent counts; value is NaN
+  kBadSelection,  // an index is out of range or repeated; value is NaN
+  kNonFinite,     // NaN or infinity in a selected column; value is NaN
 };
 const char* toString(FormationErrorStatus status);
 // True when FormationError::value holds a number (kOk, kDegenerate).
@@ -31,8 +31,8 @@ struct FormationError {
   // the least-squares Sim(3) from actual to desired: metres in desired-formation units.
   double value = std::numeric_limits<double>::quiet_NaN();
   double max_residual = std::numeric_limits<double>::quiet_NaN();  // largest single residual
-  Sim3 alignment;  // actual -> desired
-  int agents = 0;  // n, the agents that were used
+  Sim3 alignment;                                                  // actual -> desired
+  int agents = 0;                                                  // n, the agents that were used
 };
 
 // e_dist over all agents. actual and desired: 3 x N, column i is agent (slot) i.
@@ -61,13 +61,13 @@ class FormationErrorAverage {
 };
 
 enum class LaplacianStatus {
-  kOk,             // value (and gradient when asked) valid
-  kTooFewAgents,   // fewer than 2 agents
-  kSizeMismatch,   // positions and the desired formation have different agent counts
-  kNonFinite,      // NaN or infinity in the input
-  kDegenerate,     // an agent's degree D_i is ~0 (all agents coincide): L is undefined
-  kBadAgent,       // the agent index is out of range
-  kNoDesired,      // evaluate called before a successful setDesired
+  kOk,            // value (and gradient when asked) valid
+  kTooFewAgents,  // fewer than 2 agents
+  kSizeMismatch,  // positions and the desired formation have different agent counts
+  kNonFinite,     // NaN or infinity in the input
+  kDegenerate,    // an agent's degree D_i is ~0 (all agents coincide): L is undefined
+  kBadAgent,      // the agent index is out of range
+  kNoDesired,     // evaluate called before a successful setDesired
 };
 const char* toString(LaplacianStatus status);
 
@@ -76,7 +76,7 @@ struct LaplacianResult {
   double value = std::numeric_limits<double>::quiet_NaN();  // f, dimensionless
 };
 
-// Normalized-Laplacian formation distance (Quan et al., ICRA 2022; algorithms.md section 1.1):
+// Normalized-Laplacian formation distance (Quan et al., ICRA 2022; docs/metrics.md):
 // A_ij = ||p_i - p_j||^2, D_i = sum_j A_ij, L = I - D^-1/2 A D^-1/2, f = ||L(p) - L(p_des)||_F^2.
 // Invariant to translation, rotation and uniform scale. The gradients are the exact derivatives of
 // f (not Quan's normalized direction). Buffers are sized in setDesired and reused: evaluations

@@ -1,7 +1,7 @@
 // MINCO for s = 3 (minimum jerk, quintic pieces): the O(M) banded map (q, T) -> C, the jerk energy
 // with its partial gradients, and the adjoint that carries cost gradients w.r.t. (C, T) back to
-// (q, T). Wang et al., "Geometrically constrained trajectory optimization for multicopters", T-RO 2022;
-// FLIP paper section IV-C. Coefficient order: see trajectory.hpp (ascending powers).
+// (q, T). Wang et al., "Geometrically constrained trajectory optimization for multicopters", T-RO
+// 2022; FLIP paper section IV-C. Coefficient order: see trajectory.hpp (ascending powers).
 #pragma once
 
 #include "flip/planning/trajectory.hpp"

@@ -30,7 +30,8 @@ struct OfpsParams {
   // raise it to distrust tiny consensus sets in large swarms.
   int min_agents = 3;
   // A RANSAC consensus smaller than this fraction of the usable neighbours counts as no consensus
-  // (algorithms.md 5.4: "< ~50 % inliers -> fall back"); 0 accepts any consensus of min_inliers.
+  // (a small consensus is more likely a coincidence than the formation); 0 accepts any consensus
+  // of min_inliers.
   // Also passed to RANSAC as min_inlier_ratio, which caps the iterations per stamp when the swarm
   // is out of formation (0.3 -> at most 169 instead of max_iterations).
   double min_inlier_fraction = 0.3;

@@ -12,28 +12,29 @@
 namespace flip::planning {
 
 struct PathSearchParams {
-  double resolution_m = 0.3;     // grid cell size; coarser is faster, finer passes narrower gaps
-  double clearance_m = 0.4;      // a cell is free when the signed distance at its centre >= this
-  double margin_m = 4.0;         // search box = bounding box of start and goal grown by this
-  double z_min = 0.3;            // search box vertical bounds (world frame, m)
+  double resolution_m = 0.3;  // grid cell size; coarser is faster, finer passes narrower gaps
+  double clearance_m = 0.4;   // a cell is free when the signed distance at its centre >= this
+  double margin_m = 4.0;      // search box = bounding box of start and goal grown by this
+  double z_min = 0.3;         // search box vertical bounds (world frame, m)
   double z_max = 6.0;
-  int max_expansions = 40000;    // cap on expanded cells; the search gives up beyond it
-  double check_step_m = 0.1;     // sampling step for straight-line clearance checks
+  int max_expansions = 40000;  // cap on expanded cells; the search gives up beyond it
+  double check_step_m = 0.1;   // sampling step for straight-line clearance checks
 };
 
 enum class PathStatus {
   kOk,
-  kStraightLine,      // the straight segment is clear: the path is just [start, goal]
-  kGoalBlocked,       // no free cell near the goal
-  kNoPath,            // the open list emptied: start and goal are not connected in the box
-  kTooManyExpansions, // max_expansions reached
-  kInvalidInput,      // non-finite points or parameters
+  kStraightLine,       // the straight segment is clear: the path is just [start, goal]
+  kGoalBlocked,        // no free cell near the goal
+  kNoPath,             // the open list emptied: start and goal are not connected in the box
+  kTooManyExpansions,  // max_expansions reached
+  kInvalidInput,       // non-finite points or parameters
 };
 const char* toString(PathStatus status);
 
 struct PathResult {
   PathStatus status = PathStatus::kInvalidInput;
-  std::vector<Eigen::Vector3d> points;  // start ... goal (goal may be moved to the nearest free cell)
+  std::vector<Eigen::Vector3d>
+      points;  // start ... goal (goal may be moved to the nearest free cell)
   int expansions = 0;
 };
 
@@ -42,9 +43,11 @@ class PathSearch {
   explicit PathSearch(PathSearchParams params = {}) : params_(params) {}
 
   // True when every sample of the segment a-b has distance >= clearance.
-  bool segmentClear(const DistanceField& field, const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+  bool segmentClear(const DistanceField& field, const Eigen::Vector3d& a,
+                    const Eigen::Vector3d& b) const;
 
-  PathResult search(const DistanceField& field, const Eigen::Vector3d& start, const Eigen::Vector3d& goal);
+  PathResult search(const DistanceField& field, const Eigen::Vector3d& start,
+                    const Eigen::Vector3d& goal);
 
  private:
   int index(int x, int y, int z) const { return (z * ny_ + y) * nx_ + x; }

@@ -1,7 +1,7 @@
 // Cost terms of FLIP's trajectory optimization (paper section IV-D, terms "as in Quan et al."):
 // formation J_f (Eq. after IV-D: sum over stamps of ||p(t_m) - p#(t_m)||^2), obstacle clearance
-// J_o, swarm reciprocal avoidance J_s, dynamic feasibility J_d. Every term returns its cost and ADDS
-// its partial gradients w.r.t. the coefficients C (6M x 3) and the durations T (M) at fixed C;
+// J_o, swarm reciprocal avoidance J_s, dynamic feasibility J_d. Every term returns its cost and
+// ADDS its partial gradients w.r.t. the coefficients C (6M x 3) and the durations T (M) at fixed C;
 // MincoS3::propagateGrad maps them to waypoints and durations.
 #pragma once
 
@@ -42,15 +42,15 @@ double formationPenalty(const TrajectoryView& traj, const std::vector<FormationT
                         double weight, double huber_m, GradientSink grad);
 
 struct IntegralPenaltyParams {
-  int samples_per_piece = 8;        // kappa: constraint samples per piece (trapezoidal rule)
+  int samples_per_piece = 8;  // kappa: constraint samples per piece (trapezoidal rule)
   // Obstacle: cubic penalty w (c - d)^3 while the signed distance d < c.
   double obstacle_weight = 1e4;     // mu_c (Table I)
   double obstacle_clearance = 0.5;  // c, m (Quan: 0.5)
   // Swarm: cubic penalty w (C^2 - e^2)^3 on the ellipsoidal distance
   // e^2 = dx^2 + dy^2 + (dz / z_scale)^2 while e^2 < C^2, C = swarm_clearance.
-  double swarm_weight = 1e4;        // mu_s (Table I)
-  double swarm_clearance = 0.75;    // C, m (Quan: 1.5 x 0.5)
-  double swarm_z_scale = 2.0;       // vertical distances count 1 / z_scale (downwash ellipsoid)
+  double swarm_weight = 1e4;      // mu_s (Table I)
+  double swarm_clearance = 0.75;  // C, m (Quan: 1.5 x 0.5)
+  double swarm_z_scale = 2.0;     // vertical distances count 1 / z_scale (downwash ellipsoid)
   // Feasibility: cubic penalty w (|x|^2 - x_max^2)^3 on velocity, acceleration and jerk.
   double feasibility_weight = 100;  // mu_d (Table I)
   double max_vel = 1.5;             // m/s
@@ -66,11 +66,12 @@ struct IntegralPenaltyBreakdown {
   double total() const { return obstacle + swarm + feasibility; }
 };
 
-// The obstacle, swarm and feasibility terms integrated over the trajectory with kappa + 1 samples per
-// piece (end weights 1/2). `field` or `swarm` may be null to disable a term, as may a zero weight.
-// The swarm term compares with each neighbour at the SAME absolute time, so it also has gradients
-// w.r.t. the durations of all earlier pieces.
-IntegralPenaltyBreakdown integralPenalties(const TrajectoryView& traj, const IntegralPenaltyParams& params,
+// The obstacle, swarm and feasibility terms integrated over the trajectory with kappa + 1 samples
+// per piece (end weights 1/2). `field` or `swarm` may be null to disable a term, as may a zero
+// weight. The swarm term compares with each neighbour at the SAME absolute time, so it also has
+// gradients w.r.t. the durations of all earlier pieces.
+IntegralPenaltyBreakdown integralPenalties(const TrajectoryView& traj,
+                                           const IntegralPenaltyParams& params,
                                            const DistanceField* field, const SwarmPredictor* swarm,
                                            GradientSink grad);
 

@@ -24,47 +24,48 @@ namespace flip::planning {
 
 struct PlannerParams {
   // Dynamics limits (feasibility penalty thresholds; validation allows limit_tolerance on top).
-  double max_vel = 1.5;                // m/s
-  double max_acc = 6.0;                // m/s^2
-  double max_jerk = 20.0;              // m/s^3
-  double cruise_speed = 1.2;           // m/s: initial-guess speed and the end speed at a local target
+  double max_vel = 1.5;       // m/s
+  double max_acc = 6.0;       // m/s^2
+  double max_jerk = 20.0;     // m/s^3
+  double cruise_speed = 1.2;  // m/s: initial-guess speed and the end speed at a local target
   // Horizon and discretisation.
-  double horizon_m = 7.5;              // local target distance (Quan: 1.5 x sensing range of 5 m)
-  double piece_length_m = 1.5;         // initial-guess piece length; M = ceil(path / this) in [2, max_pieces]
+  double horizon_m = 7.5;  // local target distance (Quan: 1.5 x sensing range of 5 m)
+  double piece_length_m =
+      1.5;  // initial-guess piece length; M = ceil(path / this) in [2, max_pieces]
   int max_pieces = 8;
-  int samples_per_piece = 8;           // kappa, constraint samples per piece
+  int samples_per_piece = 8;  // kappa, constraint samples per piece
   // Weights (paper Table I).
-  double w_formation = 300.0;          // mu_f
-  double w_effort = 80.0;              // mu_e, on the jerk energy
-  double w_time = 80.0;                // mu_t, on the total duration
-  double w_obstacle = 1e4;             // mu_c
-  double w_swarm = 1e4;                // mu_s
-  double w_feasibility = 100.0;        // mu_d
+  double w_formation = 300.0;    // mu_f
+  double w_effort = 80.0;        // mu_e, on the jerk energy
+  double w_time = 80.0;          // mu_t, on the total duration
+  double w_obstacle = 1e4;       // mu_c
+  double w_swarm = 1e4;          // mu_s
+  double w_feasibility = 100.0;  // mu_d
   // Formation loss is squared up to this distance from the OFP and linear beyond (0: squared
   // everywhere, as in the paper). Keeps a lagging agent's pull bounded (see docs/planner.md).
   double formation_huber_m = 1.0;
   // Clearances.
-  double obstacle_clearance = 0.5;     // m: obstacle penalty active below this signed distance
-  double swarm_clearance = 0.75;       // m: swarm penalty ellipsoid radius (horizontal)
-  double swarm_z_scale = 2.0;          // vertical axis of the swarm ellipsoid = clearance * this
-  double agent_radius = 0.2;           // m: collision radius used by the validity check
+  double obstacle_clearance = 0.5;  // m: obstacle penalty active below this signed distance
+  double swarm_clearance = 0.75;    // m: swarm penalty ellipsoid radius (horizontal)
+  double swarm_z_scale = 2.0;       // vertical axis of the swarm ellipsoid = clearance * this
+  double agent_radius = 0.2;        // m: collision radius used by the validity check
   // Formation: OFPS stamps t0 + m * dt, m = 0..stamps.
-  bool formation_enabled = true;       // false: the agent ignores the formation (J_f = 0)
-  int formation_stamps = 20;           // M_c
-  double formation_stamp_dt = 0.2;     // s
-  OfpsParams ofps;                     // RANSAC (Table I) and fallback settings
-  PredictionRule prediction;           // how other agents' trajectories are extrapolated and expired
+  bool formation_enabled = true;    // false: the agent ignores the formation (J_f = 0)
+  int formation_stamps = 20;        // M_c
+  double formation_stamp_dt = 0.2;  // s
+  OfpsParams ofps;                  // RANSAC (Table I) and fallback settings
+  PredictionRule prediction;        // how other agents' trajectories are extrapolated and expired
   // Optimizer.
   LbfgsParams lbfgs = defaultLbfgs();
   // Validation of the result (fine check every validation_dt seconds).
-  double validation_dt = 0.02;         // s
-  double limit_tolerance = 0.3;        // relative excess over max_vel/max_acc accepted
-  double goal_tolerance_m = 0.3;       // closer than this to the goal and slow: hold position
-  double hold_duration_s = 2.0;        // duration of a hold trajectory at the goal
+  double validation_dt = 0.02;    // s
+  double limit_tolerance = 0.3;   // relative excess over max_vel/max_acc accepted
+  double goal_tolerance_m = 0.3;  // closer than this to the goal and slow: hold position
+  double hold_duration_s = 2.0;   // duration of a hold trajectory at the goal
   PathSearchParams path_search;
   // Runtime cycle (used by the agent process and the world's lockstep, not by plan() itself).
-  double replan_period_s = 1.0;        // s of sim time between an agent's replans
-  double replan_lead_s = 0.1;          // s: a plan made at t starts at t + lead (real-time mode)
+  double replan_period_s = 1.0;  // s of sim time between an agent's replans
+  double replan_lead_s = 0.1;    // s: a plan made at t starts at t + lead (real-time mode)
 
   static LbfgsParams defaultLbfgs() {
     LbfgsParams p;
@@ -81,24 +82,24 @@ struct PlannerParams {
 Status validateParams(const PlannerParams& params);
 
 struct PlannerInput {
-  double start_time = 0.0;                 // absolute sim time at which the new trajectory starts
+  double start_time = 0.0;  // absolute sim time at which the new trajectory starts
   Eigen::Matrix3d start_state = Eigen::Matrix3d::Zero();  // columns p, v, a at start_time
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();         // own goal position (world, m)
   const Eigen::Matrix3Xd* desired_formation = nullptr;    // one column per slot (m); may be null
-  int self_slot = -1;                      // own column in desired_formation
-  std::vector<Neighbor> neighbors;         // the other agents' last trajectories (not owned)
-  const DistanceField* field = nullptr;    // obstacles; null = free space
+  int self_slot = -1;                                     // own column in desired_formation
+  std::vector<Neighbor> neighbors;       // the other agents' last trajectories (not owned)
+  const DistanceField* field = nullptr;  // obstacles; null = free space
 };
 
 enum class PlanStatus {
-  kOk,                  // a new, validated trajectory
-  kHolding,             // at the goal: a validated hold trajectory
-  kInvalidInput,        // non-finite state or goal, bad slot, bad formation
-  kOptimizerFailed,     // L-BFGS ended in an unusable state
-  kNonFinite,           // the optimized trajectory has NaN/inf
-  kLimitsViolated,      // speed or acceleration above the limits (with tolerance)
-  kObstacleCollision,   // the fine check found an obstacle within agent_radius
-  kAgentCollision,      // the fine check found another agent within 2 * agent_radius
+  kOk,                 // a new, validated trajectory
+  kHolding,            // at the goal: a validated hold trajectory
+  kInvalidInput,       // non-finite state or goal, bad slot, bad formation
+  kOptimizerFailed,    // L-BFGS ended in an unusable state
+  kNonFinite,          // the optimized trajectory has NaN/inf
+  kLimitsViolated,     // speed or acceleration above the limits (with tolerance)
+  kObstacleCollision,  // the fine check found an obstacle within agent_radius
+  kAgentCollision,     // the fine check found another agent within 2 * agent_radius
 };
 const char* toString(PlanStatus status);
 inline bool isUsable(PlanStatus s) { return s == PlanStatus::kOk || s == PlanStatus::kHolding; }
@@ -108,14 +109,14 @@ struct PlanDiagnostics {
   PathStatus path_status = PathStatus::kInvalidInput;
   int iterations = 0;
   int evaluations = 0;
-  int attempts = 0;                 // optimizations run (a failed fine check retries once)
+  int attempts = 0;  // optimizations run (a failed fine check retries once)
   int pieces = 0;
-  int neighbors_usable = 0;         // neighbours with a non-stale trajectory
-  int ofps_valid_stamps = 0;        // stamps with a formation target
-  double ofps_mean_inliers = 0.0;   // mean RANSAC inlier count over the valid stamps
-  double ofps_ms = 0.0;             // wall time in OFPS (0 without a clock)
-  double optimize_ms = 0.0;         // wall time in path search + L-BFGS + validation
-  double cost = 0.0;                // final total cost
+  int neighbors_usable = 0;        // neighbours with a non-stale trajectory
+  int ofps_valid_stamps = 0;       // stamps with a formation target
+  double ofps_mean_inliers = 0.0;  // mean RANSAC inlier count over the valid stamps
+  double ofps_ms = 0.0;            // wall time in OFPS (0 without a clock)
+  double optimize_ms = 0.0;        // wall time in path search + L-BFGS + validation
+  double cost = 0.0;               // final total cost
   IntegralPenaltyBreakdown penalties;
   double formation_cost = 0.0;
   double min_obstacle_distance = 0.0;  // m, from the fine check
@@ -125,8 +126,8 @@ struct PlanDiagnostics {
 
 struct PlanResult {
   PlanStatus status = PlanStatus::kInvalidInput;
-  Trajectory trajectory;            // valid only when isUsable(status)
-  OfpsResult ofps;                  // formation targets of this cycle (for logs and plots)
+  Trajectory trajectory;  // valid only when isUsable(status)
+  OfpsResult ofps;        // formation targets of this cycle (for logs and plots)
   PlanDiagnostics diagnostics;
 };
 

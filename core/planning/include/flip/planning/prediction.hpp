@@ -30,11 +30,12 @@ bool isFresh(const Trajectory& trajectory, double now, const PredictionRule& rul
 std::optional<Eigen::Vector3d> predictPosition(const Trajectory& trajectory, double t_abs,
                                                const PredictionRule& rule);
 // Velocity consistent with predictPosition (zero while holding).
-Eigen::Vector3d predictVelocity(const Trajectory& trajectory, double t_abs, const PredictionRule& rule);
+Eigen::Vector3d predictVelocity(const Trajectory& trajectory, double t_abs,
+                                const PredictionRule& rule);
 
 // Another agent as the planner sees it: its formation slot and its last trajectory (not owned).
 struct Neighbor {
-  int slot = -1;                         // index into the desired formation
+  int slot = -1;  // index into the desired formation
   const Trajectory* trajectory = nullptr;
 };
 

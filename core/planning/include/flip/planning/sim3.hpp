@@ -1,6 +1,7 @@
 // Sim(3) registration with known correspondences: closed-form Umeyama (with scale, reflection-safe)
 // and RANSAC around it (FLIP paper Eq. 9, Table I). Direction: desired -> current, y ~ s R x + t,
-// so residuals and the inlier threshold are in world metres (see docs/algorithms.md pitfall).
+// so residuals and the inlier threshold are in world metres: the paper's Eq. 9 maps current ->
+// desired but Eq. 10 applies the result to desired points, so this direction makes both hold.
 #pragma once
 
 #include <Eigen/Core>

@@ -6,6 +6,8 @@
 
 #include <Eigen/Core>
 
+#include <cmath>
+
 #include <vector>
 
 namespace flip::planning {
@@ -64,7 +66,7 @@ void SwarmPredictor::forEachNear(double t_abs, const Eigen::Vector3d& p, double 
   for (size_t i = 0; i < count; ++i) {
     const Agent& a = agents_[i];
     const int n = static_cast<int>(a.table.size());
-    int k = static_cast<int>(u + 0.5);
+    int k = static_cast<int>(std::floor(u + 0.5));
     k = k < 0 ? 0 : (k >= n ? n - 1 : k);
     const Eigen::Vector3d& q = a.table[k];
     if (!q.allFinite()) continue;  // silent at that time

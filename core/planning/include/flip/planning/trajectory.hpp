@@ -1,6 +1,7 @@
-// Piecewise quintic trajectory in 3D, the representation MINCO (s = 3) produces and agents broadcast.
-// Coefficient order, everywhere in the project: piece i occupies rows 6i..6i+5 of a (6M x 3) matrix,
-// row 6i+k holding the coefficient of t^k (ascending powers) for x, y, z; t is local to the piece.
+// Piecewise quintic trajectory in 3D, the representation MINCO (s = 3) produces and agents
+// broadcast. Coefficient order, everywhere in the project: piece i occupies rows 6i..6i+5 of a (6M
+// x 3) matrix, row 6i+k holding the coefficient of t^k (ascending powers) for x, y, z; t is local
+// to the piece.
 #pragma once
 
 #include <Eigen/Core>
@@ -19,18 +20,18 @@ struct PieceTime {
 
 enum class TrajectoryCheck {
   kOk,
-  kNoPieces,          // zero pieces
-  kSizeMismatch,      // coefficient rows != 6 * durations
-  kNonFinite,         // a NaN or infinity in start time, durations or coefficients
-  kBadDuration,       // a duration <= kMinPieceDuration or > kMaxPieceDuration
+  kNoPieces,      // zero pieces
+  kSizeMismatch,  // coefficient rows != 6 * durations
+  kNonFinite,     // a NaN or infinity in start time, durations or coefficients
+  kBadDuration,   // a duration <= kMinPieceDuration or > kMaxPieceDuration
 };
 const char* toString(TrajectoryCheck check);
 
 class Trajectory {
  public:
   static constexpr int kCoeffsPerPiece = 6;
-  static constexpr double kMinPieceDuration = 1e-3;   // s
-  static constexpr double kMaxPieceDuration = 1e3;    // s
+  static constexpr double kMinPieceDuration = 1e-3;  // s
+  static constexpr double kMaxPieceDuration = 1e3;   // s
   static constexpr int kMaxPieces = 64;
 
   Trajectory() = default;
@@ -42,8 +43,8 @@ class Trajectory {
 
   bool empty() const { return durations_.size() == 0; }
   int pieceCount() const { return static_cast<int>(durations_.size()); }
-  double startTime() const { return start_time_; }   // absolute, s on the simulation clock
-  double duration() const { return total_; }         // s
+  double startTime() const { return start_time_; }  // absolute, s on the simulation clock
+  double duration() const { return total_; }        // s
   double endTime() const { return start_time_ + total_; }
   const Eigen::VectorXd& durations() const { return durations_; }
   const Coefficients& coeffs() const { return coeffs_; }

@@ -127,9 +127,9 @@ struct Fault {
   // s of sim time from the command's sim_time to the fault's end; 0 = to the end of the run.
   double duration_s = 0.0;
   Eigen::Vector3d drift_velocity_mps = Eigen::Vector3d::Zero();  // kDrift, world frame
-  double wander_speed_mps = 1.0;  // kWander: speed of each hop
-  double wander_radius_m = 3.0;   // kWander: the disc around where the fault began
-  uint64_t wander_seed = 0;       // kWander: the stream of hop targets (the world derives it)
+  double wander_speed_mps = 1.0;                                 // kWander: speed of each hop
+  double wander_radius_m = 3.0;  // kWander: the disc around where the fault began
+  uint64_t wander_seed = 0;      // kWander: the stream of hop targets (the world derives it)
   bool operator==(const Fault&) const = default;
 };
 

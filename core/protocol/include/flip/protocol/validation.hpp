@@ -47,7 +47,7 @@ struct ValidationParams {
   size_t max_map_bytes = size_t{64} << 20;
   // Entries in ground truth and formations; raise above 1024 agents.
   size_t max_agents = 1024;
-  size_t max_text = 256;         // characters in Event::detail and ObstacleMap::source
+  size_t max_text = 256;  // characters in Event::detail and ObstacleMap::source
 };
 
 // Counts of accepted and dropped samples (a snapshot; readers keep them atomically).

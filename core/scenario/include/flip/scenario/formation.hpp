@@ -14,6 +14,7 @@ Result<Eigen::Matrix3Xd> desiredFormation(const FormationSpec& formation, int co
 
 // Agent i's start and goal positions: the formation centred at start_center / goal_center.
 Eigen::Vector3d startPosition(const AgentsSpec& agents, const Eigen::Matrix3Xd& desired, int agent);
-Eigen::Vector3d goalPosition(const Eigen::Vector3d& goal_center, const Eigen::Matrix3Xd& desired, int agent);
+Eigen::Vector3d goalPosition(const Eigen::Vector3d& goal_center, const Eigen::Matrix3Xd& desired,
+                             int agent);
 
 }  // namespace flip::scenario

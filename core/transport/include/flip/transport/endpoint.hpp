@@ -65,8 +65,8 @@ class Reader {
   WaitResult wait(std::chrono::nanoseconds timeout);
   // The receiver's sim time (s) for the trajectory start-time window; NaN (the default) skips it.
   void setSimTime(double now);
-  protocol::RejectionCounts counts() const;   // accepted and dropped by reason, since creation
-  uint32_t matchedWriters() const;  // writers of other participants currently matched
+  protocol::RejectionCounts counts() const;  // accepted and dropped by reason, since creation
+  uint32_t matchedWriters() const;           // writers of other participants currently matched
   const std::string& topic() const;
 
  private:

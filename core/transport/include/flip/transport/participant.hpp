@@ -13,12 +13,12 @@
 #include <vector>
 
 #include "flip/common/result.hpp"
-#include "flip/transport/endpoint.hpp"
 #include "flip/protocol/link_model.hpp"
 #include "flip/protocol/messages.hpp"
 #include "flip/protocol/run_layout.hpp"
 #include "flip/protocol/sender_id.hpp"
 #include "flip/protocol/validation.hpp"
+#include "flip/transport/endpoint.hpp"
 
 namespace flip::transport {
 
@@ -135,9 +135,11 @@ class Participant {
   uint32_t discoveredParticipants() const;
   std::vector<uint32_t> discoveredIndices() const;  // their participant indices, ascending
 
-  protocol::NetworkCounters networkCounters() const;  // emulated network, this process's receive side
-  protocol::RejectionCounts rejections() const;       // validation, summed over this participant's readers
-  protocol::NetworkStats networkStats() const;        // both, in the compact form trajectories carry
+  protocol::NetworkCounters networkCounters()
+      const;  // emulated network, this process's receive side
+  protocol::RejectionCounts rejections()
+      const;  // validation, summed over this participant's readers
+  protocol::NetworkStats networkStats() const;  // both, in the compact form trajectories carry
 
   // Replaces the impairment at run time (e.g. a partition at sim time t); link states restart.
   Status setEmulation(const protocol::NetworkEmulation& emulation);

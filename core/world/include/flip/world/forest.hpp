@@ -1,5 +1,5 @@
 // Seeded obstacle maps: a random forest of vertical cylinders plus optional tilted elliptic hoops
-// (the anchors' random_forest map, algorithms.md 1.8), rasterized into an octomap::OcTree.
+// (like the random_forest map of ZJU-FAST-Lab's planners), rasterized into an octomap::OcTree.
 #pragma once
 
 #include <octomap/OcTree.h>

@@ -16,8 +16,8 @@ namespace flip::launch {
 struct SupervisorParams {
   RunPaths paths;  // run directory; paths.scenario() is the copy the children read
   std::string scenario_name;
-  int agents = 1;                  // number of agent processes (the copied scenario's agents.count)
-  int domain = 0;                  // DDS domain id, passed as --domain
+  int agents = 1;  // number of agent processes (the copied scenario's agents.count)
+  int domain = 0;  // DDS domain id, passed as --domain
   std::string endpoint_discovery = "simple";  // the run's resolved protocol, for the start line
   double duration_s = 60.0;        // the scenario's sim duration, for the progress line only
   double timeout_s = 600.0;        // wall seconds from the start until the run is aborted

@@ -2,8 +2,8 @@
 // take effect on the sim clock, and how many agents reached their own goal (docs/runtime.md).
 #pragma once
 
-#include "flip/scenario/formation.hpp"
 #include "flip/protocol/messages.hpp"
+#include "flip/scenario/formation.hpp"
 
 #include <Eigen/Core>
 

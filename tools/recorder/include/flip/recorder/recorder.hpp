@@ -3,13 +3,13 @@
 #pragma once
 
 #include "flip/common/result.hpp"
+#include "flip/protocol/messages.hpp"
+#include "flip/protocol/sender_id.hpp"
 #include "flip/recorder/goal_tracker.hpp"
 #include "flip/recorder/row_writer.hpp"
 #include "flip/recorder/run_statistics.hpp"
 #include "flip/recorder/sample_metrics.hpp"
 #include "flip/recorder/summary.hpp"
-#include "flip/protocol/sender_id.hpp"
-#include "flip/protocol/messages.hpp"
 
 #include <Eigen/Core>
 
@@ -59,8 +59,7 @@ class Recorder {
   void onClock(const protocol::ClockTick& tick, double wall_s);
   // Writes a metric row (and N position rows) when the sample reaches the next row time.
   void onGroundTruth(const protocol::GroundTruth& sample, double wall_s);
-  void onTrajectory(const protocol::AgentTrajectory& trajectory,
-                    const protocol::ReceiveInfo& info);
+  void onTrajectory(const protocol::AgentTrajectory& trajectory, const protocol::ReceiveInfo& info);
   void onEvent(const protocol::Event& event);
   void onCommand(const protocol::Command& command, double wall_s);
   // Builds the obstacles for the clearance from the map's octree bytes. Errors name the map.
@@ -113,8 +112,8 @@ class Recorder {
   double sim_time_;
   double next_row_sim_ = 0.0;
   std::optional<std::pair<double, double>> anchor_;  // (wall, sim) of the first running time
-  std::pair<double, double> latest_{0.0, 0.0};        // (wall, sim) of the latest running time
-  std::deque<std::pair<double, double>> window_;      // (wall, sim) for the progress RTF
+  std::pair<double, double> latest_{0.0, 0.0};       // (wall, sim) of the latest running time
+  std::deque<std::pair<double, double>> window_;     // (wall, sim) for the progress RTF
   std::optional<protocol::GroundTruth> last_sample_;
   SampleMetrics last_row_;
   std::optional<SampleMetrics> final_row_;

@@ -32,7 +32,7 @@ class RowWriter {
   Status flushIfDue(double now_s, double period_s);
 
   const std::filesystem::path& path() const { return path_; }
-  uint64_t lines() const { return lines_; }        // appended, header excluded
+  uint64_t lines() const { return lines_; }  // appended, header excluded
   size_t bufferedBytes() const { return buffer_.size(); }
 
  private:

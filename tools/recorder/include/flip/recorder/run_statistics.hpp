@@ -2,8 +2,8 @@
 // received trajectories, collision start events, and the time averages of the metric rows.
 #pragma once
 
-#include "flip/recorder/sample_metrics.hpp"
 #include "flip/protocol/messages.hpp"
+#include "flip/recorder/sample_metrics.hpp"
 
 #include <cstdint>
 #include <limits>
@@ -36,7 +36,7 @@ class RunningStats {
 
 // What one received trajectory contributes, besides the message itself.
 struct TrajectoryReceipt {
-  double age_s = std::numeric_limits<double>::quiet_NaN();  // recorder sim time - stamp (s)
+  double age_s = std::numeric_limits<double>::quiet_NaN();       // recorder sim time - stamp (s)
   double latency_ms = std::numeric_limits<double>::quiet_NaN();  // receive - publish wall (ms)
   bool after_start = false;  // received after the clock started: counts in the summary
 };
@@ -48,10 +48,10 @@ struct AgentPlanning {
   // at the goal runs no optimization): replans.
   uint64_t plans = 0;
   uint64_t plan_failures = 0;  // of those, not planning::isUsable
-  RunningStats plan_ms;       // PlannerStats::plan_time_ms of the replans
-  RunningStats ofps_ms;       // PlannerStats::ofps_time_ms of the replans
-  RunningStats age_s;         // message age in sim seconds, after the start
-  RunningStats latency_ms;    // wall latency, after the start
+  RunningStats plan_ms;        // PlannerStats::plan_time_ms of the replans
+  RunningStats ofps_ms;        // PlannerStats::ofps_time_ms of the replans
+  RunningStats age_s;          // message age in sim seconds, after the start
+  RunningStats latency_ms;     // wall latency, after the start
   uint32_t last_seq = 0;
   uint8_t last_status = 0;
   bool has_network = false;
@@ -65,7 +65,7 @@ struct NetworkTotals {
   uint64_t datagrams_dropped = 0;  // by the emulated network
   uint64_t datagrams_delayed = 0;  // by the emulated latency
   uint64_t samples_accepted = 0;
-  uint64_t samples_rejected = 0;   // by validation
+  uint64_t samples_rejected = 0;  // by validation
   uint64_t messagesDropped() const { return datagrams_dropped + samples_rejected; }
   void add(const protocol::NetworkStats& stats);
 };
@@ -116,7 +116,7 @@ class CollisionCounter {
 
  private:
   using Key = std::tuple<uint8_t, uint32_t, uint32_t>;  // kind, lower id, higher id
-  std::map<Key, double> open_;                            // -> start sim time
+  std::map<Key, double> open_;                          // -> start sim time
   int obstacle_ = 0;
   int agent_ = 0;
 };

@@ -26,23 +26,23 @@ struct SampleMetricsParams {
 };
 
 enum class SampleStatus {
-  kOk,            // every agent of the formation is in the sample
-  kMissingAgents, // some agents are absent or non-finite: they are left out of every metric
-  kNoDesired,     // no desired formation set: nothing was computed
-  kEmpty,         // the sample has no usable agent
+  kOk,             // every agent of the formation is in the sample
+  kMissingAgents,  // some agents are absent or non-finite: they are left out of every metric
+  kNoDesired,      // no desired formation set: nothing was computed
+  kEmpty,          // the sample has no usable agent
 };
 const char* toString(SampleStatus status);
 
 // Metrics of one sample. Distances in metres; NaN where a metric is undefined.
 struct SampleMetrics {
   SampleStatus status = SampleStatus::kNoDesired;
-  double sim_time = 0.0;      // s, the sample's sim time
-  int agents = 0;             // agents in the sample with a finite position
-  int normal_agents = 0;      // of those, without the abnormal or down flag
-  int abnormal_agents = 0;    // with the abnormal flag
-  int down_agents = 0;        // with the down flag
-  int colliding_agents = 0;   // with the colliding flag (set by the world)
-  int unknown_agents = 0;     // entries with an id outside the formation (ignored)
+  double sim_time = 0.0;                   // s, the sample's sim time
+  int agents = 0;                          // agents in the sample with a finite position
+  int normal_agents = 0;                   // of those, without the abnormal or down flag
+  int abnormal_agents = 0;                 // with the abnormal flag
+  int down_agents = 0;                     // with the down flag
+  int colliding_agents = 0;                // with the colliding flag (set by the world)
+  int unknown_agents = 0;                  // entries with an id outside the formation (ignored)
   planning::FormationError e_dist;         // over every agent in the sample
   planning::FormationError e_dist_normal;  // over the normal agents only
   // Normalized-Laplacian distance over all agents (dimensionless); NaN unless every agent of
@@ -51,7 +51,7 @@ struct SampleMetrics {
   // Smallest centre-to-centre distance between two flying (not down) agents (m); a collision
   // when below 2 * agent_radius_m. NaN with fewer than two.
   double min_agent_distance_m = std::numeric_limits<double>::quiet_NaN();
-  int closest_first = -1;   // agent ids of that pair
+  int closest_first = -1;  // agent ids of that pair
   int closest_second = -1;
   // Smallest distance from a flying agent's sphere surface to an obstacle (m, <= 0 in contact,
   // capped at max_clearance_m); NaN without a map or with compute_clearance false; +infinity

@@ -19,29 +19,29 @@ struct RunSummary {
   int agents_reached_goal = 0;    // normal agents within the tolerance of their goal at the end
   int collisions_obstacle = 0;    // collision start events with an obstacle
   int collisions_agent = 0;       // collision start events between two agents
-  double e_dist_mean = kNoValue;         // m, mean e_dist over all agents
-  double e_dist_normal_mean = kNoValue;  // m, mean e_dist over the normal agents
-  double e_dist_final = kNoValue;        // m, e_dist over all agents in the last sample
-  double e_dist_normal_final = kNoValue; // m, over the normal agents in the last sample
-  double laplacian_mean = kNoValue;      // mean normalized-Laplacian distance
+  double e_dist_mean = kNoValue;  // m, mean e_dist over all agents
+  double e_dist_normal_mean = kNoValue;        // m, mean e_dist over the normal agents
+  double e_dist_final = kNoValue;              // m, e_dist over all agents in the last sample
+  double e_dist_normal_final = kNoValue;       // m, over the normal agents in the last sample
+  double laplacian_mean = kNoValue;            // mean normalized-Laplacian distance
   double min_agent_distance_m = kNoValue;      // smallest centre distance in any row
   double min_obstacle_clearance_m = kNoValue;  // smallest surface clearance in any row
-  double t_plan_mean_ms = kNoValue;  // ms, over every replan after the start
+  double t_plan_mean_ms = kNoValue;            // ms, over every replan after the start
   double t_plan_std_ms = kNoValue;
   uint64_t plans = 0;          // replans reported after the start (holds at the goal excluded)
   uint64_t plan_failures = 0;  // of those, with an unusable result (planning::isUsable)
   double message_age_mean_s = kNoValue;  // sim s, recorder clock minus trajectory stamp
   double latency_p50_ms = kNoValue;      // wall ms, trajectory publish to receive
   double latency_p99_ms = kNoValue;
-  uint64_t messages_dropped = 0;  // emulated drops + validation rejections, over processes
-  uint64_t messages_delayed = 0;  // datagrams delayed by the emulated latency, over processes
-  uint64_t samples_rejected = 0;  // validation rejections alone, over processes
-  int network_processes = 0;      // processes whose counters are in the three sums above
-  double sim_duration_s = 0.0;    // sim s from the start to the last sample
-  double wall_duration_s = 0.0;   // wall s over the same span
+  uint64_t messages_dropped = 0;       // emulated drops + validation rejections, over processes
+  uint64_t messages_delayed = 0;       // datagrams delayed by the emulated latency, over processes
+  uint64_t samples_rejected = 0;       // validation rejections alone, over processes
+  int network_processes = 0;           // processes whose counters are in the three sums above
+  double sim_duration_s = 0.0;         // sim s from the start to the last sample
+  double wall_duration_s = 0.0;        // wall s over the same span
   double real_time_factor = kNoValue;  // sim_duration_s / wall_duration_s
-  int processes_crashed = 0;      // always 0 here; the launcher sets it
-  int rows = 0;                   // metric rows after the start
+  int processes_crashed = 0;           // always 0 here; the launcher sets it
+  int rows = 0;                        // metric rows after the start
 };
 
 // One JSON object, keys in the order of the struct, two-space indent, a final newline.
@@ -56,7 +56,7 @@ struct Progress {
   int collisions = 0;                  // obstacle + agent collision starts so far
   int agents = 0;                      // in the latest sample
   int normal_agents = 0;
-  double wall_s = 0.0;                 // wall s since the start
+  double wall_s = 0.0;  // wall s since the start
 };
 
 std::string toJson(const Progress& progress);
