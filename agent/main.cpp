@@ -20,14 +20,7 @@ void onSignal(int /*signal*/) { g_stop.store(true); }
 
 int main(int argc, char** argv) {
   const auto parsed = flip::agent::parseAgentOptions({argv + 1, argv + argc});
-  if (!parsed) {
-    std::fprintf(stderr, "%s\n", parsed.error().message.c_str());
-    return 2;
-  }
-  if (const auto* help = std::get_if<flip::cli::HelpRequested>(&*parsed)) {
-    std::fputs(help->text.c_str(), stdout);
-    return 0;
-  }
+  if (const auto status = flip::cli::exitStatusFor(parsed)) return *status;
   const auto& options = std::get<flip::agent::AgentOptions>(*parsed);
   const auto dds = flip::transport::overridesFromEnvironment();
   if (!dds) {

@@ -21,14 +21,7 @@ int main(int argc, char** argv) {
   using flip::Result;
   const std::vector<std::string> args(argv + 1, argv + argc);
   const auto parsed = sim_world::parseWorldOptions(args);
-  if (!parsed) {
-    std::fprintf(stderr, "%s\n", parsed.error().message.c_str());
-    return 2;
-  }
-  if (const auto* help = std::get_if<cli::HelpRequested>(&*parsed)) {
-    std::fputs(help->text.c_str(), stdout);
-    return 0;
-  }
+  if (const auto status = cli::exitStatusFor(parsed)) return *status;
   const auto* options = std::get_if<sim_world::WorldOptions>(&*parsed);
   Result<transport::TransportOverrides> dds = transport::overridesFromEnvironment();
   if (!dds) {

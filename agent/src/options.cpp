@@ -11,14 +11,10 @@ Result<cli::Parsed<AgentOptions>> parseAgentOptions(const std::vector<std::strin
       "One FLIP agent: plans its trajectory among the others' and flies it.\n"
       "Started by flip_launch (docs/processes.md, docs/runtime.md).",
       "flip_agent"};
-  app.add_option("--scenario", o.scenario, "the run's scenario.yaml")->required();
+  cli::addRunArguments(app, o.scenario, o.domain, o.index, o.run_dir, "= the agent id");
   app.add_option("--agent-id", o.agent_id, "this agent's id, below agents.count")
       ->required()
       ->check(CLI::Range(0u, 100000u));
-  app.add_option("--index", o.index, "this participant's index in the run (= the agent id)")
-      ->check(CLI::Range(0u, 100000u));
-  app.add_option("--domain", o.domain, "the run's DDS domain id")->check(CLI::Range(0u, 232u));
-  app.add_option("--run-dir", o.run_dir, "the run directory");
   return cli::parseInto(app, args, o);
 }
 

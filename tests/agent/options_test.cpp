@@ -19,15 +19,34 @@ TEST(AgentOptionsTest, ParsesTheLaunchersArguments) {
   EXPECT_EQ(options->run_dir, "/run");
 }
 
+std::vector<std::string> launcherArgs() {
+  return {"--scenario", "s", "--domain", "1", "--index", "2", "--run-dir", "r", "--agent-id", "2"};
+}
+
+// launcherArgs() with `key`'s value replaced by `value`, or without `key` when value is empty.
+std::vector<std::string> with(const std::string& key, const std::string& value) {
+  std::vector<std::string> args;
+  const std::vector<std::string> all = launcherArgs();
+  for (size_t i = 0; i < all.size(); i += 2) {
+    if (all[i] != key) {
+      args.insert(args.end(), {all[i], all[i + 1]});
+    } else if (!value.empty()) {
+      args.insert(args.end(), {all[i], value});
+    }
+  }
+  return args;
+}
+
 TEST(AgentOptionsTest, MistakesNameTheOption) {
+  std::vector<std::string> extra = launcherArgs();
+  extra.insert(extra.end(), {"--speed", "2"});
   const std::pair<std::vector<std::string>, std::string> cases[] = {
-      {{"--scenario", "s"}, "flip_agent: --agent-id is required"},
-      {{"--agent-id", "1"}, "flip_agent: --scenario is required"},
-      {{"--scenario", "s", "--agent-id", "one"}, "flip_agent: --agent-id: Value one not in range"},
-      {{"--scenario", "s", "--agent-id", "1", "--domain", "999"},
-       "flip_agent: --domain: Value 999 not in range 0 to 232"},
-      {{"--scenario", "s", "--agent-id", "1", "--speed", "2"},
-       "flip_agent: The following arguments were not expected"},
+      {with("--agent-id", ""), "flip_agent: --agent-id is required"},
+      {with("--scenario", ""), "flip_agent: --scenario is required"},
+      {with("--run-dir", ""), "flip_agent: --run-dir is required"},
+      {with("--agent-id", "one"), "flip_agent: --agent-id: Value one not in range"},
+      {with("--domain", "999"), "flip_agent: --domain: Value 999 not in range 0 to 232"},
+      {extra, "flip_agent: The following arguments were not expected"},
   };
   for (const auto& [args, expected] : cases) {
     const auto o = parseAgentOptions(args);

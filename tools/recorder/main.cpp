@@ -14,14 +14,7 @@ void onSignal(int) { g_stop.store(true); }
 int main(int argc, char** argv) {
   const std::vector<std::string> args(argv + 1, argv + argc);
   const auto parsed = flip::recorder::parseOptions(args);
-  if (!parsed) {
-    std::fprintf(stderr, "%s\n", parsed.error().message.c_str());
-    return 2;
-  }
-  if (const auto* help = std::get_if<flip::cli::HelpRequested>(&*parsed)) {
-    std::fputs(help->text.c_str(), stdout);
-    return 0;
-  }
+  if (const auto status = flip::cli::exitStatusFor(parsed)) return *status;
   const auto* options = std::get_if<flip::recorder::Options>(&*parsed);
   const auto dds = flip::transport::overridesFromEnvironment();
   if (!dds) {

@@ -64,23 +64,11 @@ protocol::NetworkCounters EmulatorHub::counters() const {
   return counters;
 }
 
-EmulatedTransportDescriptor::EmulatedTransportDescriptor(
-    std::shared_ptr<rtps::TransportDescriptorInterface> low_level,
-    std::shared_ptr<EmulatorHub> emulator_hub)
-    : rtps::ChainingTransportDescriptor(std::move(low_level)), hub(std::move(emulator_hub)) {}
-
-rtps::TransportInterface* EmulatedTransportDescriptor::create_transport() const {
-  return new EmulatedTransport(*this);
-}
-
-EmulatedTransport::EmulatedTransport(const EmulatedTransportDescriptor& descriptor)
-    : rtps::ChainingTransport(descriptor), descriptor_(descriptor), hub_(descriptor.hub) {}
-
 EmulatedTransport::~EmulatedTransport() {
   {
     std::lock_guard<std::mutex> lock(mutex_);
     stop_ = true;
-    hub_->addQueued(-static_cast<int64_t>(queue_.size()));
+    state().addQueued(-static_cast<int64_t>(queue_.size()));
     queue_ = {};
   }
   wake_.notify_all();
@@ -102,7 +90,7 @@ void EmulatedTransport::receive(rtps::TransportReceiverInterface* next_receiver,
                                 const frtps::octet* receive_buffer, uint32_t receive_buffer_size,
                                 const frtps::Locator_t& local_locator,
                                 const frtps::Locator_t& remote_locator) {
-  const EmulatorHub::Admission admission = hub_->decide(
+  const EmulatorHub::Admission admission = state().decide(
       receive_buffer, receive_buffer_size, local_locator.port, std::chrono::steady_clock::now());
   if (admission.drop) {
     return;
@@ -125,7 +113,7 @@ void EmulatedTransport::receive(rtps::TransportReceiverInterface* next_receiver,
     }
     pending.order = next_order_++;
     queue_.push(std::move(pending));
-    hub_->addQueued(1);
+    state().addQueued(1);
     if (!thread_.joinable()) {
       thread_ = std::thread([this] { deliverLoop(); });
     }
@@ -147,7 +135,7 @@ void EmulatedTransport::deliverLoop() {
     }
     Pending pending = std::move(const_cast<Pending&>(queue_.top()));
     queue_.pop();
-    hub_->addQueued(-1);
+    state().addQueued(-1);
     delivering_ = true;
     delivering_local_ = pending.local;
     lock.unlock();
@@ -177,7 +165,7 @@ bool EmulatedTransport::CloseInputChannel(const frtps::Locator_t& locator) {
   for (Pending& p : keep) {
     queue_.push(std::move(p));
   }
-  hub_->addQueued(-static_cast<int64_t>(dropped));
+  state().addQueued(-static_cast<int64_t>(dropped));
   idle_.wait(lock, [&] { return !delivering_ || !(delivering_local_ == locator); });
   return closed;
 }

@@ -3,9 +3,6 @@
 // datagrams on its own thread. Sends pass through untouched: impairment is on the receive side.
 #pragma once
 
-#include <fastdds/rtps/transport/ChainingTransport.h>
-#include <fastdds/rtps/transport/ChainingTransportDescriptor.h>
-
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -21,6 +18,7 @@
 #include "flip/protocol/link_model.hpp"
 #include "flip/protocol/run_layout.hpp"
 #include "flip/protocol/sender_id.hpp"
+#include "transport_layer.hpp"
 
 namespace flip::transport::detail {
 
@@ -52,24 +50,10 @@ class EmulatorHub {
   std::atomic<int64_t> queued_{0};
 };
 
-struct EmulatedTransportDescriptor : public eprosima::fastdds::rtps::ChainingTransportDescriptor {
-  EmulatedTransportDescriptor(
-      std::shared_ptr<eprosima::fastdds::rtps::TransportDescriptorInterface> low_level,
-      std::shared_ptr<EmulatorHub> emulator_hub);
-
-  eprosima::fastdds::rtps::TransportInterface* create_transport() const override;
-
-  std::shared_ptr<EmulatorHub> hub;
-};
-
-class EmulatedTransport : public eprosima::fastdds::rtps::ChainingTransport {
+class EmulatedTransport final : public Layer<EmulatorHub> {
  public:
-  explicit EmulatedTransport(const EmulatedTransportDescriptor& descriptor);
+  using Layer::Layer;
   ~EmulatedTransport() override;
-
-  eprosima::fastdds::rtps::TransportDescriptorInterface* get_configuration() override {
-    return &descriptor_;
-  }
 
   bool send(eprosima::fastrtps::rtps::SenderResource* low_sender_resource,
             const eprosima::fastrtps::rtps::octet* send_buffer, uint32_t send_buffer_size,
@@ -103,8 +87,6 @@ class EmulatedTransport : public eprosima::fastdds::rtps::ChainingTransport {
 
   void deliverLoop();
 
-  EmulatedTransportDescriptor descriptor_;
-  std::shared_ptr<EmulatorHub> hub_;
   std::mutex mutex_;
   std::condition_variable wake_;
   std::condition_variable idle_;

@@ -2,7 +2,6 @@
 #include "gated_transport.hpp"
 
 #include <algorithm>
-#include <utility>
 #include <vector>
 
 #include "flip/protocol/sender_id.hpp"
@@ -13,25 +12,13 @@ namespace flip::transport::detail {
 namespace rtps = eprosima::fastdds::rtps;
 namespace frtps = eprosima::fastrtps::rtps;
 
-GatedTransportDescriptor::GatedTransportDescriptor(
-    std::shared_ptr<rtps::TransportDescriptorInterface> low_level,
-    std::shared_ptr<DiscoveryGates> discovery_gates)
-    : rtps::ChainingTransportDescriptor(std::move(low_level)), gates(std::move(discovery_gates)) {}
-
-rtps::TransportInterface* GatedTransportDescriptor::create_transport() const {
-  return new GatedTransport(*this);
-}
-
-GatedTransport::GatedTransport(const GatedTransportDescriptor& descriptor)
-    : rtps::ChainingTransport(descriptor), descriptor_(descriptor), gates_(descriptor.gates) {}
-
 bool GatedTransport::send(frtps::SenderResource* low_sender_resource,
                           const frtps::octet* send_buffer, uint32_t send_buffer_size,
                           frtps::LocatorsIterator* destination_locators_begin,
                           frtps::LocatorsIterator* destination_locators_end,
                           const std::chrono::steady_clock::time_point& timeout) {
   const std::optional<DiscoveryGates::Outgoing> gated =
-      gates_->classify(send_buffer, send_buffer_size);
+      state().classify(send_buffer, send_buffer_size);
   if (!gated) {
     return low_sender_resource->send(send_buffer, send_buffer_size, destination_locators_begin,
                                      destination_locators_end, timeout);
@@ -42,7 +29,7 @@ bool GatedTransport::send(frtps::SenderResource* low_sender_resource,
   auto suppressed = [&](const frtps::Locator_t& l) {
     const uint32_t ipv4 = (uint32_t{l.address[12]} << 24) | (uint32_t{l.address[13]} << 16) |
                           (uint32_t{l.address[14]} << 8) | uint32_t{l.address[15]};
-    return !gates_->allow(*gated, ipv4, l.port, now);
+    return !state().allow(*gated, ipv4, l.port, now);
   };
   destinations.erase(std::remove_if(destinations.begin(), destinations.end(), suppressed),
                      destinations.end());
@@ -60,7 +47,7 @@ void GatedTransport::receive(rtps::TransportReceiverInterface* next_receiver,
                              const frtps::Locator_t& remote_locator) {
   if (const std::optional<protocol::SenderId> sender =
           protocol::datagramSender(receive_buffer, receive_buffer_size)) {
-    gates_->onArrival(receive_buffer, receive_buffer_size, sender->index, sender->incarnation);
+    state().onArrival(receive_buffer, receive_buffer_size, sender->index, sender->incarnation);
   }
   next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);
 }

@@ -130,11 +130,11 @@ Status prepareTransports(dds::DomainParticipantQos& qos, const ParticipantConfig
     }
     std::shared_ptr<rtps::TransportDescriptorInterface> layer = copy;
     if (core.census) {
-      layer = std::make_shared<detail::CensusTransportDescriptor>(layer, core.census);
+      layer = detail::stackLayer<detail::CensusTransport>(layer, core.census);
     }
-    layer = std::make_shared<detail::EmulatedTransportDescriptor>(layer, core.hub);
+    layer = detail::stackLayer<detail::EmulatedTransport>(layer, core.hub);
     if (core.gates) {
-      layer = std::make_shared<detail::GatedTransportDescriptor>(layer, core.gates);
+      layer = detail::stackLayer<detail::GatedTransport>(layer, core.gates);
     }
     descriptor = layer;
   }

@@ -12,14 +12,7 @@ Result<cli::Parsed<Options>> parseOptions(const std::vector<std::string>& args) 
       "The FLIP recorder: writes a run's time series, events and summary.json.\n"
       "Started by flip_launch (docs/processes.md, tools/recorder/README.md).",
       "flip_recorder"};
-  app.add_option("--scenario", o.scenario, "the run's scenario.yaml")->required();
-  app.add_option("--domain", o.domain, "the run's DDS domain id")
-      ->required()
-      ->check(CLI::Range(0u, 232u));
-  app.add_option("--index", o.index, "this participant's index in the run (agents.count + 1)")
-      ->required()
-      ->check(CLI::Range(0u, 100000u));
-  app.add_option("--run-dir", o.run_dir, "where the files go (must exist)")->required();
+  cli::addRunArguments(app, o.scenario, o.domain, o.index, o.run_dir, "agents.count + 1");
   app.add_flag("--no-positions", no_positions, "leave out the positions.csv rows");
   auto parsed = cli::parse(app, args);
   if (!parsed) {

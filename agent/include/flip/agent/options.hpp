@@ -20,7 +20,7 @@ struct AgentOptions {
   std::filesystem::path run_dir;
 };
 
-// --scenario and --agent-id are required; errors name the option.
+// Every option is required (flip_launch always gives them all); errors name the option.
 Result<cli::Parsed<AgentOptions>> parseAgentOptions(const std::vector<std::string>& args);
 
 }  // namespace flip::agent

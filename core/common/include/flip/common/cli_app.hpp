@@ -6,6 +6,7 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -28,6 +29,21 @@ inline Result<std::optional<HelpRequested>> parse(CLI::App& app, std::vector<std
                  " --help lists the options)"};
   }
   return std::optional<HelpRequested>{};
+}
+
+// The arguments flip_launch gives every process of a run (docs/processes.md section 2), each
+// required: --scenario, --domain, --index (described by `index_meaning`) and --run-dir.
+template <typename Path>
+void addRunArguments(CLI::App& app, Path& scenario, uint32_t& domain, uint32_t& index,
+                     Path& run_dir, const std::string& index_meaning) {
+  app.add_option("--scenario", scenario, "the run's scenario.yaml")->required();
+  app.add_option("--domain", domain, "the run's DDS domain id")
+      ->required()
+      ->check(CLI::Range(0u, 232u));
+  app.add_option("--index", index, "this participant's index in the run (" + index_meaning + ")")
+      ->required()
+      ->check(CLI::Range(0u, 100000u));
+  app.add_option("--run-dir", run_dir, "the run directory")->required();
 }
 
 // parse() into `options`: the options, the help text, or the error.

@@ -3,8 +3,12 @@
 // form and CLI11's range checks.
 #pragma once
 
+#include <cstdio>
+#include <optional>
 #include <string>
 #include <variant>
+
+#include "flip/common/result.hpp"
 
 namespace flip::cli {
 
@@ -13,5 +17,20 @@ struct HelpRequested {
 };
 template <typename Options>
 using Parsed = std::variant<Options, HelpRequested>;
+
+// What main() returns for a command line that does not run: 2 after printing the usage mistake
+// to stderr, 0 after printing the help to stdout; nullopt when the options are there to run with.
+template <typename Options>
+std::optional<int> exitStatusFor(const Result<Parsed<Options>>& parsed) {
+  if (!parsed) {
+    std::fprintf(stderr, "%s\n", parsed.error().message.c_str());
+    return 2;
+  }
+  if (const auto* help = std::get_if<HelpRequested>(&*parsed)) {
+    std::fputs(help->text.c_str(), stdout);
+    return 0;
+  }
+  return std::nullopt;
+}
 
 }  // namespace flip::cli
