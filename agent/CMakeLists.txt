@@ -8,6 +8,7 @@ add_library(flip_agent_lib STATIC
   src/obstacle_field.cpp
   src/options.cpp
   src/prestart_broadcast.cpp
+  src/progress_monitor.cpp
   src/replan_schedule.cpp)
 add_library(flip::agent ALIAS flip_agent_lib)
 target_include_directories(flip_agent_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -193,7 +193,7 @@ int runOfpsBench(int argc, char** argv) {
     planning::NeighborFilter filter = base_filter;
     filter.self_slot = self;
     const auto p_begin = Timings::Clock::now();
-    planning::predictNeighbors(neighbors, sc.stamps, rule, filter, prediction);
+    planning::predictNeighbors(neighbors, sc.stamps, filter, prediction);
     predict.add(Timings::Clock::now() - p_begin);
 
     iterations += res.iterations;

@@ -167,6 +167,10 @@ void AgentNode::takeInputs() {
   io_->commands->take(commands);
   for (const protocol::Command& c : commands) {
     if (!mission_.apply(c, stateAt(sim_time_).col(0))) continue;
+    if (c.kind == protocol::CommandKind::kGoalChange ||
+        c.kind == protocol::CommandKind::kFormationChange) {
+      progress_.reset();
+    }
     if (c.kind == protocol::CommandKind::kFault) {
       log(std::string("fault ") + protocol::toString(c.fault.kind) +
           " at t = " + std::to_string(c.sim_time));
@@ -220,6 +224,7 @@ void AgentNode::replan(double t) {
   in.desired_formation = &desired;
   in.self_slot = static_cast<int>(options_.agent_id);
   in.field = esdf_.get();
+  in.detour = progress_.update(t, (stateAt(t).col(0) - in.goal).norm());
   in.neighbors.reserve(others_.size());
   for (const auto& [id, msg] : others_) {
     in.neighbors.push_back({static_cast<int>(id), &msg.trajectory});
@@ -231,12 +236,14 @@ void AgentNode::replan(double t) {
   planning::PlanResult r = planner_->plan(in);
   const double plan_s = steadySeconds() - wall0;
   ++counters_.plans;
+  if (in.detour) ++counters_.detours;
   if (!lockstep_ && plan_s * real_time_factor_ > lead) ++counters_.late;
-  if (planning::isUsable(r.status)) {
+  // A failed plan still yields a fresh, honest broadcast: the stop the agent now flies.
+  if (planning::isCommittable(r.status)) {
     committed_ = spliceLead(committed_, t, t_start, r.trajectory);
-  } else {
-    ++counters_.failures;  // keep flying the last valid trajectory; republish it below
   }
+  if (!planning::isUsable(r.status)) ++counters_.failures;
+  if (r.status == planning::PlanStatus::kWithoutFormation) ++counters_.without_formation;
   publish(t, static_cast<std::uint8_t>(r.status), &r.diagnostics);
 }
 
@@ -277,9 +284,12 @@ int AgentNode::run(const std::atomic<bool>& stop) {
       last_status = now;
       char buf[200];
       std::snprintf(buf, sizeof buf,
-                    "t = %.1f s: %llu plans, %llu failed, %llu late, %zu neighbours", sim_time_,
-                    static_cast<unsigned long long>(counters_.plans),
+                    "t = %.1f s: %llu plans, %llu stopped, %llu without formation, %llu detours, "
+                    "%llu late, %zu neighbours",
+                    sim_time_, static_cast<unsigned long long>(counters_.plans),
                     static_cast<unsigned long long>(counters_.failures),
+                    static_cast<unsigned long long>(counters_.without_formation),
+                    static_cast<unsigned long long>(counters_.detours),
                     static_cast<unsigned long long>(counters_.late), others_.size());
       log(buf);
     }

@@ -139,13 +139,12 @@ Eigen::Vector3d AgentTracks::positionAt(AgentTrack& t, double now,
   if (t.current.empty()) {
     return t.start;
   }
-  const std::optional<Eigen::Vector3d> p =
-      planning::predictPosition(t.current, now, params_.prediction);
+  const std::optional<Eigen::Vector3d> p = planning::predictPosition(t.current, now);
   if (!p) {
     return t.start;
   }
   if (velocity != nullptr) {
-    *velocity = planning::predictVelocity(t.current, now, params_.prediction);
+    *velocity = planning::predictVelocity(t.current, now);
   }
   return *p;
 }

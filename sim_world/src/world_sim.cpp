@@ -34,7 +34,6 @@ Result<WorldSetup> setupFromScenario(const scenario::Scenario& scenario,
   setup.schedule = std::move(*schedule);
   setup.tracks.tracking_noise_m = scenario.world.tracking_noise_m;
   setup.tracks.seed = scenario.seed;
-  setup.tracks.prediction = planner->prediction;
   setup.finish.duration_s = scenario.duration_s;
   setup.agent_radius_m = scenario.agents.radius_m;
   setup.tick_hz = scenario.world.clock.tick_hz;

@@ -419,7 +419,7 @@ TEST(OfpsTest, PredictionStepListsUsableNeighboursPerStamp) {
   const std::vector<double> stamps = {kT0, kT0 + 0.5};
   const PredictionRule rule;
   NeighborFilter filter{8, 0, false, kT0, &rule};
-  predictNeighbors(s.neighbors, stamps, rule, filter, out);
+  predictNeighbors(s.neighbors, stamps, filter, out);
   EXPECT_EQ(out.screening.stale, 1);
   EXPECT_EQ(out.usable_agents, 6);
   ASSERT_EQ(out.stamps.size(), 2u);

@@ -1,4 +1,5 @@
 #include "flip/planning/planner.hpp"
+#include "flip/planning/planner_params.hpp"
 
 #include <gtest/gtest.h>
 
@@ -156,6 +157,111 @@ TEST(PlannerTest, FollowsItsOptimalFormationPosition) {
   EXPECT_LT(meanDistanceToOfp(r.trajectory), 0.8 * meanDistanceToOfp(b.trajectory));
 }
 
+Trajectory hoverAt(const Eigen::Vector3d& p, double t0, double duration = 20.0) {
+  Coefficients c = Coefficients::Zero(6, 3);
+  c.row(0) = p.transpose();
+  return Trajectory(t0, Eigen::VectorXd::Constant(1, duration), c);
+}
+
+TEST(PlannerTest, EveryPlanEndsAtRestAtItsTarget) {
+  PillarField field;
+  field.add(5.0, 0.3, 0.5);
+  Planner planner;
+  PlannerInput in;
+  in.start_time = 0.0;
+  in.start_state = stateAt({0.0, 0.0, 1.5});
+  in.start_state(0, 1) = 1.0;
+  in.goal = Eigen::Vector3d(30.0, 0.0, 1.5);  // beyond the horizon: a local target
+  in.field = &field;
+  const PlanResult r = planner.plan(in);
+  ASSERT_TRUE(isUsable(r.status)) << toString(r.status);
+  const double end = r.trajectory.duration();
+  EXPECT_LT(r.trajectory.velocity(end).norm(), 1e-6);
+  EXPECT_LT(r.trajectory.acceleration(end).norm(), 1e-6);
+  EXPECT_NEAR((r.trajectory.position(end) - in.start_state.col(0)).norm(), 7.5, 0.5);
+}
+
+TEST(PlannerTest, WhenNoPlanCanPassTheCheckItStopsFromItsStateAndSaysSo) {
+  // A hovering neighbour 0.3 m away: closer than 2 agent radii already at the start, so every
+  // plan fails the fine check. The agent must not keep an old trajectory: it brakes and holds.
+  const Trajectory neighbour = hoverAt(Eigen::Vector3d(0.3, 0.0, 1.5), 0.0);
+  PlannerParams params;
+  Planner planner(params);
+  PlannerInput in;
+  in.start_time = 1.0;
+  in.start_state = stateAt({0.0, 0.0, 1.5});
+  in.start_state(0, 1) = 1.2;
+  in.start_state(1, 1) = 0.3;
+  in.goal = Eigen::Vector3d(10.0, 0.0, 1.5);
+  in.neighbors = {Neighbor{1, &neighbour}};
+  const PlanResult r = planner.plan(in);
+  ASSERT_EQ(r.status, PlanStatus::kStopping) << toString(r.status);
+  EXPECT_TRUE(isCommittable(r.status));
+  EXPECT_FALSE(isUsable(r.status));
+  EXPECT_EQ(r.diagnostics.first_failure, PlanStatus::kAgentCollision);
+  EXPECT_EQ(r.diagnostics.stop_check, PlanStatus::kAgentCollision);
+  const Trajectory& stop = r.trajectory;
+  EXPECT_DOUBLE_EQ(stop.startTime(), 1.0);
+  EXPECT_LT((stop.stateAt(0.0) - in.start_state).norm(), 1e-9);  // from its own state
+  EXPECT_LT(stop.velocity(stop.duration()).norm(), 1e-9);        // to rest
+  EXPECT_GE(stop.duration(), params.hold_duration_s);            // and a hold there
+  double max_acc = 0.0;
+  for (double t = 0.0; t <= stop.duration(); t += 0.01) {
+    max_acc = std::max(max_acc, stop.acceleration(t).norm());
+  }
+  EXPECT_LE(max_acc, params.max_acc * (1.0 + params.limit_tolerance));
+}
+
+TEST(PlannerTest, SafetyIsNeverTradedForTheFormation) {
+  // The formation puts us exactly where an outlier hovers, and a huge formation weight pulls us
+  // there: the plan with the formation fails its check, the one without it passes.
+  Eigen::Matrix3Xd desired(3, 5);
+  desired << 0, 2, 0, 2, 9, 0, 0, 2, 2, 9, 0, 0, 0, 0, 0;
+  const Eigen::Vector3d offset(10, 0, 1.5);
+  std::vector<Trajectory> hover;
+  for (int k : {0, 1, 2}) hover.push_back(hoverAt(desired.col(k) + offset, 0.0));
+  hover.push_back(hoverAt(desired.col(3) + offset, 0.0));  // slot 4, squatting on slot 3's spot
+  std::vector<Neighbor> neighbors{{0, &hover[0]}, {1, &hover[1]}, {2, &hover[2]}, {4, &hover[3]}};
+  PlannerParams params;
+  params.w_formation = 1e7;
+  params.formation_huber_m = 0.0;
+  Planner planner(params);
+  PlannerInput in;
+  in.start_time = 0.0;
+  in.start_state = stateAt(desired.col(3) + offset + Eigen::Vector3d(1.5, 0.0, 0.0));
+  in.goal = in.start_state.col(0) + Eigen::Vector3d(0.0, 3.0, 0.0);
+  in.desired_formation = &desired;
+  in.self_slot = 3;
+  in.neighbors = neighbors;
+  const PlanResult r = planner.plan(in);
+  ASSERT_EQ(r.status, PlanStatus::kWithoutFormation) << toString(r.status);
+  EXPECT_TRUE(isUsable(r.status));
+  EXPECT_EQ(r.diagnostics.first_failure, PlanStatus::kAgentCollision);
+  EXPECT_GE(r.diagnostics.min_agent_distance, 2.0 * params.agent_radius);
+}
+
+TEST(PlannerTest, AStaleNeighbourIsStillAvoidedWithItsMargin) {
+  // The neighbour's last trajectory is 10 s old and left it hovering on our straight line.
+  const Trajectory stale = hoverAt(Eigen::Vector3d(4.0, 0.0, 1.5), 0.0, 2.0);
+  PlannerParams params;
+  Planner planner(params);
+  PlannerInput in;
+  in.start_time = 12.0;
+  in.start_state = stateAt({0.0, 0.05, 1.5});
+  in.goal = Eigen::Vector3d(8.0, 0.05, 1.5);
+  in.neighbors = {Neighbor{1, &stale}};
+  const PlanResult r = planner.plan(in);
+  ASSERT_TRUE(isUsable(r.status)) << toString(r.status);
+  EXPECT_EQ(r.diagnostics.neighbors_usable, 1);
+  EXPECT_EQ(r.diagnostics.neighbors_stale, 1);
+  double min_sep = 1e9;
+  for (double t = 0.0; t <= r.trajectory.duration(); t += 0.01) {
+    min_sep = std::min(min_sep, (r.trajectory.position(t) - Eigen::Vector3d(4.0, 0.0, 1.5)).norm());
+  }
+  // Two radii plus the full stale margin (0.6 m for an age of 10 s).
+  EXPECT_GT(min_sep, 2.0 * params.agent_radius + params.prediction.stale_margin_max_m);
+}
+
 TEST(PlannerTest, HoldsAtTheGoal) {
   Planner planner;
   PlannerInput in;
@@ -192,6 +298,19 @@ TEST(PlannerParamsTest, ListsEveryBadParameter) {
   EXPECT_NE(s.error().message.find("planner.w_swarm"), std::string::npos);
   EXPECT_NE(s.error().message.find("planner.max_pieces"), std::string::npos);
   EXPECT_TRUE(validateParams(PlannerParams{}).ok());
+}
+
+TEST(PlannerParamsTest, EverySettableParameterIsChecked) {
+  // A negative value is out of range for every numeric parameter; the error names it.
+  for (const std::string& name : plannerParamNames()) {
+    if (name == "formation_enabled") continue;  // a switch: both values are valid
+    PlannerParams p;
+    ASSERT_TRUE(setPlannerParam(p, name, -1.0).ok()) << name;
+    const Status s = validateParams(p);
+    ASSERT_FALSE(s.ok()) << name << " = -1 passed the check";
+    EXPECT_NE(s.error().message.find("planner." + name + ":"), std::string::npos)
+        << name << ": " << s.error().message;
+  }
 }
 
 }  // namespace

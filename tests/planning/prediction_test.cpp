@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 namespace flip::planning {
 namespace {
 
@@ -13,18 +15,32 @@ Trajectory movingX() {
 }
 
 TEST(PredictionTest, SamplesInsideTheTrajectory) {
-  const auto p = predictPosition(movingX(), 5.5, PredictionRule{});
+  const auto p = predictPosition(movingX(), 5.5);
   ASSERT_TRUE(p.has_value());
   EXPECT_NEAR(p->x(), 1.0, 1e-12);
+  EXPECT_NEAR(predictVelocity(movingX(), 5.5).x(), 2.0, 1e-12);
 }
 
-TEST(PredictionTest, ExtrapolatesThenHolds) {
+TEST(PredictionTest, HoldsAtTheEndAndAtTheStartWithZeroVelocity) {
+  // Past its end an agent is where its trajectory left it, at rest: position and velocity agree.
+  EXPECT_NEAR(predictPosition(movingX(), 6.25)->x(), 2.0, 1e-12);
+  EXPECT_NEAR(predictPosition(movingX(), 60.0)->x(), 2.0, 1e-12);
+  EXPECT_EQ(predictVelocity(movingX(), 6.25), Eigen::Vector3d::Zero());
+  EXPECT_NEAR(predictPosition(movingX(), 4.0)->x(), 0.0, 1e-12);
+  EXPECT_EQ(predictVelocity(movingX(), 4.0), Eigen::Vector3d::Zero());
+  EXPECT_FALSE(predictPosition(movingX(), std::nan("")).has_value());
+}
+
+TEST(PredictionTest, AStaleNeighbourIsOwedAMarginGrowingWithItsAgeUpToTheCap) {
   PredictionRule rule;
-  rule.max_extrapolation_s = 0.5;
-  EXPECT_NEAR(predictPosition(movingX(), 6.25, rule)->x(), 2.5, 1e-12);
-  EXPECT_NEAR(predictPosition(movingX(), 7.0, rule)->x(), 3.0, 1e-12);
-  EXPECT_NEAR(predictVelocity(movingX(), 6.25, rule).x(), 2.0, 1e-12);
-  EXPECT_NEAR(predictVelocity(movingX(), 7.0, rule).x(), 0.0, 1e-12);
+  rule.max_age_s = 3.0;
+  rule.stale_margin_rate_mps = 0.2;
+  rule.stale_margin_max_m = 0.6;
+  EXPECT_EQ(staleMargin(movingX(), 7.9, rule), 0.0);  // fresh
+  EXPECT_NEAR(staleMargin(movingX(), 9.0, rule), 0.2, 1e-12);
+  EXPECT_NEAR(staleMargin(movingX(), 10.0, rule), 0.4, 1e-12);
+  EXPECT_NEAR(staleMargin(movingX(), 100.0, rule), 0.6, 1e-12);
+  EXPECT_NEAR(staleMargin(Trajectory(), 5.0, rule), 0.6, 1e-12);
 }
 
 TEST(PredictionTest, JudgesFreshnessAtThePlanningTime) {
@@ -33,9 +49,9 @@ TEST(PredictionTest, JudgesFreshnessAtThePlanningTime) {
   EXPECT_TRUE(isFresh(movingX(), 7.9, rule));
   EXPECT_FALSE(isFresh(movingX(), 8.1, rule));
   EXPECT_FALSE(isFresh(Trajectory(), 5.0, rule));
-  // A fresh trajectory is predicted over the whole horizon, however far ahead.
-  EXPECT_TRUE(predictPosition(movingX(), 20.0, rule).has_value());
-  EXPECT_FALSE(predictPosition(Trajectory(), 5.0, rule).has_value());
+  // Any trajectory is predicted over the whole horizon, however far ahead.
+  EXPECT_TRUE(predictPosition(movingX(), 20.0).has_value());
+  EXPECT_FALSE(predictPosition(Trajectory(), 5.0).has_value());
 }
 
 }  // namespace

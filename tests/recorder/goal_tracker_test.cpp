@@ -103,10 +103,10 @@ TEST(GoalReachTest, CountsNormalAgentsWithinTheTolerance) {
   g.agents[1].position += Eigen::Vector3d(0.0, 0.49, 0.0);
   g.agents[2].position += Eigen::Vector3d(0.0, 0.0, 0.51);
   g.agents[3].flags = protocol::kAgentAbnormal;
-  g.agents[4].flags = protocol::kAgentDown;
+  g.agents[4].flags = protocol::kAgentDown;  // down (its broadcasts stopped) but at its goal
   const GoalReach r = goalReach(g, goals, 0.5);
-  EXPECT_EQ(r.normal_agents, 8);
-  EXPECT_EQ(r.reached, 7);
+  EXPECT_EQ(r.normal_agents, 9);
+  EXPECT_EQ(r.reached, 8);
   EXPECT_NEAR(r.distance_m[2], 0.51, 1e-12);
 }
 

@@ -102,7 +102,7 @@ TEST(SampleEvaluatorTest, CollapsedSwarmScoresTheDesiredMeanRadius) {
   EXPECT_LT(m.min_agent_distance_m, 0.02);
 }
 
-TEST(SampleEvaluatorTest, AbnormalAndDownAgentsAreExcludedFromTheNormalError) {
+TEST(SampleEvaluatorTest, AbnormalAgentsAreExcludedFromTheNormalErrorButSilentOnesNot) {
   std::mt19937_64 rng = flip_test::seededRng(3);
   const Eigen::Matrix3Xd desired = cube(20);
   Eigen::Matrix3Xd actual = similar(desired, rng);
@@ -111,15 +111,16 @@ TEST(SampleEvaluatorTest, AbnormalAndDownAgentsAreExcludedFromTheNormalError) {
   protocol::GroundTruth g = sampleOf(actual);
   for (protocol::AgentState& a : g.agents) {
     if (a.id == 4) a.flags = protocol::kAgentAbnormal;
-    if (a.id == 9) a.flags = protocol::kAgentDown | protocol::kAgentColliding;
+    if (a.id == 9) a.flags = protocol::kAgentDown | protocol::kAgentAbnormal;    // crashed
+    if (a.id == 12) a.flags = protocol::kAgentDown | protocol::kAgentColliding;  // silent, in place
   }
   SampleEvaluator evaluator;
   ASSERT_TRUE(evaluator.setDesired(desired));
   const SampleMetrics m = evaluator.evaluate(g);
   EXPECT_EQ(m.agents, 20);
   EXPECT_EQ(m.normal_agents, 18);
-  EXPECT_EQ(m.abnormal_agents, 1);
-  EXPECT_EQ(m.down_agents, 1);
+  EXPECT_EQ(m.abnormal_agents, 2);
+  EXPECT_EQ(m.down_agents, 2);
   EXPECT_EQ(m.colliding_agents, 1);
   EXPECT_EQ(m.e_dist_normal.agents, 18);
   EXPECT_NEAR(m.e_dist_normal.value, 0.0, 1e-9);
@@ -158,11 +159,11 @@ TEST(SampleEvaluatorTest, ClosestPairIsTheBruteForceMinimumOverFlyingAgents) {
   EXPECT_NEAR((p.col(m.closest_first) - p.col(m.closest_second)).norm(), m.min_agent_distance_m,
               1e-12);
 
-  // A down agent sitting on another one does not count.
+  // A crashed agent (down and abnormal) sitting on another one does not count.
   p.col(7) = p.col(3) + Eigen::Vector3d(0.01, 0.0, 0.0);
   g = sampleOf(p);
   for (protocol::AgentState& a : g.agents) {
-    if (a.id == 7) a.flags = protocol::kAgentDown;
+    if (a.id == 7) a.flags = protocol::kAgentDown | protocol::kAgentAbnormal;
   }
   Eigen::Matrix3Xd flying(3, 29);
   for (int i = 0, k = 0; i < 30; ++i) {
@@ -172,7 +173,7 @@ TEST(SampleEvaluatorTest, ClosestPairIsTheBruteForceMinimumOverFlyingAgents) {
   EXPECT_NEAR(m.min_agent_distance_m, bruteMinDistance(flying), 1e-12);
 }
 
-TEST(SampleEvaluatorTest, ClearanceFollowsTheDistanceToAWallAndIgnoresDownAgents) {
+TEST(SampleEvaluatorTest, ClearanceFollowsTheDistanceToAWallAndIgnoresCrashedAgents) {
   world::ObstacleSet set;
   set.boxes.push_back(world::Aabb{Eigen::Vector3d(5.0, -5.0, 0.0), Eigen::Vector3d(5.4, 5.0, 4.0)});
   const world::Aabb clip{Eigen::Vector3d(-10.0, -10.0, 0.0), Eigen::Vector3d(10.0, 10.0, 5.0)};
@@ -196,7 +197,11 @@ TEST(SampleEvaluatorTest, ClearanceFollowsTheDistanceToAWallAndIgnoresDownAgents
   EXPECT_EQ(m.min_clearance_agent, 3);
 
   for (protocol::AgentState& a : g.agents) {
-    if (a.id == 3) a.flags = protocol::kAgentDown;
+    if (a.id == 3) a.flags = protocol::kAgentDown;  // silent: still there
+  }
+  EXPECT_EQ(evaluator.evaluate(g).min_clearance_agent, 3);
+  for (protocol::AgentState& a : g.agents) {
+    if (a.id == 3) a.flags = protocol::kAgentDown | protocol::kAgentAbnormal;  // crashed
   }
   m = evaluator.evaluate(g);
   EXPECT_NEAR(m.min_obstacle_clearance_m, 5.0 - 3.5 - 0.2, 0.06);

@@ -54,18 +54,17 @@ TEST(AgentTracksTest, GroundTruthIsTheTrajectorySampledAtSimTime) {
   }
 }
 
-TEST(AgentTracksTest, PastTheEndTheSharedPredictionRuleExtrapolatesThenHolds) {
-  TrackParams params;
-  params.prediction.max_extrapolation_s = 0.5;
-  AgentTracks tracks(starts(1), params);
+TEST(AgentTracksTest, PastTheEndAnAgentHoldsWhereItsTrajectoryLeftItAtRest) {
+  AgentTracks tracks(starts(1), TrackParams{});
   const Eigen::Vector3d v(1.0, 0.0, 0.0);
   ASSERT_EQ(tracks.update(sample(0, 1, 0.0, line(Eigen::Vector3d::Zero(), v, 0.0, 2.0)), 0.0),
             TrackUpdate::kAccepted);
   std::vector<protocol::AgentState> out;
   tracks.sample(2.25, out);
-  EXPECT_NEAR(out[0].position.x(), 2.25, 1e-12);
+  EXPECT_NEAR(out[0].position.x(), 2.0, 1e-12);  // the planners' predictPosition: the same hold
+  EXPECT_TRUE(out[0].velocity.isZero());
   tracks.sample(5.0, out);
-  EXPECT_NEAR(out[0].position.x(), 2.5, 1e-12);
+  EXPECT_NEAR(out[0].position.x(), 2.0, 1e-12);
   EXPECT_TRUE(out[0].velocity.isZero());
 }
 

@@ -68,12 +68,11 @@ TEST(WorldSimTest, GroundTruthFollowsTheTrajectoriesTickByTick) {
     EXPECT_NEAR(out.ground_truth.sim_time, t, 1e-12);
     EXPECT_EQ(out.ground_truth.tick, static_cast<uint64_t>(k));
     ASSERT_EQ(out.ground_truth.agents.size(), 2u);
-    // The trajectories may end before t = 2 s: past the end the shared prediction rule applies.
-    const planning::PredictionRule rule;
-    EXPECT_TRUE(out.ground_truth.agents[0].position.isApprox(*planning::predictPosition(a, t, rule),
-                                                             1e-12));
-    EXPECT_TRUE(out.ground_truth.agents[1].position.isApprox(*planning::predictPosition(b, t, rule),
-                                                             1e-12));
+    // The trajectories may end before t = 2 s: past the end the agents hold (predictPosition).
+    EXPECT_TRUE(
+        out.ground_truth.agents[0].position.isApprox(*planning::predictPosition(a, t), 1e-12));
+    EXPECT_TRUE(
+        out.ground_truth.agents[1].position.isApprox(*planning::predictPosition(b, t), 1e-12));
     if (t < std::min(a.endTime(), b.endTime())) {
       EXPECT_TRUE(out.ground_truth.agents[1].position.isApprox(b.positionAt(t), 1e-12));
     }

@@ -174,8 +174,7 @@ void applyFallback(const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst, con
 }  // namespace
 
 void predictNeighbors(const std::vector<Neighbor>& neighbors, const std::vector<double>& stamps,
-                      const PredictionRule& rule, const NeighborFilter& filter,
-                      PredictedNeighbors& out) {
+                      const NeighborFilter& filter, PredictedNeighbors& out) {
   screenNeighbors(neighbors, filter, out);
   const int n = static_cast<int>(out.candidates.size());
   const int stamp_count = static_cast<int>(stamps.size());
@@ -199,7 +198,7 @@ void predictNeighbors(const std::vector<Neighbor>& neighbors, const std::vector<
       StampPositions& sp = out.stamps[m];
       double* p = sp.positions.data() + 3 * sp.slots.size();
       if (!cursor.position(stamps[m], p)) {
-        const std::optional<Eigen::Vector3d> q = predictPosition(*nb.trajectory, stamps[m], rule);
+        const std::optional<Eigen::Vector3d> q = predictPosition(*nb.trajectory, stamps[m]);
         if (!q.has_value()) continue;
         p[0] = q->x();
         p[1] = q->y();
@@ -230,7 +229,7 @@ OfpsResult computeOfps(const Eigen::Matrix3Xd& desired, int self_slot,
   const NeighborFilter filter{static_cast<int>(desired.cols()), self_slot,
                               params.validate_trajectories, stamps.empty() ? 0.0 : stamps.front(),
                               &rule};
-  predictNeighbors(neighbors, stamps, rule, filter, st.prediction);
+  predictNeighbors(neighbors, stamps, filter, st.prediction);
   result.screening = st.prediction.screening;
   result.usable_agents = st.prediction.usable_agents;
 

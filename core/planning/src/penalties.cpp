@@ -91,7 +91,6 @@ IntegralPenaltyBreakdown integralPenalties(const TrajectoryView& traj,
   const bool use_obstacle = field != nullptr && params.obstacle_weight > 0.0;
   const bool use_swarm = swarm != nullptr && params.swarm_weight > 0.0 && swarm->usableCount() > 0;
   const bool use_feasibility = params.feasibility_weight > 0.0;
-  const double c2 = params.swarm_clearance * params.swarm_clearance;
   const double inv_zs2 = 1.0 / (params.swarm_z_scale * params.swarm_z_scale);
   const double vmax2 = params.max_vel * params.max_vel;
   const double amax2 = params.max_acc * params.max_acc;
@@ -130,21 +129,23 @@ IntegralPenaltyBreakdown integralPenalties(const TrajectoryView& traj,
       }
       if (use_swarm) {
         const double t_abs = piece_start + s;
-        swarm->forEachNear(t_abs, p, params.swarm_clearance * params.swarm_z_scale,
-                           [&](int /*slot*/, const Eigen::Vector3d& q, const Eigen::Vector3d& vq) {
-                             const Eigen::Vector3d d = p - q;
-                             const double e2 =
-                                 d.x() * d.x() + d.y() * d.y() + d.z() * d.z() * inv_zs2;
-                             double de = 0.0;
-                             const double cost = cubic(c2 - e2, params.swarm_weight, &de);
-                             if (cost <= 0.0) return;
-                             out.swarm += omega * dt * cost;
-                             penalty += cost;
-                             const Eigen::Vector3d g(-2.0 * de * d.x(), -2.0 * de * d.y(),
-                                                     -2.0 * de * d.z() * inv_zs2);
-                             gp += g;
-                             dpen_dtime -= g.dot(vq);
-                           });
+        swarm->forEachNear(
+            t_abs, p, params.swarm_clearance * params.swarm_z_scale,
+            [&](int /*slot*/, const Eigen::Vector3d& q, const Eigen::Vector3d& vq, double margin) {
+              const Eigen::Vector3d d = p - q;
+              const double e2 = d.x() * d.x() + d.y() * d.y() + d.z() * d.z() * inv_zs2;
+              // A stale neighbour is owed its margin on top of the clearance.
+              const double ci = params.swarm_clearance + margin;
+              double de = 0.0;
+              const double cost = cubic(ci * ci - e2, params.swarm_weight, &de);
+              if (cost <= 0.0) return;
+              out.swarm += omega * dt * cost;
+              penalty += cost;
+              const Eigen::Vector3d g(-2.0 * de * d.x(), -2.0 * de * d.y(),
+                                      -2.0 * de * d.z() * inv_zs2);
+              gp += g;
+              dpen_dtime -= g.dot(vq);
+            });
       }
       if (use_feasibility) {
         double cost = cubic(v.squaredNorm() - vmax2, params.feasibility_weight, &dx);

@@ -13,6 +13,28 @@ constexpr double kStaticAgentTravel = 0.5;
 // How far the optimized trajectory is assumed to stray from its initial guess when neighbours are
 // culled for the swarm term (m); the final check sees every neighbour regardless.
 constexpr double kGuessDeviation = 2.5;
+// A detour's guide-path search: its box grows by this around start and goal (m), and it may
+// expand this many cells (a 40 m x 16 m x 6 m box at 0.3 m has 140 thousand).
+constexpr double kDetourMargin = 8.0;
+constexpr int kDetourExpansions = 250000;
+
+// The first `length` metres of a polyline (all of it when shorter).
+std::vector<Eigen::Vector3d> truncated(const std::vector<Eigen::Vector3d>& path, double length) {
+  std::vector<Eigen::Vector3d> out{path.front()};
+  double left = length;
+  for (size_t i = 1; i < path.size() && left > 0.0; ++i) {
+    const Eigen::Vector3d step = path[i] - path[i - 1];
+    const double n = step.norm();
+    if (n <= left) {
+      out.push_back(path[i]);
+      left -= n;
+    } else {
+      out.push_back(path[i - 1] + step * (left / n));
+      left = 0.0;
+    }
+  }
+  return out;
+}
 }  // namespace
 
 const char* toString(PlanStatus status) {
@@ -33,6 +55,10 @@ const char* toString(PlanStatus status) {
       return "obstacle collision";
     case PlanStatus::kAgentCollision:
       return "agent collision";
+    case PlanStatus::kWithoutFormation:
+      return "without formation";
+    case PlanStatus::kStopping:
+      return "stopping";
   }
   return "unknown";
 }
@@ -90,6 +116,11 @@ Status validateParams(const PlannerParams& p) {
   if (p.ofps.ransac.max_iterations < 1)
     errors << "planner.ransac_max_iterations: must be >= 1, got " << p.ofps.ransac.max_iterations
            << "\n";
+  positive("prediction_max_age_s", p.prediction.max_age_s);
+  nonNegative("prediction_stale_margin_rate_mps", p.prediction.stale_margin_rate_mps);
+  nonNegative("prediction_stale_margin_max_m", p.prediction.stale_margin_max_m);
+  if (p.lbfgs.max_iterations < 1)
+    errors << "planner.lbfgs_max_iterations: must be >= 1, got " << p.lbfgs.max_iterations << "\n";
   const std::string text = errors.str();
   if (text.empty()) return Status::success();
   return Error{text.substr(0, text.size() - 1)};
@@ -97,21 +128,10 @@ Status validateParams(const PlannerParams& p) {
 
 // The fixed data of one cycle, shared by the cost callback.
 struct Planner::Problem {
-  double t0 = 0.0;
-  Eigen::Matrix3d head = Eigen::Matrix3d::Zero();
-  Eigen::Matrix3d tail = Eigen::Matrix3d::Zero();
-  int pieces = 2;
+  PlanCostSetup cost;   // t0, head, tail, pieces, targets, weights, field, swarm
   Eigen::Matrix3Xd q0;  // initial inner waypoints
   Eigen::VectorXd T0;   // initial durations
-  std::vector<FormationTarget> targets;
-  const DistanceField* field = nullptr;
-  const SwarmPredictor* swarm = nullptr;
-  const std::vector<Neighbor>* neighbors = nullptr;
-  IntegralPenaltyParams integral;
-  double w_formation = 0.0;
-  // Last evaluated breakdown (for diagnostics).
-  IntegralPenaltyBreakdown last_penalties;
-  double last_formation = 0.0;
+  bool detour = false;  // the guide path goes to the goal (PlannerInput::detour)
 };
 
 Planner::Planner(PlannerParams params, PlannerClock clock)
@@ -153,10 +173,9 @@ PathStatus Planner::initialGuess(const PlannerInput& in, Problem& pb) {
   std::vector<Eigen::Vector3d> static_agents;
   const double look_ahead = params_.formation_stamps * params_.formation_stamp_dt;
   for (const Neighbor& nb : in.neighbors) {
-    if (nb.trajectory == nullptr || !isFresh(*nb.trajectory, in.start_time, params_.prediction))
-      continue;
-    const auto a = predictPosition(*nb.trajectory, in.start_time, params_.prediction);
-    const auto b = predictPosition(*nb.trajectory, in.start_time + look_ahead, params_.prediction);
+    if (nb.trajectory == nullptr || nb.trajectory->empty()) continue;
+    const auto a = predictPosition(*nb.trajectory, in.start_time);
+    const auto b = predictPosition(*nb.trajectory, in.start_time + look_ahead);
     if (a && b && (*a - *b).norm() < kStaticAgentTravel &&
         (*a - p0).norm() < params_.horizon_m + 2.0) {
       static_agents.push_back(*a);
@@ -167,7 +186,24 @@ PathStatus Planner::initialGuess(const PlannerInput& in, Problem& pb) {
 
   std::vector<Eigen::Vector3d> path{p0, target};
   PathStatus path_status = PathStatus::kStraightLine;
-  if (in.field != nullptr || any_static) {
+  bool detoured = false;
+  if (in.detour && (in.field != nullptr || any_static)) {
+    // A stalled agent: the guide path to the goal itself, over a wider box; the local target
+    // lies on it, at most a horizon away.
+    PathSearchParams wide = params_.path_search;
+    wide.margin_m = std::max(wide.margin_m, kDetourMargin);
+    wide.max_expansions = std::max(wide.max_expansions, kDetourExpansions);
+    path_search_.setParams(wide);
+    const PathResult found = path_search_.search(guide, p0, in.goal);
+    path_search_.setParams(params_.path_search);
+    if (found.status == PathStatus::kOk || found.status == PathStatus::kStraightLine) {
+      path = truncated(found.points, params_.horizon_m);
+      path_status = found.status;
+      detoured = true;
+    }
+  }
+  pb.detour = detoured;
+  if (!detoured && (in.field != nullptr || any_static)) {
     const PathResult found = path_search_.search(guide, p0, target);
     path_status = found.status;
     if (found.status == PathStatus::kOk || found.status == PathStatus::kStraightLine)
@@ -180,8 +216,9 @@ PathStatus Planner::initialGuess(const PlannerInput& in, Problem& pb) {
   for (size_t i = 1; i < path.size(); ++i)
     cum.push_back(cum.back() + (path[i] - path[i - 1]).norm());
   const double length = std::max(cum.back(), 1e-3);
-  pb.pieces = std::clamp(static_cast<int>(std::ceil(length / params_.piece_length_m)), 2,
-                         params_.max_pieces);
+  const int pieces = std::clamp(static_cast<int>(std::ceil(length / params_.piece_length_m)), 2,
+                                params_.max_pieces);
+  pb.cost.pieces = pieces;
   auto pointAt = [&](double s) {
     size_t k = 1;
     while (k + 1 < cum.size() && cum[k] < s) ++k;
@@ -189,50 +226,20 @@ PathStatus Planner::initialGuess(const PlannerInput& in, Problem& pb) {
     const double u = std::clamp((s - cum[k - 1]) / seg, 0.0, 1.0);
     return Eigen::Vector3d(path[k - 1] + u * (path[k] - path[k - 1]));
   };
-  pb.q0.resize(3, pb.pieces - 1);
-  for (int i = 1; i < pb.pieces; ++i) pb.q0.col(i - 1) = pointAt(length * i / pb.pieces);
-  pb.T0.resize(pb.pieces);
+  pb.q0.resize(3, pieces - 1);
+  for (int i = 1; i < pieces; ++i) pb.q0.col(i - 1) = pointAt(length * i / pieces);
+  pb.T0.resize(pieces);
   const double speed = params_.cruise_speed;
-  for (int i = 0; i < pb.pieces; ++i) pb.T0[i] = std::max(0.2, length / pb.pieces / speed);
+  for (int i = 0; i < pieces; ++i) pb.T0[i] = std::max(0.2, length / pieces / speed);
   // Starting slow costs time: lengthen the first piece a little.
   pb.T0[0] += 0.5 * std::max(0.0, speed - in.start_state.col(1).norm()) / speed * pb.T0[0];
 
-  pb.head = in.start_state;
-  pb.tail.setZero();
-  pb.tail.col(0) = target;
-  if (local) {
-    const Eigen::Vector3d end_dir = (path.back() - path[path.size() - 2]).normalized();
-    pb.tail.col(1) = speed * (end_dir.allFinite() ? end_dir : dir);
-  }
+  // Every plan ends at rest at its (local) target: what another agent predicts past its end, and
+  // what this one flies should no newer plan come, is then the same standstill.
+  pb.cost.head = in.start_state;
+  pb.cost.tail.setZero();
+  pb.cost.tail.col(0) = target;
   return path_status;
-}
-
-double Planner::cost(const Eigen::VectorXd& x, Eigen::VectorXd& grad, Problem& pb) {
-  const int m = pb.pieces;
-  for (int i = 0; i < m - 1; ++i) waypoints_.col(i) = x.segment<3>(3 * i);
-  for (int i = 0; i < m; ++i) durations_[i] = timeFromTau(x[3 * (m - 1) + i]);
-  minco_.generate(waypoints_, durations_);
-
-  grad_c_.setZero();
-  grad_t_.setZero();
-  double total = params_.w_effort * minco_.energy();
-  minco_.addEnergyGrad(params_.w_effort, grad_c_, grad_t_);
-
-  const TrajectoryView view{minco_.coeffs(), durations_, pb.t0};
-  GradientSink sink{grad_c_, grad_t_};
-  pb.last_penalties = integralPenalties(view, pb.integral, pb.field, pb.swarm, sink);
-  pb.last_formation =
-      formationPenalty(view, pb.targets, pb.w_formation, params_.formation_huber_m, sink);
-  total += pb.last_penalties.total() + pb.last_formation;
-
-  minco_.propagateGrad(grad_c_, grad_t_, grad_q_, grad_t_total_);
-  total += params_.w_time * durations_.sum();
-  for (int i = 0; i < m - 1; ++i) grad.segment<3>(3 * i) = grad_q_.col(i);
-  for (int i = 0; i < m; ++i) {
-    const double tau = x[3 * (m - 1) + i];
-    grad[3 * (m - 1) + i] = (grad_t_total_[i] + params_.w_time) * timeGradTau(tau);
-  }
-  return total;
 }
 
 PlanStatus Planner::validate(const Trajectory& traj, const Problem& pb,
@@ -241,18 +248,20 @@ PlanStatus Planner::validate(const Trajectory& traj, const Problem& pb,
   const double dt = params_.validation_dt;
   const int steps = std::max(1, static_cast<int>(std::ceil(traj.duration() / dt)));
   double max_speed = 0.0, max_acc = 0.0;
-  double min_obstacle = pb.field != nullptr ? 1e9 : 1e3;
+  const DistanceField* field = pb.cost.field;
+  double min_obstacle = field != nullptr ? 1e9 : 1e3;
   double min_agent = 1e3;
   for (int k = 0; k <= steps; ++k) {
     const double t = traj.duration() * k / steps;
     const Eigen::Vector3d p = traj.position(t);
     max_speed = std::max(max_speed, traj.velocity(t).norm());
     max_acc = std::max(max_acc, traj.acceleration(t).norm());
-    if (pb.field != nullptr) min_obstacle = std::min(min_obstacle, pb.field->distance(p, nullptr));
-    pb.swarm->forEachNear(
-        pb.t0 + t, p, 2.0 * params_.agent_radius + 1.0,
-        [&](int, const Eigen::Vector3d& q, const Eigen::Vector3d&) {
-          min_agent = std::min(min_agent, (p - q).norm());
+    if (field != nullptr) min_obstacle = std::min(min_obstacle, field->distance(p, nullptr));
+    // The gap to each neighbour beyond what it is owed (2 radii, plus a stale one's margin).
+    pb.cost.swarm->forEachNear(
+        pb.cost.t0 + t, p, 2.0 * params_.agent_radius + 1.0,
+        [&](int, const Eigen::Vector3d& q, const Eigen::Vector3d&, double margin) {
+          min_agent = std::min(min_agent, (p - q).norm() - margin);
         },
         /*include_far=*/true);
   }
@@ -273,16 +282,57 @@ PlanResult Planner::plan(const PlannerInput& in) {
   if ((in.goal - p0).norm() < params_.goal_tolerance_m && in.start_state.col(1).norm() < 0.2) {
     return hold(in);
   }
+  // A detouring agent leaves the formation out: the formation may be what holds it back.
+  const bool with_formation = params_.formation_enabled && !in.detour;
+  PlanResult result = optimize(in, with_formation);
+  if (isUsable(result.status) || result.status == PlanStatus::kInvalidInput) return result;
+  const PlanStatus first_failure = result.status;
+  const PlanDiagnostics first = result.diagnostics;
+  if (with_formation) {
+    PlanResult safe = optimize(in, false);
+    safe.ofps = std::move(result.ofps);
+    safe.diagnostics.attempts += first.attempts;
+    safe.diagnostics.ofps_ms += first.ofps_ms;
+    safe.diagnostics.optimize_ms += first.optimize_ms;
+    safe.diagnostics.ofps_valid_stamps = first.ofps_valid_stamps;
+    safe.diagnostics.ofps_mean_inliers = first.ofps_mean_inliers;
+    safe.diagnostics.first_failure = first_failure;
+    if (isUsable(safe.status)) {
+      safe.status = PlanStatus::kWithoutFormation;
+      return safe;
+    }
+    result = std::move(safe);
+  }
+  // No plan passed: stop, and say so. The stop is checked like a plan, and flown whatever the
+  // check says: it is what the agent does.
+  const double t0 = now();
+  StopLimits limits;
+  limits.max_acc = params_.max_acc;
+  limits.max_jerk = params_.max_jerk;
+  result.trajectory =
+      stoppingTrajectory(in.start_state, in.start_time, limits, params_.hold_duration_s);
+  Problem pb;
+  pb.cost.t0 = in.start_time;
+  pb.cost.field = in.field;
+  pb.cost.swarm = &swarm_;
+  result.diagnostics.stop_check = validate(result.trajectory, pb, result.diagnostics);
+  result.diagnostics.first_failure = first_failure;
+  result.diagnostics.optimize_ms += 1e3 * (now() - t0);
+  result.status = PlanStatus::kStopping;
+  return result;
+}
+
+PlanResult Planner::optimize(const PlannerInput& in, bool with_formation) {
   const double t_begin = now();
   PlanResult result;
   PlanDiagnostics& diag = result.diagnostics;
   Problem pb;
-  pb.t0 = in.start_time;
-  pb.field = in.field;
-  pb.neighbors = &in.neighbors;
+  PlanCostSetup& c = pb.cost;
+  c.t0 = in.start_time;
+  c.field = in.field;
 
   // 1. OFPS over the formation stamps (paper Eq. 7-10), own agent excluded.
-  if (params_.formation_enabled && in.desired_formation != nullptr) {
+  if (with_formation && in.desired_formation != nullptr) {
     std::vector<double> stamps(params_.formation_stamps + 1);
     for (int m = 0; m <= params_.formation_stamps; ++m)
       stamps[m] = in.start_time + m * params_.formation_stamp_dt;
@@ -291,60 +341,58 @@ PlanResult Planner::plan(const PlannerInput& in) {
     double inliers = 0.0;
     for (const OfpsStamp& s : result.ofps.stamps) {
       if (!s.valid) continue;
-      pb.targets.push_back({s.time, s.ofp});
+      c.targets.push_back({s.time, s.ofp});
       inliers += s.inliers;
     }
-    diag.ofps_valid_stamps = static_cast<int>(pb.targets.size());
-    diag.ofps_mean_inliers = pb.targets.empty() ? 0.0 : inliers / pb.targets.size();
+    diag.ofps_valid_stamps = static_cast<int>(c.targets.size());
+    diag.ofps_mean_inliers = c.targets.empty() ? 0.0 : inliers / c.targets.size();
   }
   const double t_ofps = now();
   diag.ofps_ms = 1e3 * (t_ofps - t_begin);
 
   // 2. Initial guess: local target and (if blocked) an A* path.
   diag.path_status = initialGuess(in, pb);
-  diag.pieces = pb.pieces;
+  diag.detour = pb.detour;
+  diag.pieces = c.pieces;
 
   // 3. Others' predicted motion over a generous window around the new trajectory.
   const double window = 1.5 * pb.T0.sum() + 1.0;  // the optimizer rarely stretches time beyond this
   swarm_.build(in.neighbors, in.start_time, in.start_time + window, params_.prediction);
-  pb.swarm = &swarm_;
+  c.swarm = &swarm_;
   diag.neighbors_usable = swarm_.usableCount();
+  diag.neighbors_stale = swarm_.staleCount();
 
-  pb.integral.samples_per_piece = params_.samples_per_piece;
-  pb.integral.obstacle_weight = params_.w_obstacle;
-  pb.integral.obstacle_clearance = params_.obstacle_clearance;
-  pb.integral.swarm_weight = params_.w_swarm;
-  pb.integral.swarm_clearance = params_.swarm_clearance;
-  pb.integral.swarm_z_scale = params_.swarm_z_scale;
-  pb.integral.feasibility_weight = params_.w_feasibility;
-  pb.integral.max_vel = params_.max_vel;
-  pb.integral.max_acc = params_.max_acc;
-  pb.integral.max_jerk = params_.max_jerk;
-  pb.w_formation = params_.formation_enabled ? params_.w_formation : 0.0;
+  c.integral.samples_per_piece = params_.samples_per_piece;
+  c.integral.obstacle_weight = params_.w_obstacle;
+  c.integral.obstacle_clearance = params_.obstacle_clearance;
+  c.integral.swarm_weight = params_.w_swarm;
+  c.integral.swarm_clearance = params_.swarm_clearance;
+  c.integral.swarm_z_scale = params_.swarm_z_scale;
+  c.integral.feasibility_weight = params_.w_feasibility;
+  c.integral.max_vel = params_.max_vel;
+  c.integral.max_acc = params_.max_acc;
+  c.integral.max_jerk = params_.max_jerk;
+  c.w_formation = with_formation ? params_.w_formation : 0.0;
+  c.formation_huber_m = params_.formation_huber_m;
+  c.w_effort = params_.w_effort;
+  c.w_time = params_.w_time;
 
   // 4. L-BFGS over x = [q (3(M-1)), tau (M)]; a failed fine check retries once with the
   //    violated term weighted up.
-  const int m = pb.pieces;
-  minco_.reset(pb.head, pb.tail, m);
-  grad_c_.setZero(6 * m, 3);
-  grad_t_.setZero(m);
-  grad_t_total_.setZero(m);
-  durations_.setZero(m);
-  waypoints_.setZero(3, m - 1);
-  grad_q_.setZero(3, m - 1);
-  Eigen::VectorXd x(4 * m - 3);
-  for (int i = 0; i < m - 1; ++i) x.segment<3>(3 * i) = pb.q0.col(i);
-  for (int i = 0; i < m; ++i) x[3 * (m - 1) + i] = tauFromTime(pb.T0[i]);
+  cost_.reset(c);
+  Eigen::VectorXd x = PlanCost::variables(pb.q0, pb.T0);
   // Only neighbours that come near the initial guess take part in the swarm term.
-  minco_.generate(pb.q0, pb.T0);
+  Eigen::VectorXd g(x.size());
+  cost_.evaluate(x, g);
   const double cull_radius = params_.swarm_clearance * params_.swarm_z_scale + kGuessDeviation;
-  swarm_.keepNear(minco_.trajectory(in.start_time), cull_radius);
+  swarm_.keepNear(cost_.trajectory(), cull_radius);
+  PlanCostSetup& weights = cost_.setup();
 
   PlanStatus status = PlanStatus::kOptimizerFailed;
   for (int attempt = 0; attempt < 2; ++attempt) {
     ++diag.attempts;
     const LbfgsResult opt = lbfgsMinimize(
-        x, [&](const Eigen::VectorXd& xx, Eigen::VectorXd& g) { return cost(xx, g, pb); },
+        x, [&](const Eigen::VectorXd& xx, Eigen::VectorXd& gg) { return cost_.evaluate(xx, gg); },
         params_.lbfgs);
     diag.lbfgs_status = opt.status;
     diag.iterations += opt.iterations;
@@ -354,23 +402,22 @@ PlanResult Planner::plan(const PlannerInput& in) {
       status = PlanStatus::kOptimizerFailed;
       break;
     }
-    Eigen::VectorXd g(x.size());
-    diag.cost = cost(x, g, pb);  // re-evaluate at the final point: MINCO holds x's trajectory
-    diag.penalties = pb.last_penalties;
-    diag.formation_cost = pb.last_formation;
-    result.trajectory = minco_.trajectory(in.start_time);
+    diag.cost = cost_.evaluate(x, g);  // at the final point: MINCO then holds x's trajectory
+    diag.penalties = cost_.lastPenalties();
+    diag.formation_cost = cost_.lastFormation();
+    result.trajectory = cost_.trajectory();
     status = validate(result.trajectory, pb, diag);
     if (status == PlanStatus::kObstacleCollision) {
-      pb.integral.obstacle_weight *= 4.0;
-      pb.integral.samples_per_piece *= 3;
+      weights.integral.obstacle_weight *= 4.0;
+      weights.integral.samples_per_piece *= 3;
     } else if (status == PlanStatus::kAgentCollision) {
       // Usually a close pass that fell between two samples of a stretched piece: sample densely,
       // and consider the neighbours near the failed trajectory too.
-      pb.integral.swarm_weight *= 4.0;
-      pb.integral.samples_per_piece *= 3;
+      weights.integral.swarm_weight *= 4.0;
+      weights.integral.samples_per_piece *= 3;
       swarm_.keepNear(result.trajectory, cull_radius);
     } else if (status == PlanStatus::kLimitsViolated) {
-      pb.integral.feasibility_weight *= 10.0;
+      weights.integral.feasibility_weight *= 10.0;
     } else {
       break;
     }

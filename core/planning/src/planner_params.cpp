@@ -17,18 +17,14 @@ struct Entry {
   std::function<bool&(PlannerParams&)> bref;   // booleans
 };
 
-#define FLIP_D(field)                                                              \
-  Entry {                                                                          \
-#field, [](PlannerParams & p) -> double& { return p.field; }, nullptr, nullptr \
-  }
-#define FLIP_I(field)                                                           \
-  Entry {                                                                       \
-#field, nullptr, [](PlannerParams & p) -> int& { return p.field; }, nullptr \
-  }
-#define FLIP_B(field)                                                            \
-  Entry {                                                                        \
-#field, nullptr, nullptr, [](PlannerParams & p) -> bool& { return p.field; } \
-  }
+// clang-format off
+#define FLIP_D(field) \
+  Entry { #field, [](PlannerParams& p) -> double& { return p.field; }, nullptr, nullptr }
+#define FLIP_I(field) \
+  Entry { #field, nullptr, [](PlannerParams& p) -> int& { return p.field; }, nullptr }
+#define FLIP_B(field) \
+  Entry { #field, nullptr, nullptr, [](PlannerParams& p) -> bool& { return p.field; } }
+// clang-format on
 
 const std::vector<Entry>& table() {
   static const std::vector<Entry> entries = {
@@ -69,6 +65,12 @@ const std::vector<Entry>& table() {
             [](PlannerParams& p) -> int& { return p.ofps.ransac.max_iterations; }, nullptr},
       Entry{"prediction_max_age_s",
             [](PlannerParams& p) -> double& { return p.prediction.max_age_s; }, nullptr, nullptr},
+      Entry{"prediction_stale_margin_rate_mps",
+            [](PlannerParams& p) -> double& { return p.prediction.stale_margin_rate_mps; }, nullptr,
+            nullptr},
+      Entry{"prediction_stale_margin_max_m",
+            [](PlannerParams& p) -> double& { return p.prediction.stale_margin_max_m; }, nullptr,
+            nullptr},
       Entry{"lbfgs_max_iterations", nullptr,
             [](PlannerParams& p) -> int& { return p.lbfgs.max_iterations; }, nullptr},
   };

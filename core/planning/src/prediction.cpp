@@ -17,25 +17,24 @@ bool isFresh(const Trajectory& trajectory, double now, const PredictionRule& rul
          now - trajectory.startTime() <= rule.max_age_s;
 }
 
-std::optional<Eigen::Vector3d> predictPosition(const Trajectory& trajectory, double t_abs,
-                                               const PredictionRule& rule) {
-  if (unusable(trajectory, t_abs)) return std::nullopt;
-  const double t_rel = t_abs - trajectory.startTime();
-  if (t_rel <= trajectory.duration()) return trajectory.position(t_rel);
-  const double beyond = std::min(t_rel - trajectory.duration(), rule.max_extrapolation_s);
-  const double end = trajectory.duration();
-  return trajectory.position(end) + beyond * trajectory.velocity(end);
+double staleMargin(const Trajectory& trajectory, double now, const PredictionRule& rule) {
+  if (trajectory.empty() || !std::isfinite(now)) return rule.stale_margin_max_m;
+  const double beyond = now - trajectory.startTime() - rule.max_age_s;
+  return beyond <= 0.0 ? 0.0
+                       : std::min(rule.stale_margin_max_m, rule.stale_margin_rate_mps * beyond);
 }
 
-Eigen::Vector3d predictVelocity(const Trajectory& trajectory, double t_abs,
-                                const PredictionRule& rule) {
+std::optional<Eigen::Vector3d> predictPosition(const Trajectory& trajectory, double t_abs) {
+  if (unusable(trajectory, t_abs)) return std::nullopt;
+  const double t_rel = std::clamp(t_abs - trajectory.startTime(), 0.0, trajectory.duration());
+  return trajectory.position(t_rel);
+}
+
+Eigen::Vector3d predictVelocity(const Trajectory& trajectory, double t_abs) {
   if (unusable(trajectory, t_abs)) return Eigen::Vector3d::Zero();
   const double t_rel = t_abs - trajectory.startTime();
-  if (t_rel <= trajectory.duration()) return trajectory.velocity(t_rel);
-  if (t_rel - trajectory.duration() < rule.max_extrapolation_s) {
-    return trajectory.velocity(trajectory.duration());
-  }
-  return Eigen::Vector3d::Zero();
+  if (t_rel < 0.0 || t_rel > trajectory.duration()) return Eigen::Vector3d::Zero();
+  return trajectory.velocity(t_rel);
 }
 
 }  // namespace flip::planning

@@ -82,8 +82,10 @@ GoalReach goalReach(const protocol::GroundTruth& sample, const GoalTracker& goal
   }
   for (int i = 0; i < n; ++i) {
     const double d = r.distance_m[static_cast<size_t>(i)];
-    const bool normal =
-        (flags[static_cast<size_t>(i)] & (protocol::kAgentAbnormal | protocol::kAgentDown)) == 0;
+    // An agent at its goal has reached it whatever its liveness: down means its broadcasts
+    // stopped (or were lost), not that it is anywhere else. Abnormal ones (faults, crashes)
+    // have no goal to reach.
+    const bool normal = (flags[static_cast<size_t>(i)] & protocol::kAgentAbnormal) == 0;
     if (std::isnan(d) || !normal) continue;
     ++r.normal_agents;
     if (d <= tolerance_m) ++r.reached;

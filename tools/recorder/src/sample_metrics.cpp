@@ -70,8 +70,13 @@ SampleMetrics SampleEvaluator::evaluate(const protocol::GroundTruth& sample) {
     m.abnormal_agents += (f & protocol::kAgentAbnormal) != 0 ? 1 : 0;
     m.down_agents += (f & protocol::kAgentDown) != 0 ? 1 : 0;
     m.colliding_agents += (f & protocol::kAgentColliding) != 0 ? 1 : 0;
-    if ((f & (protocol::kAgentAbnormal | protocol::kAgentDown)) == 0) normal_.push_back(i);
-    if ((f & protocol::kAgentDown) == 0) {
+    // Normal: no fault. An agent that is down only because its broadcasts stopped still flies
+    // its last trajectory (docs/metrics.md), so it stays in the normal agents' formation error.
+    if ((f & protocol::kAgentAbnormal) == 0) normal_.push_back(i);
+    // Crashed (down and abnormal): out of the world's collision checks, so out of the distances
+    // too. Down alone (silent or lost broadcasts) it still flies and still counts.
+    const bool crashed = (f & protocol::kAgentDown) != 0 && (f & protocol::kAgentAbnormal) != 0;
+    if (!crashed) {
       flying_ids_.push_back(i);
       flying_.push_back(positions_.col(i));
     }

@@ -15,6 +15,7 @@
 #include "flip/agent/mission.hpp"
 #include "flip/agent/options.hpp"
 #include "flip/agent/prestart_broadcast.hpp"
+#include "flip/agent/progress_monitor.hpp"
 #include "flip/agent/replan_schedule.hpp"
 #include "flip/common/result.hpp"
 #include "flip/planning/planner.hpp"
@@ -28,8 +29,10 @@ namespace flip::agent {
 // Plans and their outcome, for the log.
 struct PlanCounters {
   std::uint64_t plans = 0;
-  std::uint64_t failures = 0;  // not usable: the agent kept its last trajectory
-  std::uint64_t late = 0;      // took longer than the planning lead (paced runs)
+  std::uint64_t failures = 0;           // no plan passed its check: the agent stopped
+  std::uint64_t without_formation = 0;  // only the plan without the formation term passed
+  std::uint64_t late = 0;               // took longer than the planning lead (paced runs)
+  std::uint64_t detours = 0;            // plans made as a stalled agent's detour
 };
 
 class AgentNode {
@@ -65,6 +68,7 @@ class AgentNode {
   Mission mission_;
   ReplanSchedule schedule_;
   PreStartBroadcast prestart_;
+  ProgressMonitor progress_;
 
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<Endpoints> io_;

@@ -21,9 +21,6 @@ struct TrackParams {
   double tracking_noise_m = 0.0;
   // Seed of the noise stream (the scenario seed): the same trajectories give the same noise.
   uint64_t seed = 1;
-  // Past a trajectory's end: follow the end velocity this long, then hold (the planner's rule,
-  // so the world and the other agents agree on where a late agent is).
-  planning::PredictionRule prediction;
   // Sim seconds after the start without a new trajectory before an agent counts as down. Agents
   // publish every replanning period (1 s); 6 s tolerates five lost broadcasts in a row, which
   // 20 % loss produces now and then in a 20-agent flight (3 s flagged healthy agents down).

@@ -113,12 +113,11 @@ struct NeighborFilter {
   const PredictionRule* rule = nullptr;  // freshness rule; null disables the freshness screen
 };
 
-// The prediction step of OFPS on its own (Eq. 7-8): screens the neighbours, then predicts every
-// candidate at every stamp with the shared PredictionRule; stale or non-finite predictions are left
-// out of that stamp. Reuses the buffers of `out`.
+// The prediction step of OFPS on its own (Eq. 7-8): screens the neighbours (stale ones out, by
+// filter.rule), then predicts every candidate at every stamp (predictPosition); non-finite
+// predictions are left out of that stamp. Reuses the buffers of `out`.
 void predictNeighbors(const std::vector<Neighbor>& neighbors, const std::vector<double>& stamps,
-                      const PredictionRule& rule, const NeighborFilter& filter,
-                      PredictedNeighbors& out);
+                      const NeighborFilter& filter, PredictedNeighbors& out);
 
 struct OfpsResult {
   OfpsStatus status = OfpsStatus::kOk;

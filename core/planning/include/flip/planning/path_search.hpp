@@ -41,6 +41,8 @@ struct PathResult {
 class PathSearch {
  public:
   explicit PathSearch(PathSearchParams params = {}) : params_(params) {}
+  const PathSearchParams& params() const { return params_; }
+  void setParams(const PathSearchParams& params) { params_ = params; }
 
   // True when every sample of the segment a-b has distance >= clearance.
   bool segmentClear(const DistanceField& field, const Eigen::Vector3d& a,

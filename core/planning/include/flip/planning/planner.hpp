@@ -10,7 +10,9 @@
 #include "flip/planning/ofps.hpp"
 #include "flip/planning/path_search.hpp"
 #include "flip/planning/penalties.hpp"
+#include "flip/planning/plan_cost.hpp"
 #include "flip/planning/prediction.hpp"
+#include "flip/planning/stopping.hpp"
 #include "flip/planning/swarm_predictor.hpp"
 #include "flip/planning/trajectory.hpp"
 
@@ -27,7 +29,7 @@ struct PlannerParams {
   double max_vel = 1.5;       // m/s
   double max_acc = 6.0;       // m/s^2
   double max_jerk = 20.0;     // m/s^3
-  double cruise_speed = 1.2;  // m/s: initial-guess speed and the end speed at a local target
+  double cruise_speed = 1.2;  // m/s: initial-guess speed (every plan ends at rest)
   // Horizon and discretisation.
   double horizon_m = 7.5;  // local target distance (Quan: 1.5 x sensing range of 5 m)
   double piece_length_m =
@@ -89,8 +91,12 @@ struct PlannerInput {
   int self_slot = -1;                                     // own column in desired_formation
   std::vector<Neighbor> neighbors;       // the other agents' last trajectories (not owned)
   const DistanceField* field = nullptr;  // obstacles; null = free space
+  // The agent is stalled (no progress for a while, agent::ProgressMonitor): its guide path is
+  // searched to the goal itself over a wider box, and the formation is left out until it moves.
+  bool detour = false;
 };
 
+// The outcome of a cycle; the values are wire codes (PlannerStats::status), so new ones go last.
 enum class PlanStatus {
   kOk,                 // a new, validated trajectory
   kHolding,            // at the goal: a validated hold trajectory
@@ -99,19 +105,32 @@ enum class PlanStatus {
   kNonFinite,          // the optimized trajectory has NaN/inf
   kLimitsViolated,     // speed or acceleration above the limits (with tolerance)
   kObstacleCollision,  // the fine check found an obstacle within agent_radius
-  kAgentCollision,     // the fine check found another agent within 2 * agent_radius
+  kAgentCollision,     // the fine check found another agent within 2 * agent_radius (+ margin)
+  // The plan with the formation failed its check (diagnostics.first_failure says how); a plan
+  // without the formation term passed it: safety is never traded for the formation.
+  kWithoutFormation,
+  // No plan passed the check: the trajectory is a stop from the start state, then a hold
+  // (stoppingTrajectory); diagnostics.first_failure and .stop_check say why and how it fared.
+  kStopping,
 };
 const char* toString(PlanStatus status);
-inline bool isUsable(PlanStatus s) { return s == PlanStatus::kOk || s == PlanStatus::kHolding; }
+// A validated trajectory: kOk, kHolding, kWithoutFormation.
+inline bool isUsable(PlanStatus s) {
+  return s == PlanStatus::kOk || s == PlanStatus::kHolding || s == PlanStatus::kWithoutFormation;
+}
+// A trajectory the agent flies and broadcasts: usable, or the stop of kStopping.
+inline bool isCommittable(PlanStatus s) { return isUsable(s) || s == PlanStatus::kStopping; }
 
 struct PlanDiagnostics {
   LbfgsStatus lbfgs_status = LbfgsStatus::kInvalidParameters;
   PathStatus path_status = PathStatus::kInvalidInput;
+  bool detour = false;  // the guide path was searched to the goal (PlannerInput::detour)
   int iterations = 0;
   int evaluations = 0;
-  int attempts = 0;  // optimizations run (a failed fine check retries once)
+  int attempts = 0;  // optimizations run (a failed fine check retries once, per formation mode)
   int pieces = 0;
-  int neighbors_usable = 0;        // neighbours with a non-stale trajectory
+  int neighbors_usable = 0;        // neighbours avoided (every one with a valid trajectory)
+  int neighbors_stale = 0;         // of those, stale: kept out of the formation, owed a margin
   int ofps_valid_stamps = 0;       // stamps with a formation target
   double ofps_mean_inliers = 0.0;  // mean RANSAC inlier count over the valid stamps
   double ofps_ms = 0.0;            // wall time in OFPS (0 without a clock)
@@ -120,13 +139,17 @@ struct PlanDiagnostics {
   IntegralPenaltyBreakdown penalties;
   double formation_cost = 0.0;
   double min_obstacle_distance = 0.0;  // m, from the fine check
-  double min_agent_distance = 0.0;     // m, from the fine check (large with no neighbours)
+  double min_agent_distance = 0.0;     // m, from the fine check, less a stale neighbour's margin
   double max_speed = 0.0;              // m/s, from the fine check
+  // kWithoutFormation, kStopping: why the plan with the formation failed (kOk otherwise).
+  PlanStatus first_failure = PlanStatus::kOk;
+  // kStopping: the fine check of the stop itself (kOk, or what it would run into).
+  PlanStatus stop_check = PlanStatus::kOk;
 };
 
 struct PlanResult {
   PlanStatus status = PlanStatus::kInvalidInput;
-  Trajectory trajectory;  // valid only when isUsable(status)
+  Trajectory trajectory;  // valid when isCommittable(status)
   OfpsResult ofps;        // formation targets of this cycle (for logs and plots)
   PlanDiagnostics diagnostics;
 };
@@ -142,6 +165,7 @@ class Planner {
   void setParams(const PlannerParams& params) { params_ = params; }
 
   // One planning cycle. Keeps the OFPS registration between cycles for temporal consistency.
+  // When the plan fails its fine check: the same without the formation term, then a stop.
   PlanResult plan(const PlannerInput& input);
 
  private:
@@ -149,21 +173,19 @@ class Planner {
 
   bool checkInput(const PlannerInput& input) const;
   PlanResult hold(const PlannerInput& input);
+  // The formation targets, the initial guess and the optimization with its fine check.
+  PlanResult optimize(const PlannerInput& input, bool with_formation);
   PathStatus initialGuess(const PlannerInput& input, Problem& problem);
-  double cost(const Eigen::VectorXd& x, Eigen::VectorXd& grad, Problem& problem);
   PlanStatus validate(const Trajectory& traj, const Problem& problem, PlanDiagnostics& diag) const;
   double now() const { return clock_ != nullptr ? clock_() : 0.0; }
 
   PlannerParams params_;
   PlannerClock clock_;
-  MincoS3 minco_;
+  MincoS3 minco_;  // the hold trajectory at the goal
+  PlanCost cost_;
   PathSearch path_search_;
   SwarmPredictor swarm_;
   OfpsState ofps_state_;
-  // Workspaces reused by every cost evaluation.
-  Coefficients grad_c_;
-  Eigen::VectorXd grad_t_, grad_t_total_, durations_;
-  Eigen::Matrix3Xd waypoints_, grad_q_;
 };
 
 }  // namespace flip::planning

@@ -13,25 +13,32 @@ namespace flip::planning {
 
 struct PredictionRule {
   // A trajectory older than this at the receiver's planning time (now minus its start time, s) is
-  // treated as silent: the agent is left out of the whole cycle. Agents replan about every second,
-  // so 3 s means three missed broadcasts.
+  // stale: its agent is left out of the formation registration (a stale agent is an outlier
+  // there), never out of collision avoidance. Agents replan about every second, so 3 s means
+  // three missed broadcasts.
   double max_age_s = 3.0;
-  // Past the trajectory's end, positions follow the end velocity for at most this long (s), then
-  // hold. Keeps a late agent plausible without letting it drift off.
-  double max_extrapolation_s = 0.5;
+  // Extra clearance kept from a stale neighbour, growing with the age beyond max_age_s (m per s)
+  // up to stale_margin_max_m: the older what is known of an agent, the less sure where it is.
+  double stale_margin_rate_mps = 0.2;
+  double stale_margin_max_m = 0.6;
 };
 
-// True when the trajectory may be used by a planner whose current time is `now`: not empty and
-// started at most max_age_s before now.
+// True when the trajectory may be used for the formation by a planner whose current time is
+// `now`: not empty and started at most max_age_s before now.
 bool isFresh(const Trajectory& trajectory, double now, const PredictionRule& rule);
 
-// Position at absolute time t_abs (any time on the horizon; past the end per the rule), or nullopt
-// when the trajectory is empty or t_abs is not finite. Freshness is the caller's isFresh() check.
-std::optional<Eigen::Vector3d> predictPosition(const Trajectory& trajectory, double t_abs,
-                                               const PredictionRule& rule);
-// Velocity consistent with predictPosition (zero while holding).
-Eigen::Vector3d predictVelocity(const Trajectory& trajectory, double t_abs,
-                                const PredictionRule& rule);
+// The extra clearance (m) owed to a neighbour whose last trajectory is `trajectory`: 0 while it
+// is fresh, then stale_margin_rate_mps per second of age beyond max_age_s, at most
+// stale_margin_max_m.
+double staleMargin(const Trajectory& trajectory, double now, const PredictionRule& rule);
+
+// Position at absolute time t_abs, or nullopt when the trajectory is empty or t_abs is not
+// finite. Before its start the start position, past its end the end position: an agent holds
+// where its last trajectory leaves it (committed trajectories end at rest, so the position and
+// the velocity agree). The world samples ground truth by the same rule.
+std::optional<Eigen::Vector3d> predictPosition(const Trajectory& trajectory, double t_abs);
+// Velocity consistent with predictPosition (zero outside the trajectory's span).
+Eigen::Vector3d predictVelocity(const Trajectory& trajectory, double t_abs);
 
 // Another agent as the planner sees it: its formation slot and its last trajectory (not owned).
 struct Neighbor {

@@ -62,7 +62,7 @@ class GoalTracker {
 };
 
 struct GoalReach {
-  int normal_agents = 0;  // agents in the sample without the abnormal or down flag
+  int normal_agents = 0;  // agents in the sample without the abnormal flag (down ones count)
   int reached = 0;        // of those, within the tolerance of their own goal
   // Per agent id (size N): distance to its own goal (m); NaN when absent from the sample.
   std::vector<double> distance_m;
