@@ -1,6 +1,7 @@
-# faults20: the smoke20 flight with two abnormal agents: agent 3 hovers in place from 6 s and agent
-# 14 drifts sideways from 8 s to 20 s. The normal agents must reject both through RANSAC.
-# The format is docs/scenario_format.md.
+# faults20: the smoke20 flight with three abnormal agents in the formation's way: agent 3 hovers
+# in place from 6 s, agent 9 wanders around where it was at 5 s until 25 s, and agent 14 drifts
+# sideways from 8 s to 20 s. The normal agents must reject them through RANSAC and fly around
+# them without a collision. CI flies it. The format is docs/scenario_format.md.
 name: faults20
 seed: 20
 duration_s: 45
@@ -41,6 +42,13 @@ faults:
   - agent: 3
     type: hover
     at_s: 6
+  - agent: 9
+    type: wander
+    at_s: 5
+    until_s: 25
+    params:
+      radius_m: 1.5
+      speed_mps: 0.5
   - agent: 14
     type: drift
     at_s: 8

@@ -148,6 +148,7 @@ void AgentNode::takeInputs() {
     if (clock_running_) mission_.start();
     lockstep_ = ticks.back().lockstep;
     io_->trajectories->setSimTime(sim_time_);
+    participant_->setSimTime(sim_time_);  // windowed link rules of the emulated network
   }
   std::vector<protocol::ObstacleMap> maps;
   if (io_->map->take(maps) > 0) onMap(maps.back());
@@ -224,6 +225,7 @@ void AgentNode::replan(double t) {
   in.desired_formation = &desired;
   in.self_slot = static_cast<int>(options_.agent_id);
   in.field = esdf_.get();
+  in.committed = &committed_;
   in.detour = progress_.update(t, (stateAt(t).col(0) - in.goal).norm());
   in.neighbors.reserve(others_.size());
   for (const auto& [id, msg] : others_) {
@@ -244,6 +246,7 @@ void AgentNode::replan(double t) {
   }
   if (!planning::isUsable(r.status)) ++counters_.failures;
   if (r.status == planning::PlanStatus::kWithoutFormation) ++counters_.without_formation;
+  if (r.status == planning::PlanStatus::kContinuing) ++counters_.continuing;
   publish(t, static_cast<std::uint8_t>(r.status), &r.diagnostics);
 }
 
@@ -284,11 +287,12 @@ int AgentNode::run(const std::atomic<bool>& stop) {
       last_status = now;
       char buf[200];
       std::snprintf(buf, sizeof buf,
-                    "t = %.1f s: %llu plans, %llu stopped, %llu without formation, %llu detours, "
-                    "%llu late, %zu neighbours",
+                    "t = %.1f s: %llu plans, %llu stopped, %llu without formation, %llu kept, "
+                    "%llu detours, %llu late, %zu neighbours",
                     sim_time_, static_cast<unsigned long long>(counters_.plans),
                     static_cast<unsigned long long>(counters_.failures),
                     static_cast<unsigned long long>(counters_.without_formation),
+                    static_cast<unsigned long long>(counters_.continuing),
                     static_cast<unsigned long long>(counters_.detours),
                     static_cast<unsigned long long>(counters_.late), others_.size());
       log(buf);

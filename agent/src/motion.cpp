@@ -13,22 +13,6 @@ namespace {
 
 constexpr int kN = planning::Trajectory::kCoeffsPerPiece;
 
-// Coefficients of p(s + a) for the quintic with ascending coefficients c (6 x 3).
-Eigen::Matrix<double, 6, 3> shiftPolynomial(const Eigen::Matrix<double, 6, 3>& c, double a) {
-  static constexpr double kBinomial[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0},
-                                             {1, 2, 1, 0, 0, 0}, {1, 3, 3, 1, 0, 0},
-                                             {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
-  Eigen::Matrix<double, 6, 3> out = Eigen::Matrix<double, 6, 3>::Zero();
-  for (int j = 0; j < 6; ++j) {
-    double power = 1.0;  // a^(j - k), k from j down to 0
-    for (int k = j; k >= 0; --k) {
-      out.row(k) += kBinomial[j][k] * power * c.row(j);
-      power *= a;
-    }
-  }
-  return out;
-}
-
 std::uint64_t splitmix(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ULL;
   x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
@@ -94,7 +78,7 @@ planning::Trajectory spliceLead(const planning::Trajectory& traj, double t_from,
     const double lo = std::max(t_from, piece_start), hi = std::min(t_to, piece_start + T);
     if (hi - lo > kMin) {
       const Eigen::Matrix<double, 6, 3> c = traj.coeffs().middleRows<kN>(kN * i);
-      pieces.push_back(shiftPolynomial(c, lo - piece_start));
+      pieces.push_back(planning::shiftPiece(c, lo - piece_start));
       durations.push_back(hi - lo);
     }
     piece_start += T;

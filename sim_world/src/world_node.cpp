@@ -139,6 +139,7 @@ bool WorldNode::waitUntil(double wall_deadline) {
 
 void WorldNode::takeTrajectories() {
   trajectories_->setSimTime(sim_->now());
+  participant_->setSimTime(sim_->now());  // windowed link rules of the emulated network
   taken_.clear();
   taken_from_.clear();
   trajectories_->take(taken_, &taken_from_);

@@ -32,6 +32,9 @@ using json = nlohmann::json;
 // link) gets 0.5, the paper's bar for a degraded swarm.
 constexpr double kNominalEdistBound = 0.3;
 constexpr double kLossyEdistBound = 0.5;
+// With abnormal agents rejoining the formation from wherever their fault left them (faults20): a
+// safety flight; the formation targets are the quality benchmark's (docs/benchmarks.md).
+constexpr double kFaultsEdistBound = 1.0;
 
 using flip::testing::ChildProcess;
 
@@ -62,8 +65,9 @@ size_t csvRows(const fs::path& file) {
 
 bool alive(pid_t pid) { return kill(pid, 0) == 0; }
 
-// The checks every successful flight must pass.
-void checkCompleteRun(const fs::path& run, int agents, double edist_bound) {
+// The checks every successful flight must pass. `normal` is the number of agents without a fault
+// at the end (-1: all of them); every one of those must be at its goal.
+void checkCompleteRun(const fs::path& run, int agents, double edist_bound, int normal = -1) {
   for (const char* f :
        {"scenario.yaml", "ready.json", "progress.json", "summary.json", "processes.json",
         "metrics.csv", "positions.csv", "planning.csv", "network.csv", "events.jsonl"}) {
@@ -76,7 +80,8 @@ void checkCompleteRun(const fs::path& run, int agents, double edist_bound) {
   const json summary = readJson(run / "summary.json");
   ASSERT_TRUE(summary.is_object()) << "summary.json does not parse";
   EXPECT_EQ(summary.value("agents", -1), agents);
-  EXPECT_EQ(summary.value("agents_reached_goal", -1), agents);
+  EXPECT_EQ(summary.value("normal_agents", -1), normal < 0 ? agents : normal);
+  EXPECT_EQ(summary.value("agents_reached_goal", -1), normal < 0 ? agents : normal);
   EXPECT_EQ(summary.value("collisions_obstacle", -1), 0);
   EXPECT_EQ(summary.value("collisions_agent", -1), 0);
   EXPECT_EQ(summary.value("processes_crashed", -1), 0);
@@ -127,6 +132,49 @@ TEST(FlightTest, Smoke20LossyArrivesAndTheRecorderShowsTheDrops) {
   EXPECT_GT(summary.value("messages_dropped", 0), 1000);  // 20 % of thousands of datagrams
   EXPECT_GT(summary.value("messages_delayed", 0), 1000);
   EXPECT_GT(summary.value("latency_p50_ms", 0.0), 90.0);  // the 100 ms emulated latency shows
+}
+
+// Three abnormal agents in the formation's way (faults20: one hovers from 6 s, one wanders until
+// 25 s, one drifts from 8 s to 20 s): nobody may touch them, and the normal agents arrive.
+TEST(FlightTest, NormalAgentsFlyAroundHoveringWanderingAndDriftingAgentsWithoutACollision) {
+  const flip_test::TempDir temp("flight_faults");
+  const fs::path run = temp / "run";
+  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/faults20.yaml",
+                         "--out", run.string(), "--quiet"},
+                        {}, kLauncherGrace);
+  const auto launched = launcher.waitExit(std::chrono::seconds(300));
+  ASSERT_TRUE(launched) << "flip run did not finish";
+  EXPECT_EQ(launched->code, 0) << launched->describe();
+  // The hovering agent stays abnormal to the end; the other two are normal again by then.
+  checkCompleteRun(run, 20, kFaultsEdistBound, 19);
+}
+
+// Everything agent 7 sends is lost for 8 s of its flight: the others hold it where its last
+// trajectory ends, with a growing margin, while it keeps flying among them. Nobody collides, and
+// it counts as at its goal although the world flagged it down meanwhile.
+TEST(FlightTest, AnAgentWhoseBroadcastsAreCutIsStillAvoidedAndCounted) {
+  const flip_test::TempDir temp("flight_cut");
+  const fs::path run = temp / "run";
+  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml",
+                         "--out", run.string(), "--quiet", "--set",
+                         "network.links=[{from: 7, to: '*', loss: 1, from_s: 6, until_s: 14}]"},
+                        {}, kLauncherGrace);
+  const auto launched = launcher.waitExit(std::chrono::seconds(300));
+  ASSERT_TRUE(launched) << "flip run did not finish";
+  EXPECT_EQ(launched->code, 0) << launched->describe();
+  checkCompleteRun(run, 20, kNominalEdistBound);
+  // The world did flag it down during the cut (no trajectory for 6 s), and up again after.
+  std::ifstream events(run / "events.jsonl");
+  bool down = false;
+  bool up_again = false;
+  for (std::string line; std::getline(events, line);) {
+    const json e = json::parse(line, nullptr, false);
+    if (!e.is_object() || e.value("agent", -1) != 7) continue;
+    down = down || e.value("kind", "") == "agent_down";
+    up_again = up_again || (down && e.value("kind", "") == "agent_up");
+  }
+  EXPECT_TRUE(down);
+  EXPECT_TRUE(up_again);
 }
 
 // This flight also runs the static endpoint discovery (the catalogue auto picks from 80 agents up),

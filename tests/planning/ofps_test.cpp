@@ -275,8 +275,9 @@ TEST(OfpsTest, IgnoresAndCountsBadNeighbourEntries) {
 TEST(OfpsTest, FirstStampIsWarmStartedFromThePreviousCycle) {
   const Swarm s(10, 0, 8);
   OfpsParams params;
-  params.ransac.min_sample_area_m2 = 1e9;  // every sample degenerate: only warm starts can register
-  params.robust_fallback = false;          // (the robust fit would be exact here)
+  params.ransac.min_sample_area_ratio =
+      1e9;                         // every sample degenerate: only warm starts can register
+  params.robust_fallback = false;  // (the robust fit would be exact here)
   const OfpsResult cold = run(s, {kT0}, params);
   EXPECT_EQ(cold.stamps[0].status, OfpsStampStatus::kFallbackTranslation);
   OfpsState state;
@@ -298,7 +299,7 @@ TEST(OfpsTest, CarriesTheModelAcrossStampsAndCycles) {
     if (j != 3) s.replace(j, hovering(motion(kT0).apply(Eigen::Vector3d(s.desired.col(j)))));
   }
   OfpsParams params;
-  params.ransac.min_sample_area_m2 = 1e9;
+  params.ransac.min_sample_area_ratio = 1e9;
   params.robust_fallback = false;
   OfpsState state;
   state.model_times = {kT0};

@@ -41,7 +41,7 @@ constexpr int kPieces = 4;
 struct Scene {
   SphereField field{Eigen::Vector3d(3.0, 0.6, 1.5), 0.5};
   Trajectory crossing = line(Eigen::Vector3d(2.0, -2.0, 1.5), Eigen::Vector3d(0, 1.0, 0), 10.0, 6);
-  // Last heard 5 s before the start: stale, held at its end (4.5, -0.4) with a 0.4 m margin.
+  // Last heard 5 s before the start: stale, held at its end (4.5, -0.4), owed the full 0.6 m.
   Trajectory stale = line(Eigen::Vector3d(4.5, -0.4, 1.5), Eigen::Vector3d::Zero(), 5.0, 1.0);
   SwarmPredictor swarm;
   PlanCostSetup setup;

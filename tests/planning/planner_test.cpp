@@ -182,24 +182,22 @@ TEST(PlannerTest, EveryPlanEndsAtRestAtItsTarget) {
 }
 
 TEST(PlannerTest, WhenNoPlanCanPassTheCheckItStopsFromItsStateAndSaysSo) {
-  // A hovering neighbour 0.3 m away: closer than 2 agent radii already at the start, so every
-  // plan fails the fine check. The agent must not keep an old trajectory: it brakes and holds.
-  const Trajectory neighbour = hoverAt(Eigen::Vector3d(0.3, 0.0, 1.5), 0.0);
+  // Flying at 2.4 m/s, above max_vel with its tolerance: every plan from this state fails the
+  // check at once. The agent must not keep an old trajectory: it brakes and holds.
   PlannerParams params;
+  params.max_vel = 1.5;  // x 1.3 tolerance = 1.95 m/s
   Planner planner(params);
   PlannerInput in;
   in.start_time = 1.0;
   in.start_state = stateAt({0.0, 0.0, 1.5});
-  in.start_state(0, 1) = 1.2;
-  in.start_state(1, 1) = 0.3;
-  in.goal = Eigen::Vector3d(10.0, 0.0, 1.5);
-  in.neighbors = {Neighbor{1, &neighbour}};
+  in.start_state(0, 1) = 2.4;
+  in.goal = Eigen::Vector3d(20.0, 0.0, 1.5);
   const PlanResult r = planner.plan(in);
   ASSERT_EQ(r.status, PlanStatus::kStopping) << toString(r.status);
   EXPECT_TRUE(isCommittable(r.status));
   EXPECT_FALSE(isUsable(r.status));
-  EXPECT_EQ(r.diagnostics.first_failure, PlanStatus::kAgentCollision);
-  EXPECT_EQ(r.diagnostics.stop_check, PlanStatus::kAgentCollision);
+  EXPECT_EQ(r.diagnostics.first_failure, PlanStatus::kLimitsViolated);
+  EXPECT_EQ(r.diagnostics.stop_check, PlanStatus::kLimitsViolated);
   const Trajectory& stop = r.trajectory;
   EXPECT_DOUBLE_EQ(stop.startTime(), 1.0);
   EXPECT_LT((stop.stateAt(0.0) - in.start_state).norm(), 1e-9);  // from its own state
@@ -210,6 +208,83 @@ TEST(PlannerTest, WhenNoPlanCanPassTheCheckItStopsFromItsStateAndSaysSo) {
     max_acc = std::max(max_acc, stop.acceleration(t).norm());
   }
   EXPECT_LE(max_acc, params.max_acc * (1.0 + params.limit_tolerance));
+}
+
+TEST(PlannerTest, KeepsTheCommittedTrajectoryWhenNoNewPlanPassesButItDoes) {
+  // Boxed in by six hovering neighbours 0.45 m away (the check wants 0.4): any plan towards the
+  // goal fails, while the agent's committed hover still passes and is kept from the start time.
+  const Eigen::Vector3d p0(0.0, 0.0, 1.5);
+  std::vector<Trajectory> box;
+  for (const Eigen::Vector3d& d :
+       {Eigen::Vector3d(0.45, 0, 0), Eigen::Vector3d(-0.45, 0, 0), Eigen::Vector3d(0, 0.45, 0),
+        Eigen::Vector3d(0, -0.45, 0), Eigen::Vector3d(0, 0, 0.45), Eigen::Vector3d(0, 0, -0.45)}) {
+    box.push_back(hoverAt(p0 + d, 0.0));
+  }
+  std::vector<Neighbor> neighbors;
+  for (int k = 0; k < 6; ++k) neighbors.push_back({k + 1, &box[static_cast<size_t>(k)]});
+  const Trajectory committed = hoverAt(p0, 0.0, 10.0);
+  Planner planner;
+  PlannerInput in;
+  in.start_time = 1.0;
+  in.start_state = stateAt(p0);
+  in.goal = Eigen::Vector3d(20.0, 0.0, 1.5);
+  in.neighbors = neighbors;
+  in.committed = &committed;
+  const PlanResult r = planner.plan(in);
+  ASSERT_EQ(r.status, PlanStatus::kContinuing) << toString(r.status);
+  EXPECT_TRUE(isUsable(r.status));
+  EXPECT_EQ(r.diagnostics.first_failure, PlanStatus::kAgentCollision);
+  EXPECT_DOUBLE_EQ(r.trajectory.startTime(), 1.0);
+  EXPECT_NEAR(r.trajectory.endTime(), 10.0, 1e-9);
+  EXPECT_LT((r.trajectory.positionAt(5.0) - p0).norm(), 1e-12);
+  // Without a committed trajectory the same cycle ends in a stop where it is.
+  in.committed = nullptr;
+  const PlanResult stop = planner.plan(in);
+  EXPECT_EQ(stop.status, PlanStatus::kStopping);
+  EXPECT_EQ(stop.diagnostics.stop_check, PlanStatus::kOk);
+}
+
+TEST(PlannerTest, AnAgentThatStartsInsideTheClearanceMayPlanItsWayOut) {
+  // 0.3 m from a hovering neighbour, closer than the 0.4 m the check wants: a plan that never
+  // gets closer than it starts is valid, or two agents that touched could never part.
+  const Trajectory neighbour = hoverAt(Eigen::Vector3d(0.3, 0.0, 1.5), 0.0);
+  PlannerParams params;
+  Planner planner(params);
+  PlannerInput in;
+  in.start_time = 1.0;
+  in.start_state = stateAt({0.0, 0.0, 1.5});
+  in.goal = Eigen::Vector3d(0.0, 6.0, 1.5);
+  in.neighbors = {Neighbor{1, &neighbour}};
+  const PlanResult r = planner.plan(in);
+  ASSERT_TRUE(isUsable(r.status)) << toString(r.status);
+  for (double t = 0.0; t <= r.trajectory.duration(); t += 0.01) {
+    EXPECT_GE((r.trajectory.position(t) - Eigen::Vector3d(0.3, 0.0, 1.5)).norm(), 0.3 - 0.011) << t;
+  }
+}
+
+TEST(TrajectoryRemainderTest, TheRemainderIsTheSameMotionFromItsStart) {
+  Coefficients c = Coefficients::Zero(12, 3);
+  c.row(0) << 0, 0, 1;
+  c.row(1) << 1, 0.5, 0;
+  c.row(2) << 0.2, -0.1, 0.05;
+  c.row(3) << 0.01, 0.02, 0;
+  c.row(6) << 1.21, 0.42, 1.05;  // the second piece continues the first's end state
+  c.row(7) << 1.43, 0.36, 0.1;
+  Eigen::VectorXd T(2);
+  T << 1.0, 2.0;
+  const Trajectory t(5.0, T, c);
+  for (double from : {5.0, 5.3, 6.0, 6.7}) {
+    const Trajectory rest = t.remainderFrom(from);
+    ASSERT_FALSE(rest.empty()) << from;
+    EXPECT_DOUBLE_EQ(rest.startTime(), from);
+    EXPECT_NEAR(rest.endTime(), t.endTime(), 1e-12);
+    for (double s = from; s <= t.endTime(); s += 0.05) {
+      EXPECT_LT((rest.positionAt(s) - t.positionAt(s)).norm(), 1e-9) << from << " " << s;
+      EXPECT_LT((rest.velocityAt(s) - t.velocityAt(s)).norm(), 1e-9) << from << " " << s;
+    }
+  }
+  EXPECT_TRUE(t.remainderFrom(8.0).empty());
+  EXPECT_EQ(t.remainderFrom(1.0).startTime(), 5.0);
 }
 
 TEST(PlannerTest, SafetyIsNeverTradedForTheFormation) {

@@ -33,10 +33,10 @@ TEST(PredictionTest, HoldsAtTheEndAndAtTheStartWithZeroVelocity) {
 
 TEST(PredictionTest, AStaleNeighbourIsOwedAMarginGrowingWithItsAgeUpToTheCap) {
   PredictionRule rule;
-  rule.max_age_s = 3.0;
+  rule.stale_margin_after_s = 3.0;
   rule.stale_margin_rate_mps = 0.2;
   rule.stale_margin_max_m = 0.6;
-  EXPECT_EQ(staleMargin(movingX(), 7.9, rule), 0.0);  // fresh
+  EXPECT_EQ(staleMargin(movingX(), 7.9, rule), 0.0);  // started 2.9 s ago
   EXPECT_NEAR(staleMargin(movingX(), 9.0, rule), 0.2, 1e-12);
   EXPECT_NEAR(staleMargin(movingX(), 10.0, rule), 0.4, 1e-12);
   EXPECT_NEAR(staleMargin(movingX(), 100.0, rule), 0.6, 1e-12);

@@ -266,7 +266,8 @@ TEST(RansacTest, StopsAfterOneHypothesisOnCleanData) {
 TEST(RansacTest, ScoresTheWarmStartFirst) {
   const Problem p = makeProblem(5, 200, 0.0, 0.0);
   Sim3RansacParams params;
-  params.min_sample_area_m2 = 1e9;  // every drawn sample is rejected: only the warm start can win
+  params.min_sample_area_ratio =
+      1e9;  // every drawn sample is rejected: only the warm start can win
   const Sim3Estimate cold = ransacSim3(p.src, p.dst, params);
   EXPECT_EQ(cold.status, Sim3Status::kDegenerate);
   EXPECT_EQ(cold.degenerate_samples, params.max_iterations);
@@ -299,20 +300,82 @@ TEST(RansacTest, RejectsSamplesThatAreCollinearAndStillFindsTheTransform) {
   EXPECT_GT(degenerate, 0);
 }
 
-TEST(RansacTest, ReportsDegenerateWhenEitherCloudIsCollinear) {
+TEST(RansacTest, ReportsDegenerateWhenOnlyTheCurrentCloudIsCollinear) {
+  // A spread formation seen as a line: no 3-point sample determines a rotation.
   std::mt19937_64 rng = flip_test::seededRng(31);
   const Eigen::Matrix3Xd spread = randomCloud(rng, 20);
   Eigen::Matrix3Xd line(3, 20);
   for (int j = 0; j < 20; ++j) line.col(j) = Eigen::Vector3d(0.3, -1.0, 2.0) * (j - 10.0);
   Sim3RansacParams params;
   params.max_iterations = 200;
-  for (const auto& [src, dst] : {std::pair{spread, line}, std::pair{line, spread}}) {
-    const Sim3Estimate e = ransacSim3(src, dst, params);
-    EXPECT_EQ(e.status, Sim3Status::kDegenerate);
-    EXPECT_EQ(e.degenerate_samples, params.max_iterations);
-  }
+  const Sim3Estimate e = ransacSim3(spread, line, params);
+  EXPECT_EQ(e.status, Sim3Status::kDegenerate);
+  EXPECT_EQ(e.degenerate_samples, params.max_iterations);
+  // A line formation seen as a spread cloud: its hypotheses exist but nothing agrees.
+  EXPECT_EQ(ransacSim3(line, spread, params).status, Sim3Status::kNoConsensus);
   const Eigen::Matrix3Xd point = Eigen::Matrix3Xd::Constant(3, 20, 2.0);
   EXPECT_EQ(ransacSim3(spread, point, params).status, Sim3Status::kDegenerate);
+}
+
+TEST(RansacTest, RegistersALineFormationWithOutliersUpToTheRollAboutTheLine) {
+  // A line of 16 agents, 3 of them elsewhere: the line's direction, its scale and the
+  // translation are determined (2-point samples), the roll about the line is not.
+  std::mt19937_64 rng = flip_test::seededRng(37);
+  Eigen::Matrix3Xd src(3, 16);
+  for (int j = 0; j < 16; ++j) src.col(j) = Eigen::Vector3d(1.5 * (j - 7.5), 0.0, 0.0);
+  const Sim3 truth = randomSim3(rng);
+  Eigen::Matrix3Xd dst = truth.apply(src);
+  for (int j : {2, 9, 13}) dst.col(j) += Eigen::Vector3d(0.0, 3.0, -2.0);
+  Sim3RansacParams params;
+  const Sim3Estimate e = ransacSim3(src, dst, params);
+  ASSERT_EQ(e.status, Sim3Status::kOk);
+  EXPECT_EQ(e.inliers.size(), 13u);
+  EXPECT_NEAR(e.transform.scale, truth.scale, 1e-9);
+  for (int j = 0; j < 16; ++j) {
+    if (j == 2 || j == 9 || j == 13) continue;
+    EXPECT_LT((e.transform.apply(Eigen::Vector3d(src.col(j))) - dst.col(j)).norm(), 1e-9) << j;
+  }
+}
+
+TEST(RansacTest, APlanarFormationKeepsItsWholeRotation) {
+  // A flat formation (z = 0) determines the rotation completely: the estimate is the truth.
+  std::mt19937_64 rng = flip_test::seededRng(41);
+  Eigen::Matrix3Xd src = randomCloud(rng, 24);
+  src.row(2).setZero();
+  const Sim3 truth = randomSim3(rng);
+  const Sim3Estimate e = ransacSim3(src, truth.apply(src), Sim3RansacParams{});
+  ASSERT_EQ(e.status, Sim3Status::kOk);
+  EXPECT_LT(rotationErrorRad(e.transform.rotation, truth.rotation), 1e-9);
+  EXPECT_NEAR(e.transform.scale, truth.scale, 1e-9);
+}
+
+TEST(RansacTest, TheDegeneracyTestScalesWithTheFormation) {
+  // The same formation at a millimetre and at a kilometre scale registers the same way: the
+  // sample test is relative to each cloud's spread, not an absolute 1e-3 m or 1e-4 m^2.
+  for (double size : {1e-3, 1.0, 1e3}) {
+    std::mt19937_64 rng = flip_test::seededRng(43);
+    const Eigen::Matrix3Xd src = size * randomCloud(rng, 30, 1.0);
+    Sim3 truth = randomSim3(rng);
+    truth.translation *= size;
+    Sim3RansacParams params;
+    params.inlier_threshold_m = 1e-3 * size;
+    const Sim3Estimate e = ransacSim3(src, truth.apply(src), params);
+    ASSERT_EQ(e.status, Sim3Status::kOk) << size;
+    EXPECT_EQ(e.degenerate_samples, 0) << size;
+    EXPECT_EQ(e.inliers.size(), 30u) << size;
+  }
+}
+
+TEST(RansacTest, TheDefaultConsensusNeedsMoreThanTheSampleItself) {
+  // Any 3 points fit some Sim(3) exactly; with nothing else agreeing that is no consensus.
+  std::mt19937_64 rng = flip_test::seededRng(47);
+  const Eigen::Matrix3Xd src = randomCloud(rng, 12);
+  const Eigen::Matrix3Xd dst = randomCloud(rng, 12);  // unrelated
+  Sim3RansacParams params;
+  params.max_iterations = 300;
+  EXPECT_EQ(ransacSim3(src, dst, params).status, Sim3Status::kNoConsensus);
+  params.min_inliers = 3;  // the old default: the sample itself is a "consensus"
+  EXPECT_EQ(ransacSim3(src, dst, params).status, Sim3Status::kOk);
 }
 
 TEST(RansacTest, IsDeterministicForOneSeed) {
@@ -360,8 +423,9 @@ TEST(RansacTest, StopsOnceAWantedConsensusWouldHaveBeenFound) {
   const Eigen::Matrix3Xd src = randomCloud(rng, 40);
   const Eigen::Matrix3Xd dst = randomCloud(rng, 40);
   Sim3RansacParams params;
+  params.min_inliers = 3;  // every sample explains itself: 3 inliers are a "consensus"
   const Sim3Estimate any = ransacSim3(src, dst, params);
-  EXPECT_EQ(any.status, Sim3Status::kOk);  // every sample explains itself: 3 inliers
+  EXPECT_EQ(any.status, Sim3Status::kOk);
   EXPECT_EQ(any.iterations, params.max_iterations);
   params.min_inlier_ratio = 0.3;
   const Sim3Estimate wanted = ransacSim3(src, dst, params);

@@ -76,7 +76,7 @@ TEST(SwarmPredictorTest, KeepNearCullsNeighboursFarFromTheGuessButTheFinalCheckS
 }
 
 TEST(SwarmPredictorTest, AStaleNeighbourIsKeptWhereItsTrajectoryEndsWithItsMargin) {
-  PredictionRule rule;  // stale after 3 s; 0.2 m per s beyond, at most 0.6 m
+  PredictionRule rule;  // stale after 3 s; a margin from 1.5 s, 0.3 m per s, at most 0.6 m
   // Last heard 8 s before the planning time: its trajectory ended 3 s ago at x = 5.
   const Trajectory old = moving(Eigen::Vector3d(0, 0, 2), Eigen::Vector3d(1, 0, 0), 2.0, 5.0);
   const Trajectory fresh = moving(Eigen::Vector3d(0, 5, 2), Eigen::Vector3d(1, 0, 0), 9.5);

@@ -164,6 +164,36 @@ TEST(LinkModelTest, RulesMatchInOrderAndFallBackToTheDefaults) {
   EXPECT_EQ(e.paramsFor(4, 6).loss, 0.1);
 }
 
+TEST(LinkModelTest, AWindowedRuleAppliesOnlyInsideItsSimTimeWindow) {
+  NetworkEmulation e;
+  e.enabled = true;
+  e.defaults.loss = 0.0;
+  LinkRule cut{3, kAnyParticipant, {}};
+  cut.params.loss = 1.0;
+  cut.from_s = 6.0;
+  cut.until_s = 14.0;
+  e.rules = {cut};
+  EXPECT_EQ(e.ruleFor(3, 0, 5.99), -1);
+  EXPECT_EQ(e.ruleFor(3, 0, 6.0), 0);
+  EXPECT_EQ(e.ruleFor(3, 0, 13.99), 0);
+  EXPECT_EQ(e.ruleFor(3, 0, 14.0), -1);
+  EXPECT_EQ(e.ruleFor(4, 0, 10.0), -1);
+  NetworkEmulator emulator(e, 0);
+  auto drops = [&](double now) {
+    emulator.setSimTime(now);
+    int n = 0;
+    for (int i = 0; i < 100; ++i) n += emulator.onDatagram(3, Channel::kUserData).drop ? 1 : 0;
+    return n;
+  };
+  EXPECT_EQ(drops(0.0), 0);
+  EXPECT_EQ(drops(7.0), 100);
+  EXPECT_EQ(drops(20.0), 0);  // the window is over: the link is back to the defaults
+  EXPECT_EQ(emulator.counters().by_sender.at(3).dropped(), 100u);
+  EXPECT_TRUE(checkNetworkEmulation(e).ok());
+  e.rules[0].until_s = 6.0;
+  EXPECT_FALSE(checkNetworkEmulation(e).ok());
+}
+
 TEST(LinkModelTest, EmulatorCountsPerSenderAndInTotal) {
   NetworkEmulation e;
   e.enabled = true;

@@ -76,8 +76,12 @@ TEST(LoaderTest, ShippedSmokeScenariosMatchTheirDescription) {
   EXPECT_DOUBLE_EQ(lossy->network.default_link.loss, 0.2);
   EXPECT_DOUBLE_EQ(lossy->network.default_link.latency_ms, 100.0);
   EXPECT_TRUE(lossy->network.links.empty());
-  ASSERT_EQ(faults->faults.size(), 2u);
+  ASSERT_EQ(faults->faults.size(), 3u);
+  EXPECT_EQ(faults->faults[0].fault.kind, protocol::FaultKind::kHover);
+  EXPECT_EQ(faults->faults[1].fault.kind, protocol::FaultKind::kWander);
+  EXPECT_EQ(faults->faults[2].fault.kind, protocol::FaultKind::kDrift);
   EXPECT_NE(faults->faults[0].agent, faults->faults[1].agent);
+  EXPECT_NE(faults->faults[1].agent, faults->faults[2].agent);
   for (int n : {40, 60, 80, 100}) {
     const auto cube = loadScenario(dir / ("cube" + std::to_string(n) + ".yaml"));
     ASSERT_TRUE(cube.ok()) << cube.error().message;
@@ -189,6 +193,30 @@ TEST(LoaderTest, ReadsTheEndpointDiscoveryMode) {
   EXPECT_TRUE(hasProblem(parse("agents: {count: 4}\nnetwork: {endpoint_discovery: statik}\n"),
                          "x.yaml: network.endpoint_discovery: expected one of auto, simple or "
                          "static, got 'statik' (did you mean 'static'?)"));
+}
+
+TEST(LoaderTest, ReadsTheSimTimeWindowOfALinkOverride) {
+  const auto windowed = parse(
+      "agents: {count: 8}\nnetwork:\n  links:\n"
+      "    - {from: 4, to: '*', loss: 1, from_s: 8, until_s: 14}\n    - {from: 2, to: 3, loss: "
+      "0.5}\n");
+  ASSERT_TRUE(windowed.scenario) << messages(windowed).front();
+  const auto& links = windowed.scenario->network.links;
+  ASSERT_EQ(links.size(), 2u);
+  EXPECT_EQ(links[0].from_s, 8.0);
+  EXPECT_EQ(links[0].until_s, 14.0);
+  EXPECT_FALSE(links[1].from_s || links[1].until_s);
+  const Endpoint agent4{Endpoint::Kind::kAgent, 4};
+  const Endpoint world{Endpoint::Kind::kWorld, -1};
+  EXPECT_EQ(linkFor(windowed.scenario->network, agent4, world, 7.9).loss, 0.0);
+  EXPECT_EQ(linkFor(windowed.scenario->network, agent4, world, 8.0).loss, 1.0);
+  EXPECT_EQ(linkFor(windowed.scenario->network, agent4, world, 14.0).loss, 0.0);
+  EXPECT_TRUE(hasProblem(
+      parse("agents: {count: 8}\nnetwork: {links: [{from: 4, to: '*', from_s: 9, until_s: 3}]}\n"),
+      "x.yaml: network.links[0].until_s: expected a time after from_s (9), got 3"));
+  EXPECT_TRUE(
+      hasProblem(parse("agents: {count: 8}\nnetwork: {links: [{from: 4, to: '*', until_s: -1}]}\n"),
+                 "x.yaml: network.links[0].until_s: expected a number >= 0, got -1"));
 }
 
 TEST(LoaderTest, ReportsSyntaxErrorsAndDuplicateKeys) {

@@ -95,7 +95,7 @@ Scenario randomScenario(std::mt19937_64& rng) {
                             GilbertElliottSpec{u(rng), u(rng), u(rng)}};
   s.network.endpoint_discovery = static_cast<EndpointDiscoveryMode>(rng() % 3);
   s.network.links = {
-      {agent(1), kWorld, {u(rng), 0.0, 0.2, std::nullopt}},
+      {agent(1), kWorld, {u(rng), 0.0, 0.2, std::nullopt}, 2.0 + u(rng), 10.0 + u(rng)},
       {kAny, Endpoint{Endpoint::Kind::kRecorder, -1}, {0.0, 1.0, 0.0, std::nullopt}}};
   FaultSpec drift{2, 5.0 * u(rng), 30.0, protocol::Fault{protocol::FaultKind::kDrift}};
   drift.fault.drift_velocity_mps = Eigen::Vector3d(u(rng), 0, 0);

@@ -208,7 +208,9 @@ TEST_P(ParticipantTest, CountsDiscoveredParticipants) {
 
 INSTANTIATE_TEST_SUITE_P(EndpointDiscovery, ParticipantTest,
                          ::testing::Values(EndpointDiscovery::kSimple, EndpointDiscovery::kStatic),
-                         [](const auto& info) { return std::string(toString(info.param)); });
+                         [](const auto& param_info) {
+                           return std::string(toString(param_info.param));
+                         });
 
 // Static EDP matches only participants that use the catalogue: a simple and a static participant
 // see each other (SPDP) but never match endpoints. This is why a run uses one protocol throughout.

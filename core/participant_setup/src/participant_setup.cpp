@@ -109,6 +109,8 @@ Result<protocol::NetworkEmulation> toNetworkEmulation(const scenario::NetworkSpe
     rule.from = participantIndex(link.from, agent_count);
     rule.to = participantIndex(link.to, agent_count);
     rule.params = toLinkParams(link.link);
+    if (link.from_s) rule.from_s = *link.from_s;
+    if (link.until_s) rule.until_s = *link.until_s;
     emulation.enabled = emulation.enabled || rule.params.impaired();
     emulation.rules.push_back(rule);
   }

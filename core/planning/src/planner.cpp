@@ -16,6 +16,10 @@ constexpr double kGuessDeviation = 2.5;
 // A detour's guide-path search: its box grows by this around start and goal (m), and it may
 // expand this many cells (a 40 m x 16 m x 6 m box at 0.3 m has 140 thousand).
 constexpr double kDetourMargin = 8.0;
+// How much closer than it starts a trajectory that starts inside a clearance may get (m).
+constexpr double kStartSlack = 0.01;
+// How far an evasive stop moves its rest point (m).
+constexpr double kEvasion = 0.6;
 constexpr int kDetourExpansions = 250000;
 
 // The first `length` metres of a polyline (all of it when shorter).
@@ -59,6 +63,8 @@ const char* toString(PlanStatus status) {
       return "without formation";
     case PlanStatus::kStopping:
       return "stopping";
+    case PlanStatus::kContinuing:
+      return "continuing";
   }
   return "unknown";
 }
@@ -117,6 +123,7 @@ Status validateParams(const PlannerParams& p) {
     errors << "planner.ransac_max_iterations: must be >= 1, got " << p.ofps.ransac.max_iterations
            << "\n";
   positive("prediction_max_age_s", p.prediction.max_age_s);
+  nonNegative("prediction_stale_margin_after_s", p.prediction.stale_margin_after_s);
   nonNegative("prediction_stale_margin_rate_mps", p.prediction.stale_margin_rate_mps);
   nonNegative("prediction_stale_margin_max_m", p.prediction.stale_margin_max_m);
   if (p.lbfgs.max_iterations < 1)
@@ -247,21 +254,53 @@ PlanStatus Planner::validate(const Trajectory& traj, const Problem& pb,
   if (traj.check() != TrajectoryCheck::kOk) return PlanStatus::kNonFinite;
   const double dt = params_.validation_dt;
   const int steps = std::max(1, static_cast<int>(std::ceil(traj.duration() / dt)));
-  double max_speed = 0.0, max_acc = 0.0;
   const DistanceField* field = pb.cost.field;
+  const double agent_gap = 2.0 * params_.agent_radius;
+  const double reach = agent_gap + 1.0;
+  // A trajectory that starts inside a clearance (another agent or an earlier plan brought it
+  // there) passes when it never gets closer than it starts: the way out of a contact must be a
+  // valid plan, or two agents that touched would stop against each other for good.
+  const Eigen::Vector3d p0 = traj.position(0.0);
+  const double obstacle_needed =
+      field != nullptr ? std::min(params_.agent_radius, field->distance(p0, nullptr) - kStartSlack)
+                       : 0.0;
+  std::vector<std::pair<int, double>>& needed = validation_needed_;  // slot -> gap needed
+  needed.clear();
+  pb.cost.swarm->forEachNear(
+      pb.cost.t0, p0, reach,
+      [&](int slot, const Eigen::Vector3d& q, const Eigen::Vector3d&, double margin) {
+        const double gap0 = (p0 - q).norm() - margin;
+        if (gap0 < agent_gap + kStartSlack) needed.emplace_back(slot, gap0 - kStartSlack);
+      },
+      /*include_far=*/true);
+  auto neededFor = [&](int slot) {
+    for (const auto& [s, gap] : needed) {
+      if (s == slot) return gap;
+    }
+    return agent_gap;
+  };
+  double max_speed = 0.0, max_acc = 0.0;
   double min_obstacle = field != nullptr ? 1e9 : 1e3;
   double min_agent = 1e3;
+  bool obstacle_hit = false;
+  bool agent_hit = false;
   for (int k = 0; k <= steps; ++k) {
     const double t = traj.duration() * k / steps;
     const Eigen::Vector3d p = traj.position(t);
     max_speed = std::max(max_speed, traj.velocity(t).norm());
     max_acc = std::max(max_acc, traj.acceleration(t).norm());
-    if (field != nullptr) min_obstacle = std::min(min_obstacle, field->distance(p, nullptr));
-    // The gap to each neighbour beyond what it is owed (2 radii, plus a stale one's margin).
+    if (field != nullptr) {
+      const double d = field->distance(p, nullptr);
+      min_obstacle = std::min(min_obstacle, d);
+      obstacle_hit = obstacle_hit || d < obstacle_needed;
+    }
+    // The gap to each neighbour beyond what it is owed (a stale one's margin on top).
     pb.cost.swarm->forEachNear(
-        pb.cost.t0 + t, p, 2.0 * params_.agent_radius + 1.0,
-        [&](int, const Eigen::Vector3d& q, const Eigen::Vector3d&, double margin) {
-          min_agent = std::min(min_agent, (p - q).norm() - margin);
+        pb.cost.t0 + t, p, reach,
+        [&](int slot, const Eigen::Vector3d& q, const Eigen::Vector3d&, double margin) {
+          const double gap = (p - q).norm() - margin;
+          min_agent = std::min(min_agent, gap);
+          agent_hit = agent_hit || (gap < agent_gap && gap < neededFor(slot));
         },
         /*include_far=*/true);
   }
@@ -271,8 +310,8 @@ PlanStatus Planner::validate(const Trajectory& traj, const Problem& pb,
   const double tol = 1.0 + params_.limit_tolerance;
   if (max_speed > params_.max_vel * tol || max_acc > params_.max_acc * tol)
     return PlanStatus::kLimitsViolated;
-  if (min_obstacle < params_.agent_radius) return PlanStatus::kObstacleCollision;
-  if (min_agent < 2.0 * params_.agent_radius) return PlanStatus::kAgentCollision;
+  if (obstacle_hit) return PlanStatus::kObstacleCollision;
+  if (agent_hit) return PlanStatus::kAgentCollision;
   return PlanStatus::kOk;
 }
 
@@ -303,20 +342,52 @@ PlanResult Planner::plan(const PlannerInput& in) {
     }
     result = std::move(safe);
   }
-  // No plan passed: stop, and say so. The stop is checked like a plan, and flown whatever the
-  // check says: it is what the agent does.
   const double t0 = now();
-  StopLimits limits;
-  limits.max_acc = params_.max_acc;
-  limits.max_jerk = params_.max_jerk;
-  result.trajectory =
-      stoppingTrajectory(in.start_state, in.start_time, limits, params_.hold_duration_s);
   Problem pb;
   pb.cost.t0 = in.start_time;
   pb.cost.field = in.field;
   pb.cost.swarm = &swarm_;
-  result.diagnostics.stop_check = validate(result.trajectory, pb, result.diagnostics);
   result.diagnostics.first_failure = first_failure;
+  // The rest of what the agent flies, if it still passes: the others already expect it.
+  if (in.committed != nullptr) {
+    Trajectory rest = in.committed->remainderFrom(in.start_time);
+    if (!rest.empty() && validate(rest, pb, result.diagnostics) == PlanStatus::kOk) {
+      result.trajectory = std::move(rest);
+      result.status = PlanStatus::kContinuing;
+      result.diagnostics.optimize_ms += 1e3 * (now() - t0);
+      return result;
+    }
+  }
+  // No plan passed: stop, and say so. The plain stop, else an evasive one (to either side, up,
+  // down, back) that passes; else the one that keeps the most room. It is flown whatever the
+  // check says: it is what the agent does, and the others avoid what it broadcasts.
+  StopLimits limits;
+  limits.max_acc = params_.max_acc;
+  limits.max_jerk = params_.max_jerk;
+  const Eigen::Vector3d v = in.start_state.col(1);
+  const Eigen::Vector3d ahead =
+      v.norm() > 0.1 ? Eigen::Vector3d(v.normalized()) : Eigen::Vector3d::UnitX();
+  Eigen::Vector3d side = Eigen::Vector3d::UnitZ().cross(ahead);
+  side = side.norm() > 1e-6 ? Eigen::Vector3d(side.normalized()) : Eigen::Vector3d::UnitY();
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d offsets[] = {Eigen::Vector3d::Zero(), kEvasion * side, -kEvasion * side,
+                                     kEvasion * up,           -kEvasion * up,  -kEvasion * ahead};
+  double best_room = -1e300;
+  for (const Eigen::Vector3d& offset : offsets) {
+    PlanDiagnostics d = result.diagnostics;
+    Trajectory stop =
+        stoppingTrajectory(in.start_state, in.start_time, limits, params_.hold_duration_s, offset);
+    const PlanStatus check = validate(stop, pb, d);
+    const double room = std::min(d.min_agent_distance - 2.0 * params_.agent_radius,
+                                 d.min_obstacle_distance - params_.agent_radius);
+    if (check == PlanStatus::kOk || room > best_room) {
+      best_room = room;
+      result.trajectory = std::move(stop);
+      result.diagnostics = d;
+      result.diagnostics.stop_check = check;
+    }
+    if (check == PlanStatus::kOk) break;
+  }
   result.diagnostics.optimize_ms += 1e3 * (now() - t0);
   result.status = PlanStatus::kStopping;
   return result;

@@ -19,7 +19,7 @@ bool isFresh(const Trajectory& trajectory, double now, const PredictionRule& rul
 
 double staleMargin(const Trajectory& trajectory, double now, const PredictionRule& rule) {
   if (trajectory.empty() || !std::isfinite(now)) return rule.stale_margin_max_m;
-  const double beyond = now - trajectory.startTime() - rule.max_age_s;
+  const double beyond = now - trajectory.startTime() - rule.stale_margin_after_s;
   return beyond <= 0.0 ? 0.0
                        : std::min(rule.stale_margin_max_m, rule.stale_margin_rate_mps * beyond);
 }

@@ -5,6 +5,8 @@
 
 #include "sim3_detail.hpp"
 
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
 #include <algorithm>
 #include <bit>
 #include <cmath>
@@ -155,6 +157,30 @@ bool sampleIsDegenerate(const Eigen::Matrix3Xd& c, const int (&idx)[3], double d
   return 0.5 * ab.cross(ac).norm() <= area;
 }
 
+// True when the cloud lies on a line (second principal variance a vanishing fraction of the
+// first): then only the line's direction, the scale along it and the translation are determined.
+bool isCollinear(const Eigen::Matrix3Xd& c) {
+  const Eigen::Vector3d mean = c.rowwise().mean();
+  const Eigen::Matrix3Xd centred = c.colwise() - mean;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(centred * centred.transpose(), Eigen::EigenvaluesOnly);
+  const Eigen::Vector3d ev = eig.eigenvalues();  // ascending
+  return ev[2] > 0.0 && ev[1] <= 1e-8 * ev[2];
+}
+
+// The Sim(3) of a 2-point sample of a line: the scale and the smallest rotation that take the
+// segment a-b of src onto that of dst (the roll about the line is left at zero).
+Sim3 lineHypothesis(const Eigen::Vector3d& sa, const Eigen::Vector3d& sb, const Eigen::Vector3d& da,
+                    const Eigen::Vector3d& db) {
+  const Eigen::Vector3d u = sb - sa;
+  const Eigen::Vector3d w = db - da;
+  Sim3 h;
+  h.scale = w.norm() / u.norm();
+  h.rotation = Eigen::Quaterniond::FromTwoVectors(u, w).toRotationMatrix();
+  h.translation = da - h.scale * (h.rotation * sa);
+  return h;
+}
+
 // Three distinct indices in [0, n), n >= 3, from one RNG (modulo bias ~ n / 2^64, negligible).
 void drawSample(std::mt19937_64& rng, int n, int (&idx)[3]) {
   const auto un = static_cast<std::uint64_t>(n);
@@ -189,7 +215,7 @@ bool isValid(const Sim3RansacParams& p) {
   return p.inlier_threshold_m > 0.0 && p.confidence > 0.0 && p.confidence < 1.0 &&
          p.min_inlier_ratio >= 0.0 && p.min_inlier_ratio < 1.0 && p.max_iterations >= 1 &&
          p.min_inliers >= 3 && p.min_scale > 0.0 && p.max_scale > p.min_scale &&
-         p.min_sample_distance_m >= 0.0 && p.min_sample_area_m2 >= 0.0 &&
+         p.min_sample_distance_ratio >= 0.0 && p.min_sample_area_ratio >= 0.0 &&
          p.refine_iterations >= 0 && std::isfinite(p.max_scale);
 }
 
@@ -215,7 +241,15 @@ const Sim3Estimate& Sim3Ransac::estimate(const Eigen::Matrix3Xd& src, const Eige
   }
   const int n = static_cast<int>(src.cols());
   const double tau2 = params_.inlier_threshold_m * params_.inlier_threshold_m;
-  const double d2 = params_.min_sample_distance_m * params_.min_sample_distance_m;
+  // The degeneracy thresholds scale with each cloud's spread (mean squared distance to its
+  // centroid), so the test means the same for a formation of centimetres or of kilometres.
+  auto spread2 = [n](const Eigen::Matrix3Xd& c) {
+    const Eigen::Vector3d mean = c.leftCols(n).rowwise().mean();
+    return (c.leftCols(n).colwise() - mean).squaredNorm() / n;
+  };
+  const double src_s2 = spread2(src);
+  const double dst_s2 = spread2(dst);
+  const double dr2 = params_.min_sample_distance_ratio * params_.min_sample_distance_ratio;
   r.inliers.reserve(n);
   scratch_.reserve(n);
   soa_.resize(6 * static_cast<std::size_t>(n));
@@ -265,12 +299,26 @@ const Sim3Estimate& Sim3Ransac::estimate(const Eigen::Matrix3Xd& src, const Eige
     consider(*warm_start);
   }
   if (reseed) rng_.seed(params_.seed);
+  // A line of agents: every 3-point sample is degenerate, but two points determine all of the
+  // transform that the line determines (direction, scale, translation), so sample those.
+  const bool line = isCollinear(src);
   int idx[3];
-  while (r.iterations < params_.max_iterations && r.iterations < needed) {
+  while (line && r.iterations < params_.max_iterations && r.iterations < needed) {
     ++r.iterations;
     drawSample(rng_, n, idx);
-    if (sampleIsDegenerate(src, idx, d2, params_.min_sample_area_m2) ||
-        sampleIsDegenerate(dst, idx, d2, params_.min_sample_area_m2)) {
+    const Eigen::Vector3d u = src.col(idx[1]) - src.col(idx[0]);
+    const Eigen::Vector3d w = dst.col(idx[1]) - dst.col(idx[0]);
+    if (u.squaredNorm() <= dr2 * src_s2 || w.squaredNorm() <= dr2 * dst_s2) {
+      ++r.degenerate_samples;
+      continue;
+    }
+    consider(lineHypothesis(src.col(idx[0]), src.col(idx[1]), dst.col(idx[0]), dst.col(idx[1])));
+  }
+  while (!line && r.iterations < params_.max_iterations && r.iterations < needed) {
+    ++r.iterations;
+    drawSample(rng_, n, idx);
+    if (sampleIsDegenerate(src, idx, dr2 * src_s2, params_.min_sample_area_ratio * src_s2) ||
+        sampleIsDegenerate(dst, idx, dr2 * dst_s2, params_.min_sample_area_ratio * dst_s2)) {
       ++r.degenerate_samples;
       continue;
     }

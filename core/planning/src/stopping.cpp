@@ -7,7 +7,7 @@
 namespace flip::planning {
 
 Trajectory stoppingTrajectory(const Eigen::Matrix3d& state, double t0, const StopLimits& limits,
-                              double hold_s) {
+                              double hold_s, const Eigen::Vector3d& end_offset) {
   const Eigen::Vector3d p0 = state.col(0);
   const Eigen::Vector3d v0 = state.col(1);
   const Eigen::Vector3d a0 = state.col(2);
@@ -18,7 +18,9 @@ Trajectory stoppingTrajectory(const Eigen::Matrix3d& state, double t0, const Sto
   double T = std::max(
       {limits.min_duration_s, std::sqrt(6.0 * v / limits.max_jerk), 1.5 * v / limits.max_acc});
   T = std::max(T, a * T / limits.max_acc);
-  const Eigen::Vector3d p1 = p0 + 0.5 * T * v0 + T * T / 12.0 * a0;
+  // An offset end point moves like a rest-to-rest hop: 5.8 d / T^2 of peak acceleration.
+  T = std::max(T, std::sqrt(5.8 * end_offset.norm() / limits.max_acc));
+  const Eigen::Vector3d p1 = p0 + 0.5 * T * v0 + T * T / 12.0 * a0 + end_offset;
   // Boundary conditions p(0) = p0, p'(0) = v0, p''(0) = a0, p(T) = p1, p'(T) = p''(T) = 0.
   const Eigen::Vector3d dp = p1 - p0 - v0 * T - 0.5 * a0 * T * T;
   const Eigen::Vector3d dv = -v0 - a0 * T;

@@ -43,6 +43,39 @@ TrajectoryCheck Trajectory::check() const {
   return TrajectoryCheck::kOk;
 }
 
+Trajectory Trajectory::remainderFrom(double t_abs) const {
+  if (empty() || !std::isfinite(t_abs) || t_abs >= endTime() - kMinPieceDuration) return {};
+  if (t_abs <= start_time_) return *this;
+  PieceTime pt = locate(t_abs - start_time_);
+  if (durations_[pt.piece] - pt.local < kMinPieceDuration && pt.piece + 1 < pieceCount()) {
+    ++pt.piece;  // at a piece's very end: start with the next one
+    pt.local = 0.0;
+  }
+  const int keep = pieceCount() - pt.piece;
+  Eigen::VectorXd durations = durations_.tail(keep);
+  durations[0] -= pt.local;
+  Coefficients coeffs = coeffs_.bottomRows(kCoeffsPerPiece * keep);
+  const Eigen::Matrix<double, 6, 3> first = coeffs.topRows(kCoeffsPerPiece);
+  coeffs.topRows(kCoeffsPerPiece) = shiftPiece(first, pt.local);
+  return Trajectory(t_abs, std::move(durations), std::move(coeffs));
+}
+
+Eigen::Matrix<double, 6, 3> shiftPiece(const Eigen::Matrix<double, 6, 3>& c, double a) {
+  // sum_j c_j (s + a)^j = sum_k s^k sum_{j >= k} C(j, k) a^(j - k) c_j.
+  static constexpr double kBinomial[6][6] = {{1, 0, 0, 0, 0, 0}, {1, 1, 0, 0, 0, 0},
+                                             {1, 2, 1, 0, 0, 0}, {1, 3, 3, 1, 0, 0},
+                                             {1, 4, 6, 4, 1, 0}, {1, 5, 10, 10, 5, 1}};
+  Eigen::Matrix<double, 6, 3> out = Eigen::Matrix<double, 6, 3>::Zero();
+  for (int j = 0; j < 6; ++j) {
+    double power = 1.0;  // a^(j - k), k from j down to 0
+    for (int k = j; k >= 0; --k) {
+      out.row(k) += kBinomial[j][k] * power * c.row(j);
+      power *= a;
+    }
+  }
+  return out;
+}
+
 PieceTime Trajectory::locate(double t_rel) const {
   PieceTime pt;
   const int m = pieceCount();

@@ -68,14 +68,18 @@ double LinkParams::expectedLoss() const {
 
 Status checkLinkParams(const LinkParams& params) { return checkLink(params, ""); }
 
-const LinkParams& NetworkEmulation::paramsFor(uint32_t from, uint32_t to) const {
-  for (const LinkRule& rule : rules) {
-    if ((rule.from == kAnyParticipant || rule.from == from) &&
-        (rule.to == kAnyParticipant || rule.to == to)) {
-      return rule.params;
+int NetworkEmulation::ruleFor(uint32_t from, uint32_t to, double now) const {
+  for (size_t i = 0; i < rules.size(); ++i) {
+    if (rules[i].matches(from, to, now)) {
+      return static_cast<int>(i);
     }
   }
-  return defaults;
+  return -1;
+}
+
+const LinkParams& NetworkEmulation::paramsFor(uint32_t from, uint32_t to, double now) const {
+  const int rule = ruleFor(from, to, now);
+  return rule < 0 ? defaults : rules[static_cast<size_t>(rule)].params;
 }
 
 Status checkNetworkEmulation(const NetworkEmulation& emulation) {
@@ -83,8 +87,13 @@ Status checkNetworkEmulation(const NetworkEmulation& emulation) {
     return s;
   }
   for (size_t i = 0; i < emulation.rules.size(); ++i) {
-    if (Status s = checkLink(emulation.rules[i].params, "rules[" + std::to_string(i) + "]."); !s) {
+    const std::string prefix = "rules[" + std::to_string(i) + "].";
+    if (Status s = checkLink(emulation.rules[i].params, prefix); !s) {
       return s;
+    }
+    const LinkRule& r = emulation.rules[i];
+    if (std::isnan(r.from_s) || std::isnan(r.until_s) || !(r.from_s < r.until_s)) {
+      return fieldError(prefix, "until_s", "must be after from_s", r.until_s);
     }
   }
   return Status::success();
@@ -162,11 +171,19 @@ void NetworkEmulator::reset(NetworkEmulation emulation) {
 }
 
 LinkModel& NetworkEmulator::model(uint32_t sender, Channel channel) {
-  const uint64_t key = (uint64_t{sender} << 1) | static_cast<uint64_t>(channel);
+  const int rule = emulation_.ruleFor(sender, self_, now_s_);
+  const uint64_t key = (static_cast<uint64_t>(rule + 1) << 33) | (uint64_t{sender} << 1) |
+                       static_cast<uint64_t>(channel);
   auto it = models_.find(key);
   if (it == models_.end()) {
+    // Each windowed rule its own stream; the defaults and a whole-run rule keep the link's stream.
+    const LinkRule* r = rule < 0 ? nullptr : &emulation_.rules[static_cast<size_t>(rule)];
+    const bool windowed = r != nullptr && (std::isfinite(r->from_s) || std::isfinite(r->until_s));
+    const uint64_t seed =
+        windowed ? emulation_.seed ^ (0x9E3779B97F4A7C15ull * static_cast<uint64_t>(rule + 1))
+                 : emulation_.seed;
     it = models_
-             .try_emplace(key, emulation_.paramsFor(sender, self_), emulation_.seed, sender, self_,
+             .try_emplace(key, r == nullptr ? emulation_.defaults : r->params, seed, sender, self_,
                           channel)
              .first;
   }

@@ -128,6 +128,14 @@ void network(YAML::Emitter& out, const NetworkSpec& n) {
     key(out, "to");
     out << YAML::DoubleQuoted << toString(link.to);
     linkFields(out, link.link);
+    if (link.from_s) {
+      key(out, "from_s");
+      number(out, *link.from_s);
+    }
+    if (link.until_s) {
+      key(out, "until_s");
+      number(out, *link.until_s);
+    }
     out << YAML::EndMap;
   }
   out << YAML::EndSeq << YAML::EndMap;

@@ -109,6 +109,16 @@ void readNetwork(MapReader& root, NetworkSpec& network) {
       if (e.has("from")) from = readEndpoint(e.take("from"), e.field("from"), r.diag());
       if (e.has("to")) to = readEndpoint(e.take("to"), e.field("to"), r.diag());
       readLinkFields(e, link.link);
+      if (e.has("from_s")) {
+        double from_s = 0.0;
+        e.number("from_s", from_s, NumberRange::nonNegative());
+        link.from_s = from_s;
+      }
+      if (e.has("until_s")) {
+        double until_s = 0.0;
+        e.number("until_s", until_s, NumberRange::nonNegative());
+        link.until_s = until_s;
+      }
       e.finish();
       if (from && to) {
         link.from = *from;

@@ -103,9 +103,9 @@ std::string toString(const Endpoint& endpoint) {
   return "*";
 }
 
-LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to) {
+LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to, double now) {
   for (const LinkOverride& link : network.links) {
-    if (link.from.matches(from) && link.to.matches(to)) return link.link;
+    if (link.from.matches(from) && link.to.matches(to) && link.activeAt(now)) return link.link;
   }
   return network.default_link;
 }

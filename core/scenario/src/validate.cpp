@@ -126,6 +126,10 @@ void validateAcrossFields(const Scenario& s, Diagnostics& diag) {
     if (link.to.kind == Endpoint::Kind::kAgent) {
       checkAgentId(link.to.agent_id, agents, path + ".to", diag);
     }
+    if (link.from_s && link.until_s && *link.until_s <= *link.from_s) {
+      diag.add(path + ".until_s", "expected a time after from_s (" + num(*link.from_s) + "), got " +
+                                      num(*link.until_s));
+    }
   }
   for (std::size_t i = 0; i < s.commands.size(); ++i) {
     const CommandSpec& c = s.commands[i];

@@ -51,6 +51,11 @@ EmulatorHub::Admission EmulatorHub::decide(const uint8_t* data, uint32_t size, u
   return admission;
 }
 
+void EmulatorHub::setSimTime(double now) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  emulator_.setSimTime(now);
+}
+
 void EmulatorHub::reset(protocol::NetworkEmulation emulation) {
   std::lock_guard<std::mutex> lock(mutex_);
   emulator_.reset(std::move(emulation));

@@ -39,6 +39,7 @@ class EmulatorHub {
   Admission decide(const uint8_t* data, uint32_t size, uint32_t local_port,
                    std::chrono::steady_clock::time_point now);
   void reset(protocol::NetworkEmulation emulation);
+  void setSimTime(double now);
   protocol::NetworkCounters counters() const;
   void addQueued(int64_t delta) { queued_.fetch_add(delta, std::memory_order_relaxed); }
 

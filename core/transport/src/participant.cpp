@@ -402,6 +402,8 @@ Status Participant::setEmulation(const protocol::NetworkEmulation& emulation) {
   return Status::success();
 }
 
+void Participant::setSimTime(double now) { core_->hub->setSimTime(now); }
+
 const ParticipantConfig& Participant::config() const { return core_->config; }
 
 protocol::GuidPrefix Participant::guidPrefix() const { return core_->prefix; }

@@ -81,6 +81,7 @@ void RecorderNode::drain(double wall_s) {
   clock_->take(ticks);
   for (const protocol::ClockTick& t : ticks) recorder_->onClock(t, wall_s);
   trajectories_->setSimTime(recorder_->simTime());
+  participant_->setSimTime(recorder_->simTime());  // windowed link rules of the emulated network
 
   std::vector<protocol::ObstacleMap> maps;
   map_->take(maps);

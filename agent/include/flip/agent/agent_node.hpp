@@ -31,6 +31,7 @@ struct PlanCounters {
   std::uint64_t plans = 0;
   std::uint64_t failures = 0;           // no plan passed its check: the agent stopped
   std::uint64_t without_formation = 0;  // only the plan without the formation term passed
+  std::uint64_t continuing = 0;         // no new plan passed; the committed one still did
   std::uint64_t late = 0;               // took longer than the planning lead (paced runs)
   std::uint64_t detours = 0;            // plans made as a stalled agent's detour
 };

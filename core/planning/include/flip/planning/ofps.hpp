@@ -25,7 +25,13 @@ const char* toString(OfpsFallback fallback);
 
 struct OfpsParams {
   // Table I defaults (0.15 m, 0.99, 1000 iterations); the seed starts one RNG stream per call.
-  Sim3RansacParams ransac;
+  // min_inliers 3: OFPS wants its own consensus size (min_inlier_fraction of the usable
+  // neighbours, at least min_agents), so RANSAC's safer default of 4 would only refuse 3 agents.
+  Sim3RansacParams ransac = [] {
+    Sim3RansacParams p;
+    p.min_inliers = 3;
+    return p;
+  }();
   // Fewer usable neighbours than this at a stamp -> fallback. At least 3 (a Sim(3) needs 3 points);
   // raise it to distrust tiny consensus sets in large swarms.
   int min_agents = 3;

@@ -20,6 +20,7 @@
 
 #include <Eigen/Core>
 
+#include <utility>
 #include <vector>
 
 namespace flip::planning {
@@ -91,6 +92,9 @@ struct PlannerInput {
   int self_slot = -1;                                     // own column in desired_formation
   std::vector<Neighbor> neighbors;       // the other agents' last trajectories (not owned)
   const DistanceField* field = nullptr;  // obstacles; null = free space
+  // What the agent flies now (may be null): when no new plan passes the check, the part of it from
+  // start_time on is kept if it still passes (others already expect it), before any stop.
+  const Trajectory* committed = nullptr;
   // The agent is stalled (no progress for a while, agent::ProgressMonitor): its guide path is
   // searched to the goal itself over a wider box, and the formation is left out until it moves.
   bool detour = false;
@@ -112,11 +116,15 @@ enum class PlanStatus {
   // No plan passed the check: the trajectory is a stop from the start state, then a hold
   // (stoppingTrajectory); diagnostics.first_failure and .stop_check say why and how it fared.
   kStopping,
+  // No new plan passed the check, but the rest of the committed trajectory (from start_time)
+  // still does: it is kept, re-stamped, so the others' prediction of this agent stays right.
+  kContinuing,
 };
 const char* toString(PlanStatus status);
-// A validated trajectory: kOk, kHolding, kWithoutFormation.
+// A validated trajectory: kOk, kHolding, kWithoutFormation, kContinuing.
 inline bool isUsable(PlanStatus s) {
-  return s == PlanStatus::kOk || s == PlanStatus::kHolding || s == PlanStatus::kWithoutFormation;
+  return s == PlanStatus::kOk || s == PlanStatus::kHolding || s == PlanStatus::kWithoutFormation ||
+         s == PlanStatus::kContinuing;
 }
 // A trajectory the agent flies and broadcasts: usable, or the stop of kStopping.
 inline bool isCommittable(PlanStatus s) { return isUsable(s) || s == PlanStatus::kStopping; }
@@ -186,6 +194,7 @@ class Planner {
   PathSearch path_search_;
   SwarmPredictor swarm_;
   OfpsState ofps_state_;
+  mutable std::vector<std::pair<int, double>> validation_needed_;  // validate()'s workspace
 };
 
 }  // namespace flip::planning

@@ -17,9 +17,13 @@ struct PredictionRule {
   // there), never out of collision avoidance. Agents replan about every second, so 3 s means
   // three missed broadcasts.
   double max_age_s = 3.0;
-  // Extra clearance kept from a stale neighbour, growing with the age beyond max_age_s (m per s)
-  // up to stale_margin_max_m: the older what is known of an agent, the less sure where it is.
-  double stale_margin_rate_mps = 0.2;
+  // Extra clearance kept from a neighbour whose last trajectory is older than
+  // stale_margin_after_s, growing with the age beyond it (m per s) up to stale_margin_max_m: the
+  // older what is known of an agent, the less sure where it is. Agents replan every second, so a
+  // trajectory older than 1.5 s means at least one broadcast of its agent was missed (a lossy
+  // or slow network); without loss no trajectory gets that old and nobody is owed a margin.
+  double stale_margin_after_s = 1.5;
+  double stale_margin_rate_mps = 0.3;
   double stale_margin_max_m = 0.6;
 };
 
@@ -27,8 +31,8 @@ struct PredictionRule {
 // `now`: not empty and started at most max_age_s before now.
 bool isFresh(const Trajectory& trajectory, double now, const PredictionRule& rule);
 
-// The extra clearance (m) owed to a neighbour whose last trajectory is `trajectory`: 0 while it
-// is fresh, then stale_margin_rate_mps per second of age beyond max_age_s, at most
+// The extra clearance (m) owed to a neighbour whose last trajectory is `trajectory`: 0 up to
+// stale_margin_after_s of age, then stale_margin_rate_mps per second beyond, at most
 // stale_margin_max_m.
 double staleMargin(const Trajectory& trajectory, double now, const PredictionRule& rule);
 

@@ -69,8 +69,10 @@ struct Sim3RansacParams {
   double confidence = 0.99;
   // k_ran (Table I): hard cap on hypotheses per call (bounds the time with many outliers).
   int max_iterations = 1000;
-  // A consensus needs at least this many inliers (>= 3); raise it to distrust tiny groups.
-  int min_inliers = 3;
+  // A consensus needs at least this many inliers (>= 3). Any 3 points fit some Sim(3) exactly,
+  // so a consensus of 3 says nothing: the default wants one more point to agree. OFPS, which
+  // screens its input itself (OfpsParams::min_agents), takes 3.
+  int min_inliers = 4;
   // Smallest inlier fraction the caller would accept, in [0, 1): a smaller best consensus gives
   // kNoConsensus, and the adaptive count never exceeds log(1 - p) / log(1 - r^3) (r = 0.3 -> 169),
   // by when a consensus that large would have been sampled with probability p. 0 leaves only
@@ -80,10 +82,12 @@ struct Sim3RansacParams {
   // that are meant to shrink or grow a lot.
   double min_scale = 0.2;
   double max_scale = 5.0;
-  // Degenerate-sample test, applied in both clouds: every pairwise distance (m) and the triangle
-  // area (m^2) must exceed these. Raise them for formations with very close agents.
-  double min_sample_distance_m = 1e-3;
-  double min_sample_area_m2 = 1e-4;
+  // Degenerate-sample test, applied in both clouds and relative to each cloud's spread s (the RMS
+  // distance of its points to their centroid), so it holds for formations of any size: every
+  // pairwise distance must exceed min_sample_distance_ratio x s and the triangle's area
+  // min_sample_area_ratio x s^2. Raise them to refuse thinner triangles.
+  double min_sample_distance_ratio = 1e-3;
+  double min_sample_area_ratio = 1e-4;
   // Re-classify + refit passes after the first refit on the best hypothesis' inliers (stops early
   // when the inlier set is stable); 0 = one refit only.
   int refine_iterations = 2;

@@ -19,7 +19,9 @@ struct StopLimits {
 // natural stop reaches (p + v T / 2 + a T^2 / 12), with T the shortest of min_duration_s,
 // sqrt(6 |v| / max_jerk) and (1.5 |v| + |a| T) / max_acc that keep the limits, then a hold of
 // hold_s there.
+// `end_offset` moves the rest point (an evasive stop: to the side, up, down or back).
 Trajectory stoppingTrajectory(const Eigen::Matrix3d& state, double t0, const StopLimits& limits,
-                              double hold_s);
+                              double hold_s,
+                              const Eigen::Vector3d& end_offset = Eigen::Vector3d::Zero());
 
 }  // namespace flip::planning

@@ -27,6 +27,9 @@ enum class TrajectoryCheck {
 };
 const char* toString(TrajectoryCheck check);
 
+// The quintic c (6 x 3, ascending powers) re-expanded about s = a: the coefficients of p(s + a).
+Eigen::Matrix<double, 6, 3> shiftPiece(const Eigen::Matrix<double, 6, 3>& c, double a);
+
 class Trajectory {
  public:
   static constexpr int kCoeffsPerPiece = 6;
@@ -52,6 +55,11 @@ class Trajectory {
 
   // Relative time (since startTime) -> piece and local time; clamps to [0, duration].
   PieceTime locate(double t_rel) const;
+
+  // The same motion from absolute time t_abs on, as a trajectory starting there (the piece that
+  // contains t_abs re-expanded about it, the later pieces unchanged). Empty when t_abs is not
+  // before the end by more than kMinPieceDuration; the whole trajectory when t_abs precedes it.
+  Trajectory remainderFrom(double t_abs) const;
 
   // Derivative `order` (0..5) at relative time t_rel, clamped to the trajectory.
   Eigen::Vector3d derivative(double t_rel, int order) const;

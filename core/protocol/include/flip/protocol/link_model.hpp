@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <map>
 #include <optional>
 #include <vector>
@@ -40,11 +41,20 @@ struct LinkParams {
 // Errors name the field: "latency_jitter_s: must be finite and >= 0, got -1".
 Status checkLinkParams(const LinkParams& params);
 
-// Parameters for links matching from -> to (participant indices, or kAnyParticipant).
+// Parameters for links matching from -> to (participant indices, or kAnyParticipant), while the
+// run's sim clock is in [from_s, until_s) (NetworkEmulator::setSimTime); outside that window the
+// link falls to the next matching rule. The default window is the whole run.
 struct LinkRule {
   uint32_t from = kAnyParticipant;
   uint32_t to = kAnyParticipant;
   LinkParams params;
+  double from_s = -std::numeric_limits<double>::infinity();
+  double until_s = std::numeric_limits<double>::infinity();
+
+  bool matches(uint32_t sender, uint32_t receiver, double now) const {
+    return (from == kAnyParticipant || from == sender) &&
+           (to == kAnyParticipant || to == receiver) && now >= from_s && now < until_s;
+  }
 };
 
 struct NetworkEmulation {
@@ -55,7 +65,9 @@ struct NetworkEmulation {
   bool impair_metatraffic = true;  // false: discovery and heartbeats pass unimpaired
   bool impair_foreign = false;     // true: also impair datagrams from non-FLIP participants
 
-  const LinkParams& paramsFor(uint32_t from, uint32_t to) const;
+  // The first rule matching from -> to at sim time `now` (its index), or -1 for the defaults.
+  int ruleFor(uint32_t from, uint32_t to, double now) const;
+  const LinkParams& paramsFor(uint32_t from, uint32_t to, double now = 0.0) const;
 };
 Status checkNetworkEmulation(const NetworkEmulation& emulation);
 
@@ -118,6 +130,8 @@ class NetworkEmulator {
 
   // Verdict for a datagram from `sender` (nullopt = foreign); updates the counters.
   Verdict onDatagram(const std::optional<uint32_t>& sender, Channel channel);
+  // The run's sim time, which decides the windowed rules in force (0 until the clock runs).
+  void setSimTime(double now) { now_s_ = now; }
   const NetworkCounters& counters() const { return counters_; }
   const NetworkEmulation& emulation() const { return emulation_; }
   // New parameters; link states restart, counters are kept.
@@ -128,7 +142,9 @@ class NetworkEmulator {
 
   NetworkEmulation emulation_;
   uint32_t self_;
-  std::map<uint64_t, LinkModel> models_;  // key: sender << 1 | channel
+  double now_s_ = 0.0;
+  // One model per (sender, channel, rule in force): key (rule + 1) << 33 | sender << 1 | channel.
+  std::map<uint64_t, LinkModel> models_;
   NetworkCounters counters_;
 };
 

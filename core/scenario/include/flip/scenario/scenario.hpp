@@ -127,7 +127,14 @@ struct LinkOverride {
   Endpoint from;
   Endpoint to;
   LinkSpec link;  // fully resolved: fields the file leaves out come from NetworkSpec::default_link
+  // Sim-time window in which the override applies (seconds; none = from the start of the
+  // processes / to the end of the run); outside it the link falls to the next matching entry.
+  std::optional<double> from_s = std::nullopt;
+  std::optional<double> until_s = std::nullopt;
   bool operator==(const LinkOverride&) const = default;
+  bool activeAt(double t) const {
+    return t >= from_s.value_or(-1e300) && t < until_s.value_or(1e300);
+  }
 };
 
 // How the run's DDS participants learn each other's endpoints (docs/dds.md, "Endpoint
@@ -151,7 +158,9 @@ struct NetworkSpec {
 
 // The link model for packets from `from` to `to` (both concrete, never kAny): the first matching
 // override, else the default (the order flip::protocol::NetworkEmulation::rules uses too).
-LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to);
+// `now` (sim seconds) decides which windowed entries apply.
+LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to,
+                 double now = 0.0);
 
 // An abnormal agent: the world assigns `fault` to `agent` at at_s (a Command) and flags it. The
 // fault's kind and parameters come from the file; its duration and wander seed are the world's.

@@ -141,8 +141,11 @@ class Participant {
       const;  // validation, summed over this participant's readers
   protocol::NetworkStats networkStats() const;  // both, in the compact form trajectories carry
 
-  // Replaces the impairment at run time (e.g. a partition at sim time t); link states restart.
+  // Replaces the impairment at run time; link states restart.
   Status setEmulation(const protocol::NetworkEmulation& emulation);
+  // The run's sim time as this process last saw it: it decides which windowed link rules
+  // (LinkRule::from_s, until_s) are in force. Processes call it as their clock advances.
+  void setSimTime(double now);
 
   const ParticipantConfig& config() const;
   protocol::GuidPrefix guidPrefix() const;
