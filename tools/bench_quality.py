@@ -65,15 +65,26 @@ BURSTY = """network:
 """
 
 
+# Abnormal agents of the 75-agent cube (5 x 5 columns, 1.8 m apart), by count. Hovering ones sit
+# in the middle of the formation and drifting ones (-0.3 m/s along x) start at its front, so most
+# normal agents must pass them; wanderers (1.5 m around where they were) are spread out. No two
+# abnormal agents can meet: none of them plans, so a collision between two of them would measure
+# the schedule, not the planner. No other abnormal agent lies within 0.9 m of a drifting agent's
+# line backwards, hovering and wandering agents keep their reach plus 0.9 m apart, and drifting
+# lines are 1.8 m apart (checked against the start positions of the cube formation).
+ABNORMAL75 = {
+    1: [(9, "hover")],
+    3: [(48, "hover"), (5, "drift"), (42, "wander")],
+    9: [(9, "hover"), (7, "drift"), (18, "wander"), (33, "hover"), (59, "drift"), (66, "wander"),
+        (48, "hover"), (36, "drift"), (74, "wander")],
+}
+
+
 def abnormal75(name, count):
-    # Faults start before the forest (x = 8 m): hovering and wandering agents stay in the start
-    # area, drifting ones fly back, so the normal agents must pass them and none of them meets a
-    # tree. Kinds rotate hover, drift, wander over agents spread through the formation.
-    kinds = ["hover", "drift", "wander"]
+    # Faults start at 3 s, before the forest (x = 8 m): hovering and wandering agents stay in the
+    # start area and drifting ones fly back, so none of them meets a tree.
     lines = ["faults:"]
-    for k in range(count):
-        agent = (k * 37 + 11) % 75
-        kind = kinds[k % 3]
+    for agent, kind in ABNORMAL75[count]:
         lines.append(f"  - {{agent: {agent}, type: {kind}, at_s: 3"
                      + (", params: {velocity_mps: [-0.3, 0, 0]}" if kind == "drift" else "")
                      + (", params: {radius_m: 1.5, speed_mps: 0.5}" if kind == "wander" else "")
@@ -174,6 +185,24 @@ def fly(launch, scenario, run_dir, timeout):
     return code, wall, summary
 
 
+def collisions_seen(run_dir):
+    """Every collision's start from the run's events: [agent, other or obstacle, sim time]."""
+    seen = []
+    try:
+        with open(os.path.join(run_dir, "events.jsonl")) as f:
+            for line in f:
+                try:
+                    e = json.loads(line)
+                except ValueError:
+                    continue
+                if e.get("kind") in ("collision_agent", "collision_obstacle") and \
+                        e.get("detail") == "start":
+                    seen.append([e.get("agent"), e.get("other", "obstacle"), e.get("sim_time")])
+    except OSError:
+        pass
+    return seen
+
+
 def verdict(summary, code, bound):
     normal = summary.get("normal_agents")
     reached = summary.get("agents_reached_goal")
@@ -232,6 +261,7 @@ def main():
                    "min_obstacle_clearance_m": s.get("min_obstacle_clearance_m"),
                    "plans": s.get("plans"), "plan_failures": s.get("plan_failures"),
                    "rtf": s.get("real_time_factor"), "messages_dropped": s.get("messages_dropped"),
+                   "collisions": collisions_seen(os.path.join(args.out, name)),
                    "pass": not misses, "misses": misses}
             print(json.dumps(row), flush=True)
             jsonl.write(json.dumps(row) + "\n")

@@ -14,6 +14,7 @@
 #include <fstream>
 #include <iterator>
 #include <set>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -152,7 +153,7 @@ TEST(FlightTest, NormalAgentsFlyAroundHoveringWanderingAndDriftingAgentsWithoutA
 // Everything agent 7 sends is lost for 8 s of its flight: the others hold it where its last
 // trajectory ends, with a growing margin, while it keeps flying among them. Nobody collides, and
 // it counts as at its goal although the world flagged it down meanwhile.
-TEST(FlightTest, AnAgentWhoseBroadcastsAreCutIsStillAvoidedAndCounted) {
+TEST(FlightTest, AnAgentWhoseBroadcastsAreCutIsStillAvoided) {
   const flip_test::TempDir temp("flight_cut");
   const fs::path run = temp / "run";
   ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml",
@@ -163,18 +164,30 @@ TEST(FlightTest, AnAgentWhoseBroadcastsAreCutIsStillAvoidedAndCounted) {
   ASSERT_TRUE(launched) << "flip run did not finish";
   EXPECT_EQ(launched->code, 0) << launched->describe();
   checkCompleteRun(run, 20, kNominalEdistBound);
-  // The world did flag it down during the cut (no trajectory for 6 s), and up again after.
-  std::ifstream events(run / "events.jsonl");
-  bool down = false;
-  bool up_again = false;
-  for (std::string line; std::getline(events, line);) {
-    const json e = json::parse(line, nullptr, false);
-    if (!e.is_object() || e.value("agent", -1) != 7) continue;
-    down = down || e.value("kind", "") == "agent_down";
-    up_again = up_again || (down && e.value("kind", "") == "agent_up");
+  // The recorder listens like any agent: it heard agent 7 before and after the cut, never during
+  // it. (The world still did: it simulates the agents' bodies, whose links are never impaired.)
+  std::ifstream planning(run / "planning.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(planning, line));  // header: sim_time_s,agent,seq,stamp_s,...
+  int before = 0;
+  int during = 0;
+  int after = 0;
+  while (std::getline(planning, line)) {
+    std::istringstream fields(line);
+    std::string sim_time, agent, seq, stamp;
+    std::getline(fields, sim_time, ',');
+    std::getline(fields, agent, ',');
+    std::getline(fields, seq, ',');
+    std::getline(fields, stamp, ',');
+    if (agent != "7") continue;
+    const double received = std::stod(sim_time);
+    if (received < 6.0) ++before;
+    if (received >= 6.5 && received < 14.0) ++during;
+    if (received >= 14.5) ++after;
   }
-  EXPECT_TRUE(down);
-  EXPECT_TRUE(up_again);
+  EXPECT_GT(before, 0);
+  EXPECT_EQ(during, 0);
+  EXPECT_GT(after, 0);
 }
 
 // This flight also runs the static endpoint discovery (the catalogue auto picks from 80 agents up),

@@ -164,6 +164,34 @@ TEST(LinkModelTest, RulesMatchInOrderAndFallBackToTheDefaults) {
   EXPECT_EQ(e.paramsFor(4, 6).loss, 0.1);
 }
 
+TEST(LinkModelTest, TheSimulatorsLinksTakeOnlyRulesNamingIt) {
+  NetworkEmulation e;
+  e.enabled = true;
+  e.simulator = 10;
+  e.defaults.loss = 0.3;
+  LinkRule cut{3, kAnyParticipant, {}};
+  cut.params.loss = 1.0;
+  LinkRule to_simulator{4, 10, {}};
+  to_simulator.params.latency_mean_s = 0.2;
+  e.rules = {cut, to_simulator};
+  EXPECT_EQ(e.paramsFor(3, 5).loss, 1.0);
+  EXPECT_EQ(e.ruleFor(3, 10, 0.0), -1);  // the wildcard does not reach the simulator
+  EXPECT_FALSE(e.paramsFor(3, 10).impaired());
+  EXPECT_FALSE(e.paramsFor(10, 3).impaired());  // nor do the defaults, either way
+  EXPECT_EQ(e.paramsFor(4, 10).latency_mean_s, 0.2);
+  EXPECT_EQ(e.paramsFor(5, 6).loss, 0.3);
+  NetworkEmulator at_simulator(e, 10);
+  NetworkEmulator at_agent(e, 5);
+  int lost_at_simulator = 0;
+  int lost_at_agent = 0;
+  for (int i = 0; i < 200; ++i) {
+    lost_at_simulator += at_simulator.onDatagram(3, Channel::kUserData).drop ? 1 : 0;
+    lost_at_agent += at_agent.onDatagram(3, Channel::kUserData).drop ? 1 : 0;
+  }
+  EXPECT_EQ(lost_at_simulator, 0);
+  EXPECT_EQ(lost_at_agent, 200);
+}
+
 TEST(LinkModelTest, AWindowedRuleAppliesOnlyInsideItsSimTimeWindow) {
   NetworkEmulation e;
   e.enabled = true;

@@ -207,10 +207,10 @@ TEST(LoaderTest, ReadsTheSimTimeWindowOfALinkOverride) {
   EXPECT_EQ(links[0].until_s, 14.0);
   EXPECT_FALSE(links[1].from_s || links[1].until_s);
   const Endpoint agent4{Endpoint::Kind::kAgent, 4};
-  const Endpoint world{Endpoint::Kind::kWorld, -1};
-  EXPECT_EQ(linkFor(windowed.scenario->network, agent4, world, 7.9).loss, 0.0);
-  EXPECT_EQ(linkFor(windowed.scenario->network, agent4, world, 8.0).loss, 1.0);
-  EXPECT_EQ(linkFor(windowed.scenario->network, agent4, world, 14.0).loss, 0.0);
+  const Endpoint agent5{Endpoint::Kind::kAgent, 5};
+  EXPECT_EQ(linkFor(windowed.scenario->network, agent4, agent5, 7.9).loss, 0.0);
+  EXPECT_EQ(linkFor(windowed.scenario->network, agent4, agent5, 8.0).loss, 1.0);
+  EXPECT_EQ(linkFor(windowed.scenario->network, agent4, agent5, 14.0).loss, 0.0);
   EXPECT_TRUE(hasProblem(
       parse("agents: {count: 8}\nnetwork: {links: [{from: 4, to: '*', from_s: 9, until_s: 3}]}\n"),
       "x.yaml: network.links[0].until_s: expected a time after from_s (9), got 3"));

@@ -14,6 +14,7 @@ namespace {
 
 Endpoint agent(int id) { return Endpoint{Endpoint::Kind::kAgent, id}; }
 const Endpoint kWorld{Endpoint::Kind::kWorld, -1};
+const Endpoint kRecorder{Endpoint::Kind::kRecorder, -1};
 const Endpoint kAny{Endpoint::Kind::kAny, -1};
 
 TEST(ScenarioTest, NamesRoundTrip) {
@@ -53,6 +54,24 @@ TEST(ScenarioTest, LinkForUsesTheFirstMatchingOverride) {
   EXPECT_DOUBLE_EQ(linkFor(network, agent(2), agent(1)).latency_ms, 5.0);
 }
 
+TEST(ScenarioTest, TheWorldsLinksTakeOnlyOverridesNamingTheWorld) {
+  NetworkSpec network;
+  network.default_link.loss = 0.3;
+  LinkSpec cut;
+  cut.loss = 1.0;
+  LinkSpec slow;
+  slow.latency_ms = 200.0;
+  network.links = {{agent(1), kAny, cut}, {agent(2), kWorld, slow}, {kAny, kWorld, cut}};
+  EXPECT_EQ(linkFor(network, agent(1), agent(3)).loss, 1.0);
+  EXPECT_EQ(linkFor(network, agent(3), kWorld).loss, 1.0);  // an entry naming the world applies
+  EXPECT_EQ(linkFor(network, kWorld, agent(1)), LinkSpec{});  // a '*' entry or the default: not
+  network.links.pop_back();
+  EXPECT_EQ(linkFor(network, agent(1), kWorld), LinkSpec{});
+  EXPECT_EQ(linkFor(network, kWorld, kRecorder), LinkSpec{});
+  EXPECT_EQ(linkFor(network, agent(2), kWorld).latency_ms, 200.0);
+  EXPECT_EQ(linkFor(network, agent(3), kRecorder).loss, 0.3);
+}
+
 TEST(ScenarioTest, LinkOverridesInheritTheDefaultLink) {
   const auto outcome = parseScenario(
       ParseInput{"agents: {count: 4}\n"
@@ -64,7 +83,7 @@ TEST(ScenarioTest, LinkOverridesInheritTheDefaultLink) {
                  "x",
                  {}});
   ASSERT_TRUE(outcome.scenario);
-  const LinkSpec link = linkFor(outcome.scenario->network, agent(2), kWorld);
+  const LinkSpec link = linkFor(outcome.scenario->network, agent(2), agent(3));
   EXPECT_DOUBLE_EQ(link.latency_ms, 20.0);
   EXPECT_DOUBLE_EQ(link.loss, 0.3);
   ASSERT_TRUE(link.gilbert_elliott);

@@ -104,6 +104,7 @@ Result<protocol::NetworkEmulation> toNetworkEmulation(const scenario::NetworkSpe
   emulation.seed = network.seed;
   emulation.defaults = toLinkParams(network.default_link);
   emulation.enabled = emulation.defaults.impaired();
+  emulation.simulator = protocol::RunLayout{agent_count}.worldIndex();
   for (const scenario::LinkOverride& link : network.links) {
     protocol::LinkRule rule;
     rule.from = participantIndex(link.from, agent_count);

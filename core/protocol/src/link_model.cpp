@@ -70,7 +70,11 @@ Status checkLinkParams(const LinkParams& params) { return checkLink(params, "");
 
 int NetworkEmulation::ruleFor(uint32_t from, uint32_t to, double now) const {
   for (size_t i = 0; i < rules.size(); ++i) {
-    if (rules[i].matches(from, to, now)) {
+    const LinkRule& r = rules[i];
+    const bool wildcard_on_simulator =
+        simulator && ((from == *simulator && r.from == kAnyParticipant) ||
+                      (to == *simulator && r.to == kAnyParticipant));
+    if (r.matches(from, to, now) && !wildcard_on_simulator) {
       return static_cast<int>(i);
     }
   }
@@ -78,8 +82,12 @@ int NetworkEmulation::ruleFor(uint32_t from, uint32_t to, double now) const {
 }
 
 const LinkParams& NetworkEmulation::paramsFor(uint32_t from, uint32_t to, double now) const {
+  static const LinkParams kUnimpaired;
   const int rule = ruleFor(from, to, now);
-  return rule < 0 ? defaults : rules[static_cast<size_t>(rule)].params;
+  if (rule >= 0) {
+    return rules[static_cast<size_t>(rule)].params;
+  }
+  return simulator && (from == *simulator || to == *simulator) ? kUnimpaired : defaults;
 }
 
 Status checkNetworkEmulation(const NetworkEmulation& emulation) {
@@ -183,7 +191,7 @@ LinkModel& NetworkEmulator::model(uint32_t sender, Channel channel) {
         windowed ? emulation_.seed ^ (0x9E3779B97F4A7C15ull * static_cast<uint64_t>(rule + 1))
                  : emulation_.seed;
     it = models_
-             .try_emplace(key, r == nullptr ? emulation_.defaults : r->params, seed, sender, self_,
+             .try_emplace(key, emulation_.paramsFor(sender, self_, now_s_), seed, sender, self_,
                           channel)
              .first;
   }

@@ -104,10 +104,16 @@ std::string toString(const Endpoint& endpoint) {
 }
 
 LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to, double now) {
+  auto isWorld = [](const Endpoint& e) { return e.kind == Endpoint::Kind::kWorld; };
   for (const LinkOverride& link : network.links) {
-    if (link.from.matches(from) && link.to.matches(to) && link.activeAt(now)) return link.link;
+    const bool wildcard_on_world = (isWorld(from) && link.from.kind == Endpoint::Kind::kAny) ||
+                                   (isWorld(to) && link.to.kind == Endpoint::Kind::kAny);
+    if (link.from.matches(from) && link.to.matches(to) && link.activeAt(now) &&
+        !wildcard_on_world) {
+      return link.link;
+    }
   }
-  return network.default_link;
+  return isWorld(from) || isWorld(to) ? LinkSpec{} : network.default_link;
 }
 
 }  // namespace flip::scenario

@@ -6,7 +6,17 @@
 # (ROS 2 Jazzy or newer with rmw_fastrtps) to receive it. See README.md.
 
 # plan_status values (the planner's status code)
-uint8 PLAN_OK = 0
+uint8 PLAN_OK = 0                  # a new, validated trajectory
+uint8 PLAN_HOLDING = 1             # at the goal: a validated hold
+uint8 PLAN_INVALID_INPUT = 2       # failures 2-7: the plan was rejected (the agent then falls to 8-10)
+uint8 PLAN_OPTIMIZER_FAILED = 3
+uint8 PLAN_NON_FINITE = 4
+uint8 PLAN_LIMITS_VIOLATED = 5
+uint8 PLAN_OBSTACLE_COLLISION = 6
+uint8 PLAN_AGENT_COLLISION = 7
+uint8 PLAN_WITHOUT_FORMATION = 8   # the plan with formation failed its check, one without passed
+uint8 PLAN_STOPPING = 9            # no plan passed: a stop from the current state, then a hold
+uint8 PLAN_CONTINUING = 10         # no new plan passed: the committed remainder still does, kept
 
 uint32 agent_id             # sending agent, 0 .. agent_count-1
 uint32 seq                  # publication counter of this agent, strictly increasing

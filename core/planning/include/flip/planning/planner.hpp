@@ -100,25 +100,26 @@ struct PlannerInput {
   bool detour = false;
 };
 
-// The outcome of a cycle; the values are wire codes (PlannerStats::status), so new ones go last.
+// The outcome of a cycle. The values are wire codes (PlannerStats::status, Trajectory.plan_status,
+// named in Trajectory.msg): never renumber, new ones go last.
 enum class PlanStatus {
-  kOk,                 // a new, validated trajectory
-  kHolding,            // at the goal: a validated hold trajectory
-  kInvalidInput,       // non-finite state or goal, bad slot, bad formation
-  kOptimizerFailed,    // L-BFGS ended in an unusable state
-  kNonFinite,          // the optimized trajectory has NaN/inf
-  kLimitsViolated,     // speed or acceleration above the limits (with tolerance)
-  kObstacleCollision,  // the fine check found an obstacle within agent_radius
-  kAgentCollision,     // the fine check found another agent within 2 * agent_radius (+ margin)
+  kOk = 0,                 // a new, validated trajectory
+  kHolding = 1,            // at the goal: a validated hold trajectory
+  kInvalidInput = 2,       // non-finite state or goal, bad slot, bad formation
+  kOptimizerFailed = 3,    // L-BFGS ended in an unusable state
+  kNonFinite = 4,          // the optimized trajectory has NaN/inf
+  kLimitsViolated = 5,     // speed or acceleration above the limits (with tolerance)
+  kObstacleCollision = 6,  // the fine check found an obstacle within agent_radius
+  kAgentCollision = 7,     // the fine check found another agent within 2 * agent_radius (+ margin)
   // The plan with the formation failed its check (diagnostics.first_failure says how); a plan
   // without the formation term passed it: safety is never traded for the formation.
-  kWithoutFormation,
+  kWithoutFormation = 8,
   // No plan passed the check: the trajectory is a stop from the start state, then a hold
   // (stoppingTrajectory); diagnostics.first_failure and .stop_check say why and how it fared.
-  kStopping,
+  kStopping = 9,
   // No new plan passed the check, but the rest of the committed trajectory (from start_time)
   // still does: it is kept, re-stamped, so the others' prediction of this agent stays right.
-  kContinuing,
+  kContinuing = 10,
 };
 const char* toString(PlanStatus status);
 // A validated trajectory: kOk, kHolding, kWithoutFormation, kContinuing.

@@ -64,9 +64,14 @@ struct NetworkEmulation {
   std::vector<LinkRule> rules;     // first match wins; e.g. {3, kAny, loss 1} cuts agent 3 off
   bool impair_metatraffic = true;  // false: discovery and heartbeats pass unimpaired
   bool impair_foreign = false;     // true: also impair datagrams from non-FLIP participants
+  // The simulator's participant (the world: the agents' bodies, the clock, the ground truth).
+  // Neither the defaults nor a rule with a wildcard on its side apply to its links, only a rule
+  // that names it: a body flies the plan its agent made, whatever the radio delivers to others.
+  std::optional<uint32_t> simulator;
 
-  // The first rule matching from -> to at sim time `now` (its index), or -1 for the defaults.
+  // The first rule matching from -> to at sim time `now` (its index), or -1 for none.
   int ruleFor(uint32_t from, uint32_t to, double now) const;
+  // That rule's parameters; without one the defaults, or no impairment on a simulator link.
   const LinkParams& paramsFor(uint32_t from, uint32_t to, double now = 0.0) const;
 };
 Status checkNetworkEmulation(const NetworkEmulation& emulation);

@@ -158,7 +158,8 @@ struct NetworkSpec {
 
 // The link model for packets from `from` to `to` (both concrete, never kAny): the first matching
 // override, else the default (the order flip::protocol::NetworkEmulation::rules uses too).
-// `now` (sim seconds) decides which windowed entries apply.
+// `now` (sim seconds) decides which windowed entries apply. The world's links (it simulates the
+// agents' bodies) take only an override that names `world`: no `*` entry, no default.
 LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to,
                  double now = 0.0);
 
