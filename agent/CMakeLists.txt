@@ -2,6 +2,7 @@
 # replanning and broadcast schedules, fault motions, the obstacle field), tested without DDS; the
 # executable adds the node (DDS endpoints and the loop) and main.cpp.
 add_library(flip_agent_lib STATIC
+  src/broadcast_repeats.cpp
   src/fault_state.cpp
   src/mission.cpp
   src/motion.cpp

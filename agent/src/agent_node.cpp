@@ -10,6 +10,7 @@
 #include "flip/agent/motion.hpp"
 #include "flip/agent/obstacle_field.hpp"
 #include "flip/participant_setup/participant_setup.hpp"
+#include "flip/planning/prediction.hpp"
 #include "flip/protocol/agent_status.hpp"
 #include "flip/scenario/formation.hpp"
 #include "flip/scenario/loader.hpp"
@@ -26,6 +27,8 @@ double steadySeconds() {
 
 constexpr double kHoverDuration = 10.0;     // s, hover trajectories before start and while abnormal
 constexpr double kStatusLogPeriodS = 10.0;  // wall s between the progress lines of the log
+constexpr double kConflictStepS = 0.05;     // s between the samples of a conflict check
+constexpr double kConflictReplanGapS = 0.25;  // s: conflicts replan at most this often
 
 }  // namespace
 
@@ -50,6 +53,7 @@ AgentNode::AgentNode(const AgentOptions& options, const scenario::Scenario& scen
                     ? 0.0
                     : params.replan_period_s * options.agent_id / scenario.agents.count),
       prestart_(scenario.agents.count),
+      repeats_(params.repeat_count, params.repeat_interval_s),
       created_s_(steadySeconds()),
       lockstep_(scenario.world.clock.lockstep) {}
 
@@ -155,7 +159,9 @@ void AgentNode::takeInputs() {
   std::vector<protocol::AgentTrajectory> trajectories;
   io_->trajectories->take(trajectories);
   for (protocol::AgentTrajectory& t : trajectories) {
-    if (t.agent_id != options_.agent_id) others_[t.agent_id] = std::move(t);
+    if (t.agent_id == options_.agent_id) continue;
+    watchForConflict(t.trajectory);
+    others_[t.agent_id] = std::move(t);
   }
   if (!logged_all_heard_ && static_cast<int>(others_.size()) + 1 == agents_) {
     logged_all_heard_ = true;  // a start-up milestone (the world waits for every agent's)
@@ -197,7 +203,35 @@ void AgentNode::publish(double stamp, std::uint8_t status, const planning::PlanD
     msg.planner.inliers = static_cast<uint32_t>(std::lround(diag->ofps_mean_inliers));
     msg.planner.neighbours = static_cast<uint32_t>(diag->neighbors_usable);
   }
+  // Compared with what the others hold of this agent (the last sample sent) before it changes.
+  const bool urgent = last_sent_ && mission_.started() &&
+                      isUrgentChange(last_sent_->trajectory, msg.trajectory, stamp,
+                                     params_.conflict_horizon_s, params_.repeat_deviation_m);
   if (Status st = io_->trajectory_out->publish(msg); !st.ok()) log(st.error().message);
+  repeats_.published(stamp, urgent);
+  if (urgent) ++counters_.urgent;
+  last_sent_ = std::move(msg);
+}
+
+void AgentNode::repeatIfDue() {
+  if (!last_sent_ || !repeats_.due(sim_time_) || !mission_.fault().publishes()) return;
+  // The same sample (same seq): receivers that have it drop the copy.
+  if (Status st = io_->trajectory_out->publish(*last_sent_); !st.ok()) log(st.error().message);
+  repeats_.repeated(sim_time_);
+}
+
+void AgentNode::watchForConflict(const planning::Trajectory& other) {
+  // Lockstep runs replan on the grid only (their results must not depend on arrival times).
+  if (lockstep_ || params_.conflict_horizon_s <= 0.0 || !clock_running_ ||
+      !mission_.started() || mission_.stopped() || !mission_.fault().plans()) {
+    return;
+  }
+  if (planning::firstCloserThan(committed_, other, sim_time_,
+                                sim_time_ + params_.conflict_horizon_s, kConflictStepS,
+                                2.0 * params_.agent_radius)) {
+    schedule_.expedite(sim_time_, kConflictReplanGapS);
+    ++counters_.conflicts;
+  }
 }
 
 void AgentNode::flyFault(double t, double t_start, const Eigen::Matrix3d& state) {
@@ -283,23 +317,27 @@ int AgentNode::run(const std::atomic<bool>& stop) {
       replan(sim_time_);
       schedule_.advanceAfter(sim_time_);
     }
+    repeatIfDue();
     if (now - last_status > kStatusLogPeriodS) {
       last_status = now;
-      char buf[200];
+      char buf[256];
       std::snprintf(buf, sizeof buf,
                     "t = %.1f s: %llu plans, %llu stopped, %llu without formation, %llu kept, "
-                    "%llu detours, %llu late, %zu neighbours",
+                    "%llu detours, %llu late, %llu urgent, %llu conflicts, %zu neighbours",
                     sim_time_, static_cast<unsigned long long>(counters_.plans),
                     static_cast<unsigned long long>(counters_.failures),
                     static_cast<unsigned long long>(counters_.without_formation),
                     static_cast<unsigned long long>(counters_.continuing),
                     static_cast<unsigned long long>(counters_.detours),
-                    static_cast<unsigned long long>(counters_.late), others_.size());
+                    static_cast<unsigned long long>(counters_.late),
+                    static_cast<unsigned long long>(counters_.urgent),
+                    static_cast<unsigned long long>(counters_.conflicts), others_.size());
       log(buf);
     }
   }
   log("stopping: " + std::to_string(counters_.plans) + " plans, " +
-      std::to_string(counters_.failures) + " failed");
+      std::to_string(counters_.failures) + " failed, " + std::to_string(counters_.urgent) +
+      " urgent, " + std::to_string(counters_.conflicts) + " conflicts");
   return 0;
 }
 

@@ -26,6 +26,21 @@ TEST(ReplanScheduleTest, ASlowCycleSkipsTheInstantsItMissed) {
   EXPECT_DOUBLE_EQ(s.next(), 4.0);
 }
 
+TEST(ReplanScheduleTest, AConflictBringsTheNextReplanForwardButNotTooSoonAfterTheLast) {
+  ReplanSchedule s(1.0, 0.0);
+  s.advanceAfter(2.0);  // next at 3.0
+  s.expedite(2.1, 0.25);
+  EXPECT_NEAR(s.next(), 2.25, 1e-12);  // not within 0.25 s of the last plan
+  s.expedite(2.6, 0.25);
+  EXPECT_NEAR(s.next(), 2.25, 1e-12);  // already sooner
+  s.advanceAfter(2.25);
+  EXPECT_NEAR(s.next(), 3.0, 1e-12);  // the grid resumes
+  s.expedite(2.9, 0.25);
+  EXPECT_NEAR(s.next(), 2.9, 1e-12);
+  s.expedite(2.95, 0.25);
+  EXPECT_NEAR(s.next(), 2.9, 1e-12);
+}
+
 TEST(ReplanScheduleTest, DelayIsOnePeriodOffTheGrid) {
   ReplanSchedule s(0.5, 0.1);
   s.delay(3.33);

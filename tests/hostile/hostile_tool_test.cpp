@@ -64,9 +64,12 @@ TEST(HostileToolTest, EveryHostileKindIsDroppedAndCountedAndNothingCrashes) {
        {protocol::SampleCheck::kNonFinite, protocol::SampleCheck::kBadSize,
         protocol::SampleCheck::kBadDuration, protocol::SampleCheck::kBadTime,
         protocol::SampleCheck::kOversized, protocol::SampleCheck::kKeyMismatch,
-        protocol::SampleCheck::kStaleSequence, protocol::SampleCheck::kUnknownSender}) {
+        protocol::SampleCheck::kUnknownSender}) {
     EXPECT_GE(c.of(reason), 5u) << toString(reason);
   }
+  // "stale" repeats sequence 1: older than the parked sample (2), or, when that one was missed, a
+  // repeat of the first "stale" sample taken.
+  EXPECT_GE(c.of(protocol::SampleCheck::kStaleSequence) + c.repeats(), 5u);
   EXPECT_EQ(c.accepted, 1u);  // only the parked sample that "stale" is older than
   ASSERT_EQ(got.size(), 1u);
   // The accepted sample is the parked one (10 km away) or, when that best-effort sample went out

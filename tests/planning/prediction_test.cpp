@@ -54,5 +54,33 @@ TEST(PredictionTest, JudgesFreshnessAtThePlanningTime) {
   EXPECT_FALSE(predictPosition(Trajectory(), 5.0).has_value());
 }
 
+// A standstill at x = x0 from absolute time 5 for 1 s.
+Trajectory standingAt(double x0) {
+  Coefficients c = Coefficients::Zero(6, 3);
+  c(0, 0) = x0;
+  return Trajectory(5.0, Eigen::VectorXd::Ones(1), c);
+}
+
+TEST(PredictionTest, DivergenceIsTheLargestGapBetweenTwoPlansOverTheWindow) {
+  // movingX() reaches x = 2 at t = 6 and holds; a stop at x = 0 is 2 m away from then on.
+  EXPECT_NEAR(maxDivergence(movingX(), standingAt(0.0), 5.0, 8.0, 0.1), 2.0, 1e-9);
+  EXPECT_NEAR(maxDivergence(movingX(), standingAt(0.0), 5.0, 5.5, 0.1), 1.0, 1e-9);  // t1 sampled
+  EXPECT_NEAR(maxDivergence(movingX(), movingX(), 5.0, 8.0, 0.1), 0.0, 1e-12);
+  EXPECT_EQ(maxDivergence(movingX(), standingAt(0.0), 6.0, 5.0, 0.1), 0.0);
+  EXPECT_TRUE(std::isinf(maxDivergence(Trajectory(), movingX(), 5.0, 8.0, 0.1)));
+  EXPECT_TRUE(std::isinf(maxDivergence(movingX(), movingX(), 5.0, 8.0, 0.0)));
+}
+
+TEST(PredictionTest, FindsTheFirstTimeTwoAgentsComeTooClose) {
+  // An agent moving at 2 m/s from x = 0 towards one standing at x = 1.5 is within 0.45 m once
+  // x > 1.05, i.e. after t = 5.525: the first sample of a 0.1 s grid is 5.6.
+  const auto t = firstCloserThan(movingX(), standingAt(1.5), 5.0, 8.0, 0.1, 0.45);
+  ASSERT_TRUE(t.has_value());
+  EXPECT_NEAR(*t, 5.6, 1e-9);
+  EXPECT_FALSE(firstCloserThan(movingX(), standingAt(1.5), 5.0, 5.5, 0.1, 0.45).has_value());
+  EXPECT_FALSE(firstCloserThan(movingX(), standingAt(4.0), 5.0, 8.0, 0.1, 0.45).has_value());
+  EXPECT_FALSE(firstCloserThan(Trajectory(), standingAt(1.5), 5.0, 8.0, 0.1, 0.45).has_value());
+}
+
 }  // namespace
 }  // namespace flip::planning

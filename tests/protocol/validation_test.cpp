@@ -128,9 +128,10 @@ TEST(ValidationTest, RejectsStartTimesFarFromTheReceiverClock) {
 TEST(ValidationTest, SequenceTrackerAcceptsOnlyNewerSequencesPerWriter) {
   SequenceTracker tracker;
   EXPECT_EQ(tracker.admit(1, 10), SampleCheck::kOk);
-  EXPECT_EQ(tracker.admit(1, 10), SampleCheck::kStaleSequence);
+  EXPECT_EQ(tracker.admit(1, 10), SampleCheck::kRepeat);
   EXPECT_EQ(tracker.admit(1, 9), SampleCheck::kStaleSequence);
   EXPECT_EQ(tracker.admit(1, 11), SampleCheck::kOk);
+  EXPECT_EQ(tracker.admit(1, 11), SampleCheck::kRepeat);
   EXPECT_EQ(tracker.admit(2, 0), SampleCheck::kOk);  // a restarted writer starts afresh
   EXPECT_EQ(tracker.admit(1, 10), SampleCheck::kStaleSequence);
   EXPECT_EQ(tracker.writers(), 2u);
@@ -273,9 +274,11 @@ TEST(ValidationTest, RejectionCountsSumOverReasons) {
   a.by_reason[static_cast<size_t>(SampleCheck::kNonFinite)] = 2;
   RejectionCounts b;
   b.by_reason[static_cast<size_t>(SampleCheck::kStaleSequence)] = 5;
+  b.by_reason[static_cast<size_t>(SampleCheck::kRepeat)] = 4;  // dropped, but no rejection
   a += b;
   EXPECT_EQ(a.accepted, 3u);
   EXPECT_EQ(a.rejected(), 7u);
+  EXPECT_EQ(a.repeats(), 4u);
   EXPECT_EQ(a.of(SampleCheck::kStaleSequence), 5u);
   EXPECT_STREQ(toString(SampleCheck::kStaleSequence), "stale_sequence");
 }

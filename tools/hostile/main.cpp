@@ -190,11 +190,11 @@ int main(int argc, char** argv) {
     }
   };
   refreshClock();
-  // One valid sample parked 10 km away, so that "stale" (sequence 1) has a sample it is not
-  // newer than. Sequence 1 too: a world or agent that already heard the real agent drops it as
+  // One valid sample parked 10 km away, so that "stale" (sequence 1) has a newer sample before it.
+  // Sequence 2, barely more: a world or agent that already heard the real agent drops it as
   // stale, so the impostor never teleports a flying agent (with 1000 it once froze agent 5 in a
   // flight test: the world then refused the real agent's lower sequence numbers).
-  flip::transport::RawTrajectory parked = flip::tools::validTrajectory(o.impersonate, 1, sim_time);
+  flip::transport::RawTrajectory parked = flip::tools::validTrajectory(o.impersonate, 2, sim_time);
   for (int row : {0, 6, 12}) {
     parked.coefficients[row * 3] = 1e4;
   }

@@ -113,6 +113,11 @@ Status validateParams(const PlannerParams& p) {
   positive("hold_duration_s", p.hold_duration_s);
   positive("replan_period_s", p.replan_period_s);
   nonNegative("replan_lead_s", p.replan_lead_s);
+  if (p.repeat_count < 0 || p.repeat_count > 20)
+    errors << "planner.repeat_count: must be in [0, 20], got " << p.repeat_count << "\n";
+  positive("repeat_interval_s", p.repeat_interval_s);
+  nonNegative("repeat_deviation_m", p.repeat_deviation_m);
+  nonNegative("conflict_horizon_s", p.conflict_horizon_s);
   if (!(p.ofps.ransac.inlier_threshold_m > 0.0))
     errors << "planner.ransac_threshold: must be > 0, got " << p.ofps.ransac.inlier_threshold_m
            << "\n";

@@ -44,6 +44,8 @@ const char* toString(SampleCheck check) {
       return "bad_time";
     case SampleCheck::kContested:
       return "contested";
+    case SampleCheck::kRepeat:
+      return "repeat";
     case SampleCheck::kBadValue:
       return "bad_value";
   }
@@ -53,7 +55,7 @@ const char* toString(SampleCheck check) {
 uint64_t RejectionCounts::rejected() const {
   uint64_t sum = 0;
   for (size_t i = 1; i < kSampleCheckCount; ++i) {
-    sum += by_reason[i];
+    if (i != static_cast<size_t>(SampleCheck::kRepeat)) sum += by_reason[i];
   }
   return sum;
 }
@@ -245,7 +247,10 @@ SampleCheck SequenceTracker::admit(uint64_t writer, uint64_t seq) {
   if (inserted) {
     return SampleCheck::kOk;
   }
-  if (seq <= it->second) {
+  if (seq == it->second) {
+    return SampleCheck::kRepeat;
+  }
+  if (seq < it->second) {
     return SampleCheck::kStaleSequence;
   }
   it->second = seq;

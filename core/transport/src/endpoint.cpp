@@ -209,6 +209,7 @@ size_t Reader<T>::take(std::vector<T>& out, std::vector<protocol::ReceiveInfo>* 
     }
     d.counts.add(check);
     d.core->counts.add(check);
+    if (check == protocol::SampleCheck::kRepeat) continue;  // a copy of a sample already taken
     if (check != protocol::SampleCheck::kOk) {
       d.core->log.report(d.topic + ": " + toString(check), detail::describe(sender, d.scratch));
       continue;

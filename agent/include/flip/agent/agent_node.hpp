@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 
+#include "flip/agent/broadcast_repeats.hpp"
 #include "flip/agent/mission.hpp"
 #include "flip/agent/options.hpp"
 #include "flip/agent/prestart_broadcast.hpp"
@@ -34,6 +35,8 @@ struct PlanCounters {
   std::uint64_t continuing = 0;         // no new plan passed; the committed one still did
   std::uint64_t late = 0;               // took longer than the planning lead (paced runs)
   std::uint64_t detours = 0;            // plans made as a stalled agent's detour
+  std::uint64_t urgent = 0;             // publications repeated (BroadcastRepeats)
+  std::uint64_t conflicts = 0;          // replans brought forward by a conflicting neighbour
 };
 
 class AgentNode {
@@ -58,6 +61,8 @@ class AgentNode {
   void replan(double t);
   void flyFault(double t, double t_start, const Eigen::Matrix3d& state);
   void publish(double stamp, std::uint8_t status, const planning::PlanDiagnostics* diag);
+  void repeatIfDue();
+  void watchForConflict(const planning::Trajectory& other);
   void log(const std::string& line) const;
   Eigen::Matrix3d stateAt(double t) const;
 
@@ -70,6 +75,7 @@ class AgentNode {
   ReplanSchedule schedule_;
   PreStartBroadcast prestart_;
   ProgressMonitor progress_;
+  BroadcastRepeats repeats_;
 
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<Endpoints> io_;
@@ -80,6 +86,7 @@ class AgentNode {
   bool logged_all_heard_ = false;   // "holds every other agent's trajectory" logged once
   planning::Trajectory committed_;  // what this agent flies
   std::uint32_t seq_ = 0;
+  std::optional<protocol::AgentTrajectory> last_sent_;  // what the others last heard from it
   double sim_time_ = 0.0;
   bool clock_running_ = false;
   bool lockstep_ = false;

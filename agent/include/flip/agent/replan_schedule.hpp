@@ -13,6 +13,10 @@ class ReplanSchedule {
   // After a replan at `now`: the next instant of the schedule strictly after it (a slow cycle
   // skips the instants it missed).
   void advanceAfter(double now);
+  // A conflict seen at `now`: the next replan comes at once, but not sooner than min_gap_s after
+  // the last one (a run of conflicting samples costs one extra plan per gap at most). The grid
+  // resumes after it.
+  void expedite(double now, double min_gap_s);
   // One period from `now`, off the grid (the stopped agent's slow heartbeat).
   void delay(double now) { next_s_ = now + period_s_; }
   double next() const { return next_s_; }
@@ -21,6 +25,7 @@ class ReplanSchedule {
   double period_s_;
   double phase_s_;
   double next_s_ = 0.0;
+  double last_s_ = -1e300;  // the last replan (advanceAfter)
 };
 
 }  // namespace flip::agent

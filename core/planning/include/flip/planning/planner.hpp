@@ -69,6 +69,17 @@ struct PlannerParams {
   // Runtime cycle (used by the agent process and the world's lockstep, not by plan() itself).
   double replan_period_s = 1.0;  // s of sim time between an agent's replans
   double replan_lead_s = 0.1;    // s: a plan made at t starts at t + lead (real-time mode)
+  // Broadcast repeats (agent process): a plan that puts the agent more than repeat_deviation_m
+  // from where its previous broadcast said it would be within conflict_horizon_s is sent
+  // repeat_count more times, every repeat_interval_s of sim time. Best-effort samples are lost
+  // in bursts, and a missed stop is a neighbour flying into the stopped agent.
+  int repeat_count = 4;
+  double repeat_interval_s = 0.1;
+  double repeat_deviation_m = 0.3;
+  // A received trajectory that comes within 2 agent_radius of what this agent flies within
+  // conflict_horizon_s makes it replan at once rather than at its next instant (real-time mode;
+  // 0 = never).
+  double conflict_horizon_s = 3.0;
 
   static LbfgsParams defaultLbfgs() {
     LbfgsParams p;

@@ -44,6 +44,16 @@ std::optional<Eigen::Vector3d> predictPosition(const Trajectory& trajectory, dou
 // Velocity consistent with predictPosition (zero outside the trajectory's span).
 Eigen::Vector3d predictVelocity(const Trajectory& trajectory, double t_abs);
 
+// The largest distance between where `a` and where `b` put an agent over [t0, t1] (predictPosition
+// sampled every dt and at t1): how wrong a receiver still holding `a` is once `b` replaced it.
+// 0 when t1 < t0; infinity when either trajectory is empty or an argument is not finite.
+double maxDivergence(const Trajectory& a, const Trajectory& b, double t0, double t1, double dt);
+
+// The first sample time in [t0, t1] (every dt, and t1) at which agents flying `a` and `b` are
+// closer than `distance`, or nullopt (also when either trajectory is empty).
+std::optional<double> firstCloserThan(const Trajectory& a, const Trajectory& b, double t0,
+                                      double t1, double dt, double distance);
+
 // Another agent as the planner sees it: its formation slot and its last trajectory (not owned).
 struct Neighbor {
   int slot = -1;  // index into the desired formation

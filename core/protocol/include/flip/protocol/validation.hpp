@@ -26,8 +26,10 @@ enum class SampleCheck : uint8_t {
   kBadTime,        // a start or event time far from the receiver's clock, or negative
   kBadValue,       // an unknown enum value, an id out of range, or an impossible quantity
   kContested,      // another writer speaks for this agent and is still publishing (SourceArbiter)
+  kRepeat,         // the same sequence as the last accepted one: a deliberate repeat of a sample
+                   // already taken (agents resend urgent plans), dropped but not a rejection
 };
-inline constexpr size_t kSampleCheckCount = 11;
+inline constexpr size_t kSampleCheckCount = 12;
 const char* toString(SampleCheck check);
 
 struct ValidationParams {
@@ -55,7 +57,8 @@ struct RejectionCounts {
   uint64_t accepted = 0;
   std::array<uint64_t, kSampleCheckCount> by_reason{};  // index = SampleCheck; [kOk] unused
 
-  uint64_t rejected() const;
+  uint64_t rejected() const;  // every drop but kRepeat
+  uint64_t repeats() const { return of(SampleCheck::kRepeat); }
   uint64_t of(SampleCheck check) const { return by_reason[static_cast<size_t>(check)]; }
   RejectionCounts& operator+=(const RejectionCounts& other);
 };
@@ -82,7 +85,8 @@ SampleCheck checkCommand(const Command& sample, const ValidationParams& params);
 // caller). A restarted process writes with a new GUID, so its sequence starts afresh.
 class SequenceTracker {
  public:
-  // kOk and remembers `seq` if it is newer than the last accepted one of `writer`.
+  // kOk and remembers `seq` if it is newer than the last accepted one of `writer`; kRepeat if it
+  // is that one; kStaleSequence if older.
   SampleCheck admit(uint64_t writer, uint64_t seq);
   size_t writers() const { return last_.size(); }
 
