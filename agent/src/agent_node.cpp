@@ -222,8 +222,8 @@ void AgentNode::repeatIfDue() {
 
 void AgentNode::watchForConflict(const planning::Trajectory& other) {
   // Lockstep runs replan on the grid only (their results must not depend on arrival times).
-  if (lockstep_ || params_.conflict_horizon_s <= 0.0 || !clock_running_ ||
-      !mission_.started() || mission_.stopped() || !mission_.fault().plans()) {
+  if (lockstep_ || params_.conflict_horizon_s <= 0.0 || !clock_running_ || !mission_.started() ||
+      mission_.stopped() || !mission_.fault().plans()) {
     return;
   }
   if (planning::firstCloserThan(committed_, other, sim_time_,

@@ -63,7 +63,7 @@ TEST(ScenarioTest, TheWorldsLinksTakeOnlyOverridesNamingTheWorld) {
   slow.latency_ms = 200.0;
   network.links = {{agent(1), kAny, cut}, {agent(2), kWorld, slow}, {kAny, kWorld, cut}};
   EXPECT_EQ(linkFor(network, agent(1), agent(3)).loss, 1.0);
-  EXPECT_EQ(linkFor(network, agent(3), kWorld).loss, 1.0);  // an entry naming the world applies
+  EXPECT_EQ(linkFor(network, agent(3), kWorld).loss, 1.0);    // an entry naming the world applies
   EXPECT_EQ(linkFor(network, kWorld, agent(1)), LinkSpec{});  // a '*' entry or the default: not
   network.links.pop_back();
   EXPECT_EQ(linkFor(network, agent(1), kWorld), LinkSpec{});

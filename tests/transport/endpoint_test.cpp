@@ -124,8 +124,7 @@ TEST_F(HostileTest, DropsEachKindOfBadTrajectoryAndCountsItByReason) {
     EXPECT_EQ(delta.accepted, 0u) << c.name;
     EXPECT_EQ(delta.of(c.expected), 1u) << c.name << ": " << toString(c.expected);
   }
-  EXPECT_EQ(send(*agent_writer_, valid(0, 9), false).of(protocol::SampleCheck::kStaleSequence),
-            1u);
+  EXPECT_EQ(send(*agent_writer_, valid(0, 9), false).of(protocol::SampleCheck::kStaleSequence), 1u);
   // The last accepted sequence again: a deliberate repeat, dropped quietly and not a rejection.
   EXPECT_EQ(send(*agent_writer_, valid(0, 10), false).repeats(), 1u);
   EXPECT_EQ(send(*outsider_writer_, valid(1, 50)).of(protocol::SampleCheck::kUnknownSender), 1u);

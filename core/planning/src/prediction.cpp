@@ -61,11 +61,10 @@ double maxDivergence(const Trajectory& a, const Trajectory& b, double t0, double
   if (!windowUsable(a, b, t0, t1, dt)) return std::numeric_limits<double>::infinity();
   double worst = 0.0;
   if (t1 < t0) return worst;
-  sampleBoth(a, b, t0, t1, dt,
-             [&](double, const Eigen::Vector3d& pa, const Eigen::Vector3d& pb) {
-               worst = std::max(worst, (pa - pb).norm());
-               return false;
-             });
+  sampleBoth(a, b, t0, t1, dt, [&](double, const Eigen::Vector3d& pa, const Eigen::Vector3d& pb) {
+    worst = std::max(worst, (pa - pb).norm());
+    return false;
+  });
   return worst;
 }
 
@@ -73,12 +72,11 @@ std::optional<double> firstCloserThan(const Trajectory& a, const Trajectory& b, 
                                       double t1, double dt, double distance) {
   if (!windowUsable(a, b, t0, t1, dt) || t1 < t0) return std::nullopt;
   std::optional<double> first;
-  sampleBoth(a, b, t0, t1, dt,
-             [&](double t, const Eigen::Vector3d& pa, const Eigen::Vector3d& pb) {
-               if ((pa - pb).norm() >= distance) return false;
-               first = t;
-               return true;
-             });
+  sampleBoth(a, b, t0, t1, dt, [&](double t, const Eigen::Vector3d& pa, const Eigen::Vector3d& pb) {
+    if ((pa - pb).norm() >= distance) return false;
+    first = t;
+    return true;
+  });
   return first;
 }
 
