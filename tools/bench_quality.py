@@ -29,6 +29,19 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAPER_E_DIST = {20: 0.368, 40: 0.607, 60: 0.736, 80: 0.935, 100: 1.258}
 
 
+def forest(region_min, region_max, trunks, height):
+    # The `world.map` block of a forest of `trunks` trunks (r 0.25-0.4 m) of `height` [lo, hi] m.
+    return f"""    kind: forest
+    forest:
+      region_min: {region_min}
+      region_max: {region_max}
+      obstacle_count: {trunks}
+      radius_m: [0.25, 0.4]
+      height_m: {height}
+      resolution_m: 0.1
+"""
+
+
 def smoke20(name, seed=20, obstacles=10, network="", extra=""):
     return f"""name: {name}
 seed: {seed}
@@ -42,15 +55,7 @@ agents:
   formation: {{shape: cube, spacing_m: 1.8}}
 world:
   map:
-    kind: forest
-    forest:
-      region_min: [8, -6, 0]
-      region_max: [22, 6, 6]
-      obstacle_count: {obstacles}
-      radius_m: [0.25, 0.4]
-      height_m: [5, 6]
-      resolution_m: 0.1
-  clock: {{real_time_factor: 1.0, tick_hz: 50}}
+{forest("[8, -6, 0]", "[22, 6, 6]", obstacles, "[5, 6]")}  clock: {{real_time_factor: 1.0, tick_hz: 50}}
 planner: {{method: flip, max_vel: 1.8, max_acc: 4.0}}
 {network}{extra}recorder: {{rate_hz: 10}}
 """
@@ -101,15 +106,7 @@ agents:
   formation: {{shape: cube, spacing_m: 1.8}}
 world:
   map:
-    kind: forest
-    forest:
-      region_min: [8, -10, 0]
-      region_max: [22, 10, 10]
-      obstacle_count: 14
-      radius_m: [0.25, 0.4]
-      height_m: [9, 10]
-      resolution_m: 0.1
-  clock: {{real_time_factor: 0.6, tick_hz: 25}}
+{forest("[8, -10, 0]", "[22, 10, 10]", 14, "[9, 10]")}  clock: {{real_time_factor: 0.6, tick_hz: 25}}
 planner: {{method: flip, max_vel: 1.8, max_acc: 4.0}}
 """ + "\n".join(lines) + "\nrecorder: {rate_hz: 10}\n"
 
@@ -117,15 +114,8 @@ planner: {{method: flip, max_vel: 1.8, max_acc: 4.0}}
 def rectangle(name, obstacles):
     # 13.5 m x 1.5 m, 10 agents on each long edge (1.5 m apart), the long side across the flight.
     points = [f"[{x}, {-6.75 + 1.5 * i:.2f}, 0]" for x in (-0.75, 0.75) for i in range(10)]
-    world = ("""    kind: forest
-    forest:
-      region_min: [8, -10, 0]
-      region_max: [22, 10, 6]
-      obstacle_count: 10
-      radius_m: [0.25, 0.4]
-      height_m: [5, 6]
-      resolution_m: 0.1
-""" if obstacles else "    kind: empty\n")
+    world = (forest("[8, -10, 0]", "[22, 10, 6]", 10, "[5, 6]") if obstacles
+             else "    kind: empty\n")
     return f"""name: {name}
 seed: 13
 duration_s: 60
