@@ -64,7 +64,7 @@ TEST(HostileToolTest, EveryHostileKindIsDroppedAndCountedAndNothingCrashes) {
        {protocol::SampleCheck::kNonFinite, protocol::SampleCheck::kBadSize,
         protocol::SampleCheck::kBadDuration, protocol::SampleCheck::kBadTime,
         protocol::SampleCheck::kOversized, protocol::SampleCheck::kKeyMismatch,
-        protocol::SampleCheck::kUnknownSender}) {
+        protocol::SampleCheck::kUnauthorized}) {
     EXPECT_GE(c.of(reason), 5u) << toString(reason);
   }
   // "stale" repeats sequence 1: older than the parked sample (2), or, when that one was missed, a

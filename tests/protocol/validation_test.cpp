@@ -49,12 +49,27 @@ TEST(ValidationTest, AcceptsAValidTrajectory) {
 }
 
 TEST(ValidationTest, RejectsUnknownSenders) {
+  const ValidationParams p = params();  // 4 agents (0-3), world 4, recorder 5, one tool 6
+  EXPECT_EQ(checkSender(std::nullopt, PublisherRole::kAnyone, p), SampleCheck::kUnknownSender);
+  EXPECT_EQ(checkSender(SenderId{7, 1}, PublisherRole::kAnyone, p), SampleCheck::kUnknownSender);
+  EXPECT_EQ(checkSender(SenderId{7, 1}, PublisherRole::kWorld, p), SampleCheck::kUnknownSender);
+  EXPECT_EQ(checkSender(SenderId{6, 1}, PublisherRole::kAnyone, p), SampleCheck::kOk);
+}
+
+TEST(ValidationTest, EachTopicTakesOnlyItsPublishersRole) {
   const ValidationParams p = params();
-  EXPECT_EQ(checkSender(std::nullopt, false, p), SampleCheck::kUnknownSender);
-  EXPECT_EQ(checkSender(SenderId{7, 1}, false, p), SampleCheck::kUnknownSender);
-  EXPECT_EQ(checkSender(SenderId{6, 1}, false, p), SampleCheck::kOk);
-  EXPECT_EQ(checkSender(SenderId{4, 1}, true, p), SampleCheck::kUnknownSender);  // the world
-  EXPECT_EQ(checkSender(SenderId{3, 1}, true, p), SampleCheck::kOk);
+  EXPECT_EQ(checkSender(SenderId{3, 1}, PublisherRole::kAgents, p), SampleCheck::kOk);
+  EXPECT_EQ(checkSender(SenderId{4, 1}, PublisherRole::kAgents, p), SampleCheck::kUnauthorized);
+  EXPECT_EQ(checkSender(SenderId{6, 1}, PublisherRole::kAgents, p), SampleCheck::kUnauthorized);
+  EXPECT_EQ(checkSender(SenderId{4, 1}, PublisherRole::kWorld, p), SampleCheck::kOk);
+  for (uint32_t index : {0u, 3u, 5u, 6u}) {  // agents, the recorder, a tool
+    EXPECT_EQ(checkSender(SenderId{index, 1}, PublisherRole::kWorld, p), SampleCheck::kUnauthorized)
+        << index;
+  }
+  // A reader that does not know the run's layout cannot tell roles apart.
+  ValidationParams open;
+  EXPECT_EQ(checkSender(SenderId{0, 1}, PublisherRole::kWorld, open), SampleCheck::kOk);
+  EXPECT_STREQ(toString(SampleCheck::kUnauthorized), "unauthorized");
 }
 
 TEST(ValidationTest, RejectsATrajectoryWhoseKeyIsNotTheSender) {

@@ -6,6 +6,7 @@
 
 #include "flip_test/temp_dir.hpp"
 
+#include <sys/stat.h>
 #include <unistd.h>
 #include <algorithm>
 #include <cmath>
@@ -347,8 +348,48 @@ TEST(LoaderTest, LoadScenarioNamesTheFileAndChecksTheOctomapExists) {
   EXPECT_EQ(fixed.error().message,
             file.string() + ": world.map.octomap_file: no such file: " + (dir / "no.bt").string());
   std::ofstream(dir / "no.bt") << "x";
+  const auto not_octomap = loadScenario(file, overrides({"agents.count=3"}));
+  ASSERT_FALSE(not_octomap.ok());
+  EXPECT_EQ(not_octomap.error().message,
+            file.string() +
+                ": world.map.octomap_file: not an OctoMap binary file (.bt: its first line "
+                "must be '# Octomap OcTree binary file'): " +
+                (dir / "no.bt").string());
+  std::ofstream(dir / "no.bt") << "# Octomap OcTree binary file\nid OcTree\n";
   EXPECT_TRUE(loadScenario(file, overrides({"agents.count=3"})).ok());
   EXPECT_FALSE(loadScenario(dir / "missing.yaml").ok());
+}
+
+TEST(LoaderTest, ASecondYamlDocumentIsAnError) {
+  const ParseOutcome outcome = parse("agents: {count: 3}\n---\nagents: {count: 5}\n");
+  EXPECT_FALSE(outcome.scenario.has_value());
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: the file holds 2 YAML documents (separated by '---'); a "
+                         "scenario is one document"));
+  EXPECT_TRUE(parse("---\nagents: {count: 3}\n").scenario.has_value());  // one, marked
+}
+
+TEST(LoaderTest, RefusesFifosDevicesAndHugeFilesWithoutReadingThem) {
+  const flip_test::TempDir temp("loader");
+  const std::filesystem::path fifo = temp / "pipe.yaml";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  const auto from_fifo = loadScenario(fifo);  // returns at once: nothing opens the FIFO
+  ASSERT_FALSE(from_fifo.ok());
+  EXPECT_EQ(from_fifo.error().message, fifo.string() + ": not a regular file");
+  const auto from_device = loadScenario("/dev/zero");
+  ASSERT_FALSE(from_device.ok());
+  EXPECT_EQ(from_device.error().message, "/dev/zero: not a regular file");
+  const std::filesystem::path huge = temp / "huge.yaml";
+  { std::ofstream create(huge); }
+  std::filesystem::resize_file(huge, kMaxScenarioBytes + 1);
+  const auto from_huge = loadScenario(huge);
+  ASSERT_FALSE(from_huge.ok());
+  EXPECT_EQ(from_huge.error().message,
+            huge.string() + ": the file has " + std::to_string(kMaxScenarioBytes + 1) +
+                " bytes, more than the " + std::to_string(kMaxScenarioBytes) +
+                " a scenario may have");
+  EXPECT_EQ(loadScenario(temp / "none.yaml").error().message,
+            (temp / "none.yaml").string() + ": no such file");
 }
 
 }  // namespace

@@ -79,6 +79,13 @@ TEST(OverrideTest, ReportsUnknownKeysItCreates) {
             "--set netwrk.default.loss=0.2: netwrk: unknown key (did you mean 'network'?)");
 }
 
+TEST(OverrideTest, AHugeUnknownKeyGetsNoSuggestion) {
+  const std::string key(100000, 'c');
+  const ParseOutcome outcome = parseWith({"agents." + key + "=1"});
+  ASSERT_EQ(outcome.problems.size(), 1u);
+  EXPECT_EQ(outcome.problems[0].reason, "unknown key");
+}
+
 TEST(OverrideTest, ReportsPathsThatDoNotFitTheDocument) {
   EXPECT_EQ(only(parseWith({"agents..count=1"})),
             "--set agents..count=1: expected a dotted path of names like agents.count, got "
@@ -86,6 +93,13 @@ TEST(OverrideTest, ReportsPathsThatDoNotFitTheDocument) {
   EXPECT_EQ(
       only(parseWith({"faults[3].at_s=1"})),
       "--set faults[3].at_s=1: faults[3].at_s: index 3 is out of range: faults has 1 entries");
+  // An index no list can have is refused, not parsed into an overflow.
+  EXPECT_EQ(only(parseWith({"faults[99999999999999999999].at_s=1"})),
+            "--set faults[99999999999999999999].at_s=1: index [99999999999999999999] in "
+            "'faults[99999999999999999999].at_s' is out of range");
+  EXPECT_EQ(only(parseWith({"faults[123456789].at_s=1"})),
+            "--set faults[123456789].at_s=1: faults[123456789].at_s: index 123456789 is out of "
+            "range: faults has 1 entries");
   EXPECT_EQ(only(parseWith({"agents.count.x=1"})),
             "--set agents.count.x=1: agents.count.x: cannot set 'x': agents.count is 4, not a map");
   EXPECT_EQ(only(parseWith({"agents[0]=1"})),

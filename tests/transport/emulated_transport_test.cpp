@@ -216,8 +216,8 @@ TEST(EmulatedTransportTest, ImpairedMetatrafficBlocksDiscovery) {
 
 TEST(EmulatedTransportTest, ReliableTopicsRepairLossesInsideDds) {
   const uint32_t d = testDomain(25);
-  auto sender = make(config(d, 0, 2, 1));
-  ParticipantConfig rc = config(d, 1, 2, 1);
+  auto sender = make(config(d, 1, 2, 1));  // the world's index: events are the world's
+  ParticipantConfig rc = config(d, 0, 2, 1);
   rc.emulation = lossy(5, 0.3);
   rc.emulation.impair_metatraffic = true;  // heartbeats and acknacks are lost too
   auto receiver = make(rc);

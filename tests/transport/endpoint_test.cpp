@@ -127,7 +127,7 @@ TEST_F(HostileTest, DropsEachKindOfBadTrajectoryAndCountsItByReason) {
   EXPECT_EQ(send(*agent_writer_, valid(0, 9), false).of(protocol::SampleCheck::kStaleSequence), 1u);
   // The last accepted sequence again: a deliberate repeat, dropped quietly and not a rejection.
   EXPECT_EQ(send(*agent_writer_, valid(0, 10), false).repeats(), 1u);
-  EXPECT_EQ(send(*outsider_writer_, valid(1, 50)).of(protocol::SampleCheck::kUnknownSender), 1u);
+  EXPECT_EQ(send(*outsider_writer_, valid(1, 50)).of(protocol::SampleCheck::kUnauthorized), 1u);
   EXPECT_EQ(send(*agent_writer_, valid(0, ++seq)).accepted, 1u);  // still alive and accepting
 
   ASSERT_EQ(accepted_.size(), 2u);

@@ -57,8 +57,10 @@ std::vector<T> exchange(Writer<T>& writer, Reader<T>& reader, T sample, Bump bum
 class ParticipantTest : public ::testing::TestWithParam<EndpointDiscovery> {
  protected:
   void SetUp() override {
-    ParticipantConfig ca = config(testDomain(), 0, 2, 1);
-    ParticipantConfig cb = config(testDomain(), 1, 2, 1);
+    // No agent count: a participant that does not know the run's layout checks no roles, so one
+    // sender can round-trip every type.
+    ParticipantConfig ca = config(testDomain(), 0, 2, 0);
+    ParticipantConfig cb = config(testDomain(), 1, 2, 0);
     ca.endpoint_discovery = cb.endpoint_discovery = GetParam();
     a_ = make(ca);
     b_ = make(cb);
@@ -215,8 +217,8 @@ INSTANTIATE_TEST_SUITE_P(EndpointDiscovery, ParticipantTest,
 // Static EDP matches only participants that use the catalogue: a simple and a static participant
 // see each other (SPDP) but never match endpoints. This is why a run uses one protocol throughout.
 TEST(EndpointDiscoveryTest, SimpleAndStaticParticipantsDiscoverEachOtherButNeverMatch) {
-  ParticipantConfig cs = config(testDomain(), 0, 2, 1);
-  ParticipantConfig cst = config(testDomain(), 1, 2, 1);
+  ParticipantConfig cs = config(testDomain(), 1, 2, 1);  // the world (it publishes the clock)
+  ParticipantConfig cst = config(testDomain(), 0, 2, 1);
   cst.endpoint_discovery = EndpointDiscovery::kStatic;
   auto simple = make(cs);
   auto fixed = make(cst);
@@ -279,8 +281,8 @@ TEST(EndpointDiscoveryTest, StaticDiscoveryMatchesEndpointsCreatedLater) {
 TEST(ParticipantIsolationTest, DifferentDomainsDoNotSeeEachOther) {
   const uint32_t d = testDomain(31);
   // One process cannot hold two participants with the same id, even in different domains.
-  auto a = make(config(d, 0, 3, 1));
-  auto same = make(config(d, 1, 3, 1));
+  auto a = make(config(d, 1, 3, 1));  // the world's index: the clock is the world's
+  auto same = make(config(d, 0, 3, 1));
   auto other = make(config(testDomain(32), 2, 3, 1));
   ASSERT_TRUE(a && same && other);
   auto writer = std::move(a->createWriter<protocol::ClockTick>()).value();

@@ -10,8 +10,8 @@
 namespace flip::tools {
 namespace {
 
-constexpr const char* kNames[kHostileKindCount] = {"nan", "size",  "negdur",  "time",   "oversized",
-                                                   "key", "stale", "unknown", "garbage"};
+constexpr const char* kNames[kHostileKindCount] = {
+    "nan", "size", "negdur", "time", "oversized", "key", "stale", "notagent", "garbage"};
 
 }  // namespace
 
@@ -63,7 +63,7 @@ transport::RawTrajectory hostileTrajectory(HostileKind kind, uint32_t agent, uin
     case HostileKind::kStale:
       t.seq = 1;
       break;
-    case HostileKind::kUnknownSender:
+    case HostileKind::kNotAnAgent:
     case HostileKind::kGarbage:
       break;
   }

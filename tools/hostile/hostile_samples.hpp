@@ -16,12 +16,12 @@ enum class HostileKind {
   kNaN,        // a NaN coefficient
   kWrongSize,  // 17 coefficients per piece
   kNegativeDuration,
-  kAbsurdStart,    // start time 1e12 s
-  kOversized,      // 200 pieces
-  kWrongKey,       // agent_id of another agent
-  kStale,          // a sequence number below one already published
-  kUnknownSender,  // published by a participant that is not an agent
-  kGarbage,        // random bytes after an RTPS header, straight to the UDP ports
+  kAbsurdStart,  // start time 1e12 s
+  kOversized,    // 200 pieces
+  kWrongKey,     // agent_id of another agent
+  kStale,        // a sequence number below one already published
+  kNotAnAgent,   // published by a participant of the run that is not an agent (unauthorized)
+  kGarbage,      // random bytes after an RTPS header, straight to the UDP ports
 };
 inline constexpr int kHostileKindCount = 9;
 

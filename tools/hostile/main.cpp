@@ -24,7 +24,7 @@ std::atomic<bool> g_stop{false};
 
 struct Options {
   uint32_t domain = 0;
-  uint32_t index = 0;        // this tool's participant index (and index + 1 for "unknown")
+  uint32_t index = 0;        // this tool's participant index (and index + 1 for "notagent")
   uint32_t count = 0;        // participants in the run
   uint32_t agents = 0;       // agents in the run
   uint32_t impersonate = 0;  // agent id the trajectories claim
@@ -42,8 +42,8 @@ constexpr const char* kUsage =
     "usage: flip_hostile --domain D --index I --count N --agents A [--impersonate K]\n"
     "         [--rate HZ] [--duration S] [--wait-matched S] [--host IP]\n"
     "         [--endpoint-discovery simple|static]\n"
-    "         [--kinds nan,size,negdur,time,oversized,key,stale,unknown,garbage]\n"
-    "Publishes malformed trajectories as participant I (claiming agent K; I+1 sends 'unknown');\n"
+    "         [--kinds nan,size,negdur,time,oversized,key,stale,notagent,garbage]\n"
+    "Publishes malformed trajectories as participant I (claiming agent K; I+1 sends 'notagent');\n"
     "prints one JSON line with what it published. Exit 2 on bad arguments, 1 on DDS errors.\n";
 
 bool parse(int argc, char** argv, Options& o) {
@@ -159,9 +159,9 @@ int main(int argc, char** argv) {
   if (!impostor) {
     return 1;
   }
-  const bool unknown =
-      std::find(o.kinds.begin(), o.kinds.end(), HostileKind::kUnknownSender) != o.kinds.end();
-  auto outsider = unknown ? participant(o, o.index + 1, -1) : nullptr;
+  const bool not_agent =
+      std::find(o.kinds.begin(), o.kinds.end(), HostileKind::kNotAnAgent) != o.kinds.end();
+  auto outsider = not_agent ? participant(o, o.index + 1, -1) : nullptr;
   auto writer = impostor->createWriter<flip::transport::RawTrajectory>();
   auto clock = impostor->createReader<flip::protocol::ClockTick>();
   auto outsider_writer =
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
           ? outsider->createWriter<flip::transport::RawTrajectory>()
           : flip::Result<std::unique_ptr<flip::transport::Writer<flip::transport::RawTrajectory>>>(
                 flip::Error{"unused"});
-  if (!writer || !clock || (unknown && !outsider_writer)) {
+  if (!writer || !clock || (not_agent && !outsider_writer)) {
     std::fprintf(stderr, "flip_hostile: could not create its writers\n");
     return 1;
   }
@@ -211,8 +211,8 @@ int main(int argc, char** argv) {
     if (kind == HostileKind::kGarbage) {
       sendGarbage(*impostor, o, rng);
     } else {
-      auto& w = kind == HostileKind::kUnknownSender ? *outsider_writer : *writer;
-      const uint32_t agent = kind == HostileKind::kUnknownSender ? o.index + 1 : o.impersonate;
+      auto& w = kind == HostileKind::kNotAnAgent ? *outsider_writer : *writer;
+      const uint32_t agent = kind == HostileKind::kNotAnAgent ? o.index + 1 : o.impersonate;
       errors +=
           w->publish(flip::tools::hostileTrajectory(kind, agent, o.agents, ++seq, sim_time)).ok()
               ? 0

@@ -2,6 +2,8 @@
 // type, and the per-writer newest-sequence rule.
 #include "flip/protocol/validation.hpp"
 
+#include "flip/protocol/run_layout.hpp"
+
 #include <algorithm>
 #include <cmath>
 
@@ -46,6 +48,8 @@ const char* toString(SampleCheck check) {
       return "contested";
     case SampleCheck::kRepeat:
       return "repeat";
+    case SampleCheck::kUnauthorized:
+      return "unauthorized";
     case SampleCheck::kBadValue:
       return "bad_value";
   }
@@ -68,7 +72,7 @@ RejectionCounts& RejectionCounts::operator+=(const RejectionCounts& other) {
   return *this;
 }
 
-SampleCheck checkSender(const std::optional<SenderId>& sender, bool must_be_agent,
+SampleCheck checkSender(const std::optional<SenderId>& sender, PublisherRole role,
                         const ValidationParams& params) {
   if (!sender) {
     return SampleCheck::kUnknownSender;
@@ -76,8 +80,17 @@ SampleCheck checkSender(const std::optional<SenderId>& sender, bool must_be_agen
   if (params.participant_count > 0 && sender->index >= params.participant_count) {
     return SampleCheck::kUnknownSender;
   }
-  if (must_be_agent && !isAgent(sender->index, params)) {
-    return SampleCheck::kUnknownSender;
+  if (params.agent_count == 0) {
+    return SampleCheck::kOk;
+  }
+  const RunLayout layout{params.agent_count};
+  switch (role) {
+    case PublisherRole::kAgents:
+      return sender->index < layout.agent_count ? SampleCheck::kOk : SampleCheck::kUnauthorized;
+    case PublisherRole::kWorld:
+      return sender->index == layout.worldIndex() ? SampleCheck::kOk : SampleCheck::kUnauthorized;
+    case PublisherRole::kAnyone:
+      break;
   }
   return SampleCheck::kOk;
 }

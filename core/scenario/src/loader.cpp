@@ -56,7 +56,15 @@ ParseOutcome parseScenario(const ParseInput& input) {
   Diagnostics diag(input.source, input.overrides);
   YAML::Node doc;
   try {
-    doc = YAML::Load(input.text);
+    // Every document is parsed: a second one would otherwise be ignored without a word.
+    std::vector<YAML::Node> docs = YAML::LoadAll(input.text);
+    if (docs.size() > 1) {
+      diag.addForSource(input.source, "",
+                        "the file holds " + std::to_string(docs.size()) +
+                            " YAML documents (separated by '---'); a scenario is one document");
+      return {std::nullopt, diag.take()};
+    }
+    if (!docs.empty()) doc = docs.front();
   } catch (const YAML::Exception& e) {
     diag.addForSource(input.source, "",
                       "line " + std::to_string(e.mark.line + 1) + ", column " +
@@ -101,8 +109,52 @@ ParseOutcome parseScenario(const ParseInput& input) {
   return {std::move(s), {}};
 }
 
+namespace {
+
+constexpr const char* kOctomapBinaryHeader = "# Octomap OcTree binary file";
+
+// Why `file` cannot be a scenario or map file (empty when it can): it must be a regular file of at
+// most max_bytes. Checked before opening, so a FIFO never blocks the reader.
+std::string unreadableReason(const std::filesystem::path& file, std::uintmax_t max_bytes) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(file, ec);
+  if (ec || !std::filesystem::exists(st)) return "no such file";
+  if (!std::filesystem::is_regular_file(st)) return "not a regular file";
+  const std::uintmax_t size = std::filesystem::file_size(file, ec);
+  if (ec) return "cannot read the file (" + ec.message() + ")";
+  if (size > max_bytes) {
+    return "the file has " + std::to_string(size) + " bytes, more than the " +
+           std::to_string(max_bytes) + " a scenario may have";
+  }
+  return "";
+}
+
+// Empty when `file` starts like an OctoMap binary file (.bt, the only kind the world reads), else
+// why not. The tree itself is read by the world.
+std::string octomapReason(const std::string& file) {
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(file, ec);
+  if (ec || !std::filesystem::exists(st)) return "no such file: " + file;
+  if (!std::filesystem::is_regular_file(st)) return "not a regular file: " + file;
+  std::ifstream in(file, std::ios::binary);
+  char head[32] = {};
+  in.read(head, sizeof head);
+  const std::string first(head, static_cast<std::size_t>(in.gcount()));
+  if (!in && in.gcount() == 0) return "cannot read " + file;
+  if (first.rfind(kOctomapBinaryHeader, 0) != 0) {
+    return std::string("not an OctoMap binary file (.bt: its first line must be '") +
+           kOctomapBinaryHeader + "'): " + file;
+  }
+  return "";
+}
+
+}  // namespace
+
 Result<Scenario> loadScenario(const std::filesystem::path& file,
                               const std::vector<Override>& overrides) {
+  if (const std::string why = unreadableReason(file, kMaxScenarioBytes); !why.empty()) {
+    return Error{file.string() + ": " + why};
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) {
     return Error{file.string() + ": cannot read the file (" +
@@ -116,10 +168,10 @@ Result<Scenario> loadScenario(const std::filesystem::path& file,
                    file.stem().string(), overrides};
   ParseOutcome outcome = parseScenario(input);
   if (outcome.scenario && outcome.scenario->world.map.kind == MapKind::kOctomap) {
-    const std::string& bt = outcome.scenario->world.map.octomap_file;
-    if (!std::filesystem::is_regular_file(bt, ec)) {
+    if (const std::string why = octomapReason(outcome.scenario->world.map.octomap_file);
+        !why.empty()) {
       detail::Diagnostics diag(input.source, overrides);
-      diag.add("world.map.octomap_file", "no such file: " + bt);
+      diag.add("world.map.octomap_file", why);
       outcome.problems = diag.take();
     }
   }

@@ -22,6 +22,8 @@ struct Segment {
   std::vector<std::size_t> indices;  // "points[2][0]" -> key points, indices {2, 0}
 };
 
+constexpr std::size_t kMaxIndexDigits = 9;
+
 // Splits "a.b[2].c" into segments; the error says what is wrong with the path.
 std::optional<std::vector<Segment>> splitPath(const std::string& path, std::string& error) {
   std::vector<Segment> segments;
@@ -42,6 +44,12 @@ std::optional<std::vector<Segment>> splitPath(const std::string& path, std::stri
       if (close == std::string::npos || digits.empty() ||
           digits.find_first_not_of("0123456789") != std::string::npos) {
         error = "expected [index] with a whole number in '" + path + "'";
+        return std::nullopt;
+      }
+      // Longer than any list a scenario may hold (and than an unsigned long can parse).
+      if (digits.size() > kMaxIndexDigits) {
+        error = "index [" + digits.substr(0, 24) + (digits.size() > 24 ? "..." : "") + "] in '" +
+                path.substr(0, 200) + "' is out of range";
         return std::nullopt;
       }
       segment.indices.push_back(std::stoul(digits));

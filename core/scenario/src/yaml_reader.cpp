@@ -123,6 +123,9 @@ std::string formatNumber(double value) {
 }
 
 std::string didYouMean(std::string_view word, const std::vector<std::string>& known) {
+  // No key is this long: a huge one gets no suggestion rather than a table per character.
+  constexpr std::size_t kLongestSuggested = 64;
+  if (word.size() > kLongestSuggested) return "";
   std::size_t best = std::numeric_limits<std::size_t>::max();
   const std::string* best_word = nullptr;
   for (const auto& candidate : known) {

@@ -191,7 +191,7 @@ size_t Reader<T>::take(std::vector<T>& out, std::vector<protocol::ReceiveInfo>* 
     const std::optional<protocol::SenderId> sender =
         protocol::parseGuidPrefix(guid.guidPrefix.value);
     protocol::SampleCheck check =
-        protocol::checkSender(sender, detail::TopicTraits<T>::kAgentsOnly, d.core->validation);
+        protocol::checkSender(sender, detail::TopicTraits<T>::kPublisher, d.core->validation);
     T value;
     if (check == protocol::SampleCheck::kOk) {
       const detail::DecodeContext ctx{d.core->validation, *sender,

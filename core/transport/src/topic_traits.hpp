@@ -6,6 +6,7 @@
 #include <cstdint>
 
 #include "codec.hpp"
+#include "flip/protocol/validation.hpp"
 
 namespace flip::transport::detail {
 
@@ -19,7 +20,7 @@ struct TopicTraits<protocol::AgentTrajectory> {
   static constexpr const char* kTopic = "rt/flip/trajectory";
   static constexpr uint16_t kTopicSlot = 0;  // static discovery (endpointSlot)
   static constexpr const char* kProfile = "flip_trajectory";
-  static constexpr bool kAgentsOnly = true;  // only agents publish trajectories
+  static constexpr protocol::PublisherRole kPublisher = protocol::PublisherRole::kAgents;
 };
 
 template <>
@@ -32,7 +33,7 @@ struct TopicTraits<protocol::ClockTick> {
   static constexpr const char* kTopic = "rt/flip/clock";
   static constexpr uint16_t kTopicSlot = 1;
   static constexpr const char* kProfile = "flip_clock";
-  static constexpr bool kAgentsOnly = false;
+  static constexpr protocol::PublisherRole kPublisher = protocol::PublisherRole::kWorld;
 };
 
 template <>
@@ -42,7 +43,7 @@ struct TopicTraits<protocol::GroundTruth> {
   static constexpr const char* kTopic = "rt/flip/ground_truth";
   static constexpr uint16_t kTopicSlot = 2;
   static constexpr const char* kProfile = "flip_ground_truth";
-  static constexpr bool kAgentsOnly = false;
+  static constexpr protocol::PublisherRole kPublisher = protocol::PublisherRole::kWorld;
 };
 
 template <>
@@ -52,7 +53,7 @@ struct TopicTraits<protocol::ObstacleMap> {
   static constexpr const char* kTopic = "rt/flip/map";
   static constexpr uint16_t kTopicSlot = 3;
   static constexpr const char* kProfile = "flip_map";
-  static constexpr bool kAgentsOnly = false;
+  static constexpr protocol::PublisherRole kPublisher = protocol::PublisherRole::kWorld;
 };
 
 template <>
@@ -62,7 +63,7 @@ struct TopicTraits<protocol::Event> {
   static constexpr const char* kTopic = "rt/flip/events";
   static constexpr uint16_t kTopicSlot = 4;
   static constexpr const char* kProfile = "flip_events";
-  static constexpr bool kAgentsOnly = false;
+  static constexpr protocol::PublisherRole kPublisher = protocol::PublisherRole::kWorld;
 };
 
 template <>
@@ -72,7 +73,7 @@ struct TopicTraits<protocol::Command> {
   static constexpr const char* kTopic = "rt/flip/commands";
   static constexpr uint16_t kTopicSlot = 5;
   static constexpr const char* kProfile = "flip_commands";
-  static constexpr bool kAgentsOnly = false;
+  static constexpr protocol::PublisherRole kPublisher = protocol::PublisherRole::kWorld;
 };
 
 }  // namespace flip::transport::detail

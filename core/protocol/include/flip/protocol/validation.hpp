@@ -28,8 +28,9 @@ enum class SampleCheck : uint8_t {
   kContested,      // another writer speaks for this agent and is still publishing (SourceArbiter)
   kRepeat,         // the same sequence as the last accepted one: a deliberate repeat of a sample
                    // already taken (agents resend urgent plans), dropped but not a rejection
+  kUnauthorized,   // a participant of the run whose role may not publish this topic
 };
-inline constexpr size_t kSampleCheckCount = 12;
+inline constexpr size_t kSampleCheckCount = 13;
 const char* toString(SampleCheck check);
 
 struct ValidationParams {
@@ -63,8 +64,18 @@ struct RejectionCounts {
   RejectionCounts& operator+=(const RejectionCounts& other);
 };
 
-// Sender admission: a FLIP participant of the run (any topic) and, for trajectories, an agent.
-SampleCheck checkSender(const std::optional<SenderId>& sender, bool must_be_agent,
+// Which participants may publish a topic (RunLayout indices). A guard against bugs and
+// misconfigured tools; authentication is DDS-Security's job.
+enum class PublisherRole : uint8_t {
+  kAnyone,  // any FLIP participant of the run
+  kAgents,  // agents only (trajectories; each its own id, checked as kKeyMismatch)
+  kWorld,   // the world only (clock, ground truth, map, events, commands)
+};
+
+// Sender admission: kUnknownSender unless a FLIP participant of the run, kUnauthorized unless its
+// role may publish the topic. With agent_count 0 (a tool that does not know the run) every FLIP
+// participant may publish everything.
+SampleCheck checkSender(const std::optional<SenderId>& sender, PublisherRole role,
                         const ValidationParams& params);
 
 // Shape of a trajectory on the wire, checked before anything is copied.

@@ -5,6 +5,7 @@
 #include "flip/common/result.hpp"
 #include "flip/scenario/scenario.hpp"
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -47,7 +48,12 @@ struct ParseInput {
 // Pure: no file access (an octomap_file is made absolute but not checked for existence).
 ParseOutcome parseScenario(const ParseInput& input);
 
-// Reads `file`, parses it with the overrides and also checks that a referenced .bt file exists.
+// A scenario file is a regular file of at most this many bytes (1024 agents' explicit points and
+// commands fit in a small fraction of it); a FIFO, a device or a huge file is refused unread.
+inline constexpr std::uintmax_t kMaxScenarioBytes = std::uintmax_t{4} << 20;
+
+// Reads `file`, parses it with the overrides and also checks that a referenced octomap_file is a
+// regular OctoMap file (by its first line; the map itself is read by the world).
 // The error message lists every problem, one per line.
 Result<Scenario> loadScenario(const std::filesystem::path& file,
                               const std::vector<Override>& overrides = {});
