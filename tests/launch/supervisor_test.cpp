@@ -80,7 +80,7 @@ class SupervisorTest : public ::testing::Test {
 
   // Starts flip_launch with the fake children and `env` added; output goes to <run>.out.
   pid_t start(const std::string& run, std::vector<std::string> args,
-              const std::map<std::string, std::string>& env = {}) {
+              const std::map<std::string, std::string>& env = {}, bool stdout_closed = false) {
     const fs::path run_dir = dir_ / run;
     runs_.push_back(run_dir);
     std::vector<std::string> argv = {FLIP_LAUNCH_BIN,
@@ -99,11 +99,13 @@ class SupervisorTest : public ::testing::Test {
                                      "--grace",
                                      "1"};
     argv.insert(argv.end(), args.begin(), args.end());
-    return spawn(argv, env, dir_ / (run + ".out"));
+    return spawn(argv, env, dir_ / (run + ".out"), stdout_closed);
   }
 
+  // `stdout_closed`: stdout is a pipe whose reading end is already closed (`flip run | head`
+  // after head exits); stderr still goes to `output`.
   pid_t spawn(const std::vector<std::string>& args, const std::map<std::string, std::string>& env,
-              const fs::path& output) {
+              const fs::path& output, bool stdout_closed = false) {
     std::vector<std::string> env_text;
     for (char** e = environ; *e != nullptr; ++e) {
       if (std::string(*e).rfind("FLIP_FAKE_", 0) != 0) env_text.emplace_back(*e);
@@ -115,13 +117,20 @@ class SupervisorTest : public ::testing::Test {
     for (auto& e : env_text) envp.push_back(e.data());
     argv.push_back(nullptr);
     envp.push_back(nullptr);
+    int pipe_fds[2] = {-1, -1};
+    if (stdout_closed && pipe(pipe_fds) != 0) return -1;
     const pid_t pid = fork();
     if (pid == 0) {
       const int fd = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(fd, 1);
+      dup2(stdout_closed ? pipe_fds[1] : fd, 1);
       dup2(fd, 2);
+      if (stdout_closed) close(pipe_fds[0]);
       execve(argv[0], argv.data(), envp.data());
       _exit(127);
+    }
+    if (stdout_closed) {
+      close(pipe_fds[0]);  // nobody reads: the launcher's first write raises SIGPIPE
+      close(pipe_fds[1]);
     }
     return pid;
   }
@@ -223,6 +232,13 @@ TEST_F(SupervisorTest, CompletesARunAndLeavesNoSurvivors) {
   EXPECT_NE(out.find("ready after"), std::string::npos) << out;
   EXPECT_NE(out.find("agents_reached_goal"), std::string::npos) << out;
   EXPECT_NE(slurp(dir_ / "ok" / "scenario.yaml").find("count: 3"), std::string::npos);
+  EXPECT_TRUE(settledSurvivors().empty());
+}
+
+TEST_F(SupervisorTest, AClosedStdoutDoesNotKillTheLauncherBeforeItsTeardown) {
+  const int code = finish(start("pipe", {"--agents", "3"}, {}, /*stdout_closed=*/true), 20.0);
+  EXPECT_EQ(code, 0) << "exit " << code << " (141 = SIGPIPE)\n" << output("pipe");
+  EXPECT_EQ(readJson(dir_ / "pipe" / "processes.json")["outcome"], "completed");
   EXPECT_TRUE(settledSurvivors().empty());
 }
 

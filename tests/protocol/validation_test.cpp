@@ -185,6 +185,16 @@ TEST(ValidationTest, ChecksGroundTruth) {
   bad = g;
   bad.agents[3].id = 4;
   EXPECT_EQ(checkGroundTruth(bad, p), SampleCheck::kBadValue);
+  bad = g;
+  bad.agents[3].id = 1;  // agent 1 twice, agent 3 missing
+  EXPECT_EQ(checkGroundTruth(bad, p), SampleCheck::kBadValue);
+  bad = g;
+  bad.agents.pop_back();  // incomplete: 3 of the run's 4 agents
+  EXPECT_EQ(checkGroundTruth(bad, p), SampleCheck::kBadSize);
+  ValidationParams any;  // a tool that does not know the run: any count, ids still unique
+  EXPECT_EQ(checkGroundTruth(bad, any), SampleCheck::kOk);
+  bad.agents[2].id = 0;
+  EXPECT_EQ(checkGroundTruth(bad, any), SampleCheck::kBadValue);
   p.max_agents = 3;
   EXPECT_EQ(checkGroundTruth(g, p), SampleCheck::kOversized);
 }

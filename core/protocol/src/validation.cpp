@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace flip::protocol {
 namespace {
@@ -172,6 +173,17 @@ SampleCheck checkGroundTruth(const GroundTruth& sample, const ValidationParams& 
     if (!isAgent(agent.id, params)) {
       return SampleCheck::kBadValue;
     }
+  }
+  // One entry per agent of the run, each id once: a consumer indexes the agents by id.
+  if (params.agent_count > 0 && sample.agents.size() != params.agent_count) {
+    return SampleCheck::kBadSize;
+  }
+  std::vector<uint32_t> ids;
+  ids.reserve(sample.agents.size());
+  for (const AgentState& agent : sample.agents) ids.push_back(agent.id);
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) != ids.end()) {
+    return SampleCheck::kBadValue;
   }
   if (!simTimeInRange(sample.sim_time)) {
     return SampleCheck::kBadTime;
