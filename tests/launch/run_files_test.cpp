@@ -10,6 +10,10 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <optional>
+#include <set>
+#include <thread>
+#include <vector>
 
 namespace flip::launch {
 namespace {
@@ -42,6 +46,25 @@ TEST_F(RunFilesTest, NamesDefaultRunDirectoriesByScenarioAndTime) {
   EXPECT_EQ(first->dir, std::filesystem::current_path() / "runs/smoke20-20250304-050607");
   EXPECT_EQ(second->dir, std::filesystem::current_path() / "runs/smoke20-20250304-050607-2");
   EXPECT_TRUE(std::filesystem::is_directory(first->logs()));
+}
+
+TEST_F(RunFilesTest, LaunchersStartedTogetherNeverShareARunDirectory) {
+  constexpr int kLaunchers = 8;
+  std::vector<std::optional<Result<RunPaths>>> got(kLaunchers);
+  std::vector<std::thread> threads;
+  for (int i = 0; i < kLaunchers; ++i) {
+    threads.emplace_back([&got, i] { got[i] = createRunDir(std::nullopt, "race", 1000); });
+  }
+  for (std::thread& t : threads) t.join();
+  std::set<std::filesystem::path> dirs;
+  for (const auto& r : got) {
+    ASSERT_TRUE(r && r->ok()) << (r && !r->ok() ? r->error().message : "no result");
+    dirs.insert((*r)->dir);
+  }
+  EXPECT_EQ(dirs.size(), static_cast<std::size_t>(kLaunchers));
+  // The same --out twice: the second finds it taken.
+  ASSERT_TRUE(createRunDir(std::filesystem::path("shared"), "x", 0).ok());
+  EXPECT_FALSE(createRunDir(std::filesystem::path("shared"), "x", 0).ok());
 }
 
 TEST_F(RunFilesTest, OutMustBeNewOrEmpty) {

@@ -37,26 +37,34 @@ std::string field(const std::optional<nlohmann::json>& json, const char* key, in
 
 Result<RunPaths> createRunDir(const std::optional<std::filesystem::path>& out,
                               const std::string& name, std::time_t now) {
+  namespace fs = std::filesystem;
   std::error_code ec;
-  std::filesystem::path dir;
+  fs::path dir;
   if (out) {
     dir = *out;
-    if (std::filesystem::exists(dir, ec) && !isEmptyDir(dir)) {
+    if (fs::exists(dir, ec) && !isEmptyDir(dir)) {
       return Error{"flip_launch: --out " + dir.string() + ": exists and is not an empty directory"};
     }
+    fs::create_directories(dir, ec);
   } else {
     std::tm local{};
     localtime_r(&now, &local);
     char stamp[32];
     std::strftime(stamp, sizeof(stamp), "%Y%m%d-%H%M%S", &local);
-    const std::filesystem::path base = std::filesystem::path("runs") / (name + "-" + stamp);
+    const fs::path base = fs::path("runs") / (name + "-" + stamp);
+    fs::create_directories(base.parent_path(), ec);
+    // mkdir is the claim: of two launchers started in the same second, one gets "-2".
     dir = base;
-    for (int k = 2; std::filesystem::exists(dir, ec); ++k) {
+    for (int k = 2; !fs::create_directory(dir, ec) && !ec; ++k) {
       dir = base.string() + "-" + std::to_string(k);
     }
   }
-  RunPaths paths{std::filesystem::absolute(dir).lexically_normal()};
-  std::filesystem::create_directories(paths.logs(), ec);
+  RunPaths paths{fs::absolute(dir).lexically_normal()};
+  // logs/ is made with one mkdir too: a second launcher given the same --out at the same moment
+  // fails here instead of sharing the directory.
+  if (!ec && !fs::create_directory(paths.logs(), ec) && !ec) {
+    return Error{"flip_launch: " + paths.dir.string() + ": another run took it"};
+  }
   if (ec) return Error{"flip_launch: cannot create " + paths.logs().string() + ": " + ec.message()};
   return paths;
 }
