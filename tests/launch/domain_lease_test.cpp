@@ -8,6 +8,9 @@
 
 #include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
+
 namespace flip::launch {
 namespace {
 
@@ -27,6 +30,31 @@ TEST_F(DomainLeaseTest, SpanCoversEveryParticipantPort) {
   EXPECT_EQ(domainSpan(245), 1);
   EXPECT_EQ(domainSpan(246), 2);
   EXPECT_EQ(domainSpan(1000), 5);
+}
+
+TEST_F(DomainLeaseTest, APlantedSymlinkIsNeverFollowedAndCountsAsTaken) {
+  // Someone links the first domain's lock file to one of our private files.
+  const std::filesystem::path secret = temp_.path() / "secret";
+  std::ofstream(secret) << "key";
+  std::filesystem::permissions(
+      secret, std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+  std::filesystem::create_directories(params_.lock_dir);
+  std::filesystem::create_symlink(
+      secret, params_.lock_dir / ("domain-" + std::to_string(params_.first_domain) + ".lock"));
+  auto lease = DomainLease::acquire(params_);
+  ASSERT_TRUE(lease.ok()) << lease.error().message;
+  EXPECT_EQ(lease->domain(), params_.first_domain + 1);
+  EXPECT_EQ(std::filesystem::status(secret).permissions(),
+            std::filesystem::perms::owner_read | std::filesystem::perms::owner_write);
+}
+
+TEST_F(DomainLeaseTest, ASymlinkedLockDirectoryIsRefused) {
+  std::filesystem::create_directories(temp_.path() / "elsewhere");
+  std::filesystem::create_directory_symlink(temp_.path() / "elsewhere", params_.lock_dir);
+  const auto lease = DomainLease::acquire(params_);
+  ASSERT_FALSE(lease.ok());
+  EXPECT_NE(lease.error().message.find("a symlink is refused"), std::string::npos)
+      << lease.error().message;
 }
 
 TEST_F(DomainLeaseTest, ConcurrentLeasesGetDifferentDomains) {

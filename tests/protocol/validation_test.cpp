@@ -152,6 +152,27 @@ TEST(ValidationTest, SequenceTrackerAcceptsOnlyNewerSequencesPerWriter) {
   EXPECT_EQ(tracker.writers(), 2u);
 }
 
+TEST(ValidationTest, OneForgedHugeSequenceCannotLockAWriterOut) {
+  SequenceTracker tracker(16, 1000);
+  EXPECT_EQ(tracker.admit(1, 10), SampleCheck::kOk);
+  EXPECT_EQ(tracker.admit(1, UINT64_MAX), SampleCheck::kBadValue);  // dropped, not remembered
+  EXPECT_EQ(tracker.admit(1, 11), SampleCheck::kOk);
+  EXPECT_EQ(tracker.admit(1, 1011), SampleCheck::kOk);  // a gap of lost samples is fine
+  EXPECT_EQ(tracker.admit(1, 2012), SampleCheck::kBadValue);
+}
+
+TEST(ValidationTest, AFloodOfNewWritersKeepsTheTableBoundedAndTheActiveWriters) {
+  SequenceTracker tracker(4);
+  EXPECT_EQ(tracker.admit(100, 1), SampleCheck::kOk);
+  for (uint64_t w = 0; w < 1000; ++w) {
+    EXPECT_EQ(tracker.admit(100, w + 2), SampleCheck::kOk);  // the legitimate writer keeps going
+    tracker.admit(1000 + w, 5);                              // forged GUIDs, one sample each
+    ASSERT_LE(tracker.writers(), 4u);
+  }
+  // The active writer was never the one accepted longest ago, so it is still known.
+  EXPECT_EQ(tracker.admit(100, 1001), SampleCheck::kRepeat);
+}
+
 TEST(ValidationTest, ChecksClockTicks) {
   const ValidationParams p = params();
   ClockTick c;

@@ -89,6 +89,30 @@ TEST_F(MapIoTest, EmptyFileIsAnError) {
   EXPECT_NE(loaded.error().message.find("empty"), std::string::npos);
 }
 
+TEST_F(MapIoTest, CountsTheNodesOfTheBodyWithoutBuildingIt) {
+  const auto tree = sampleTree();
+  const auto counted = countOctreeNodes(serializeOctree(*tree), kMaxOctreeNodes);
+  ASSERT_TRUE(counted.ok()) << counted.error().message;
+  EXPECT_EQ(*counted, tree->size());
+  const octomap::OcTree empty(0.1);
+  const std::string empty_bytes = serializeOctree(empty);
+  EXPECT_EQ(countOctreeNodes(empty_bytes, kMaxOctreeNodes).value(), 0u);
+  EXPECT_TRUE(deserializeOctree(empty_bytes, "empty map").ok());
+}
+
+TEST_F(MapIoTest, AForgedTreeOfTooManyNodesIsRefusedBeforeItIsBuilt) {
+  // Every child of every record is an inner node: 8 more nodes per 2 bytes.
+  std::string forged = "# Octomap OcTree binary file\nid OcTree\nsize 1\nres 0.1\ndata\n";
+  forged.append(std::size_t{1} << 20, '\xff');
+  const auto small_cap = deserializeOctree(forged, "map message", 1000);
+  ASSERT_FALSE(small_cap.ok());
+  EXPECT_EQ(small_cap.error().message, "map message: the tree has more than 1000 nodes");
+  // Under the default cap the same bytes are a body that never ends.
+  const auto default_cap = deserializeOctree(forged, "map message");
+  ASSERT_FALSE(default_cap.ok());
+  EXPECT_EQ(default_cap.error().message, "map message: truncated OctoMap body");
+}
+
 TEST_F(MapIoTest, TruncatedBytesAreAnError) {
   const std::string bytes = serializeOctree(*sampleTree());
   const auto parsed =

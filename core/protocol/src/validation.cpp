@@ -268,17 +268,28 @@ SampleCheck checkCommand(const Command& sample, const ValidationParams& params) 
 }
 
 SampleCheck SequenceTracker::admit(uint64_t writer, uint64_t seq) {
-  auto [it, inserted] = last_.try_emplace(writer, seq);
-  if (inserted) {
+  ++admissions_;
+  auto it = last_.find(writer);
+  if (it == last_.end()) {
+    if (max_writers_ > 0 && last_.size() >= max_writers_) {
+      last_.erase(std::min_element(last_.begin(), last_.end(), [](const auto& a, const auto& b) {
+        return a.second.accepted_at < b.second.accepted_at;
+      }));
+    }
+    last_.emplace(writer, Entry{seq, admissions_});
     return SampleCheck::kOk;
   }
-  if (seq == it->second) {
+  Entry& last = it->second;
+  if (seq == last.seq) {
     return SampleCheck::kRepeat;
   }
-  if (seq < it->second) {
+  if (seq < last.seq) {
     return SampleCheck::kStaleSequence;
   }
-  it->second = seq;
+  if (seq - last.seq > max_jump_) {
+    return SampleCheck::kBadValue;
+  }
+  last = Entry{seq, admissions_};
   return SampleCheck::kOk;
 }
 

@@ -16,15 +16,26 @@ namespace {
 constexpr int kParticipantGain = 2;
 constexpr int kUserUnicastOffset = 11;
 
-// Opens and locks <dir>/domain-<d>.lock without waiting; -1 when another run holds it.
+// Opens and locks <dir>/domain-<d>.lock without waiting; -1 when another run holds it. The lock
+// directory is shared with other users, so a lock file may have been planted: a symlink is never
+// followed (O_NOFOLLOW) and counts as taken, and only a regular file this user owns is widened
+// to mode 0666 (fchmod through a planted link could otherwise expose one of our files).
 int lockDomain(const std::filesystem::path& dir, int domain, std::string& error) {
   const std::string path = (dir / ("domain-" + std::to_string(domain) + ".lock")).string();
-  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0666);
   if (fd < 0) {
+    if (errno == ELOOP) return -1;  // a symlink: not ours, treat the domain as taken
     error = path + ": " + std::strerror(errno);
     return -1;
   }
-  ::fchmod(fd, 0666);  // other users' runs must be able to lock it too (umask would narrow it)
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    ::close(fd);
+    return -1;
+  }
+  if (st.st_uid == ::geteuid()) {
+    ::fchmod(fd, 0666);  // other users' runs must be able to lock it too (umask would narrow it)
+  }
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd);
     return -1;
@@ -32,11 +43,23 @@ int lockDomain(const std::filesystem::path& dir, int domain, std::string& error)
   return fd;
 }
 
+// The shared lock directory: created with the sticky bit like /tmp (nobody deletes another user's
+// lock files). An existing one must be a real directory, not a symlink, and either ours or sticky.
 Status prepareDir(const std::filesystem::path& dir) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
   if (ec) return Error{"flip_launch: cannot create " + dir.string() + ": " + ec.message()};
-  ::chmod(dir.c_str(), 01777);  // shared like /tmp; fails harmlessly when another user owns it
+  struct stat st {};
+  if (::lstat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode)) {
+    return Error{"flip_launch: lock directory " + dir.string() +
+                 " is not a directory (a symlink is refused)"};
+  }
+  if (st.st_uid == ::geteuid()) {
+    ::chmod(dir.c_str(), 01777);
+  } else if ((st.st_mode & S_ISVTX) == 0 && (st.st_mode & (S_IWGRP | S_IWOTH)) != 0) {
+    return Error{"flip_launch: lock directory " + dir.string() +
+                 " belongs to another user and is writable by others without the sticky bit"};
+  }
   return {};
 }
 

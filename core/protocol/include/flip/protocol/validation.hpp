@@ -93,16 +93,33 @@ SampleCheck checkEvent(const Event& sample, const ValidationParams& params);
 SampleCheck checkCommand(const Command& sample, const ValidationParams& params);
 
 // Newest accepted sequence per writer (writer = a 16-byte DDS GUID, here hashed to 64 bits by the
-// caller). A restarted process writes with a new GUID, so its sequence starts afresh.
+// caller). A restarted process writes with a new GUID, so its sequence starts afresh. Bounded
+// against forged samples: at most max_writers are remembered (a new one beyond that replaces the
+// one accepted longest ago, so a flood of GUIDs cannot grow the table), and a sequence more than
+// max_jump ahead of the last accepted one is kBadValue (one sample with a huge number cannot lock
+// its writer out; legitimate gaps are lost samples, far fewer).
 class SequenceTracker {
  public:
-  // kOk and remembers `seq` if it is newer than the last accepted one of `writer`; kRepeat if it
-  // is that one; kStaleSequence if older.
+  static constexpr size_t kDefaultMaxWriters = 4096;
+  static constexpr uint64_t kDefaultMaxJump = uint64_t{1} << 20;
+  explicit SequenceTracker(size_t max_writers = kDefaultMaxWriters,
+                           uint64_t max_jump = kDefaultMaxJump)
+      : max_writers_(max_writers), max_jump_(max_jump) {}
+
+  // kOk and remembers `seq` if it is newer than the last accepted one of `writer` (by at most
+  // max_jump); kRepeat if it is that one; kStaleSequence if older; kBadValue if too far ahead.
   SampleCheck admit(uint64_t writer, uint64_t seq);
   size_t writers() const { return last_.size(); }
 
  private:
-  std::map<uint64_t, uint64_t> last_;
+  struct Entry {
+    uint64_t seq = 0;
+    uint64_t accepted_at = 0;  // admission counter when last accepted
+  };
+  size_t max_writers_;
+  uint64_t max_jump_;
+  uint64_t admissions_ = 0;
+  std::map<uint64_t, Entry> last_;
 };
 
 // Which writer speaks for a key (an agent id's trajectories). The first writer heard keeps the key
