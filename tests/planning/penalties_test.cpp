@@ -1,6 +1,7 @@
 #include "flip/planning/penalties.hpp"
 
 #include "flip_test/gradient_check.hpp"
+#include "flip_test/sphere_field.hpp"
 
 #include <gtest/gtest.h>
 
@@ -11,22 +12,7 @@ namespace {
 
 constexpr int kPieces = 3;
 
-// A sphere obstacle: exact signed distance and gradient.
-class SphereField final : public DistanceField {
- public:
-  SphereField(Eigen::Vector3d centre, double radius)
-      : centre_(std::move(centre)), radius_(radius) {}
-  double distance(const Eigen::Vector3d& p, Eigen::Vector3d* grad) const override {
-    const Eigen::Vector3d d = p - centre_;
-    const double n = d.norm();
-    if (grad != nullptr) *grad = d / n;
-    return n - radius_;
-  }
-
- private:
-  Eigen::Vector3d centre_;
-  double radius_;
-};
+using flip_test::SphereField;
 
 // Random smooth-ish coefficients around a straight flight along x at ~1 m/s.
 Eigen::VectorXd randomPoint(unsigned long long seed) {

@@ -8,25 +8,12 @@
 
 #include "flip_test/gradient_check.hpp"
 #include "flip_test/seeded_random.hpp"
+#include "flip_test/sphere_field.hpp"
 
 namespace flip::planning {
 namespace {
 
-// A sphere obstacle: exact signed distance and gradient.
-class SphereField final : public DistanceField {
- public:
-  SphereField(const Eigen::Vector3d& centre, double radius) : centre_(centre), radius_(radius) {}
-  double distance(const Eigen::Vector3d& p, Eigen::Vector3d* grad) const override {
-    const Eigen::Vector3d d = p - centre_;
-    const double n = d.norm();
-    if (grad != nullptr) *grad = d / n;
-    return n - radius_;
-  }
-
- private:
-  Eigen::Vector3d centre_;
-  double radius_;
-};
+using flip_test::SphereField;
 
 Trajectory line(const Eigen::Vector3d& p, const Eigen::Vector3d& v, double t0, double duration) {
   Coefficients c = Coefficients::Zero(6, 3);

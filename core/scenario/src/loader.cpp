@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cerrno>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <system_error>
 
@@ -132,10 +133,11 @@ std::string unreadableReason(const std::filesystem::path& file, std::uintmax_t m
 // Empty when `file` starts like an OctoMap binary file (.bt, the only kind the world reads), else
 // why not. The tree itself is read by the world.
 std::string octomapReason(const std::string& file) {
-  std::error_code ec;
-  const std::filesystem::file_status st = std::filesystem::status(file, ec);
-  if (ec || !std::filesystem::exists(st)) return "no such file: " + file;
-  if (!std::filesystem::is_regular_file(st)) return "not a regular file: " + file;
+  // Any size: the message bounds what the world may send (ValidationParams::max_map_bytes).
+  if (const std::string why = unreadableReason(file, std::numeric_limits<std::uintmax_t>::max());
+      !why.empty()) {
+    return why + ": " + file;
+  }
   std::ifstream in(file, std::ios::binary);
   char head[32] = {};
   in.read(head, sizeof head);
