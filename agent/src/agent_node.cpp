@@ -38,6 +38,7 @@ struct AgentNode::Endpoints {
   std::unique_ptr<transport::Reader<protocol::ClockTick>> clock;
   std::unique_ptr<transport::Reader<protocol::ObstacleMap>> map;
   std::unique_ptr<transport::Reader<protocol::Command>> commands;
+  std::unique_ptr<transport::Reader<protocol::GroundTruth>> ground_truth;  // --rejoin, until used
 };
 
 AgentNode::AgentNode(const AgentOptions& options, const scenario::Scenario& scenario,
@@ -115,6 +116,18 @@ Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options
   io.clock = std::move(*cr);
   io.map = std::move(*mr);
   io.commands = std::move(*kr);
+  for (const scenario::ProcessFaultSpec& f : sc.process_faults) {
+    node->joins_in_flight_ = node->joins_in_flight_ ||
+                             (f.kind == scenario::ProcessFaultKind::kLateJoin &&
+                              f.agent == static_cast<int>(options.agent_id));
+  }
+  node->joins_in_flight_ = node->joins_in_flight_ || options.rejoin;
+  if (options.rejoin) {
+    auto gr = node->participant_->createReader<protocol::GroundTruth>();
+    if (!gr) return gr.error();
+    io.ground_truth = std::move(*gr);
+    node->awaiting_body_ = true;
+  }
   node->committed_ = hoverTrajectory(start, 0.0, kHoverDuration);
   return node;
 }
@@ -142,9 +155,36 @@ void AgentNode::onMap(const protocol::ObstacleMap& map) {
   log(buf);
 }
 
+void AgentNode::takeBodyPosition() {
+  std::vector<protocol::GroundTruth> truth;
+  if (io_->ground_truth->take(truth) == 0) return;
+  for (const protocol::AgentState& a : truth.back().agents) {
+    if (a.id != options_.agent_id) continue;
+    committed_ = hoverTrajectory(a.position, truth.back().sim_time, kHoverDuration);
+    awaiting_body_ = false;
+    io_->ground_truth.reset();
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "restarted: body at (%.2f, %.2f, %.2f) at t = %.2f s",
+                  a.position.x(), a.position.y(), a.position.z(), truth.back().sim_time);
+    log(buf);
+    return;
+  }
+}
+
+bool AgentNode::joinedFlight() const { return esdf_ && sim_time_ >= join_at_s_; }
+
 void AgentNode::takeInputs() {
+  if (awaiting_body_) takeBodyPosition();
   std::vector<protocol::ClockTick> ticks;
   if (io_->clock->take(ticks) > 0) {
+    if (joins_in_flight_ && !clock_seen_ && ticks.back().running && !awaiting_body_) {
+      // Up during the flight (a late join, or a restart that already has its body): gather the
+      // others' broadcasts for one replanning period before the first plan.
+      join_at_s_ = ticks.back().sim_time + params_.replan_period_s;
+      committed_.setStartTime(ticks.back().sim_time);
+      log("joining the flight at t = " + std::to_string(ticks.back().sim_time));
+    }
+    clock_seen_ = !awaiting_body_;
     sim_time_ = ticks.back().sim_time;
     clock_running_ = ticks.back().running;
     // A running clock is the start signal too: a lost or missed kStart command must not leave
@@ -301,6 +341,7 @@ int AgentNode::run(const std::atomic<bool>& stop) {
   while (!stop.load()) {
     io_->clock->wait(std::chrono::milliseconds(20));
     takeInputs();
+    if (awaiting_body_) continue;  // a restart publishes nothing before it knows where it is
     const double now = steadySeconds();
     if (!mission_.started() || !clock_running_) {
       waitForStart(now);
@@ -313,6 +354,7 @@ int AgentNode::run(const std::atomic<bool>& stop) {
       }
       continue;
     }
+    if (!joinedFlight()) continue;
     if (schedule_.due(sim_time_)) {
       replan(sim_time_);
       schedule_.advanceAfter(sim_time_);

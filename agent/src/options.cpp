@@ -15,6 +15,8 @@ Result<cli::Parsed<AgentOptions>> parseAgentOptions(const std::vector<std::strin
   app.add_option("--agent-id", o.agent_id, "this agent's id, below agents.count")
       ->required()
       ->check(CLI::Range(0u, 100000u));
+  app.add_flag("--rejoin", o.rejoin,
+               "a restarted process: start from this agent's position in the ground truth");
   return cli::parseInto(app, args, o);
 }
 

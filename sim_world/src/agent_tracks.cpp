@@ -77,6 +77,12 @@ TrackUpdate AgentTracks::update(const protocol::AgentTrajectory& sample, double 
   } else {
     t.pending = sample.trajectory;
   }
+  if (t.absent && (!t.dead_source || source != *t.dead_source)) {
+    t.absent = false;
+    t.joins_late = false;
+    t.dead_source.reset();
+    ++counters_.rejoined;
+  }
   t.heard = true;
   t.seq = sample.seq;
   t.source = source;
@@ -88,6 +94,19 @@ TrackUpdate AgentTracks::update(const protocol::AgentTrajectory& sample, double 
   return TrackUpdate::kAccepted;
 }
 
+void AgentTracks::markKilled(uint32_t agent) {
+  if (agent >= tracks_.size() || tracks_[agent].crashed) return;
+  AgentTrack& t = tracks_[agent];
+  t.absent = true;
+  t.dead_source = t.heard ? std::optional<uint32_t>(t.source) : std::nullopt;
+}
+
+void AgentTracks::markJoiningLate(uint32_t agent) {
+  if (agent >= tracks_.size() || tracks_[agent].heard) return;
+  tracks_[agent].absent = true;
+  tracks_[agent].joins_late = true;
+}
+
 void AgentTracks::crash(uint32_t agent, double now) {
   if (agent >= tracks_.size() || tracks_[agent].crashed) {
     return;
@@ -97,12 +116,23 @@ void AgentTracks::crash(uint32_t agent, double now) {
   t.crashed = true;
 }
 
+namespace {
+
+const char* downReason(const AgentTrack& t) {
+  if (t.crashed) return "crashed";
+  if (t.joins_late) return "joins late";
+  if (t.absent) return "killed (scheduled)";
+  return t.heard ? "no new trajectory" : "never heard";
+}
+
+}  // namespace
+
 void AgentTracks::updateLiveness(double now, bool started, std::vector<protocol::Event>& events) {
   for (uint32_t id = 0; id < tracks_.size(); ++id) {
     AgentTrack& t = tracks_[id];
     const bool overdue = started && now - t.last_heard_s >= params_.down_after_s;
     Liveness next = Liveness::kUnknown;
-    if (t.crashed || overdue) {
+    if (t.crashed || t.absent || overdue) {
       next = Liveness::kDown;
     } else if (t.heard) {
       next = Liveness::kUp;
@@ -118,8 +148,7 @@ void AgentTracks::updateLiveness(double now, bool started, std::vector<protocol:
     e.end_time = now;
     e.agent_id = id;
     e.position = positionAt(t, now, nullptr);
-    e.detail = alive ? "trajectory received"
-                     : (t.crashed ? "crashed" : (t.heard ? "no new trajectory" : "never heard"));
+    e.detail = alive ? "trajectory received" : downReason(t);
     events.push_back(std::move(e));
   }
 }

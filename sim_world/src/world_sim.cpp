@@ -32,6 +32,7 @@ Result<WorldSetup> setupFromScenario(const scenario::Scenario& scenario,
   setup.goals.center = scenario.agents.goal_center;
   setup.goals.formation = *formation;
   setup.schedule = std::move(*schedule);
+  setup.process_faults = scenario.process_faults;
   setup.tracks.tracking_noise_m = scenario.world.tracking_noise_m;
   setup.tracks.seed = scenario.seed;
   setup.finish.duration_s = scenario.duration_s;
@@ -49,7 +50,16 @@ WorldSim::WorldSim(WorldSetup setup)
       world_(setup.tree),
       radius_m_(setup.agent_radius_m),
       tick_hz_(setup.tick_hz),
-      penetration_cap_m_(setup.penetration_cap_m) {
+      penetration_cap_m_(setup.penetration_cap_m),
+      process_faults_(std::move(setup.process_faults)) {
+  std::stable_sort(process_faults_.begin(), process_faults_.end(),
+                   [](const auto& a, const auto& b) { return a.at_s < b.at_s; });
+  kill_applied_.assign(process_faults_.size(), false);
+  for (const scenario::ProcessFaultSpec& f : process_faults_) {
+    if (f.kind == scenario::ProcessFaultKind::kLateJoin) {
+      tracks_.markJoiningLate(static_cast<uint32_t>(f.agent));
+    }
+  }
   positions_.reserve(tracks_.size());
   ids_.reserve(tracks_.size());
 }
@@ -83,12 +93,32 @@ void WorldSim::applySchedule(std::vector<FaultTransition>& transitions) {
   }
 }
 
+void WorldSim::applyProcessFaults() {
+  for (size_t i = 0; i < process_faults_.size(); ++i) {
+    const scenario::ProcessFaultSpec& f = process_faults_[i];
+    if (f.kind != scenario::ProcessFaultKind::kKill || kill_applied_[i] || f.at_s > now_) continue;
+    kill_applied_[i] = true;
+    tracks_.markKilled(static_cast<uint32_t>(f.agent));
+  }
+}
+
+bool WorldSim::processFaultsPending() const {
+  for (size_t i = 0; i < process_faults_.size(); ++i) {
+    const scenario::ProcessFaultSpec& f = process_faults_[i];
+    const bool kill = f.kind == scenario::ProcessFaultKind::kKill;
+    if (kill && !kill_applied_[i]) return true;
+    const bool comes_back = !kill || f.until_s.has_value();
+    if (comes_back && tracks_.track(static_cast<uint32_t>(f.agent)).absent) return true;
+  }
+  return false;
+}
+
 void WorldSim::checkCollisions() {
   std::vector<protocol::AgentState>& agents = out_.ground_truth.agents;
   positions_.clear();
   ids_.clear();
   for (const protocol::AgentState& a : agents) {
-    if (!tracks_.track(a.id).crashed) {
+    if (tracks_.inAirspace(a.id)) {
       positions_.push_back(a.position);
       ids_.push_back(a.id);
     }
@@ -127,12 +157,14 @@ const TickOutput& WorldSim::tick() {
   out_.commands.clear();
   transitions_.clear();
   applySchedule(transitions_);
+  applyProcessFaults();
   tracks_.updateLiveness(now_, true, out_.events);
   tracks_.sample(now_, out_.ground_truth.agents);
   out_.ground_truth.sim_time = now_;
   out_.ground_truth.tick = next_tick_;
   for (protocol::AgentState& a : out_.ground_truth.agents) {
-    if (runner_.activeFault(a.id, now_) != nullptr || tracks_.track(a.id).crashed) {
+    const AgentTrack& t = tracks_.track(a.id);
+    if (runner_.activeFault(a.id, now_) != nullptr || t.crashed || t.absent) {
       a.flags |= protocol::kAgentAbnormal;
     }
   }

@@ -48,7 +48,13 @@ void sleepS(double s) { std::this_thread::sleep_for(std::chrono::duration<double
 int main(int argc, char** argv) {
   std::string scenario_path, run_dir;
   int domain = -1, index = -1, agent_id = -1;
-  for (int i = 1; i + 1 < argc; i += 2) {
+  bool rejoin = false;
+  int args = argc;
+  if (args > 1 && std::string(argv[args - 1]) == "--rejoin") {  // flip_agent's only flag, last
+    rejoin = true;
+    --args;
+  }
+  for (int i = 1; i + 1 < args; i += 2) {
     const std::string key = argv[i], value = argv[i + 1];
     if (key == "--scenario") {
       scenario_path = value;
@@ -64,7 +70,7 @@ int main(int argc, char** argv) {
       return 64;
     }
   }
-  if (argc % 2 != 1 || scenario_path.empty() || run_dir.empty() || domain < 0 || index < 0) {
+  if (args % 2 != 1 || scenario_path.empty() || run_dir.empty() || domain < 0 || index < 0) {
     return 64;
   }
   const auto scenario = flip::scenario::loadScenario(scenario_path);
@@ -73,6 +79,7 @@ int main(int argc, char** argv) {
   const int n = scenario->agents.count;
   const bool is_agent = index < n;
   if (index > n + 1 || is_agent != (agent_id >= 0) || (is_agent && agent_id != index)) return 64;
+  if (rejoin && !is_agent) return 64;
 
   char name[32];
   if (is_agent) std::snprintf(name, sizeof(name), "agent_%03d", agent_id);
@@ -80,7 +87,7 @@ int main(int argc, char** argv) {
   const std::filesystem::path dir(run_dir);
   std::filesystem::create_directories(dir / "pids");
   writeAtomically(dir / "pids" / (who + ".pid"), std::to_string(getpid()) + "\n");
-  std::printf("%s: domain %d index %d\n", who.c_str(), domain, index);
+  std::printf("%s: domain %d index %d%s\n", who.c_str(), domain, index, rejoin ? " rejoin" : "");
   std::fflush(stdout);
 
   std::signal(SIGTERM, listed("FLIP_FAKE_IGNORE_TERM", who) ? SIG_IGN : onTerm);
@@ -115,7 +122,7 @@ int main(int argc, char** argv) {
       if (g_stop || t >= ready_after + world_run) return 0;
     } else if (who == "recorder") {
       writeAtomically(dir / "progress.json",
-                      "{\"sim_time_s\": " + std::to_string(t) +
+                      "{\"started\": true, \"sim_time_s\": " + std::to_string(t) +
                           ", \"real_time_factor\": 1.0, \"e_dist\": 0.25, \"collisions\": 0}\n");
       if (g_stop) {
         writeAtomically(dir / "summary.json",

@@ -235,6 +235,48 @@ TEST_F(SupervisorTest, CompletesARunAndLeavesNoSurvivors) {
   EXPECT_TRUE(settledSurvivors().empty());
 }
 
+TEST_F(SupervisorTest, KillsRestartsAndStartsAgentsOnTheScenarioSchedule) {
+  // Sim time is the fake recorder's (its wall seconds since it started).
+  std::ofstream(dir_ / "process_faults.yaml")
+      << "name: process_faults\nduration_s: 5\nagents: {count: 4}\n"
+         "world: {map: {kind: empty}}\n"
+         "faults:\n"
+         "  - {agent: 1, type: kill, at_s: 0.4, until_s: 0.9}\n"
+         "  - {agent: 2, type: late_join, at_s: 0.6}\n"
+         "  - {agent: 3, type: kill, at_s: 0.7}\n";
+  scenario_ = dir_ / "process_faults.yaml";
+  const int code = finish(start("sched", {}, {{"FLIP_FAKE_WORLD_RUN_S", "2.5"}}), 20.0);
+  EXPECT_EQ(code, 0) << output("sched");
+  const auto procs = processesByName("sched");
+  ASSERT_EQ(procs.size(), 7u) << output("sched");  // world, recorder, 4 agents, 1 restart
+  EXPECT_EQ(procs.at("agent_001")["state"], "killed_as_scheduled");
+  EXPECT_EQ(procs.at("agent_001")["signal"], SIGKILL);
+  EXPECT_EQ(procs.at("agent_001.2")["state"], "exited");
+  EXPECT_EQ(procs.at("agent_003")["state"], "killed_as_scheduled");
+  EXPECT_EQ(procs.at("agent_002")["state"], "exited");
+  EXPECT_EQ(procs.at("agent_000")["state"], "exited");
+  // The restart says --rejoin; the late joiner does not (its body waits at its start).
+  EXPECT_NE(slurp(dir_ / "sched" / "logs" / "agent_001.2.log").find("rejoin"), std::string::npos);
+  EXPECT_EQ(slurp(dir_ / "sched" / "logs" / "agent_002.log").find("rejoin"), std::string::npos);
+  // Killed after at_s, restarted after until_s: the order the launcher reported them in.
+  const std::string out = output("sched");
+  const auto kill1 = out.find("killed agent_001 (scheduled at 0.4 s)");
+  const auto join2 = out.find("started agent_002 (late join at 0.6 s)");
+  const auto kill3 = out.find("killed agent_003 (scheduled at 0.7 s)");
+  const auto restart1 = out.find("started agent_001.2 (restart at 0.9 s)");
+  ASSERT_NE(kill1, std::string::npos) << out;
+  ASSERT_NE(join2, std::string::npos) << out;
+  ASSERT_NE(kill3, std::string::npos) << out;
+  ASSERT_NE(restart1, std::string::npos) << out;
+  EXPECT_TRUE(kill1 < join2 && join2 < kill3 && kill3 < restart1) << out;
+  const auto summary = readJson(dir_ / "sched" / "summary.json");
+  EXPECT_EQ(summary["processes_crashed"], 0);
+  EXPECT_EQ(summary["processes_killed_as_scheduled"], 2);
+  EXPECT_EQ(summary["processes_started_in_flight"], 2);
+  EXPECT_EQ(readJson(dir_ / "sched" / "processes.json")["outcome"], "completed");
+  EXPECT_TRUE(settledSurvivors().empty());
+}
+
 TEST_F(SupervisorTest, AClosedStdoutDoesNotKillTheLauncherBeforeItsTeardown) {
   const int code = finish(start("pipe", {"--agents", "3"}, {}, /*stdout_closed=*/true), 20.0);
   EXPECT_EQ(code, 0) << "exit " << code << " (141 = SIGPIPE)\n" << output("pipe");

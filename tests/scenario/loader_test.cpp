@@ -137,7 +137,7 @@ TEST(LoaderTest, ListsEveryProblemAtOnce) {
                          "got 0"));
   EXPECT_TRUE(hasProblem(outcome,
                          "x.yaml: faults[0].type: expected one of hover, drift, wander, "
-                         "ignore_formation, silent or crash, got 'teleport'"));
+                         "ignore_formation, silent, crash, kill or late_join, got 'teleport'"));
   EXPECT_TRUE(hasProblem(outcome,
                          "x.yaml: recorder.rate_hz: expected a number in (0, 1000], got "
                          "'fast'"));
@@ -281,6 +281,82 @@ TEST(LoaderTest, ChecksAcrossFields) {
                          "x.yaml: commands[0].at_s: expected a time before the end of "
                          "the run (duration_s 30), got 31"));
   EXPECT_EQ(outcome.problems.size(), 7u);
+}
+
+TEST(LoaderTest, ReadsKillsRestartsAndLateJoinsAsProcessFaults) {
+  const auto outcome = parse(
+      "duration_s: 30\n"
+      "agents: {count: 5}\n"
+      "faults:\n"
+      "  - {agent: 1, type: hover, at_s: 2, until_s: 4}\n"
+      "  - {agent: 1, type: kill, at_s: 8, until_s: 12}\n"
+      "  - {agent: 2, type: kill, at_s: 9}\n"
+      "  - {agent: 4, type: late_join, at_s: 5}\n");
+  ASSERT_TRUE(outcome.scenario) << messages(outcome).front();
+  const Scenario& s = *outcome.scenario;
+  ASSERT_EQ(s.faults.size(), 1u);
+  EXPECT_EQ(s.faults[0].fault.kind, protocol::FaultKind::kHover);
+  ASSERT_EQ(s.process_faults.size(), 3u);
+  EXPECT_EQ(s.process_faults[0],
+            (ProcessFaultSpec{1, ProcessFaultKind::kKill, 8.0, std::optional<double>(12.0)}));
+  EXPECT_EQ(s.process_faults[1], (ProcessFaultSpec{2, ProcessFaultKind::kKill, 9.0, {}}));
+  EXPECT_EQ(s.process_faults[2], (ProcessFaultSpec{4, ProcessFaultKind::kLateJoin, 5.0, {}}));
+  EXPECT_DOUBLE_EQ(s.process_faults[2].absentFrom(), 0.0);
+  EXPECT_DOUBLE_EQ(s.process_faults[2].absentUntil(), 5.0);
+  EXPECT_DOUBLE_EQ(s.process_faults[0].absentUntil(), 12.0);
+  // The copy the launcher writes for its children reads back the same.
+  const auto again = parseScenario(ParseInput{toYaml(s), "copy.yaml", "/", "x", {}});
+  ASSERT_TRUE(again.scenario);
+  EXPECT_EQ(again.scenario->process_faults, s.process_faults);
+  EXPECT_EQ(again.scenario->faults, s.faults);
+}
+
+TEST(LoaderTest, ChecksProcessFaults) {
+  const auto outcome = parse(
+      "duration_s: 30\n"
+      "agents: {count: 3}\n"
+      "faults:\n"
+      "  - {agent: 7, type: kill, at_s: 1}\n"
+      "  - {agent: 0, type: kill, at_s: 8, until_s: 6}\n"
+      "  - {agent: 1, type: kill, at_s: 8, until_s: 40}\n"
+      "  - {agent: 2, type: late_join, at_s: 0}\n"
+      "  - {agent: 2, type: late_join, at_s: 4, until_s: 9}\n"
+      "  - {agent: 1, type: kill, at_s: 10}\n"
+      "  - {agent: 0, type: kill, at_s: 1, params: {body: fall}}\n");
+  const std::vector<std::string> m = messages(outcome);
+  EXPECT_TRUE(contains(m, "x.yaml: faults[4].until_s: a late_join has no end (it starts the "
+                          "agent at at_s)"));
+  EXPECT_TRUE(contains(m, "x.yaml: faults[6].params: unknown key"))
+      << ::testing::PrintToString(m);
+  EXPECT_EQ(m.size(), 2u) << ::testing::PrintToString(m);
+  // Once the fields read cleanly, the cross-field checks speak.
+  const auto cross = parse(
+      "duration_s: 30\n"
+      "agents: {count: 3}\n"
+      "faults:\n"
+      "  - {agent: 7, type: kill, at_s: 1}\n"
+      "  - {agent: 0, type: kill, at_s: 8, until_s: 6}\n"
+      "  - {agent: 1, type: kill, at_s: 8, until_s: 40}\n"
+      "  - {agent: 2, type: late_join, at_s: 0}\n"
+      "  - {agent: 1, type: kill, at_s: 10}\n");
+  const std::vector<std::string> c = messages(cross);
+  EXPECT_TRUE(contains(c, "x.yaml: faults (kill of agent 7 at 1 s).agent: agent 7 does not "
+                          "exist (agents.count is 3)"))
+      << ::testing::PrintToString(c);
+  EXPECT_TRUE(contains(c, "x.yaml: faults (kill of agent 0 at 8 s).until_s: expected a time "
+                          "after at_s (8), got 6"));
+  EXPECT_TRUE(contains(c, "x.yaml: faults (kill of agent 1 at 8 s).until_s: expected a time "
+                          "before the end of the run (duration_s 30), got 40"));
+  EXPECT_TRUE(contains(c, "x.yaml: faults (late_join of agent 2 at 0 s).at_s: a late join needs "
+                          "at_s > 0"));
+  EXPECT_TRUE(contains(c, "x.yaml: faults (kill of agent 1 at 10 s): overlaps the kill at 8 s of "
+                          "the same agent; an agent's process is absent once at a time"));
+  EXPECT_EQ(c.size(), 5u) << ::testing::PrintToString(c);
+  EXPECT_TRUE(hasProblem(parse("agents: {count: 2}\n"
+                               "faults: [{agent: 0, type: late_join, at_s: 1},\n"
+                               "         {agent: 1, type: late_join, at_s: 2}]\n"),
+                         "x.yaml: faults: every agent joins late; at least one must fly from "
+                         "the start"));
 }
 
 TEST(LoaderTest, AsksThePlannerWhichCountsAShapeAllows) {

@@ -175,6 +175,66 @@ TEST(AgentTracksTest, ACrashedAgentHoldsWhereItWasAndIgnoresTrajectories) {
   EXPECT_EQ(out[0].flags, protocol::kAgentDown);
 }
 
+TEST(AgentTracksTest, AKilledAgentIsDownAndFliesItsLastTrajectoryUntilANewProcessSpeaks) {
+  AgentTracks tracks(starts(1), TrackParams{});
+  const planning::Trajectory flight =
+      line(Eigen::Vector3d::Zero(), Eigen::Vector3d(1, 0, 0), 0.0, 9.0);
+  ASSERT_EQ(tracks.update(sample(0, 4, 0.0, flight), 0.0, 7), TrackUpdate::kAccepted);
+  std::vector<protocol::Event> events;
+  tracks.updateLiveness(1.0, true, events);
+  events.clear();
+  tracks.markKilled(0);
+  tracks.updateLiveness(2.0, true, events);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, protocol::EventKind::kAgentDown);
+  EXPECT_EQ(events[0].detail, "killed (scheduled)");
+  // A last sample of the dying process still moves the body, but does not bring it back up.
+  const planning::Trajectory last = line(Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(0, 1, 0), 2.0,
+                                         5.0);
+  EXPECT_EQ(tracks.update(sample(0, 5, 2.0, last), 2.05, 7), TrackUpdate::kAccepted);
+  events.clear();
+  tracks.updateLiveness(2.1, true, events);
+  EXPECT_TRUE(events.empty());
+  EXPECT_TRUE(tracks.track(0).absent);
+  EXPECT_TRUE(tracks.inAirspace(0));  // a killed body still flies: it collides like any other
+  std::vector<protocol::AgentState> out;
+  tracks.sample(4.0, out);
+  EXPECT_TRUE(out[0].position.isApprox(Eigen::Vector3d(2, 2, 0)));
+  EXPECT_EQ(out[0].flags, protocol::kAgentDown);
+  // The restarted process (another source) numbers from 1 and brings the agent back.
+  EXPECT_EQ(tracks.update(sample(0, 1, 6.0, hover(Eigen::Vector3d(2, 3, 0), 6.0, 5.0)), 6.0, 9),
+            TrackUpdate::kAccepted);
+  EXPECT_FALSE(tracks.track(0).absent);
+  EXPECT_EQ(tracks.counters().rejoined, 1u);
+  tracks.updateLiveness(6.02, true, events);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].kind, protocol::EventKind::kAgentUp);
+}
+
+TEST(AgentTracksTest, ALateJoinerIsDownAndOffTheAirspaceUntilItsFirstTrajectory) {
+  AgentTracks tracks(starts(2), TrackParams{});
+  tracks.markJoiningLate(1);
+  std::vector<protocol::Event> events;
+  tracks.updateLiveness(0.0, false, events);
+  ASSERT_EQ(events.size(), 1u);
+  EXPECT_EQ(events[0].agent_id, 1u);
+  EXPECT_EQ(events[0].detail, "joins late");
+  EXPECT_FALSE(tracks.inAirspace(1));
+  EXPECT_TRUE(tracks.inAirspace(0));
+  std::vector<protocol::AgentState> out;
+  tracks.sample(3.0, out);
+  EXPECT_TRUE(out[1].position.isApprox(starts(2)[1]));
+  EXPECT_EQ(out[1].flags, protocol::kAgentDown);
+  EXPECT_EQ(tracks.update(sample(1, 1, 5.0, hover(starts(2)[1], 5.0, 5.0)), 5.0, 3),
+            TrackUpdate::kAccepted);
+  EXPECT_TRUE(tracks.inAirspace(1));
+  EXPECT_FALSE(tracks.track(1).absent);
+  events.clear();
+  tracks.updateLiveness(5.0, true, events);
+  ASSERT_FALSE(events.empty());
+  EXPECT_EQ(events.back().kind, protocol::EventKind::kAgentUp);
+}
+
 TEST(AgentTracksTest, TrackingNoiseIsSeededAndHasTheRequestedSpread) {
   TrackParams params;
   params.tracking_noise_m = 0.05;

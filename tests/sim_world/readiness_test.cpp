@@ -47,6 +47,21 @@ TEST(ReadinessTest, ReadyOnlyWhenEveryAgentIsReadyWithAllNeighboursAndTheRecorde
   EXPECT_EQ(c.summary(), "agents heard 4/4, ready 4/4, recorder not matched");
 }
 
+TEST(ReadinessTest, LateJoinersAreNeitherAwaitedNorCountedAsNeighbours) {
+  AgentTracks tracks(std::vector<Eigen::Vector3d>(4, Eigen::Vector3d::Zero()), TrackParams{});
+  tracks.markJoiningLate(3);
+  const auto ready = protocol::toCode(protocol::AgentStatus::kReady);
+  for (uint32_t id = 0; id < 3; ++id) {
+    ASSERT_EQ(tracks.update(sample(id, 1, 0.0, hover(Eigen::Vector3d::Zero(), 0, 10), ready, 2),
+                            0.0),
+              TrackUpdate::kAccepted);
+  }
+  const ReadyCheck c = checkReady(tracks, true);
+  EXPECT_TRUE(c.ready);
+  EXPECT_EQ(c.agents, 3u);
+  EXPECT_EQ(c.summary(), "agents heard 3/3, ready 3/3, recorder matched (1 join later)");
+}
+
 TEST(ReadinessTest, ASingleAgentNeedsNoNeighbours) {
   AgentTracks tracks({Eigen::Vector3d::Zero()}, TrackParams{});
   ASSERT_EQ(tracks.update(sample(0, 1, 0.0, hover(Eigen::Vector3d::Zero(), 0, 10),

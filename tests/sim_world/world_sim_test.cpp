@@ -195,6 +195,49 @@ TEST(WorldSimTest, ScheduledFaultsAreCommandedFlaggedAndReported) {
             TrackUpdate::kIgnoredCrashed);
 }
 
+TEST(WorldSimTest, KilledAndLateAgentsAreAbnormalWhileAbsentAndTheRunWaitsForTheirReturn) {
+  scenario::Scenario s = smallScenario(3);
+  s.process_faults = {
+      {1, scenario::ProcessFaultKind::kKill, 1.0, std::optional<double>(2.0)},
+      {2, scenario::ProcessFaultKind::kLateJoin, 1.5, std::nullopt},
+  };
+  WorldSim sim = makeSim(s);
+  EXPECT_TRUE(sim.schedulePending());
+  for (uint32_t id = 0; id < 2; ++id) {
+    sim.onTrajectory(sample(id, 1, 0.0, hover(Eigen::Vector3d(0, 3.0 * id, 2), 0.0, 9.0)), 5);
+  }
+  sim.start();
+  std::vector<protocol::Event> events;
+  for (int k = 0; k <= 150; ++k) {
+    const TickOutput& out = sim.tick();
+    events.insert(events.end(), out.events.begin(), out.events.end());
+    const double t = out.ground_truth.sim_time;
+    if (k == 60) {  // t = 1.2: agent 1 killed, agent 2 not up yet
+      EXPECT_NE(out.ground_truth.agents[1].flags & protocol::kAgentAbnormal, 0) << t;
+      EXPECT_NE(out.ground_truth.agents[1].flags & protocol::kAgentDown, 0) << t;
+      EXPECT_NE(out.ground_truth.agents[2].flags & protocol::kAgentAbnormal, 0) << t;
+      EXPECT_EQ(out.ground_truth.agents[0].flags, 0) << t;
+      EXPECT_TRUE(sim.schedulePending());
+    }
+    if (k == 80) {  // t = 1.6: the late joiner's first trajectory
+      sim.onTrajectory(sample(2, 1, t, hover(Eigen::Vector3d(0, 6, 2), t, 9.0)), 6);
+    }
+    if (k == 110) {  // t = 2.2: agent 1's new process
+      sim.onTrajectory(sample(1, 1, t, hover(Eigen::Vector3d(0, 3, 2), t, 9.0)), 7);
+    }
+    if (k == 150) {
+      for (const protocol::AgentState& a : out.ground_truth.agents) {
+        EXPECT_EQ(a.flags & (protocol::kAgentAbnormal | protocol::kAgentDown), 0) << a.id;
+      }
+      EXPECT_FALSE(sim.schedulePending());
+    }
+  }
+  // Down: the late joiner at the first tick, then the kill; up: 0 and 1 at first, then the late
+  // joiner and the restart.
+  EXPECT_EQ(countEvents(events, protocol::EventKind::kAgentDown), 2);
+  EXPECT_EQ(countEvents(events, protocol::EventKind::kAgentUp), 4);
+}
+
 TEST(WorldSimTest, TheRunEndsAtItsDurationOrWhenTheGoalsAreHeld) {
   scenario::Scenario s = smallScenario(2);
   s.duration_s = 1.0;

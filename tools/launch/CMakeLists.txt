@@ -7,6 +7,7 @@ add_library(flip_launch_lib STATIC
   src/launcher.cpp
   src/options.cpp
   src/process_group.cpp
+  src/process_schedule.cpp
   src/run_files.cpp
   src/shm_cleaner.cpp
   src/supervisor.cpp)

@@ -141,8 +141,23 @@ void network(YAML::Emitter& out, const NetworkSpec& n) {
   out << YAML::EndSeq << YAML::EndMap;
 }
 
-void faults(YAML::Emitter& out, const std::vector<FaultSpec>& list) {
+void faults(YAML::Emitter& out, const std::vector<FaultSpec>& list,
+            const std::vector<ProcessFaultSpec>& process) {
   out << YAML::BeginSeq;
+  for (const auto& f : process) {
+    out << YAML::BeginMap;
+    key(out, "agent");
+    out << std::to_string(f.agent);
+    key(out, "type");
+    out << toString(f.kind);
+    key(out, "at_s");
+    number(out, f.at_s);
+    if (f.until_s) {
+      key(out, "until_s");
+      number(out, *f.until_s);
+    }
+    out << YAML::EndMap;
+  }
   for (const auto& f : list) {
     out << YAML::BeginMap;
     key(out, "agent");
@@ -234,7 +249,7 @@ std::string toYaml(const Scenario& s) {
   key(out, "network");
   network(out, s.network);
   key(out, "faults");
-  faults(out, s.faults);
+  faults(out, s.faults, s.process_faults);
   key(out, "commands");
   commands(out, s.commands);
   key(out, "recorder");

@@ -130,30 +130,70 @@ void readNetwork(MapReader& root, NetworkSpec& network) {
   r.finish();
 }
 
-void readFaults(MapReader& root, std::vector<FaultSpec>& faults) {
+namespace {
+
+// One `faults` entry; kill and late_join go to the process faults, the rest to the behaviour
+// faults, so each list keeps the order of the file.
+void readFault(MapReader& r, std::vector<FaultSpec>& faults,
+               std::vector<ProcessFaultSpec>& process_faults) {
+  requireKey(r, "agent", "the abnormal agent's id");
+  requireKey(r, "type", "hover, drift, wander, ignore_formation, silent, crash, kill or late_join");
+  requireKey(r, "at_s", "sim time the fault starts, seconds");
+  int agent = 0;
+  r.integer("agent", agent, NumberRange::integers(0, kMaxAgents - 1));
+  const YAML::Node type = r.peek("type");
+  if (type.IsScalar()) {
+    if (const auto process = processFaultKindFromString(type.Scalar())) {
+      r.take("type");
+      ProcessFaultSpec fault;
+      fault.agent = agent;
+      fault.kind = *process;
+      r.number("at_s", fault.at_s, NumberRange::nonNegative());
+      if (r.has("until_s")) {
+        if (*process == ProcessFaultKind::kLateJoin) {
+          r.take("until_s");
+          r.diag().add(r.field("until_s"), "a late_join has no end (it starts the agent at at_s)");
+        } else {
+          double until = 0.0;
+          r.number("until_s", until, NumberRange::nonNegative());
+          fault.until_s = until;
+        }
+      }
+      r.finish();
+      process_faults.push_back(fault);
+      return;
+    }
+  }
+  FaultSpec fault;
+  fault.agent = agent;
+  std::vector<std::string> kinds = fileFaultKindNames();
+  kinds.emplace_back(toString(ProcessFaultKind::kKill));
+  kinds.emplace_back(toString(ProcessFaultKind::kLateJoin));
+  const bool type_known = r.choice("type", fault.fault.kind, fileFaultKind, kinds);
+  r.number("at_s", fault.at_s, NumberRange::nonNegative());
+  if (r.has("until_s")) {
+    double until = 0.0;
+    r.number("until_s", until, NumberRange::nonNegative());
+    fault.until_s = until;
+  }
+  if (type_known) {
+    readFaultParams(r, fault);
+  } else {
+    r.take("params");
+  }
+  r.finish();
+  faults.push_back(fault);
+}
+
+}  // namespace
+
+void readFaults(MapReader& root, std::vector<FaultSpec>& faults,
+                std::vector<ProcessFaultSpec>& process_faults) {
   const YAML::Node list = root.take("faults");
   if (!isListOrAbsent(list, "faults", "{agent, type, at_s} faults", root.diag())) return;
   for (std::size_t i = 0; i < list.size(); ++i) {
     MapReader r(list[i], indexPath("faults", i), root.diag());
-    FaultSpec fault;
-    requireKey(r, "agent", "the abnormal agent's id");
-    requireKey(r, "type", "hover, drift, wander, ignore_formation, silent or crash");
-    requireKey(r, "at_s", "sim time the fault starts, seconds");
-    r.integer("agent", fault.agent, NumberRange::integers(0, kMaxAgents - 1));
-    const bool type_known = r.choice("type", fault.fault.kind, fileFaultKind, fileFaultKindNames());
-    r.number("at_s", fault.at_s, NumberRange::nonNegative());
-    if (r.has("until_s")) {
-      double until = 0.0;
-      r.number("until_s", until, NumberRange::nonNegative());
-      fault.until_s = until;
-    }
-    if (type_known) {
-      readFaultParams(r, fault);
-    } else {
-      r.take("params");
-    }
-    r.finish();
-    faults.push_back(fault);
+    readFault(r, faults, process_faults);
   }
 }
 

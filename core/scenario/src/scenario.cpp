@@ -53,7 +53,17 @@ constexpr std::array<std::pair<EndpointDiscoveryMode, const char*>, 3> kDiscover
     {EndpointDiscoveryMode::kStatic, "static"},
 }};
 
+constexpr std::array<std::pair<ProcessFaultKind, const char*>, 2> kProcessFaults{{
+    {ProcessFaultKind::kKill, "kill"},
+    {ProcessFaultKind::kLateJoin, "late_join"},
+}};
+
 }  // namespace
+
+const char* toString(ProcessFaultKind kind) { return nameOf(kProcessFaults, kind); }
+std::optional<ProcessFaultKind> processFaultKindFromString(std::string_view name) {
+  return lookup(kProcessFaults, name);
+}
 
 const char* toString(FormationShape shape) { return nameOf(kShapes, shape); }
 std::optional<FormationShape> formationShapeFromString(std::string_view name) {

@@ -13,7 +13,8 @@ void readAgents(MapReader& root, AgentsSpec& agents);
 void readWorld(MapReader& root, const std::filesystem::path& base_dir, WorldSpec& world);
 void readPlanner(MapReader& root, PlannerSpec& planner);
 void readNetwork(MapReader& root, NetworkSpec& network);
-void readFaults(MapReader& root, std::vector<FaultSpec>& faults);
+void readFaults(MapReader& root, std::vector<FaultSpec>& faults,
+                std::vector<ProcessFaultSpec>& process_faults);
 // Command formations start from `base` (the agents' formation): a command may change only the
 // shape.
 void readCommands(MapReader& root, const FormationSpec& base, std::vector<CommandSpec>& commands);

@@ -104,6 +104,42 @@ void checkFaults(const Scenario& s, Diagnostics& diag) {
   }
 }
 
+// Kill and late_join entries: paths name them by their place among the process faults of the
+// file ("process fault 1 (kill of agent 3)"), since the two kinds of fault share `faults`.
+void checkProcessFaults(const Scenario& s, Diagnostics& diag) {
+  int late = 0;
+  for (std::size_t i = 0; i < s.process_faults.size(); ++i) {
+    const ProcessFaultSpec& f = s.process_faults[i];
+    const std::string path = "faults (" + std::string(toString(f.kind)) + " of agent " +
+                             std::to_string(f.agent) + " at " + num(f.at_s) + " s)";
+    checkAgentId(f.agent, s.agents, path + ".agent", diag);
+    checkTime(f.at_s, s.duration_s, path + ".at_s", diag);
+    if (f.kind == ProcessFaultKind::kLateJoin) {
+      ++late;
+      if (f.at_s <= 0.0) diag.add(path + ".at_s", "a late join needs at_s > 0");
+    }
+    if (f.until_s) {
+      if (*f.until_s <= f.at_s) {
+        diag.add(path + ".until_s",
+                 "expected a time after at_s (" + num(f.at_s) + "), got " + num(*f.until_s));
+      } else {
+        checkTime(*f.until_s, s.duration_s, path + ".until_s", diag);
+      }
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const ProcessFaultSpec& g = s.process_faults[j];
+      if (g.agent != f.agent) continue;
+      if (f.absentFrom() < g.absentUntil() && g.absentFrom() < f.absentUntil()) {
+        diag.add(path, std::string("overlaps the ") + toString(g.kind) + " at " + num(g.at_s) +
+                           " s of the same agent; an agent's process is absent once at a time");
+      }
+    }
+  }
+  if (s.agents.count > 0 && late >= s.agents.count) {
+    diag.add("faults", "every agent joins late; at least one must fly from the start");
+  }
+}
+
 }  // namespace
 
 void validateAcrossFields(const Scenario& s, Diagnostics& diag) {
@@ -117,6 +153,7 @@ void validateAcrossFields(const Scenario& s, Diagnostics& diag) {
   checkFormation(agents.formation, agents, "agents.formation", diag);
   if (s.world.map.kind == MapKind::kForest) checkForest(s.world.map.forest, diag);
   checkFaults(s, diag);
+  checkProcessFaults(s, diag);
   for (std::size_t i = 0; i < s.network.links.size(); ++i) {
     const LinkOverride& link = s.network.links[i];
     const std::string path = indexPath("network.links", i);

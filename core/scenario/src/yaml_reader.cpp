@@ -199,6 +199,12 @@ YAML::Node MapReader::take(const std::string& key) {
   return child;
 }
 
+YAML::Node MapReader::peek(const std::string& key) const {
+  if (!has(key)) return YAML::Node(YAML::NodeType::Undefined);
+  const YAML::Node& self = node_;
+  return self[key];
+}
+
 std::string MapReader::field(const std::string& key) const { return joinPath(path_, key); }
 
 void MapReader::number(const std::string& key, double& out, const NumberRange& range) {

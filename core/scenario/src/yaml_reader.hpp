@@ -76,6 +76,8 @@ class MapReader {
   bool has(const std::string& key) const;
   // Marks `key` as known and returns its node (undefined when absent).
   YAML::Node take(const std::string& key);
+  // take() without marking `key` as known, to decide how to read an entry.
+  YAML::Node peek(const std::string& key) const;
   std::string field(const std::string& key) const;
   Diagnostics& diag() { return diag_; }
 

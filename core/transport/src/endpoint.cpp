@@ -21,8 +21,8 @@ namespace detail {
 namespace {
 
 // A writer that has been silent this long loses its agent's trajectories to another writer (a
-// restarted agent): above the agents' 5 s pre-start refresh and several lost replans.
-constexpr int64_t kTakeoverAfterNs = 10'000'000'000;
+// restarted agent, which must rejoin within seconds): three replanning periods of a flying agent.
+constexpr int64_t kTakeoverAfterNs = 3'000'000'000;
 
 int64_t steadyNowNs() {
   return std::chrono::duration_cast<std::chrono::nanoseconds>(

@@ -134,6 +134,14 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
   params.grace_s = o.grace_s;
   params.quiet = o.quiet;
   params.tty = isatty(STDOUT_FILENO) == 1;
+  std::vector<ProcessFault> process_faults;
+  for (const scenario::ProcessFaultSpec& f : s.process_faults) {
+    process_faults.push_back(
+        {f.kind == scenario::ProcessFaultKind::kKill, f.agent, f.at_s, f.until_s});
+  }
+  params.process_actions = processActions(process_faults);
+  params.late_joiners = lateJoiners(process_faults);
+  params.real_time_factor = s.world.clock.real_time_factor;
   params.world_bin = bins.world;
   params.recorder_bin = bins.recorder;
   params.agent_bin = bins.agent;

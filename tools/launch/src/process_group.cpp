@@ -66,6 +66,8 @@ const char* toString(ProcessState state) {
       return "stopped";
     case ProcessState::kKilled:
       return "killed";
+    case ProcessState::kKilledAsScheduled:
+      return "killed_as_scheduled";
   }
   return "unknown";
 }
@@ -200,6 +202,8 @@ bool ProcessGroup::reapOne(bool& reaped, std::vector<std::size_t>& ended) {
       r.signal = WTERMSIG(status);
       if (r.signal == SIGTERM && r.sent_term) {
         r.state = ProcessState::kStopped;
+      } else if (r.signal == SIGKILL && r.scheduled_kill) {
+        r.state = ProcessState::kKilledAsScheduled;
       } else if (r.signal == SIGKILL && r.sent_kill) {
         r.state = ProcessState::kKilled;
       } else {
@@ -226,6 +230,13 @@ void ProcessGroup::terminate(std::size_t index) {
   kill(r.pid, SIGTERM);
 }
 
+void ProcessGroup::killScheduled(std::size_t index) {
+  ProcessRecord& r = records_[index];
+  if (r.state != ProcessState::kRunning) return;
+  r.scheduled_kill = true;
+  kill(r.pid, SIGKILL);  // unreaped, so the PID is still this child's
+}
+
 void ProcessGroup::terminateAll() {
   if (pgid_ <= 0 || !anchor_alive_) return;
   for (auto& r : records_) {
@@ -239,8 +250,14 @@ bool ProcessGroup::killAll(double wait_s) {
   for (auto& r : records_) {
     if (r.state == ProcessState::kRunning) r.sent_kill = true;
   }
-  // The anchor is alive (or a zombie) until reaped below, so the group id cannot have been reused.
-  killpg(pgid_, SIGKILL);
+  if (anchor_alive_) {
+    // The anchor is alive (or a zombie) until reaped below: the group id is still ours.
+    killpg(pgid_, SIGKILL);
+  } else {
+    for (const auto& r : records_) {
+      if (r.state == ProcessState::kRunning) kill(r.pid, SIGKILL);
+    }
+  }
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(wait_s);
   auto next_scan = std::chrono::steady_clock::now();
   for (;;) {

@@ -142,6 +142,8 @@ std::string describeEnd(const ProcessRecord& r) {
       return r.spec.name + " stopped";
     case ProcessState::kKilled:
       return r.spec.name + " did not stop within the grace period and was killed";
+    case ProcessState::kKilledAsScheduled:
+      return r.spec.name + " was killed as the scenario scheduled";
     case ProcessState::kCrashed:
       break;
   }

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
 
 namespace flip::launch {
 namespace {
@@ -66,6 +67,8 @@ class Run {
   void waitFor(Done done, double seconds);
   void teardown(bool orderly);
   void finish();
+  void runProcessActions();  // the scheduled kills and starts that are due
+  void act(const ProcessAction& action, double now);
 
   const SupervisorParams& p_;
   std::ostream& out_;
@@ -77,7 +80,61 @@ class Run {
   double last_status_ = -1e9;
   bool status_shown_ = false;
   bool world_finished_ = false;
+  SimClockEstimate sim_clock_{p_.real_time_factor};
+  std::size_t next_action_ = 0;
+  std::map<int, std::size_t> agent_record_;  // agent id -> its newest process record
+  std::map<int, int> incarnations_;          // agent id -> processes started for it
 };
+
+void Run::runProcessActions() {
+  if (next_action_ >= p_.process_actions.size() || !report_.ready) return;
+  if (auto progress = readJson(p_.paths.progress());
+      progress && progress->is_object() && progress->value("started", false)) {
+    const auto sim = progress->find("sim_time_s");
+    if (sim != progress->end() && sim->is_number()) {
+      sim_clock_.observe(elapsed(), sim->get<double>());
+    }
+  }
+  const std::optional<double> now = sim_clock_.at(elapsed());
+  if (!now) return;
+  const std::size_t due = dueActions(p_.process_actions, next_action_, *now);
+  for (std::size_t k = 0; k < due; ++k) act(p_.process_actions[next_action_++], *now);
+}
+
+void Run::act(const ProcessAction& action, double now) {
+  char line[160];
+  const std::string agent = agentSpec(p_, action.agent, 1, false).name;
+  if (action.kind == ProcessAction::Kind::kKill) {
+    const auto found = agent_record_.find(action.agent);
+    if (found == agent_record_.end() || !group_.running(found->second)) {
+      std::snprintf(line, sizeof(line), "sim %.1f s: the kill of %s at %.1f s found no process",
+                    now, agent.c_str(), action.at_s);
+      event(line);
+      return;
+    }
+    group_.killScheduled(found->second);
+    std::snprintf(line, sizeof(line), "sim %.1f s: killed %s (scheduled at %.1f s)", now,
+                  agent.c_str(), action.at_s);
+    event(line);
+    return;
+  }
+  const int incarnation = ++incarnations_[action.agent];
+  const ChildSpec spec = agentSpec(p_, action.agent, incarnation, action.rejoin);
+  Result<std::size_t> spawned = group_.spawn(spec);
+  if (!spawned) {
+    ++report_.start_failures;
+    event("sim " + std::to_string(now) + " s: could not start " + spec.name + ": " +
+          spawned.error().message);
+    return;
+  }
+  agent_record_[action.agent] = *spawned;
+  ++report_.started_in_flight;
+  std::snprintf(line, sizeof(line), "sim %.1f s: started %s (%s at %.1f s); log: %s", now,
+                spec.name.c_str(), action.rejoin ? "restart" : "late join", action.at_s,
+                spec.log.c_str());
+  event(line);
+  writeProcesses();
+}
 
 void Run::event(const std::string& line) {
   if (p_.tty && status_shown_) out_ << "\r\033[K";
@@ -116,6 +173,8 @@ bool Run::handleEnded() {
     const ProcessRecord& r = group_.records()[i];
     if (isFailure(r.state)) {
       event(describeEnd(r) + "; log: " + r.spec.log.string());
+    } else if (r.state == ProcessState::kKilledAsScheduled) {
+      // act() reported it
     } else if (!r.sent_term && i != 0) {
       event(describeEnd(r) + " before the end of the run");
     }
@@ -179,9 +238,11 @@ void Run::teardown(bool orderly) {
 void Run::countFailures() {
   report_.crashed = 0;
   report_.killed = 0;
+  report_.killed_as_scheduled = 0;
   for (const auto& r : group_.records()) {
     report_.crashed += r.state == ProcessState::kCrashed ? 1 : 0;
     report_.killed += r.state == ProcessState::kKilled ? 1 : 0;
+    report_.killed_as_scheduled += r.state == ProcessState::kKilledAsScheduled ? 1 : 0;
   }
 }
 
@@ -190,7 +251,8 @@ void Run::finish() {
   countFailures();
   report_.wall_s = elapsed();
   report_.processes = group_.records();
-  if (report_.outcome == RunOutcome::kCompleted && (report_.crashed + report_.killed) > 0) {
+  if (report_.outcome == RunOutcome::kCompleted &&
+      (report_.crashed + report_.killed + report_.start_failures) > 0) {
     report_.outcome = RunOutcome::kProcessFailed;
   }
   if (report_.signal != 0 && report_.outcome != RunOutcome::kStartFailed) {
@@ -199,6 +261,9 @@ void Run::finish() {
   writeProcesses();
   if (auto summary = readJson(p_.paths.summary()); summary && summary->is_object()) {
     (*summary)["processes_crashed"] = report_.crashed + report_.killed;
+    (*summary)["processes_killed_as_scheduled"] = report_.killed_as_scheduled;
+    (*summary)["processes_started_in_flight"] = report_.started_in_flight;
+    (*summary)["process_start_failures"] = report_.start_failures;
     if (auto s = writeFileAtomically(p_.paths.summary(), summary->dump(2) + "\n"); !s) {
       event(s.error().message);
     }
@@ -222,6 +287,12 @@ RunReport Run::execute() {
     teardown(false);
     finish();
     return report_;
+  }
+  for (std::size_t i = 2; i < group_.records().size(); ++i) {
+    // Agents start in id order, late joiners left out (childSpecs).
+    const std::string& name = group_.records()[i].spec.name;
+    agent_record_[std::stoi(name.substr(name.find('_') + 1))] = i;
+    incarnations_[std::stoi(name.substr(name.find('_') + 1))] = 1;
   }
   writeProcesses();
   char took[32];
@@ -258,6 +329,7 @@ RunReport Run::execute() {
       event(line);
       break;
     }
+    runProcessActions();
     status();
   }
   teardown(orderly);
@@ -309,13 +381,25 @@ std::vector<ChildSpec> childSpecs(const SupervisorParams& p) {
   specs.push_back({"world", p.world_bin, common(p.agents), p.paths.log("world")});
   specs.push_back({"recorder", p.recorder_bin, common(p.agents + 1), p.paths.log("recorder")});
   for (int i = 0; i < p.agents; ++i) {
-    char name[32];
-    std::snprintf(name, sizeof(name), "agent_%03d", i);
-    std::vector<std::string> args = common(i);
-    args.insert(args.end(), {"--agent-id", std::to_string(i)});
-    specs.push_back({name, p.agent_bin, args, p.paths.log(name)});
+    if (p.late_joiners.count(i) == 0) specs.push_back(agentSpec(p, i, 1, false));
   }
   return specs;
+}
+
+ChildSpec agentSpec(const SupervisorParams& p, int agent, int incarnation, bool rejoin) {
+  char name[48];
+  if (incarnation > 1) {
+    std::snprintf(name, sizeof(name), "agent_%03d.%d", agent, incarnation);
+  } else {
+    std::snprintf(name, sizeof(name), "agent_%03d", agent);
+  }
+  std::vector<std::string> args = {"--scenario", p.paths.scenario().string(),
+                                    "--domain",   std::to_string(p.domain),
+                                    "--index",    std::to_string(agent),
+                                    "--run-dir",  p.paths.dir.string(),
+                                    "--agent-id", std::to_string(agent)};
+  if (rejoin) args.emplace_back("--rejoin");
+  return {name, p.agent_bin, args, p.paths.log(name)};
 }
 
 RunReport supervise(const SupervisorParams& params, std::ostream& out) {

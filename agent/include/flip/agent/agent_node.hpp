@@ -56,6 +56,11 @@ class AgentNode {
             const planning::PlannerParams& params, Mission mission);
 
   void takeInputs();
+  // A restart's first ground truth: the body's position becomes the committed hover.
+  void takeBodyPosition();
+  // False while an agent that came up during the flight still gathers the map and the others'
+  // trajectories (one replanning period), so its first plan sees the swarm.
+  bool joinedFlight() const;
   void onMap(const protocol::ObstacleMap& map);
   void waitForStart(double wall_now);
   void replan(double t);
@@ -90,6 +95,11 @@ class AgentNode {
   double sim_time_ = 0.0;
   bool clock_running_ = false;
   bool lockstep_ = false;
+  bool awaiting_body_ = false;  // --rejoin: no ground truth of its own body yet
+  bool joins_in_flight_ = false;  // --rejoin, or the scenario's late joiner
+  bool clock_seen_ = false;       // any clock tick taken
+  // Sim time from which a mid-flight joiner may plan; -inf for an agent there from the start.
+  double join_at_s_ = -1e300;
   PlanCounters counters_;
 };
 

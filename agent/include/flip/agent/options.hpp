@@ -18,9 +18,12 @@ struct AgentOptions {
   uint32_t index = 0;              // participant index (must equal agent_id: RunLayout)
   uint32_t agent_id = 0;
   std::filesystem::path run_dir;
+  // A restarted process (--rejoin): its body is flying, so it starts from its position in the
+  // world's ground truth, and publishes nothing before it has it.
+  bool rejoin = false;
 };
 
-// Every option is required (flip_launch always gives them all); errors name the option.
+// Every option but --rejoin is required (flip_launch always gives them all); errors name the option.
 Result<cli::Parsed<AgentOptions>> parseAgentOptions(const std::vector<std::string>& args);
 
 }  // namespace flip::agent

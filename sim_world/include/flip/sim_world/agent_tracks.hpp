@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -59,6 +60,12 @@ struct AgentTrack {
   double last_heard_s = 0.0;  // sim time of the newest arrival
   Liveness liveness = Liveness::kUnknown;
   bool crashed = false;
+  // No process speaks for the agent (a scheduled kill, or before a late join): liveness is down
+  // until a trajectory from a new process (source) arrives. The killed process's last
+  // trajectories still move the body: it flies what the others hold of it.
+  bool absent = false;
+  bool joins_late = false;  // not started yet: its body waits off the airspace at `start`
+  std::optional<uint32_t> dead_source;  // the killed process, while absent after a kill
   Eigen::Vector3d hold = Eigen::Vector3d::Zero();  // m: crash position
 };
 
@@ -69,6 +76,7 @@ struct TrackCounters {
   uint64_t invalid = 0;
   uint64_t stale = 0;
   uint64_t ignored_crashed = 0;
+  uint64_t rejoined = 0;  // trajectories that ended an absence (restart or late join)
   uint64_t dropped() const { return unknown_agent + invalid + stale + ignored_crashed; }
 };
 
@@ -82,6 +90,16 @@ class AgentTracks {
   // for an agent (a restarted process, which the transport admits only after the previous one
   // fell silent: protocol::SourceArbiter) starts afresh instead of being refused as stale.
   TrackUpdate update(const protocol::AgentTrajectory& sample, double now, uint32_t source = 0);
+  // A scheduled kill of the agent's process at `now`: down at once (a kAgentDown event "killed"),
+  // up again with the first trajectory of another process (a restart).
+  void markKilled(uint32_t agent);
+  // The agent's process starts later (a late join): down, and outside the collision checks
+  // (inAirspace) until its first trajectory.
+  void markJoiningLate(uint32_t agent);
+  // False for a late joiner not heard yet: its body is not flying.
+  bool inAirspace(uint32_t agent) const {
+    return !tracks_[agent].joins_late && !tracks_[agent].crashed;
+  }
   // The agent stops where it is at `now` (position held, velocity zero) and stays down.
   void crash(uint32_t agent, double now);
   // Up and down transitions at `now`: kAgentUp when an agent is first heard (or heard again after

@@ -28,6 +28,9 @@ struct WorldSetup {
   std::vector<Eigen::Vector3d> starts;  // m: agent i's start, start_center + desired[:, i]
   Goals goals;                          // the initial goal centre and formation
   Schedule schedule;
+  // Kills, restarts and late joins (the launcher acts on them; the world flags the agent
+  // abnormal and down while it has no process, and waits for the late joiners' joins).
+  std::vector<scenario::ProcessFaultSpec> process_faults;
   TrackParams tracks;
   FinishParams finish;
   double agent_radius_m = 0.15;  // m: collision sphere (agents.radius_m)
@@ -84,11 +87,15 @@ class WorldSim {
   const CollisionTracker& collisions() const { return collisions_; }
   const Goals& goals() const { return goals_; }
   const WorldCounters& counters() const { return counters_; }
-  bool schedulePending() const { return runner_.pending(); }
+  // True while a command, a fault, a kill or an absence with an end (restart, late join) is to
+  // come: the flight does not end early before them.
+  bool schedulePending() const { return runner_.pending() || processFaultsPending(); }
 
  private:
   void applySchedule(std::vector<FaultTransition>& transitions);
   void checkCollisions();
+  void applyProcessFaults();
+  bool processFaultsPending() const;
 
   AgentTracks tracks_;
   ScheduleRunner runner_;
@@ -109,6 +116,8 @@ class WorldSim {
   std::vector<uint32_t> ids_;
   std::vector<Contact> contacts_;
   std::vector<FaultTransition> transitions_;
+  std::vector<scenario::ProcessFaultSpec> process_faults_;  // sorted by at_s
+  std::vector<bool> kill_applied_;                          // per process fault
 };
 
 }  // namespace flip::sim_world

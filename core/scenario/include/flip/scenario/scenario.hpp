@@ -173,6 +173,30 @@ struct FaultSpec {
   bool operator==(const FaultSpec&) const = default;
 };
 
+// A fault of an agent's process rather than of its behaviour: the launcher acts on it (docs/
+// runtime.md, "Process faults"). kKill: SIGKILL at at_s; with until_s, a new process for the same
+// agent starts then (a restart) and rejoins the swarm. kLateJoin: the agent's process first starts
+// at at_s (until then its body waits at its start position, outside the collision checks).
+// Meanwhile the body of a killed agent keeps flying its last committed trajectory and holds its
+// end, which is what the others predict of it.
+enum class ProcessFaultKind { kKill, kLateJoin };
+const char* toString(ProcessFaultKind kind);  // "kill", "late_join"
+std::optional<ProcessFaultKind> processFaultKindFromString(std::string_view name);
+
+struct ProcessFaultSpec {
+  int agent = 0;                  // agent id in [0, agents.count)
+  ProcessFaultKind kind = ProcessFaultKind::kKill;
+  double at_s = 0.0;              // sim time of the kill, or of the late start, seconds
+  std::optional<double> until_s;  // kKill only: sim time of the restart; none = stays dead
+  bool operator==(const ProcessFaultSpec&) const = default;
+  // Sim-time window in which the agent has no process: [at_s, until_s) for a kill, [0, at_s) for
+  // a late join.
+  double absentFrom() const { return kind == ProcessFaultKind::kKill ? at_s : 0.0; }
+  double absentUntil() const {
+    return kind == ProcessFaultKind::kKill ? until_s.value_or(1e300) : at_s;
+  }
+};
+
 // A timed command from the world to every agent: a new goal centre and/or a new formation.
 struct CommandSpec {
   double at_s = 0.0;                           // sim time the command is published, seconds
@@ -195,7 +219,8 @@ struct Scenario {
   WorldSpec world;
   PlannerSpec planner;
   NetworkSpec network;
-  std::vector<FaultSpec> faults;
+  std::vector<FaultSpec> faults;                 // behaviour faults (the world commands them)
+  std::vector<ProcessFaultSpec> process_faults;  // kill and late_join entries of `faults`
   std::vector<CommandSpec> commands;  // sorted by at_s
   RecorderSpec recorder;
   bool operator==(const Scenario&) const = default;

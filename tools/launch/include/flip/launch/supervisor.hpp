@@ -4,10 +4,12 @@
 #pragma once
 
 #include "flip/launch/process_group.hpp"
+#include "flip/launch/process_schedule.hpp"
 #include "flip/launch/run_files.hpp"
 
 #include <filesystem>
 #include <ostream>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -25,6 +27,11 @@ struct SupervisorParams {
   double progress_period_s = 1.0;  // status line refresh, wall seconds
   bool quiet = false;              // no status line
   bool tty = false;  // status line rewritten in place (\r) rather than printed every 10 s
+  // Scheduled kills and starts of agent processes (sim time), and the agents that start late
+  // (not with the others). Timed on the recorder's progress.json (SimClockEstimate).
+  std::vector<ProcessAction> process_actions;
+  std::set<int> late_joiners;
+  double real_time_factor = 1.0;  // the scenario's: the sim clock's rate before it is measured
   std::filesystem::path world_bin;
   std::filesystem::path recorder_bin;
   std::filesystem::path agent_bin;
@@ -48,6 +55,9 @@ struct RunReport {
   bool all_reaped = false;  // no descendant was left after teardown
   int crashed = 0;          // records in kCrashed
   int killed = 0;           // records in kKilled
+  int killed_as_scheduled = 0;  // records in kKilledAsScheduled
+  int started_in_flight = 0;    // agent processes started by the schedule (restarts, late joins)
+  int start_failures = 0;       // scheduled starts that failed (the run fails)
   std::string detail;       // why a start failed
   std::vector<ProcessRecord> processes;
 };
@@ -55,10 +65,14 @@ struct RunReport {
 // Exit status of flip_launch for a report: 0, 1 (failed), 3 (timeout), 128 + signal.
 int exitCode(const RunReport& report);
 
-// The children of a run, in start order: world, recorder, agents. Their --index is the DDS
+// The children of a run that start together, in start order: world, recorder, agents (all but
+// the late joiners). Their --index is the DDS
 // participant index of flip::protocol::RunLayout: agent i -> i, world -> N, recorder -> N + 1
 // (N + 2 onwards belong to tools such as the hostile publisher).
 std::vector<ChildSpec> childSpecs(const SupervisorParams& params);
+// Agent `agent`'s process; `incarnation` > 1 names a restart ("agent_003.2", its own log) and
+// `rejoin` adds --rejoin (its body is flying: it starts from the world's ground truth).
+ChildSpec agentSpec(const SupervisorParams& params, int agent, int incarnation, bool rejoin);
 
 // Runs the whole life cycle. Blocks SIGINT, SIGTERM, SIGHUP and SIGCHLD while it runs (they are
 // waited for with sigtimedwait) and restores the mask afterwards. Writes processes.json as
