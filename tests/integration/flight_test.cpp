@@ -68,7 +68,9 @@ bool alive(pid_t pid) { return kill(pid, 0) == 0; }
 
 // The checks every successful flight must pass. `normal` is the number of agents without a fault
 // at the end (-1: all of them); every one of those must be at its goal.
-void checkCompleteRun(const fs::path& run, int agents, double edist_bound, int normal = -1) {
+// `agent_processes`: agent processes the run started (-1: one per agent; restarts add one each).
+void checkCompleteRun(const fs::path& run, int agents, double edist_bound, int normal = -1,
+                      int agent_processes = -1) {
   for (const char* f :
        {"scenario.yaml", "ready.json", "progress.json", "summary.json", "processes.json",
         "metrics.csv", "positions.csv", "planning.csv", "network.csv", "events.jsonl"}) {
@@ -101,7 +103,21 @@ void checkCompleteRun(const fs::path& run, int agents, double edist_bound, int n
     EXPECT_FALSE(alive(pid)) << name << " pid " << pid << " survived the run";
     if (name.rfind("agent_", 0) == 0) agent_pids.insert(pid);
   }
-  EXPECT_EQ(agent_pids.size(), static_cast<size_t>(agents));
+  EXPECT_EQ(agent_pids.size(), static_cast<size_t>(agent_processes < 0 ? agents : agent_processes));
+}
+
+// Sim time of the first agent_up event of `agent` at or after `after_s`, or -1.
+double firstUpAfter(const fs::path& run, int agent, double after_s) {
+  std::ifstream events(run / "events.jsonl");
+  std::string line;
+  while (std::getline(events, line)) {
+    const json e = json::parse(line, nullptr, false);
+    if (e.value("kind", "") == "agent_up" && e.value("agent", -1) == agent &&
+        e.value("sim_time", -1.0) >= after_s) {
+      return e.value("sim_time", -1.0);
+    }
+  }
+  return -1.0;
 }
 
 TEST(FlightTest, Smoke20FliesTwentyAgentProcessesToTheGoalInFormation) {
@@ -148,6 +164,33 @@ TEST(FlightTest, NormalAgentsFlyAroundHoveringWanderingAndDriftingAgentsWithoutA
   EXPECT_EQ(launched->code, 0) << launched->describe();
   // The hovering agent stays abnormal to the end; the other two are normal again by then.
   checkCompleteRun(run, 20, kFaultsEdistBound, 19);
+}
+
+// The launcher SIGKILLs agents 3 and 11 at 8 s and starts agent 3 again at 13 s; agent 16 joins
+// late at 6 s (process_faults20). A scheduled kill is not a failure; the others avoid the killed
+// bodies; the restarted and the late agent rejoin within 5 s of their start and reach the goal.
+TEST(FlightTest, KilledRestartedAndLateAgentsLeaveTheSwarmSafeAndRejoinIt) {
+  const flip_test::TempDir temp("flight_process_faults");
+  const fs::path run = temp / "run";
+  ChildProcess launcher({FLIP_LAUNCH_BIN, "run",
+                         std::string(FLIP_SCENARIO_DIR) + "/process_faults20.yaml", "--out",
+                         run.string(), "--quiet"},
+                        {}, kLauncherGrace);
+  const auto launched = launcher.waitExit(std::chrono::seconds(300));
+  ASSERT_TRUE(launched) << "flip run did not finish";
+  EXPECT_EQ(launched->code, 0) << launched->describe();
+  // Agent 11 stays dead (abnormal, no goal); 20 agents + agent 3's second process.
+  checkCompleteRun(run, 20, kFaultsEdistBound, 19, 21);
+  const json summary = readJson(run / "summary.json");
+  EXPECT_EQ(summary.value("processes_killed_as_scheduled", -1), 2);
+  EXPECT_EQ(summary.value("processes_started_in_flight", -1), 2);
+  const double restart_up = firstUpAfter(run, 3, 13.0);
+  const double late_up = firstUpAfter(run, 16, 6.0);
+  ASSERT_GT(restart_up, 0.0) << "the restarted agent 3 was never heard";
+  ASSERT_GT(late_up, 0.0) << "the late agent 16 was never heard";
+  EXPECT_LT(restart_up - 13.0, 5.0);
+  EXPECT_LT(late_up - 6.0, 5.0);
+  EXPECT_LT(firstUpAfter(run, 11, 8.0), 0.0) << "agent 11 was killed for good";
 }
 
 // Everything agent 7 sends is lost for 8 s of its flight: the others hold it where its last
