@@ -84,6 +84,18 @@ TEST(ParticipantSetupTest, EveryLinkMatchesTheScenarioLookup) {
       o.link.loss = u(rng);
       net.links.push_back(o);
     }
+    if (trial % 2 == 0) {  // a partition over a random split of agents, world and recorder
+      scenario::PartitionSpec partition;
+      std::vector<Endpoint> members = {world(), recorder()};
+      for (int i = 0; i < n; ++i) members.push_back(agent(i));
+      for (const Endpoint& m : members) {
+        const int side = static_cast<int>(rng() % 3);  // 2: in neither group
+        if (side < 2) partition.groups[side].push_back(m);
+      }
+      partition.from_s = trial % 4 == 0 ? 0.0 : 5.0;
+      if (trial % 3 == 0) partition.until_s = 10.0;
+      net.partitions.push_back(partition);
+    }
     const Result<protocol::NetworkEmulation> e = toNetworkEmulation(net, n);
     ASSERT_TRUE(e.ok()) << e.error().message;
     EXPECT_EQ(e->seed, net.seed);
@@ -94,13 +106,15 @@ TEST(ParticipantSetupTest, EveryLinkMatchesTheScenarioLookup) {
     }
     all.push_back(world());
     all.push_back(recorder());
-    for (const Endpoint& from : all) {
-      for (const Endpoint& to : all) {
-        const protocol::LinkParams want = toLinkParams(scenario::linkFor(net, from, to));
-        const protocol::LinkParams& got =
-            e->paramsFor(participantIndex(from, n), participantIndex(to, n));
-        EXPECT_EQ(got.latency_mean_s, want.latency_mean_s);
-        EXPECT_EQ(got.loss, want.loss);
+    for (const double now : {0.0, 6.0, 12.0}) {
+      for (const Endpoint& from : all) {
+        for (const Endpoint& to : all) {
+          const protocol::LinkParams want = toLinkParams(scenario::linkFor(net, from, to, now));
+          const protocol::LinkParams& got =
+              e->paramsFor(participantIndex(from, n), participantIndex(to, n), now);
+          EXPECT_EQ(got.latency_mean_s, want.latency_mean_s) << trial << " at " << now;
+          EXPECT_EQ(got.loss, want.loss) << trial << " at " << now;
+        }
       }
     }
   }

@@ -283,6 +283,60 @@ TEST(LoaderTest, ChecksAcrossFields) {
   EXPECT_EQ(outcome.problems.size(), 7u);
 }
 
+TEST(LoaderTest, ReadsPartitionsWithRangesAndChecksThem) {
+  const auto outcome = parse(
+      "duration_s: 30\n"
+      "agents: {count: 6}\n"
+      "network:\n"
+      "  partitions:\n"
+      "    - {groups: [['0-2', world], [3, '4-5']], from_s: 8, until_s: 13}\n");
+  ASSERT_TRUE(outcome.scenario) << messages(outcome).front();
+  const auto& partitions = outcome.scenario->network.partitions;
+  ASSERT_EQ(partitions.size(), 1u);
+  const std::vector<Endpoint> a = {{Endpoint::Kind::kAgent, 0},
+                                   {Endpoint::Kind::kAgent, 1},
+                                   {Endpoint::Kind::kAgent, 2},
+                                   {Endpoint::Kind::kWorld, -1}};
+  EXPECT_EQ(partitions[0].groups[0], a);
+  EXPECT_EQ(partitions[0].groups[1].size(), 3u);
+  EXPECT_DOUBLE_EQ(partitions[0].from_s, 8.0);
+  EXPECT_EQ(partitions[0].until_s, std::optional<double>(13.0));
+  const auto again =
+      parseScenario(ParseInput{toYaml(*outcome.scenario), "copy.yaml", "/", "x", {}});
+  ASSERT_TRUE(again.scenario);
+  EXPECT_EQ(again.scenario->network.partitions, partitions);
+
+  const std::vector<std::string> bad = messages(parse(
+      "agents: {count: 6}\n"
+      "network:\n"
+      "  partitions:\n"
+      "    - {groups: [['0-2'], ['2-9']], from_s: 8, until_s: 4}\n"
+      "    - {groups: [['5-1', '*'], []]}\n"
+      "    - {groups: [[1]]}\n"));
+  EXPECT_TRUE(contains(bad, "x.yaml: network.partitions[1].groups[0][0]: expected an agent id, "
+                            "an 'a-b' id range (a <= b < 1000), world or recorder, got '5-1'"))
+      << ::testing::PrintToString(bad);
+  EXPECT_TRUE(contains(bad, "x.yaml: network.partitions[1].groups[0][1]: '*' is not a group "
+                            "member; list the agents"));
+  EXPECT_TRUE(contains(bad, "x.yaml: network.partitions[1].groups[1]: expected a non-empty list "
+                            "of agent ids, 'a-b' id ranges, world or recorder, got a sequence "
+                            "of 0 items"))
+      << ::testing::PrintToString(bad);
+  EXPECT_TRUE(contains(bad, "x.yaml: network.partitions[2].groups: expected two groups, got a "
+                            "sequence of 1 item"))
+      << ::testing::PrintToString(bad);
+  EXPECT_EQ(bad.size(), 4u) << ::testing::PrintToString(bad);
+  const std::vector<std::string> cross = messages(parse(
+      "agents: {count: 6}\n"
+      "network: {partitions: [{groups: [['0-2'], ['2-9']], from_s: 8, until_s: 4}]}\n"));
+  EXPECT_TRUE(contains(cross, "x.yaml: network.partitions[0].groups[1]: agent 6 does not exist "
+                              "(agents.count is 6)"))
+      << ::testing::PrintToString(cross);
+  EXPECT_TRUE(contains(cross, "x.yaml: network.partitions[0].groups: 2 is in both groups"));
+  EXPECT_TRUE(contains(cross, "x.yaml: network.partitions[0].until_s: expected a time after "
+                              "from_s (8), got 4"));
+}
+
 TEST(LoaderTest, ReadsKillsRestartsAndLateJoinsAsProcessFaults) {
   const auto outcome = parse(
       "duration_s: 30\n"

@@ -72,6 +72,27 @@ TEST(ScenarioTest, TheWorldsLinksTakeOnlyOverridesNamingTheWorld) {
   EXPECT_EQ(linkFor(network, agent(3), kRecorder).loss, 0.3);
 }
 
+TEST(ScenarioTest, APartitionCutsBothWaysBetweenItsGroupsInItsWindowOnly) {
+  NetworkSpec network;
+  network.default_link.latency_ms = 5.0;
+  PartitionSpec partition;
+  partition.groups[0] = {agent(0), agent(1)};
+  partition.groups[1] = {agent(2), kRecorder};
+  partition.from_s = 4.0;
+  partition.until_s = 9.0;
+  network.partitions = {partition};
+  LinkSpec slow;
+  slow.latency_ms = 300.0;
+  network.links = {{agent(0), kAny, slow}};
+  EXPECT_EQ(linkFor(network, agent(0), agent(2), 5.0).loss, 1.0);  // wins over the override
+  EXPECT_EQ(linkFor(network, agent(2), agent(1), 5.0).loss, 1.0);
+  EXPECT_EQ(linkFor(network, agent(1), kRecorder, 5.0).loss, 1.0);
+  EXPECT_EQ(linkFor(network, agent(0), agent(1), 5.0).latency_ms, 300.0);  // same side
+  EXPECT_EQ(linkFor(network, agent(1), agent(3), 5.0).latency_ms, 5.0);    // 3 in neither
+  EXPECT_EQ(linkFor(network, agent(0), agent(2), 3.9).latency_ms, 300.0);  // before the window
+  EXPECT_EQ(linkFor(network, agent(2), agent(1), 9.0).loss, 0.0);          // after it
+}
+
 TEST(ScenarioTest, LinkOverridesInheritTheDefaultLink) {
   const auto outcome = parseScenario(
       ParseInput{"agents: {count: 4}\n"

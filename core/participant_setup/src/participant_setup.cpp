@@ -1,6 +1,7 @@
 // The scenario's run layout, endpoint discovery and network section as a ParticipantConfig.
 #include "flip/participant_setup/participant_setup.hpp"
 
+#include <algorithm>
 #include <string>
 #include <utility>
 
@@ -105,6 +106,29 @@ Result<protocol::NetworkEmulation> toNetworkEmulation(const scenario::NetworkSpe
   emulation.defaults = toLinkParams(network.default_link);
   emulation.enabled = emulation.defaults.impaired();
   emulation.simulator = protocol::RunLayout{agent_count}.worldIndex();
+  // Partitions first: a cut wins over any override of the same link.
+  for (const scenario::PartitionSpec& partition : network.partitions) {
+    // An empty group cuts nothing (in a rule it would mean everyone).
+    if (partition.groups[0].empty() || partition.groups[1].empty()) continue;
+    std::vector<uint32_t> sides[2];
+    for (int k = 0; k < 2; ++k) {
+      for (const scenario::Endpoint& e : partition.groups[k]) {
+        sides[k].push_back(participantIndex(e, agent_count));
+      }
+      std::sort(sides[k].begin(), sides[k].end());
+    }
+    for (int k = 0; k < 2; ++k) {
+      protocol::LinkRule rule;
+      rule.from_group = sides[k];
+      rule.to_group = sides[1 - k];
+      rule.params.loss = 1.0;
+      rule.params.keep_order = true;
+      rule.from_s = partition.from_s;
+      if (partition.until_s) rule.until_s = *partition.until_s;
+      emulation.rules.push_back(std::move(rule));
+    }
+    emulation.enabled = true;
+  }
   for (const scenario::LinkOverride& link : network.links) {
     protocol::LinkRule rule;
     rule.from = participantIndex(link.from, agent_count);

@@ -119,6 +119,27 @@ void network(YAML::Emitter& out, const NetworkSpec& n) {
   out << YAML::BeginMap;
   linkFields(out, n.default_link);
   out << YAML::EndMap;
+  key(out, "partitions");
+  out << YAML::BeginSeq;
+  for (const auto& partition : n.partitions) {
+    out << YAML::Flow << YAML::BeginMap;
+    key(out, "groups");
+    out << YAML::BeginSeq;
+    for (const auto& group : partition.groups) {
+      out << YAML::BeginSeq;
+      for (const auto& e : group) out << YAML::DoubleQuoted << toString(e);
+      out << YAML::EndSeq;
+    }
+    out << YAML::EndSeq;
+    key(out, "from_s");
+    number(out, partition.from_s);
+    if (partition.until_s) {
+      key(out, "until_s");
+      number(out, *partition.until_s);
+    }
+    out << YAML::EndMap;
+  }
+  out << YAML::EndSeq;
   key(out, "links");
   out << YAML::BeginSeq;
   for (const auto& link : n.links) {

@@ -56,6 +56,48 @@ std::optional<Endpoint> readEndpoint(const YAML::Node& node, const std::string& 
   return std::nullopt;
 }
 
+// One partition group: agent ids, "a-b" id ranges, world, recorder.
+std::vector<Endpoint> readGroup(const YAML::Node& node, const std::string& field,
+                                Diagnostics& diag) {
+  std::vector<Endpoint> group;
+  if (!node.IsSequence() || node.size() == 0) {
+    diag.add(field, "expected a non-empty list of agent ids, 'a-b' id ranges, world or recorder, "
+                    "got " + describe(node));
+    return group;
+  }
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string item = indexPath(field, i);
+    const YAML::Node& n = node[i];
+    if (n.IsScalar()) {
+      const std::string& text = n.Scalar();
+      const std::size_t dash = text.find('-');
+      int lo = -1;
+      int hi = -1;
+      if (dash != std::string::npos && dash > 0) {
+        const auto a = std::from_chars(text.data(), text.data() + dash, lo);
+        const auto b = std::from_chars(text.data() + dash + 1, text.data() + text.size(), hi);
+        if (a.ec == std::errc() && a.ptr == text.data() + dash && b.ec == std::errc() &&
+            b.ptr == text.data() + text.size() && lo >= 0 && lo <= hi && hi < kMaxAgents) {
+          for (int id = lo; id <= hi; ++id) group.push_back(Endpoint{Endpoint::Kind::kAgent, id});
+          continue;
+        }
+      } else if (std::optional<Endpoint> e = readEndpoint(n, item, diag)) {
+        if (e->kind == Endpoint::Kind::kAny) {
+          diag.add(item, "'*' is not a group member; list the agents");
+        } else {
+          group.push_back(*e);
+        }
+        continue;
+      } else {
+        continue;  // readEndpoint reported it
+      }
+    }
+    diag.add(item, "expected an agent id, an 'a-b' id range (a <= b < " +
+                       std::to_string(kMaxAgents) + "), world or recorder, got " + describe(n));
+  }
+  return group;
+}
+
 // The fault kinds a file may name: every kind but none.
 std::optional<protocol::FaultKind> fileFaultKind(std::string_view name) {
   const std::optional<protocol::FaultKind> kind = protocol::faultKindFromString(name);
@@ -97,6 +139,33 @@ void readNetwork(MapReader& root, NetworkSpec& network) {
   MapReader def(r.take("default"), r.field("default"), r.diag());
   readLinkFields(def, network.default_link);
   def.finish();
+  const YAML::Node partitions = r.take("partitions");
+  if (isListOrAbsent(partitions, r.field("partitions"), "{groups, from_s, until_s} partitions",
+                     r.diag())) {
+    for (std::size_t i = 0; i < partitions.size(); ++i) {
+      MapReader e(partitions[i], indexPath(r.field("partitions"), i), r.diag());
+      PartitionSpec partition;
+      requireKey(e, "groups", "two lists of agents (and world or recorder) to cut apart");
+      if (e.has("groups")) {
+        const YAML::Node groups = e.take("groups");
+        if (!groups.IsSequence() || groups.size() != 2) {
+          r.diag().add(e.field("groups"), "expected two groups, got " + describe(groups));
+        } else {
+          for (std::size_t k = 0; k < 2; ++k) {
+            partition.groups[k] = readGroup(groups[k], indexPath(e.field("groups"), k), r.diag());
+          }
+        }
+      }
+      e.number("from_s", partition.from_s, NumberRange::nonNegative());
+      if (e.has("until_s")) {
+        double until_s = 0.0;
+        e.number("until_s", until_s, NumberRange::nonNegative());
+        partition.until_s = until_s;
+      }
+      e.finish();
+      network.partitions.push_back(std::move(partition));
+    }
+  }
   const YAML::Node links = r.take("links");
   if (isListOrAbsent(links, r.field("links"), "{from, to, ...} links", r.diag())) {
     for (std::size_t i = 0; i < links.size(); ++i) {

@@ -3,6 +3,7 @@
 
 #include "flip/planning/planner_params.hpp"
 
+#include <algorithm>
 #include <array>
 #include <utility>
 
@@ -113,7 +114,21 @@ std::string toString(const Endpoint& endpoint) {
   return "*";
 }
 
+bool PartitionSpec::cuts(const Endpoint& from, const Endpoint& to) const {
+  const auto in = [](const std::vector<Endpoint>& group, const Endpoint& e) {
+    return std::find(group.begin(), group.end(), e) != group.end();
+  };
+  return (in(groups[0], from) && in(groups[1], to)) || (in(groups[1], from) && in(groups[0], to));
+}
+
 LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to, double now) {
+  for (const PartitionSpec& partition : network.partitions) {
+    if (partition.activeAt(now) && partition.cuts(from, to)) {
+      LinkSpec cut;
+      cut.loss = 1.0;
+      return cut;
+    }
+  }
   auto isWorld = [](const Endpoint& e) { return e.kind == Endpoint::Kind::kWorld; };
   for (const LinkOverride& link : network.links) {
     const bool wildcard_on_world = (isWorld(from) && link.from.kind == Endpoint::Kind::kAny) ||

@@ -154,6 +154,29 @@ void validateAcrossFields(const Scenario& s, Diagnostics& diag) {
   if (s.world.map.kind == MapKind::kForest) checkForest(s.world.map.forest, diag);
   checkFaults(s, diag);
   checkProcessFaults(s, diag);
+  for (std::size_t i = 0; i < s.network.partitions.size(); ++i) {
+    const PartitionSpec& partition = s.network.partitions[i];
+    const std::string path = indexPath("network.partitions", i);
+    for (int k = 0; k < 2; ++k) {
+      for (const Endpoint& e : partition.groups[k]) {
+        if (e.kind == Endpoint::Kind::kAgent) {
+          checkAgentId(e.agent_id, agents, indexPath(path + ".groups", static_cast<size_t>(k)),
+                       diag);
+        }
+      }
+    }
+    for (const Endpoint& e : partition.groups[0]) {
+      if (std::find(partition.groups[1].begin(), partition.groups[1].end(), e) !=
+          partition.groups[1].end()) {
+        diag.add(path + ".groups", toString(e) + " is in both groups");
+        break;
+      }
+    }
+    if (partition.until_s && *partition.until_s <= partition.from_s) {
+      diag.add(path + ".until_s", "expected a time after from_s (" + num(partition.from_s) +
+                                      "), got " + num(*partition.until_s));
+    }
+  }
   for (std::size_t i = 0; i < s.network.links.size(); ++i) {
     const LinkOverride& link = s.network.links[i];
     const std::string path = indexPath("network.links", i);

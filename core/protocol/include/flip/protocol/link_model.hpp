@@ -2,6 +2,7 @@
 // jitter, independent loss and Gilbert-Elliott bursty loss, deterministic in (seed, link, channel).
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -50,10 +51,23 @@ struct LinkRule {
   LinkParams params;
   double from_s = -std::numeric_limits<double>::infinity();
   double until_s = std::numeric_limits<double>::infinity();
+  // Sorted participant indices; non-empty: that side is this group (from / to are ignored). A
+  // partition is two rules between its groups.
+  std::vector<uint32_t> from_group;
+  std::vector<uint32_t> to_group;
 
   bool matches(uint32_t sender, uint32_t receiver, double now) const {
-    return (from == kAnyParticipant || from == sender) &&
-           (to == kAnyParticipant || to == receiver) && now >= from_s && now < until_s;
+    return sideMatches(from, from_group, sender) && sideMatches(to, to_group, receiver) &&
+           now >= from_s && now < until_s;
+  }
+  // kAnyParticipant without a group: the side matches every participant.
+  bool wildcardFrom() const { return from == kAnyParticipant && from_group.empty(); }
+  bool wildcardTo() const { return to == kAnyParticipant && to_group.empty(); }
+
+ private:
+  static bool sideMatches(uint32_t one, const std::vector<uint32_t>& group, uint32_t index) {
+    if (!group.empty()) return std::binary_search(group.begin(), group.end(), index);
+    return one == kAnyParticipant || one == index;
   }
 };
 

@@ -148,16 +148,33 @@ inline constexpr int kStaticDiscoveryFromAgents = 80;
 // kSimple or kStatic, never kAuto: what a run of `agent_count` agents uses.
 EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int agent_count);
 
+// A network partition: every datagram between the two groups is lost, both ways, while the sim
+// clock is in [from_s, until_s). Links inside a group, and of processes in neither, are as the
+// rest of the network section says. A partition wins over the link overrides.
+struct PartitionSpec {
+  std::vector<Endpoint> groups[2];  // concrete endpoints: agents, the world, the recorder
+  double from_s = 0.0;
+  std::optional<double> until_s;  // none: to the end of the run
+  bool operator==(const PartitionSpec& other) const {
+    return groups[0] == other.groups[0] && groups[1] == other.groups[1] &&
+           from_s == other.from_s && until_s == other.until_s;
+  }
+  bool activeAt(double t) const { return t >= from_s && t < until_s.value_or(1e300); }
+  // True when `from` and `to` are on opposite sides.
+  bool cuts(const Endpoint& from, const Endpoint& to) const;
+};
+
 struct NetworkSpec {
   EndpointDiscoveryMode endpoint_discovery = EndpointDiscoveryMode::kAuto;
   LinkSpec default_link;            // every sender -> receiver pair without an override
+  std::vector<PartitionSpec> partitions;
   std::vector<LinkOverride> links;  // the first entry that matches a link wins
   std::uint64_t seed = 1;           // impairment seed; defaults to the scenario seed
   bool operator==(const NetworkSpec&) const = default;
 };
 
-// The link model for packets from `from` to `to` (both concrete, never kAny): the first matching
-// override, else the default (the order flip::protocol::NetworkEmulation::rules uses too).
+// The link model for packets from `from` to `to` (both concrete, never kAny): loss 1 across an
+// active partition, else the first matching override, else the default (the order flip::protocol::NetworkEmulation::rules uses too).
 // `now` (sim seconds) decides which windowed entries apply. The world's links (it simulates the
 // agents' bodies) take only an override that names `world`: no `*` entry, no default.
 LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to,
