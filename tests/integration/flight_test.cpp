@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <filesystem>
@@ -191,6 +192,61 @@ TEST(FlightTest, KilledRestartedAndLateAgentsLeaveTheSwarmSafeAndRejoinIt) {
   EXPECT_LT(restart_up - 13.0, 5.0);
   EXPECT_LT(late_up - 6.0, 5.0);
   EXPECT_LT(firstUpAfter(run, 11, 8.0), 0.0) << "agent 11 was killed for good";
+}
+
+// Rows of metrics.csv as (sim_time_s, e_dist_normal).
+std::vector<std::pair<double, double>> edistNormalSeries(const fs::path& run) {
+  std::ifstream in(run / "metrics.csv");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::istringstream fields(line);
+    std::string f;
+    while (std::getline(fields, f, ',')) header.push_back(f);
+  }
+  const auto column = [&header](const std::string& name) {
+    return static_cast<size_t>(std::find(header.begin(), header.end(), name) - header.begin());
+  };
+  const size_t t_col = column("sim_time_s");
+  const size_t e_col = column("e_dist_normal");
+  std::vector<std::pair<double, double>> series;
+  while (std::getline(in, line)) {
+    std::istringstream fields(line);
+    std::vector<std::string> row;
+    std::string f;
+    while (std::getline(fields, f, ',')) row.push_back(f);
+    if (row.size() > std::max(t_col, e_col) && !row[e_col].empty()) {
+      series.emplace_back(std::stod(row[t_col]), std::stod(row[e_col]));
+    }
+  }
+  return series;
+}
+
+// Half the swarm cut off from the other half for 5 s (partition20): nobody collides, everyone
+// arrives, and the formation re-converges (e_dist below 0.1 again) within 15 s of the end.
+TEST(FlightTest, APartitionOfHalfTheSwarmForFiveSecondsIsSafeAndTheFormationReconverges) {
+  const flip_test::TempDir temp("flight_partition");
+  const fs::path run = temp / "run";
+  ChildProcess launcher({FLIP_LAUNCH_BIN, "run",
+                         std::string(FLIP_SCENARIO_DIR) + "/partition20.yaml", "--out",
+                         run.string(), "--quiet"},
+                        {}, kLauncherGrace);
+  const auto launched = launcher.waitExit(std::chrono::seconds(300));
+  ASSERT_TRUE(launched) << "flip run did not finish";
+  EXPECT_EQ(launched->code, 0) << launched->describe();
+  checkCompleteRun(run, 20, kFaultsEdistBound);
+  EXPECT_GT(readJson(run / "summary.json").value("messages_dropped", 0), 500);
+  double worst_during = 0.0;
+  double reconverged_at = -1.0;  // first time after the cut's end with e_dist below 0.1
+  for (const auto& [t, e] : edistNormalSeries(run)) {
+    if (t >= 8.0 && t < 13.0) worst_during = std::max(worst_during, e);
+    if (t >= 13.0 && e < 0.1 && reconverged_at < 0.0 && worst_during > 0.1) reconverged_at = t;
+  }
+  EXPECT_GT(worst_during, 0.1) << "the partition left no trace: was it applied?";
+  EXPECT_GT(reconverged_at, 0.0) << "the formation did not re-converge";
+  EXPECT_LT(reconverged_at - 13.0, 15.0);
+  EXPECT_LT(readJson(run / "summary.json").value("e_dist_normal_final", 1.0), 0.1);
 }
 
 // Everything agent 7 sends is lost for 8 s of its flight: the others hold it where its last
