@@ -8,6 +8,7 @@ add_library(flip_sim_world STATIC
   src/lockstep.cpp
   src/options.cpp
   src/pacing.cpp
+  src/placement_check.cpp
   src/readiness.cpp
   src/schedule.cpp
   src/world_map.cpp

@@ -170,9 +170,11 @@ Result<WorldMap> buildWorldMap(const scenario::Scenario& scenario, const MapPara
   msg.resolution = map.tree->getResolution();
   msg.bounds_min = bounds.min;
   msg.bounds_max = bounds.max;
-  const std::string bytes = world::serializeOctree(*map.tree);
-  msg.octomap_binary.assign(bytes.begin(), bytes.end());
-  map.summary += ", " + std::to_string(bytes.size()) + " bytes";
+  if (params.serialize) {
+    const std::string bytes = world::serializeOctree(*map.tree);
+    msg.octomap_binary.assign(bytes.begin(), bytes.end());
+    map.summary += ", " + std::to_string(bytes.size()) + " bytes";
+  }
   return map;
 }
 

@@ -5,6 +5,8 @@
 #include "flip/launch/shm_cleaner.hpp"
 #include "flip/launch/supervisor.hpp"
 #include "flip/scenario/loader.hpp"
+#include "flip/sim_world/placement_check.hpp"
+#include "flip/sim_world/world_map.hpp"
 
 #include <unistd.h>
 
@@ -45,6 +47,15 @@ Result<scenario::Scenario> load(const LaunchOptions& o) {
   }
   auto loaded = scenario::loadScenario(o.scenario, overrides);
   if (!loaded) problems += loaded.error().message + "\n";
+  if (!problems.empty()) return Error{problems};
+  // The agents against the map the world will build from the same scenario.
+  sim_world::MapParams map_params;
+  map_params.serialize = false;
+  const Result<sim_world::WorldMap> map = sim_world::buildWorldMap(*loaded, map_params);
+  if (!map) return Error{o.scenario.string() + ": " + map.error().message + "\n"};
+  for (const sim_world::PlacementProblem& p : sim_world::checkPlacement(*loaded, *map)) {
+    problems += o.scenario.string() + ": " + p.field + ": " + p.reason + "\n";
+  }
   if (!problems.empty()) return Error{problems};
   return loaded;
 }

@@ -27,6 +27,9 @@ struct MapParams {
   double bounds_margin_m = 2.0;
   // m of headroom above the highest start or goal position in the bounds (maps lower than that).
   double headroom_m = 1.0;
+  // false: leave message.octomap_binary empty (a check that only needs the tree; OctoMap's
+  // writer also prints to stderr).
+  bool serialize = true;
 };
 
 struct WorldMap {
