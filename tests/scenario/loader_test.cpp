@@ -283,6 +283,42 @@ TEST(LoaderTest, ChecksAcrossFields) {
   EXPECT_EQ(outcome.problems.size(), 7u);
 }
 
+TEST(LoaderTest, ADensityOverAHugeRegionHitsTheObstacleCapInsteadOfOverflowing) {
+  EXPECT_TRUE(hasProblem(
+      parse("world: {map: {forest: {region_min: [0, 0, 0], region_max: [1e100, 1e100, 6], "
+            "density_per_m2: 1}}}\n"),
+      "x.yaml: world.map.forest.density_per_m2: gives 1e+200 obstacles over the region's "
+      "1e+200 m^2, above the cap of 100000"))
+      << messages(parse("world: {map: {forest: {region_min: [0, 0, 0], region_max: [1e100, "
+                        "1e100, 6], density_per_m2: 1}}}\n"))
+             .front();
+  const auto fine = parse(
+      "world: {map: {forest: {region_min: [0, 0, 0], region_max: [10, 20, 6], "
+      "density_per_m2: 0.05}}}\n");
+  ASSERT_TRUE(fine.scenario);
+  EXPECT_EQ(fine.scenario->world.map.forest.obstacle_count, 10);
+}
+
+TEST(LoaderTest, ListsAndStringsHaveBounds) {
+  std::string faults = "faults:\n";
+  for (int i = 0; i < 1025; ++i) faults += "  - {agent: 0, type: hover, at_s: 1}\n";
+  EXPECT_TRUE(hasProblem(parse(faults),
+                         "x.yaml: faults: expected at most 1024 {agent, type, at_s} faults, got "
+                         "1025"));
+  std::string commands = "commands:\n";
+  for (int i = 0; i < 49; ++i) commands += "  - {at_s: 1, goal_center: [1, 2, 3]}\n";
+  EXPECT_TRUE(hasProblem(parse(commands),
+                         "x.yaml: commands: expected at most 48 {at_s, goal_center, formation} "
+                         "commands, got 49"));
+  std::string points = "agents: {formation: {shape: explicit, points: [";
+  for (int i = 0; i < 1001; ++i) points += std::string(i > 0 ? ", " : "") + "[0, 0, 0]";
+  EXPECT_TRUE(hasProblem(parse(points + "]}}\n"),
+                         "x.yaml: agents.formation.points: expected at most 1000 points (one per "
+                         "agent), got 1001"));
+  EXPECT_TRUE(hasProblem(parse("name: " + std::string(5000, 'a') + "\n"),
+                         "x.yaml: name: expected at most 4096 characters, got 5000"));
+}
+
 TEST(LoaderTest, ReadsPartitionsWithRangesAndChecksThem) {
   const auto outcome = parse(
       "duration_s: 30\n"

@@ -6,13 +6,21 @@
 namespace flip::scenario::detail {
 namespace {
 
-// A sequence section: absent is empty, anything else but a sequence is a problem.
+// A sequence section: absent is empty, anything else but a sequence of at most `max_items` is a
+// problem (a bound on what the world must issue and the transport carry).
 bool isListOrAbsent(const YAML::Node& node, const std::string& path, const std::string& what,
-                    Diagnostics& diag) {
+                    Diagnostics& diag, std::size_t max_items) {
   if (!node.IsDefined()) return false;
-  if (node.IsSequence()) return true;
-  diag.add(path, "expected a sequence of " + what + ", got " + describe(node));
-  return false;
+  if (!node.IsSequence()) {
+    diag.add(path, "expected a sequence of " + what + ", got " + describe(node));
+    return false;
+  }
+  if (node.size() > max_items) {
+    diag.add(path, "expected at most " + std::to_string(max_items) + " " + what + ", got " +
+                       std::to_string(node.size()));
+    return false;
+  }
+  return true;
 }
 
 // An absent map counts as empty, so its required keys are missing too.
@@ -141,7 +149,7 @@ void readNetwork(MapReader& root, NetworkSpec& network) {
   def.finish();
   const YAML::Node partitions = r.take("partitions");
   if (isListOrAbsent(partitions, r.field("partitions"), "{groups, from_s, until_s} partitions",
-                     r.diag())) {
+                     r.diag(), kMaxPartitions)) {
     for (std::size_t i = 0; i < partitions.size(); ++i) {
       MapReader e(partitions[i], indexPath(r.field("partitions"), i), r.diag());
       PartitionSpec partition;
@@ -167,7 +175,7 @@ void readNetwork(MapReader& root, NetworkSpec& network) {
     }
   }
   const YAML::Node links = r.take("links");
-  if (isListOrAbsent(links, r.field("links"), "{from, to, ...} links", r.diag())) {
+  if (isListOrAbsent(links, r.field("links"), "{from, to, ...} links", r.diag(), kMaxLinks)) {
     for (std::size_t i = 0; i < links.size(); ++i) {
       MapReader e(links[i], indexPath(r.field("links"), i), r.diag());
       LinkOverride link{Endpoint{}, Endpoint{}, network.default_link};
@@ -259,7 +267,9 @@ void readFault(MapReader& r, std::vector<FaultSpec>& faults,
 void readFaults(MapReader& root, std::vector<FaultSpec>& faults,
                 std::vector<ProcessFaultSpec>& process_faults) {
   const YAML::Node list = root.take("faults");
-  if (!isListOrAbsent(list, "faults", "{agent, type, at_s} faults", root.diag())) return;
+  if (!isListOrAbsent(list, "faults", "{agent, type, at_s} faults", root.diag(), kMaxFaults)) {
+    return;
+  }
   for (std::size_t i = 0; i < list.size(); ++i) {
     MapReader r(list[i], indexPath("faults", i), root.diag());
     readFault(r, faults, process_faults);
@@ -268,7 +278,8 @@ void readFaults(MapReader& root, std::vector<FaultSpec>& faults,
 
 void readCommands(MapReader& root, const FormationSpec& base, std::vector<CommandSpec>& commands) {
   const YAML::Node list = root.take("commands");
-  if (!isListOrAbsent(list, "commands", "{at_s, goal_center, formation} commands", root.diag())) {
+  if (!isListOrAbsent(list, "commands", "{at_s, goal_center, formation} commands", root.diag(),
+                      kMaxCommands)) {
     return;
   }
   for (std::size_t i = 0; i < list.size(); ++i) {

@@ -46,6 +46,10 @@ FormationSpec readFormation(const YAML::Node& node, const std::string& path, Dia
     } else if (!points.IsSequence() || points.size() == 0) {
       diag.add(r.field("points"),
                "expected a sequence of [x, y, z] offsets, got " + describe(points));
+    } else if (points.size() > static_cast<std::size_t>(kMaxAgents)) {
+      diag.add(r.field("points"), "expected at most " + std::to_string(kMaxAgents) +
+                                      " points (one per agent), got " +
+                                      std::to_string(points.size()));
     } else {
       formation.points.clear();
       for (std::size_t i = 0; i < points.size(); ++i) {
@@ -74,13 +78,16 @@ void readAgents(MapReader& root, AgentsSpec& agents) {
 
 namespace {
 
+constexpr int kMaxForestObstacles = 100000;  // obstacle_count, given or from density_per_m2
+
 void readForest(const YAML::Node& node, const std::string& path, Diagnostics& diag,
                 ForestSpec& forest) {
   MapReader r(node, path, diag);
   r.vec3("region_min", forest.region_min);
   r.vec3("region_max", forest.region_max);
   const bool has_count = r.has("obstacle_count");
-  r.integer("obstacle_count", forest.obstacle_count, NumberRange::integers(0, 100000));
+  r.integer("obstacle_count", forest.obstacle_count,
+            NumberRange::integers(0, kMaxForestObstacles));
   const YAML::Node density = r.take("density_per_m2");
   if (density.IsDefined()) {
     if (has_count) {
@@ -88,7 +95,17 @@ void readForest(const YAML::Node& node, const std::string& path, Diagnostics& di
     } else if (const auto d = readNumber(density, r.field("density_per_m2"),
                                          NumberRange::between(0.0, 10.0), diag)) {
       const Eigen::Vector3d extent = (forest.region_max - forest.region_min).cwiseMax(0.0);
-      forest.obstacle_count = static_cast<int>(std::lround(*d * extent.x() * extent.y()));
+      // In double first: a huge region must not overflow the count (the same cap as
+      // obstacle_count's).
+      const double count = std::round(*d * extent.x() * extent.y());
+      if (!(count <= kMaxForestObstacles)) {
+        diag.add(r.field("density_per_m2"),
+                 "gives " + formatNumber(count) + " obstacles over the region's " +
+                     formatNumber(extent.x() * extent.y()) + " m^2, above the cap of " +
+                     std::to_string(kMaxForestObstacles));
+      } else {
+        forest.obstacle_count = static_cast<int>(count);
+      }
     }
   }
   r.interval("radius_m", forest.radius_min_m, forest.radius_max_m, NumberRange::upTo(50.0));

@@ -22,6 +22,14 @@ void readRecorder(MapReader& root, RecorderSpec& recorder);
 
 // Upper bound on agents.count (the RTPS port plan and the 2-core budget are far below it).
 inline constexpr int kMaxAgents = 1000;
+// List bounds. Commands: the commands topic keeps the last 64 for agents that join late; faults
+// (behaviour and process) and links: far above any experiment, far below what floods the world.
+// Strings: kMaxTextBytes (yaml_reader.hpp).
+inline constexpr std::size_t kMaxCommands = 48;
+inline constexpr std::size_t kMaxFaults = 1024;
+inline constexpr std::size_t kMaxLinks = 1024;
+inline constexpr std::size_t kMaxPartitions = 64;
+
 
 // A formation map (shape, spacing_m, points) at `path`, starting from `base`.
 FormationSpec readFormation(const YAML::Node& node, const std::string& path, Diagnostics& diag,

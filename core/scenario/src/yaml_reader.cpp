@@ -258,6 +258,11 @@ void MapReader::text(const std::string& key, std::string& out) {
     diag_.add(field(key), "expected a non-empty string, got " + describe(node));
     return;
   }
+  if (node.Scalar().size() > kMaxTextBytes) {
+    diag_.add(field(key), "expected at most " + std::to_string(kMaxTextBytes) +
+                              " characters, got " + std::to_string(node.Scalar().size()));
+    return;
+  }
   out = node.Scalar();
 }
 

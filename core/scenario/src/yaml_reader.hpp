@@ -54,6 +54,8 @@ struct NumberRange {
   static NumberRange integers(double lo, double hi) { return {lo, hi, false, false, true}; }
 };
 
+inline constexpr std::size_t kMaxTextBytes = 4096;  // any string field (name, octomap_file)
+
 // "-3", "'abc'", "a map", "a sequence of 2 items", "nothing".
 std::string describe(const YAML::Node& node);
 // Shortest text that reads back to the same double.
