@@ -130,10 +130,33 @@ TEST(CatalogueFileTest, WritesOnceReusesAndRepairsAFileOfTheSameName) {
   const auto other = sharedCatalogueFile(staticDiscoveryXml(twoTopics(), 5), dir);
   ASSERT_TRUE(other.ok());
   EXPECT_NE(*other, *first);
-  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir),
+  const std::filesystem::path own = std::filesystem::path(*first).parent_path();
+  EXPECT_EQ(own.parent_path(), dir);
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(own),
                           std::filesystem::directory_iterator()),
             2);
+  EXPECT_EQ(std::filesystem::status(own).permissions() & std::filesystem::perms::all,
+            std::filesystem::perms::owner_all);
   EXPECT_FALSE(sharedCatalogueFile(xml, dir / "missing").ok());
+}
+
+TEST(CatalogueFileTest, APlantedDirectoryIsNeverWrittenInto) {
+  const flip_test::TempDir temp("catalogue_planted");
+  const std::string xml = staticDiscoveryXml(twoTopics(), 4);
+  const std::filesystem::path elsewhere = temp.path() / "elsewhere";
+  std::filesystem::create_directory(elsewhere);
+  const std::filesystem::path own = temp.path() / ("flip-" + std::to_string(geteuid()));
+  std::filesystem::create_directory_symlink(elsewhere, own);  // a symlink in its place
+  const auto via_link = sharedCatalogueFile(xml, temp.path());
+  ASSERT_FALSE(via_link.ok());
+  EXPECT_NE(via_link.error().message.find("not a private directory"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::is_empty(elsewhere));
+  std::filesystem::remove(own);
+  std::filesystem::create_directory(own);
+  std::filesystem::permissions(own, std::filesystem::perms::all);  // open to everyone
+  EXPECT_FALSE(sharedCatalogueFile(xml, temp.path()).ok());
+  std::filesystem::permissions(own, std::filesystem::perms::owner_all);
+  EXPECT_TRUE(sharedCatalogueFile(xml, temp.path()).ok());
 }
 
 }  // namespace

@@ -1,11 +1,17 @@
 // Writes or reuses the shared static endpoint catalogue file.
 #include "catalogue_file.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <cstdint>
 #include <cstdio>
 #include <fstream>
+#include <string>
 
 #include "fnv1a.hpp"
 
@@ -24,7 +30,27 @@ bool holds(const std::filesystem::path& path, const std::string& xml) {
 
 }  // namespace
 
-Result<std::string> sharedCatalogueFile(const std::string& xml, const std::filesystem::path& dir) {
+Result<std::filesystem::path> privateDirectory(const std::filesystem::path& dir) {
+  const std::filesystem::path path = dir / ("flip-" + std::to_string(geteuid()));
+  if (mkdir(path.c_str(), 0700) != 0 && errno != EEXIST) {
+    return Error{"endpoint_discovery: cannot create " + path.string() + ": " +
+                 std::strerror(errno)};
+  }
+  struct stat st {};
+  if (lstat(path.c_str(), &st) != 0 || !S_ISDIR(st.st_mode) || st.st_uid != geteuid() ||
+      (st.st_mode & 077) != 0) {
+    // Planted by someone else (a symlink, another owner, open to others): never written into.
+    return Error{"endpoint_discovery: " + path.string() +
+                 " is not a private directory of this user (mode 0700); remove it"};
+  }
+  return path;
+}
+
+Result<std::string> sharedCatalogueFile(const std::string& xml,
+                                        const std::filesystem::path& parent) {
+  const Result<std::filesystem::path> own = privateDirectory(parent);
+  if (!own) return own.error();
+  const std::filesystem::path& dir = *own;
   const uint64_t hash = fnv1a(kFnv1aOffset, xml.data(), xml.size());
   char name[64];
   std::snprintf(name, sizeof(name), "flip-static-edp-%016llx.xml",
@@ -36,9 +62,17 @@ Result<std::string> sharedCatalogueFile(const std::string& xml, const std::files
   const std::filesystem::path temporary =
       dir / (std::string(name) + "." + std::to_string(getpid()) + ".tmp");
   {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << xml;
-    if (!out.flush()) {
+    const int fd = open(temporary.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_NOFOLLOW, 0600);
+    std::size_t written = 0;
+    while (fd >= 0 && written < xml.size()) {
+      const ssize_t n = write(fd, xml.data() + written, xml.size() - written);
+      if (n <= 0) break;
+      written += static_cast<std::size_t>(n);
+    }
+    if (fd >= 0) close(fd);
+    if (written != xml.size()) {
+      std::error_code ignored;
+      std::filesystem::remove(temporary, ignored);
       return Error{"endpoint_discovery: could not write the static catalogue " +
                    temporary.string()};
     }
