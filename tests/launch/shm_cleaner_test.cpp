@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include <fstream>
+#include <set>
 
 namespace flip::launch {
 namespace {
@@ -24,9 +25,12 @@ TEST(ShmCleanerTest, RecognisesFastDdsNames) {
   EXPECT_FALSE(isFastDdsShmName("my_fastrtps_copy"));
 }
 
-TEST(ShmCleanerTest, RemovesOnlyStaleFastDdsFiles) {
+TEST(ShmCleanerTest, RemovesOnlyStaleFastDdsFilesThatAppearedDuringTheRun) {
   const flip_test::TempDir temp("shm");
   const auto dir = std::filesystem::canonical(temp.path());
+  std::ofstream(dir / "fastrtps_older_run") << "x";  // another run's: there before this one
+  const std::set<std::string> before = shmSnapshot(dir);
+  EXPECT_EQ(before, std::set<std::string>{"fastrtps_older_run"});
   for (const char* name : {"fastrtps_stale", "fast_datasharing_stale", "fastrtps_open",
                            "fastrtps_mapped", "unrelated"}) {
     std::ofstream(dir / name) << std::string(4096, 'x');
@@ -37,7 +41,7 @@ TEST(ShmCleanerTest, RemovesOnlyStaleFastDdsFiles) {
   ::close(map_fd);  // only the mapping keeps it in use now
   ASSERT_NE(mapped, MAP_FAILED);
 
-  const ShmCleanReport report = cleanStaleShm(dir);
+  const ShmCleanReport report = cleanStaleShm(before, dir);
   EXPECT_EQ(report.removed, 2);
   EXPECT_EQ(report.in_use, 2);
   EXPECT_TRUE(report.errors.empty());
@@ -46,10 +50,12 @@ TEST(ShmCleanerTest, RemovesOnlyStaleFastDdsFiles) {
   EXPECT_TRUE(std::filesystem::exists(dir / "fastrtps_open"));
   EXPECT_TRUE(std::filesystem::exists(dir / "fastrtps_mapped"));
   EXPECT_TRUE(std::filesystem::exists(dir / "unrelated"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "fastrtps_older_run"));
 
   munmap(mapped, 4096);
   ::close(open_fd);
-  EXPECT_EQ(cleanStaleShm(dir).removed, 2) << "released files are stale now";
+  EXPECT_EQ(cleanStaleShm(before, dir).removed, 2) << "released files are stale now";
+  EXPECT_TRUE(std::filesystem::exists(dir / "fastrtps_older_run"));
 }
 
 }  // namespace

@@ -12,6 +12,8 @@
 
 #include <cstdio>
 #include <ctime>
+#include <set>
+#include <string>
 
 namespace flip::launch {
 namespace {
@@ -60,10 +62,10 @@ Result<scenario::Scenario> load(const LaunchOptions& o) {
   return loaded;
 }
 
-void cleanShm(std::ostream& out) {
-  const ShmCleanReport report = cleanStaleShm();
+void cleanShm(const std::set<std::string>& before, std::ostream& out) {
+  const ShmCleanReport report = cleanStaleShm(before);
   if (report.removed > 0) {
-    out << "removed " << report.removed << " stale Fast DDS file(s) from /dev/shm\n";
+    out << "removed " << report.removed << " Fast DDS file(s) the run left in /dev/shm\n";
   }
   for (const auto& e : report.errors) out << "flip_launch: cannot remove " << e << "\n";
 }
@@ -131,7 +133,7 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
     err << written.error().message << "\n";
     return kExitFailed;
   }
-  cleanShm(out);
+  const std::set<std::string> shm_before = shmSnapshot();
 
   SupervisorParams params;
   params.paths = *paths;
@@ -159,7 +161,7 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
   out << "flip run " << s.name << ": " << s.agents.count << " agents, run directory "
       << paths->dir.string() << "\n";
   const RunReport report = supervise(params, out);
-  cleanShm(out);
+  cleanShm(shm_before, out);
   printSummary(*paths, report, out);
   const int code = exitCode(report);
   if (code == 0 && !std::filesystem::exists(paths->summary())) return kExitFailed;

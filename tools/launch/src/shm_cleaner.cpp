@@ -1,6 +1,9 @@
 // Stale Fast DDS /dev/shm files: a name filter, a /proc scan for files in use, and removal.
 #include "flip/launch/shm_cleaner.hpp"
 
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <fstream>
 #include <set>
 #include <system_error>
@@ -49,12 +52,26 @@ bool isFastDdsShmName(std::string_view name) {
          startsWith(name, "fast_datasharing_");
 }
 
-ShmCleanReport cleanStaleShm(const std::filesystem::path& dir) {
-  ShmCleanReport report;
-  std::vector<std::filesystem::path> candidates;
+std::set<std::string> shmSnapshot(const std::filesystem::path& dir) {
+  std::set<std::string> names;
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
-    if (isFastDdsShmName(entry.path().filename().string())) candidates.push_back(entry.path());
+    const std::string name = entry.path().filename().string();
+    if (isFastDdsShmName(name)) names.insert(name);
+  }
+  return names;
+}
+
+ShmCleanReport cleanStaleShm(const std::set<std::string>& before,
+                             const std::filesystem::path& dir) {
+  ShmCleanReport report;
+  std::vector<std::filesystem::path> candidates;
+  for (const std::string& name : shmSnapshot(dir)) {
+    struct stat st {};
+    const std::filesystem::path path = dir / name;
+    if (before.count(name) != 0) continue;
+    if (lstat(path.c_str(), &st) != 0 || !S_ISREG(st.st_mode) || st.st_uid != geteuid()) continue;
+    candidates.push_back(path);
   }
   if (candidates.empty()) return report;
   const std::set<std::string> used = pathsInUse(dir);

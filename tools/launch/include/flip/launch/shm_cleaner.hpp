@@ -1,8 +1,11 @@
-// Removal of stale Fast DDS shared-memory files (fastrtps_*, sem.fastrtps_*, fast_datasharing_*)
-// that crashed runs leave in /dev/shm; a file any live process maps or holds open is kept.
+// Removal of the Fast DDS shared-memory files (fastrtps_*, sem.fastrtps_*, fast_datasharing_*) a
+// run left in /dev/shm when a process crashed: only files that appeared while the run lasted,
+// belong to this user and no live process maps or holds open. Files of other runs, users or PID
+// namespaces (whose processes /proc does not show) were there before, or are not ours.
 #pragma once
 
 #include <filesystem>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -18,8 +21,13 @@ struct ShmCleanReport {
 // True for the names Fast DDS 2.9 creates: fastrtps_*, sem.fastrtps_*, fast_datasharing_*.
 bool isFastDdsShmName(std::string_view name);
 
-// Call only when none of the launcher's own DDS processes is alive. Scans /proc (maps and fd of
-// every process it can read) to spare files of other runs; `dir` is /dev/shm except in tests.
-ShmCleanReport cleanStaleShm(const std::filesystem::path& dir = "/dev/shm");
+// The Fast DDS file names in `dir` now: take it before the run starts.
+std::set<std::string> shmSnapshot(const std::filesystem::path& dir = "/dev/shm");
+
+// Call when none of the run's processes is alive. Removes the Fast DDS files that are not in
+// `before`, are owned by this user and that no process maps or holds open (a /proc scan of maps
+// and fd); `dir` is /dev/shm except in tests.
+ShmCleanReport cleanStaleShm(const std::set<std::string>& before,
+                             const std::filesystem::path& dir = "/dev/shm");
 
 }  // namespace flip::launch
