@@ -57,13 +57,15 @@ TEST(HostileToolTest, EveryHostileKindIsDroppedAndCountedAndNothingCrashes) {
   const std::string report = readFile(log);
   EXPECT_TRUE(status->success()) << status->describe() << "\n" << report;
   EXPECT_NE(report.find("\"garbage\""), std::string::npos) << report;
+  // Oversized trajectories (65 pieces and more) exceed the IDL's bound: the writer refuses them.
+  EXPECT_EQ(report.find("\"refused_by_type\": 0,"), std::string::npos) << report;
   reader->take(got);
 
   const protocol::RejectionCounts c = reader->counts();
   for (protocol::SampleCheck reason :
        {protocol::SampleCheck::kNonFinite, protocol::SampleCheck::kBadSize,
         protocol::SampleCheck::kBadDuration, protocol::SampleCheck::kBadTime,
-        protocol::SampleCheck::kOversized, protocol::SampleCheck::kKeyMismatch,
+        protocol::SampleCheck::kKeyMismatch,
         protocol::SampleCheck::kUnauthorized}) {
     EXPECT_GE(c.of(reason), 5u) << toString(reason);
   }

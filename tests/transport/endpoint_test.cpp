@@ -112,10 +112,6 @@ TEST_F(HostileTest, DropsEachKindOfBadTrajectoryAndCountsItByReason) {
   t = valid(0, 0);
   t.start_time = 1e12;
   cases.push_back({"absurd start time", t, protocol::SampleCheck::kBadTime});
-  t = valid(0, 0);
-  t.durations.assign(200, 0.1);
-  t.coefficients.assign(200 * 18, 0.0);
-  cases.push_back({"oversized", t, protocol::SampleCheck::kOversized});
   t = valid(5, 0);
   cases.push_back({"key is not the sender", t, protocol::SampleCheck::kKeyMismatch});
   for (Case& c : cases) {
@@ -124,6 +120,11 @@ TEST_F(HostileTest, DropsEachKindOfBadTrajectoryAndCountsItByReason) {
     EXPECT_EQ(delta.accepted, 0u) << c.name;
     EXPECT_EQ(delta.of(c.expected), 1u) << c.name << ": " << toString(c.expected);
   }
+  // Beyond the IDL's 64 pieces, Fast DDS refuses to serialize: the sample never leaves.
+  t = valid(0, ++seq);
+  t.durations.assign(65, 0.1);
+  t.coefficients.assign(65 * 18, 0.0);
+  EXPECT_FALSE(agent_writer_->publish(t).ok());
   EXPECT_EQ(send(*agent_writer_, valid(0, 9), false).of(protocol::SampleCheck::kStaleSequence), 1u);
   // The last accepted sequence again: a deliberate repeat, dropped quietly and not a rejection.
   EXPECT_EQ(send(*agent_writer_, valid(0, 10), false).repeats(), 1u);

@@ -200,6 +200,7 @@ int main(int argc, char** argv) {
   }
   uint64_t errors = (*writer)->publish(parked).ok() ? 0 : 1;
 
+  uint64_t refused_by_type = 0;
   std::mt19937_64 rng(12345);
   std::vector<uint64_t> published(flip::tools::kHostileKindCount, 0);
   const auto period = std::chrono::duration<double>(1.0 / o.rate_hz);
@@ -213,18 +214,26 @@ int main(int argc, char** argv) {
     } else {
       auto& w = kind == HostileKind::kNotAnAgent ? *outsider_writer : *writer;
       const uint32_t agent = kind == HostileKind::kNotAnAgent ? o.index + 1 : o.impersonate;
-      errors +=
-          w->publish(flip::tools::hostileTrajectory(kind, agent, o.agents, ++seq, sim_time)).ok()
-              ? 0
-              : 1;
+      const bool sent =
+          w->publish(flip::tools::hostileTrajectory(kind, agent, o.agents, ++seq, sim_time)).ok();
+      // The IDL bounds a trajectory to 64 pieces: Fast DDS refuses to serialize more, so an
+      // oversized sample never leaves a FLIP-typed writer (counted, not an error).
+      if (!sent && kind == HostileKind::kOversized) {
+        ++refused_by_type;
+      } else if (!sent) {
+        ++errors;
+      }
     }
     ++published[static_cast<size_t>(kind)];
     std::this_thread::sleep_for(
         std::chrono::duration_cast<std::chrono::steady_clock::duration>(period));
   }
 
-  std::printf("{\"matched_readers\": %u, \"write_errors\": %lu, \"published\": {",
-              (*writer)->matchedReaders(), static_cast<unsigned long>(errors));
+  std::printf(
+      "{\"matched_readers\": %u, \"write_errors\": %lu, \"refused_by_type\": %lu, "
+      "\"published\": {",
+      (*writer)->matchedReaders(), static_cast<unsigned long>(errors),
+      static_cast<unsigned long>(refused_by_type));
   const char* separator = "";
   for (int k = 0; k < flip::tools::kHostileKindCount; ++k) {
     const auto kind = static_cast<HostileKind>(k);

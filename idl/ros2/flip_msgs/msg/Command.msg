@@ -13,6 +13,6 @@ uint8 kind                  # KIND_*
 float64 sim_time            # s: when the command takes effect
 uint32 target               # agent id, or ALL_AGENTS
 float64[3] goal             # KIND_GOAL_CHANGE: m, new goal of the formation centroid
-float64[] formation         # KIND_FORMATION_CHANGE: x, y, z (m, centroid frame) per agent by id
+float64[<=3072] formation    # KIND_FORMATION_CHANGE: x, y, z (m, centroid frame) per agent by id
 Fault fault                 # KIND_FAULT: the fault (Fault.msg)
 int64 wall_stamp_ns         # ns since the Unix epoch at publish

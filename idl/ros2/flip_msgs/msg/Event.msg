@@ -18,4 +18,4 @@ uint8 fault_kind            # KIND_FAULT_*: the fault's kind (Fault KIND_*); els
 float64[3] position         # m: where it happened
 float64 value               # collisions: penetration depth in m; else 0
 int64 wall_stamp_ns         # ns since the Unix epoch at publish
-string detail               # free text, at most 256 characters
+string<=256 detail          # free text, at most 256 characters

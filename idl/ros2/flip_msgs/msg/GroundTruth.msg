@@ -3,4 +3,4 @@
 float64 sim_time            # s, sim clock
 uint64 tick                 # the clock tick of this sample
 int64 wall_stamp_ns         # ns since the Unix epoch at publish
-AgentState[] agents         # every agent, ascending id
+AgentState[<=1024] agents    # every agent, ascending id

@@ -23,10 +23,10 @@ uint32 seq                  # publication counter of this agent, strictly increa
 float64 stamp               # s, sim clock: when the replan that made this trajectory began
 int64 wall_stamp_ns         # ns since the Unix epoch at publish (for message ages only)
 float64 start_time          # s, sim clock: absolute start of piece 0
-float64[] durations         # s, one per piece (M >= 1), each in [1e-3, 1e3]
+float64[<=64] durations      # s, one per piece (M >= 1), each in [1e-3, 1e3]
 # 18 M values: the (6M x 3) coefficient matrix row-major; element (6i+k, axis) at 18i + 3k + axis
 # is the coefficient of t^k (ascending powers) of piece i, t local to the piece. Units m / s^k.
-float64[] coefficients
+float64[<=1152] coefficients
 uint8 plan_status           # 0 = success, else the planner's failure code
 uint32 iterations           # optimiser iterations
 float64 plan_time_ms        # ms, wall time of the whole replan
