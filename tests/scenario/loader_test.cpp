@@ -299,6 +299,21 @@ TEST(LoaderTest, ADensityOverAHugeRegionHitsTheObstacleCapInsteadOfOverflowing) 
   EXPECT_EQ(fine.scenario->world.map.forest.obstacle_count, 10);
 }
 
+TEST(LoaderTest, AYamlTextThatMakesTheParserAllocateWithoutEndIsAProblemNotACrash) {
+  // yaml-cpp 0.7 allocates until the machine runs out on these (found by loader_fuzz_test).
+  for (const char* text : {",", " , 9"}) {
+    const auto outcome = parse(text);
+    EXPECT_FALSE(outcome.scenario);
+    ASSERT_EQ(outcome.problems.size(), 1u) << text;
+    EXPECT_NE(outcome.problems[0].reason.find("memory budget"), std::string::npos)
+        << outcome.problems[0].toString();
+  }
+  // --set values are parsed under the same budget (yaml-cpp reads a lone ',' as nothing there).
+  EXPECT_TRUE(hasProblem(parse("seed: 3\n", {"seed=,"}), "--set seed=,: seed: expected a value "
+                                                          "after '='"));
+  EXPECT_TRUE(parse("seed: 3\n").scenario);  // the budget is lifted afterwards
+}
+
 TEST(LoaderTest, ListsAndStringsHaveBounds) {
   std::string faults = "faults:\n";
   for (int i = 0; i < 1025; ++i) faults += "  - {agent: 0, type: hover, at_s: 1}\n";

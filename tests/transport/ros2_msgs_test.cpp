@@ -52,21 +52,24 @@ std::vector<Field> idlFields(const std::string& path) {
   const size_t open = text.find('{', text.find("struct "));
   const size_t close = text.find("};", open);
   std::vector<Field> fields;
+  // sequence<T>, sequence<T, N> (bounded), string<N> (bounded), or a plain type; [N] arrays.
   const std::regex member(
-      R"((?:@key\s+)?(sequence<\s*([\w:]+)\s*>|[\w:]+)\s+(\w+)\s*(?:\[(\d+)\])?\s*;)");
+      R"((?:@key\s+)?(sequence<\s*([\w:]+)\s*(?:,\s*(\d+)\s*)?>|string<\s*(\d+)\s*>|[\w:]+)\s+(\w+)\s*(?:\[(\d+)\])?\s*;)");
   const std::string body = text.substr(open + 1, close - open - 1);
   for (std::sregex_iterator it(body.begin(), body.end(), member), end; it != end; ++it) {
     const std::smatch& m = *it;
     std::ostringstream type;
     if (m[2].matched) {
-      type << "seq<" << canonicalScalar(m[2]) << '>';
+      type << "seq<" << canonicalScalar(m[2]) << (m[3].matched ? "," + m[3].str() : "") << '>';
+    } else if (m[4].matched) {
+      type << "string<" << m[4].str() << '>';
     } else {
       type << canonicalScalar(m[1]);
     }
-    if (m[4].matched) {
-      type << '[' << m[4].str() << ']';
+    if (m[6].matched) {
+      type << '[' << m[6].str() << ']';
     }
-    fields.push_back({type.str(), m[3]});
+    fields.push_back({type.str(), m[5]});
   }
   return fields;
 }
@@ -74,24 +77,31 @@ std::vector<Field> idlFields(const std::string& path) {
 std::vector<Field> msgFields(const std::string& path) {
   std::istringstream text(read(path));
   std::vector<Field> fields;
-  const std::regex line(R"(^\s*([\w/]+)(\[(\d*)\])?\s+(\w+)\s*$)");
+  // T, T[N], T[] (a sequence), T[<=N] (bounded), string<=N (bounded string).
+  const std::regex line(R"(^\s*([\w/]+)(?:<=(\d+))?(\[(<=)?(\d*)\])?\s+(\w+)\s*$)");
   std::string l;
   while (std::getline(text, l)) {
     l = l.substr(0, l.find('#'));
     std::smatch m;
-    if (l.find('=') != std::string::npos || !std::regex_match(l, m, line)) {
-      continue;  // comments, blank lines and constants
+    if (l.find('=') != std::string::npos && l.find("<=") == std::string::npos) {
+      continue;  // constants
     }
-    const std::string scalar = canonicalScalar(m[1]);
+    if (!std::regex_match(l, m, line)) {
+      continue;  // comments and blank lines
+    }
+    const std::string scalar =
+        m[2].matched ? "string<" + m[2].str() + ">" : canonicalScalar(m[1]);
     std::ostringstream type;
-    if (!m[2].matched) {
+    if (!m[3].matched) {
       type << scalar;
-    } else if (m[3].length() > 0) {
-      type << scalar << '[' << m[3].str() << ']';
+    } else if (m[4].matched) {
+      type << "seq<" << scalar << ',' << m[5].str() << '>';
+    } else if (m[5].length() > 0) {
+      type << scalar << '[' << m[5].str() << ']';
     } else {
       type << "seq<" << scalar << '>';
     }
-    fields.push_back({type.str(), m[4]});
+    fields.push_back({type.str(), m[6]});
   }
   return fields;
 }

@@ -1,5 +1,6 @@
 // Scenario loading: read the file, apply --set overrides, read every section, check across fields,
 // and report all problems at once.
+#include "parse_budget.hpp"
 #include "sections.hpp"
 
 #include <algorithm>
@@ -58,7 +59,11 @@ ParseOutcome parseScenario(const ParseInput& input) {
   YAML::Node doc;
   try {
     // Every document is parsed: a second one would otherwise be ignored without a word.
-    std::vector<YAML::Node> docs = YAML::LoadAll(input.text);
+    std::vector<YAML::Node> docs;
+    {
+      const detail::ParseBudget budget;
+      docs = YAML::LoadAll(input.text);
+    }
     if (docs.size() > 1) {
       diag.addForSource(input.source, "",
                         "the file holds " + std::to_string(docs.size()) +
@@ -70,6 +75,9 @@ ParseOutcome parseScenario(const ParseInput& input) {
     diag.addForSource(input.source, "",
                       "line " + std::to_string(e.mark.line + 1) + ", column " +
                           std::to_string(e.mark.column + 1) + ": " + e.msg);
+    return {std::nullopt, diag.take()};
+  } catch (const std::bad_alloc&) {
+    diag.addForSource(input.source, "", detail::kParseBudgetMessage);
     return {std::nullopt, diag.take()};
   }
   if (!doc.IsDefined() || doc.IsNull()) {

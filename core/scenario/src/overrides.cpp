@@ -1,5 +1,6 @@
 // `--set key=value` overrides: parsing the argument and writing the value into the YAML document
 // by dotted path (agents.count, network.default.loss, faults[1].at_s) before validation.
+#include "parse_budget.hpp"
 #include "sections.hpp"
 
 #include <cctype>
@@ -123,9 +124,13 @@ void applyOverrides(YAML::Node& root, const std::vector<Override>& overrides, Di
     }
     YAML::Node value;
     try {
+      const ParseBudget budget;
       value = YAML::Load(o.value);
     } catch (const YAML::Exception& e) {
       diag.addForSource(source, o.path, "cannot read the value as YAML: " + e.msg);
+      continue;
+    } catch (const std::bad_alloc&) {
+      diag.addForSource(source, o.path, kParseBudgetMessage);
       continue;
     }
     if (value.IsNull()) {
