@@ -123,8 +123,8 @@ void Run::act(const ProcessAction& action, double now) {
   Result<std::size_t> spawned = group_.spawn(spec);
   if (!spawned) {
     ++report_.start_failures;
-    event("sim " + std::to_string(now) + " s: could not start " + spec.name + ": " +
-          spawned.error().message);
+    std::snprintf(line, sizeof(line), "sim %.1f s: could not start %s: ", now, spec.name.c_str());
+    event(line + spawned.error().message);
     return;
   }
   agent_record_[action.agent] = *spawned;
