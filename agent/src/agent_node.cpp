@@ -81,8 +81,8 @@ Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options
   params->ofps.ransac.seed = sc.seed * 1000003ULL + options.agent_id;
   params->ofps.validate_trajectories = false;  // the transport validated them
 
-  auto config = participant_setup::participantConfigFor(sc, participant_setup::Role::kAgent,
-                                                        options.agent_id, options.domain);
+  auto config = participant_setup::participantConfigFor(
+      sc, participant_setup::Role::kAgent, options.agent_id, options.domain, options.run_dir);
   if (!config) return config.error();
   if (options.index != config->participant_index) {
     return Error{"--index " + std::to_string(options.index) + ": agent " +

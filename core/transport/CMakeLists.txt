@@ -25,6 +25,7 @@ add_library(flip_transport STATIC
   src/participant_core.cpp
   src/rtps_census.cpp
   src/static_discovery.cpp
+  src/topics.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/builtin_profile.cpp)
 add_library(flip::transport ALIAS flip_transport)
 target_include_directories(flip_transport

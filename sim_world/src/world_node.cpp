@@ -49,7 +49,7 @@ Result<std::unique_ptr<WorldNode>> WorldNode::create(const WorldOptions& options
     return setup.error();
   }
   Result<transport::ParticipantConfig> config = participant_setup::participantConfigFor(
-      scenario, participant_setup::Role::kWorld, 0, options.domain);
+      scenario, participant_setup::Role::kWorld, 0, options.domain, options.run_dir);
   if (!config) {
     return config.error();
   }

@@ -5,6 +5,8 @@
 #include <utility>
 
 #include "flip/protocol/run_layout.hpp"
+#include "flip/security/identity_tag.hpp"
+#include "flip/transport/topics.hpp"
 
 namespace flip::participant_setup {
 
@@ -24,7 +26,8 @@ const char* toString(Role role) {
 
 Result<transport::ParticipantConfig> participantConfigFor(const scenario::Scenario& scenario,
                                                           Role role, uint32_t index,
-                                                          uint32_t domain) {
+                                                          uint32_t domain,
+                                                          const std::filesystem::path& run_dir) {
   const auto agents = static_cast<uint32_t>(scenario.agents.count);
   const protocol::RunLayout layout{agents};
   transport::ParticipantConfig config;
@@ -64,6 +67,88 @@ Result<transport::ParticipantConfig> participantConfigFor(const scenario::Scenar
   config.emulation = std::move(*emulation);
   config.endpoint_discovery =
       toEndpointDiscovery(scenario.network.endpoint_discovery, scenario.agents.count);
+  if (scenario.security) {
+    if (run_dir.empty()) {
+      return Error{"security: a secured run needs its run directory (--run-dir) for its keys"};
+    }
+    Result<transport::SecurityConfig> security =
+        securityConfigFor(security::SecurityDir::ofRun(run_dir), config.name, agents);
+    if (!security) {
+      return security.error();
+    }
+    config.security = std::move(*security);
+  }
+  return config;
+}
+
+std::string participantName(uint32_t participant_index, uint32_t agent_count) {
+  const protocol::RunLayout layout{agent_count};
+  if (participant_index < agent_count) {
+    return "flip_agent_" + std::to_string(participant_index);
+  }
+  if (participant_index == layout.worldIndex()) {
+    return "flip_world";
+  }
+  if (participant_index == layout.recorderIndex()) {
+    return "flip_recorder";
+  }
+  return "flip_tool_" + std::to_string(participant_index - layout.toolIndex(0));
+}
+
+std::vector<security::Identity> runIdentities(uint32_t agent_count) {
+  using transport::topicName;
+  const std::string trajectory = topicName<protocol::AgentTrajectory>();
+  std::vector<std::string> agent_topics;
+  std::vector<std::string> world_topics;
+  std::vector<std::string> everything;
+  for (const transport::TopicInfo& topic : transport::runtimeTopics()) {
+    everything.emplace_back(topic.name);
+    if (topic.publisher == protocol::PublisherRole::kAgents ||
+        topic.publisher == protocol::PublisherRole::kAnyone) {
+      agent_topics.emplace_back(topic.name);
+    }
+    if (topic.publisher == protocol::PublisherRole::kWorld ||
+        topic.publisher == protocol::PublisherRole::kAnyone) {
+      world_topics.emplace_back(topic.name);
+    }
+  }
+  // What each process reads (agent_node.cpp, world_node.cpp): nothing more.
+  const security::Grant agent{agent_topics,
+                              {trajectory, topicName<protocol::ClockTick>(),
+                               topicName<protocol::ObstacleMap>(), topicName<protocol::Command>()}};
+  const security::Grant world{world_topics, {trajectory}};
+  const security::Grant observer{{}, everything};
+  const protocol::RunLayout layout{agent_count};
+  std::vector<security::Identity> identities;
+  identities.reserve(layout.participantCount());
+  for (uint32_t i = 0; i < layout.participantCount(); ++i) {
+    const security::Grant& grant =
+        i < agent_count ? agent : (i == layout.worldIndex() ? world : observer);
+    identities.push_back({participantName(i, agent_count), grant});
+  }
+  return identities;
+}
+
+Result<transport::SecurityConfig> securityConfigFor(const security::SecurityDir& dir,
+                                                    const std::string& name, uint32_t agent_count) {
+  transport::SecurityConfig config;
+  config.enabled = true;
+  const security::IdentityFiles own = dir.identity(name);
+  config.identity_ca = dir.caCertificate().string();
+  config.permissions_ca = dir.caCertificate().string();
+  config.governance = dir.governance().string();
+  config.identity_certificate = own.certificate.string();
+  config.private_key = own.private_key.string();
+  config.permissions = own.permissions.string();
+  const protocol::RunLayout layout{agent_count};
+  for (uint32_t i = 0; i < layout.participantCount(); ++i) {
+    Result<protocol::IdentityTag> tag = security::identityTagOfCertificate(
+        dir.identity(participantName(i, agent_count)).certificate);
+    if (!tag) {
+      return Error{"security: " + tag.error().message};
+    }
+    config.identities.emplace_back(*tag, i);
+  }
   return config;
 }
 

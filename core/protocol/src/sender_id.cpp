@@ -48,4 +48,39 @@ std::optional<SenderId> datagramSender(const uint8_t* data, size_t size) {
   return parseGuidPrefix(data + kPrefixOffset);
 }
 
+IdentityTag identityTagFromSubjectDigest(const std::array<uint8_t, kSubjectDigestSize>& digest) {
+  IdentityTag tag{};
+  tag[0] = static_cast<uint8_t>(0x80 | (digest[0] >> 1));
+  for (size_t i = 1; i < tag.size(); ++i) {
+    tag[i] = static_cast<uint8_t>((digest[i - 1] << 7) | (digest[i] >> 1));
+  }
+  return tag;
+}
+
+bool isAuthenticatedPrefix(const uint8_t* prefix) { return (prefix[0] & 0x80) != 0; }
+
+void SenderDirectory::addIdentity(const IdentityTag& tag, uint32_t index) {
+  identities_[tag] = index;
+}
+
+std::optional<SenderId> SenderDirectory::resolve(const uint8_t* prefix) const {
+  if (!secured()) {
+    return parseGuidPrefix(prefix);
+  }
+  IdentityTag tag{};
+  std::memcpy(tag.data(), prefix, tag.size());
+  const auto it = identities_.find(tag);
+  if (it == identities_.end()) {
+    return std::nullopt;
+  }
+  return SenderId{it->second, getBigEndian(prefix + tag.size())};
+}
+
+std::optional<SenderId> SenderDirectory::datagramSender(const uint8_t* data, size_t size) const {
+  if (data == nullptr || size < kRtpsHeaderSize || std::memcmp(data, kRtps, 4) != 0) {
+    return std::nullopt;
+  }
+  return resolve(data + kPrefixOffset);
+}
+
 }  // namespace flip::protocol

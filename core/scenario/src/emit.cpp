@@ -207,6 +207,8 @@ std::string toYaml(const Scenario& s) {
   number(out, s.duration_s);
   key(out, "timeout_s");
   number(out, s.timeout_s);
+  key(out, "security");
+  out << (s.security ? "true" : "false");
   key(out, "agents");
   out << YAML::BeginMap;
   key(out, "count");

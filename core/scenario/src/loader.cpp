@@ -36,6 +36,7 @@ void readTopLevel(MapReader& root, Scenario& s) {
   root.seed("seed", s.seed);
   root.number("duration_s", s.duration_s, NumberRange::upTo(1e6));
   root.number("timeout_s", s.timeout_s, NumberRange::upTo(1e6));
+  root.boolean("security", s.security);
 }
 
 }  // namespace

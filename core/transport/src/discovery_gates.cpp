@@ -7,6 +7,9 @@ namespace flip::transport::detail {
 
 DiscoveryGates::DiscoveryGates(const DiscoveryGateParams& params) : params_(params) {
   params_.participant_gain = std::max<uint32_t>(1, params_.participant_gain);
+  if (!params_.senders) {
+    params_.senders = std::make_shared<protocol::SenderDirectory>();
+  }
   if (params_.announcement_min_interval.count() > 0) {
     announcements_.emplace(params_.announcement_min_interval);
   }

@@ -6,12 +6,14 @@
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <utility>
 #include <vector>
 
 #include "announcement_gate.hpp"
+#include "flip/protocol/sender_id.hpp"
 #include "heartbeat_gate.hpp"
 
 namespace flip::transport::detail {
@@ -25,6 +27,8 @@ struct DiscoveryGateParams {
   // destination port maps to a run participant when it is first_port + gain * index.
   uint32_t first_metatraffic_port = 0;
   uint32_t participant_gain = 2;
+  // Who sent an arriving datagram; null = FLIP prefixes only (a plain run).
+  std::shared_ptr<const protocol::SenderDirectory> senders;
 
   bool any() const {
     return announcement_min_interval.count() > 0 || heartbeat_refresh.count() > 0;
@@ -50,6 +54,10 @@ class DiscoveryGates {
   // copies that go. Heartbeats to a port outside the run's layout always go.
   bool allow(const Outgoing& datagram, uint32_t ipv4, uint32_t port, Clock::time_point now);
 
+  // The run participant that sent an arriving datagram, if it is one.
+  std::optional<protocol::SenderId> senderOf(const uint8_t* data, uint32_t size) const {
+    return params_.senders->datagramSender(data, size);
+  }
   // A datagram from run participant (index, incarnation) reached Fast DDS.
   void onArrival(const uint8_t* data, uint32_t size, uint32_t index, uint32_t incarnation);
 

@@ -12,8 +12,10 @@ namespace flip::transport::detail {
 namespace rtps = eprosima::fastdds::rtps;
 namespace frtps = eprosima::fastrtps::rtps;
 
-EmulatorHub::EmulatorHub(protocol::NetworkEmulation emulation, uint32_t self_index)
-    : emulator_(std::move(emulation), self_index) {}
+EmulatorHub::EmulatorHub(protocol::NetworkEmulation emulation, uint32_t self_index,
+                         std::shared_ptr<const protocol::SenderDirectory> senders)
+    : senders_(senders ? std::move(senders) : std::make_shared<protocol::SenderDirectory>()),
+      emulator_(std::move(emulation), self_index) {}
 
 void EmulatorHub::setMetatrafficPorts(std::vector<uint32_t> ports) {
   std::lock_guard<std::mutex> lock(mutex_);
@@ -23,7 +25,7 @@ void EmulatorHub::setMetatrafficPorts(std::vector<uint32_t> ports) {
 EmulatorHub::Admission EmulatorHub::decide(const uint8_t* data, uint32_t size, uint32_t local_port,
                                            std::chrono::steady_clock::time_point now) {
   std::optional<uint32_t> sender;
-  const std::optional<protocol::SenderId> id = protocol::datagramSender(data, size);
+  const std::optional<protocol::SenderId> id = senders_->datagramSender(data, size);
   if (id) {
     sender = id->index;
   }

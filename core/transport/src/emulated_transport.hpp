@@ -25,7 +25,9 @@ namespace flip::transport::detail {
 // State shared by the participant (counters, reconfiguration) and its transport instances.
 class EmulatorHub {
  public:
-  EmulatorHub(protocol::NetworkEmulation emulation, uint32_t self_index);
+  // `senders` tells who sent a datagram; null = FLIP prefixes only (a plain run).
+  EmulatorHub(protocol::NetworkEmulation emulation, uint32_t self_index,
+              std::shared_ptr<const protocol::SenderDirectory> senders = nullptr);
 
   struct Admission {
     bool drop = false;
@@ -45,6 +47,7 @@ class EmulatorHub {
 
  private:
   mutable std::mutex mutex_;
+  std::shared_ptr<const protocol::SenderDirectory> senders_;
   protocol::NetworkEmulator emulator_;
   std::vector<uint32_t> metatraffic_ports_;
   std::map<uint64_t, std::chrono::steady_clock::time_point> last_release_;  // per link and channel

@@ -189,7 +189,7 @@ size_t Reader<T>::take(std::vector<T>& out, std::vector<protocol::ReceiveInfo>* 
       continue;  // this participant's own sample (its writer matches its reader)
     }
     const std::optional<protocol::SenderId> sender =
-        protocol::parseGuidPrefix(guid.guidPrefix.value);
+        d.core->senders->resolve(guid.guidPrefix.value);
     protocol::SampleCheck check =
         protocol::checkSender(sender, detail::TopicTraits<T>::kPublisher, d.core->validation);
     T value;

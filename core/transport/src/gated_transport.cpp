@@ -46,7 +46,7 @@ void GatedTransport::receive(rtps::TransportReceiverInterface* next_receiver,
                              const frtps::Locator_t& local_locator,
                              const frtps::Locator_t& remote_locator) {
   if (const std::optional<protocol::SenderId> sender =
-          protocol::datagramSender(receive_buffer, receive_buffer_size)) {
+          state().senderOf(receive_buffer, receive_buffer_size)) {
     state().onArrival(receive_buffer, receive_buffer_size, sender->index, sender->incarnation);
   }
   next_receiver->OnDataReceived(receive_buffer, receive_buffer_size, local_locator, remote_locator);

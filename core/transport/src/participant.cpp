@@ -65,6 +65,47 @@ Status loadProfiles(const std::string& file) {
   return Status::success();
 }
 
+// The builtin DDS-Security plugins over the run's files (docs/dds.md, "Secured runs").
+void addSecurityProperties(dds::DomainParticipantQos& qos, const SecurityConfig& security) {
+  auto& p = qos.properties().properties();
+  const auto uri = [](const std::string& path) {
+    return "file://" + std::filesystem::absolute(path).string();
+  };
+  const std::string auth = "dds.sec.auth.builtin.PKI-DH.";
+  const std::string access = "dds.sec.access.builtin.Access-Permissions.";
+  p.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  p.emplace_back(auth + "identity_ca", uri(security.identity_ca));
+  p.emplace_back(auth + "identity_certificate", uri(security.identity_certificate));
+  p.emplace_back(auth + "private_key", uri(security.private_key));
+  p.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  p.emplace_back(access + "permissions_ca", uri(security.permissions_ca));
+  p.emplace_back(access + "governance", uri(security.governance));
+  p.emplace_back(access + "permissions", uri(security.permissions));
+  p.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+// Every security file must be readable: Fast DDS would only say "initialization error".
+Status checkSecurityFiles(const SecurityConfig& security) {
+  for (const auto& [field, path] :
+       {std::pair{"identity_ca", &security.identity_ca},
+        std::pair{"identity_certificate", &security.identity_certificate},
+        std::pair{"private_key", &security.private_key},
+        std::pair{"permissions_ca", &security.permissions_ca},
+        std::pair{"governance", &security.governance},
+        std::pair{"permissions", &security.permissions}}) {
+    if (path->empty()) {
+      return Error{std::string("security.") + field + ": empty (a secured run needs every file)"};
+    }
+    if (access(path->c_str(), R_OK) != 0) {
+      return Error{std::string("security.") + field + ": " + *path + " is missing or unreadable"};
+    }
+  }
+  if (security.identities.empty()) {
+    return Error{"security.identities: empty (the run's identity tags are needed to know senders)"};
+  }
+  return Status::success();
+}
+
 uint32_t deriveIncarnation() {
   const auto now = std::chrono::steady_clock::now().time_since_epoch().count();
   uint64_t x = (static_cast<uint64_t>(getpid()) << 32) ^ static_cast<uint64_t>(now);
@@ -294,6 +335,9 @@ Status checkParticipantConfig(const ParticipantConfig& config) {
   if (Status s = protocol::checkNetworkEmulation(config.emulation); !s) {
     return Error{"emulation." + s.error().message};
   }
+  if (config.security.enabled) {
+    return checkSecurityFiles(config.security);
+  }
   return Status::success();
 }
 
@@ -333,6 +377,7 @@ Result<std::unique_ptr<Participant>> Participant::make(const ParticipantConfig& 
   gates.heartbeat_refresh = config.gates.heartbeat_refresh;
   gates.first_metatraffic_port = port.getUnicastPort(domain, 0);
   gates.participant_gain = port.participantIDGain;
+  gates.senders = core->senders;
   if (gates.any()) {
     core->gates = std::make_shared<detail::DiscoveryGates>(gates);
   }
@@ -345,6 +390,9 @@ Result<std::unique_ptr<Participant>> Participant::make(const ParticipantConfig& 
     return s.error();
   }
   qos.name(config.name);
+  if (config.security.enabled) {
+    addSecurityProperties(qos, config.security);
+  }
   if (config.endpoint_discovery == EndpointDiscovery::kStatic) {
     if (Status s = useStaticEndpointDiscovery(qos, config); !s) {
       return s.error();
@@ -358,7 +406,21 @@ Result<std::unique_ptr<Participant>> Participant::make(const ParticipantConfig& 
   std::ostringstream where;
   where << "participant " << config.participant_index << " in domain " << domain;
   if (core->participant == nullptr) {
-    return Error{where.str() + ": Fast DDS could not create it (ports in use by another run?)"};
+    return Error{where.str() + (config.security.enabled
+                                    ? ": Fast DDS could not create it (ports in use by another "
+                                      "run, or a security file it refused: check them with "
+                                      "openssl smime -verify / openssl verify)"
+                                    : ": Fast DDS could not create it (ports in use by another "
+                                      "run?)")};
+  }
+  const auto& actual = core->participant->guid().guidPrefix.value;
+  std::copy(std::begin(actual), std::end(actual), core->prefix.begin());
+  if (config.security.enabled && !protocol::isAuthenticatedPrefix(core->prefix.data())) {
+    // Fast DDS 2.9 silently runs a participant unsecured when a plugin name is unknown.
+    return Error{where.str() +
+                 ": security was asked for but the participant is not secured (its GUID prefix "
+                 "was not rewritten by PKI-DH: an unknown plugin name or a Fast DDS built "
+                 "without security)"};
   }
   core->publisher = core->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   core->subscriber = core->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);

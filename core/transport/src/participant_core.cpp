@@ -5,6 +5,19 @@
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
 namespace flip::transport::detail {
+namespace {
+
+std::shared_ptr<const protocol::SenderDirectory> directoryOf(const SecurityConfig& security) {
+  auto directory = std::make_shared<protocol::SenderDirectory>();
+  if (security.enabled) {
+    for (const auto& [tag, index] : security.identities) {
+      directory->addIdentity(tag, index);
+    }
+  }
+  return directory;
+}
+
+}  // namespace
 
 void DiscoveryListener::on_participant_discovery(
     dds::DomainParticipant* /*participant*/,
@@ -13,7 +26,7 @@ void DiscoveryListener::on_participant_discovery(
   protocol::GuidPrefix prefix;
   std::copy(std::begin(info.info.m_guid.guidPrefix.value),
             std::end(info.info.m_guid.guidPrefix.value), prefix.begin());
-  const std::optional<protocol::SenderId> sender = protocol::parseGuidPrefix(prefix.data());
+  const std::optional<protocol::SenderId> sender = senders_->resolve(prefix.data());
   if (!sender) {
     return;
   }
@@ -63,8 +76,10 @@ ParticipantCore::ParticipantCore(const ParticipantConfig& cfg, uint32_t incarnat
     : config(cfg),
       validation(cfg.validation),
       prefix(protocol::makeGuidPrefix(prefix_index, incarnation)),
-      hub(std::make_shared<EmulatorHub>(cfg.emulation, cfg.participant_index)),
-      log(cfg.log) {
+      senders(directoryOf(cfg.security)),
+      hub(std::make_shared<EmulatorHub>(cfg.emulation, cfg.participant_index, senders)),
+      log(cfg.log),
+      listener(senders) {
   config.incarnation = incarnation;
   if (validation.agent_count == 0) {
     validation.agent_count = cfg.agent_count;

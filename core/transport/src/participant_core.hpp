@@ -33,11 +33,14 @@ namespace dds = eprosima::fastdds::dds;
 // Tracks which FLIP participants of the domain are alive.
 class DiscoveryListener : public dds::DomainParticipantListener {
  public:
+  explicit DiscoveryListener(std::shared_ptr<const protocol::SenderDirectory> senders)
+      : senders_(std::move(senders)) {}
   void on_participant_discovery(dds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
   std::vector<uint32_t> alive() const;
 
  private:
+  std::shared_ptr<const protocol::SenderDirectory> senders_;
   mutable std::mutex mutex_;
   std::map<protocol::GuidPrefix, uint32_t> alive_;  // prefix -> participant index
 };
@@ -64,7 +67,8 @@ struct ParticipantCore {
 
   ParticipantConfig config;
   protocol::ValidationParams validation;
-  protocol::GuidPrefix prefix;
+  protocol::GuidPrefix prefix;  // the one Fast DDS uses, once the participant exists
+  std::shared_ptr<const protocol::SenderDirectory> senders;  // who a GUID prefix belongs to
   std::shared_ptr<EmulatorHub> hub;
   std::shared_ptr<DiscoveryGates> gates;  // null when both gates are off
   std::shared_ptr<RtpsCensus> census;     // null without a census directory

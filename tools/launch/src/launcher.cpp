@@ -4,10 +4,13 @@
 #include "flip/launch/domain_lease.hpp"
 #include "flip/launch/shm_cleaner.hpp"
 #include "flip/launch/supervisor.hpp"
+#include "flip/participant_setup/participant_setup.hpp"
 #include "flip/scenario/loader.hpp"
+#include "flip/security/run_pki.hpp"
 
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <ctime>
 
@@ -43,6 +46,9 @@ Result<scenario::Scenario> load(const LaunchOptions& o) {
     const std::string n = std::to_string(*o.agents);
     overrides.push_back({"agents.count=" + n, "agents.count", n});
   }
+  if (o.secure) {
+    overrides.push_back({"security=true", "security", "true"});
+  }
   auto loaded = scenario::loadScenario(o.scenario, overrides);
   if (!loaded) problems += loaded.error().message + "\n";
   if (!problems.empty()) return Error{problems};
@@ -72,6 +78,24 @@ void printSummary(const RunPaths& paths, const RunReport& report, std::ostream& 
   } else {
     out << "  no summary.json (the recorder did not write one)\n";
   }
+}
+
+// A secured run's CA, identities and signed documents in <run>/security (docs/dds.md).
+Status prepareSecurity(const RunPaths& paths, const scenario::Scenario& s, uint32_t domain,
+                       std::ostream& out) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto identities = participant_setup::runIdentities(static_cast<uint32_t>(s.agents.count));
+  const security::SecurityDir dir = security::SecurityDir::ofRun(paths.dir);
+  if (Status made = security::createRunPki(dir, identities, domain); !made) {
+    return made;
+  }
+  char line[200];
+  std::snprintf(line, sizeof(line),
+                "security: %zu identities, CA and signed permissions in %s (%.1f s)\n",
+                identities.size(), dir.path().c_str(),
+                std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  out << line;
+  return Status::success();
 }
 
 }  // namespace
@@ -119,6 +143,13 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
   if (const auto written = writeFileAtomically(paths->scenario(), scenario::toYaml(s)); !written) {
     err << written.error().message << "\n";
     return kExitFailed;
+  }
+  if (s.security) {
+    if (Status secured = prepareSecurity(*paths, s, static_cast<uint32_t>(lease->domain()), out);
+        !secured) {
+      err << "flip_launch: " << secured.error().message << "\n";
+      return kExitFailed;
+    }
   }
   cleanShm(out);
 

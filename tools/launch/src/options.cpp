@@ -26,6 +26,9 @@ void addScenarioOptions(CLI::App& command, LaunchOptions& o) {
       ->take_all();
   command.add_option("--agents", o.agents, "same as --set agents.count=N")
       ->check(CLI::Range(1, 1000));
+  command.add_flag("--secure", o.secure,
+                   "same as --set security=true: DDS-Security (authentication, per-role topic "
+                   "permissions, encryption) with keys made for the run in <run>/security");
 }
 
 }  // namespace

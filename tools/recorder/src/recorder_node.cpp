@@ -45,7 +45,7 @@ Result<std::unique_ptr<RecorderNode>> RecorderNode::create(
   node->recorder_ = std::move(recorder).value();
 
   Result<transport::ParticipantConfig> config = participant_setup::participantConfigFor(
-      s, participant_setup::Role::kRecorder, 0, options.domain);
+      s, participant_setup::Role::kRecorder, 0, options.domain, options.run_dir);
   if (!config) return config.error();
   if (options.index != config->participant_index) {
     return Error{"--index: the recorder is participant " +

@@ -4,10 +4,15 @@
 #pragma once
 
 #include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
 
 #include "flip/common/result.hpp"
 #include "flip/protocol/link_model.hpp"
 #include "flip/scenario/scenario.hpp"
+#include "flip/security/documents.hpp"
+#include "flip/security/security_dir.hpp"
 #include "flip/transport/participant.hpp"
 
 namespace flip::participant_setup {
@@ -23,12 +28,30 @@ const char* toString(Role role);
 
 // The participant of `role` (and `index`, see Role) in domain `domain` for the run of
 // `scenario`: index, count and agents from the layout, name ("flip_agent_7", "flip_world",
-// "flip_recorder", "flip_tool_0"), endpoint discovery and emulation from the scenario. Errors
-// name the cause ("agent 20: not below agents.count 20", "network: ..."). The caller adds what
-// only it knows (a log sink, the FLIP_DDS_* overrides of transport::overridesFromEnvironment).
-Result<transport::ParticipantConfig> participantConfigFor(const scenario::Scenario& scenario,
-                                                          Role role, uint32_t index,
-                                                          uint32_t domain);
+// "flip_recorder", "flip_tool_0"), endpoint discovery and emulation from the scenario, and for a
+// secured scenario its identity's files in <run_dir>/security. Errors name the cause ("agent 20:
+// not below agents.count 20", "network: ...", "security: ..."). The caller adds what only it
+// knows (a log sink, the FLIP_DDS_* overrides of transport::overridesFromEnvironment).
+Result<transport::ParticipantConfig> participantConfigFor(
+    const scenario::Scenario& scenario, Role role, uint32_t index, uint32_t domain,
+    const std::filesystem::path& run_dir = {});
+
+// The name (participant name and certificate CN) of participant `participant_index` of a run
+// of `agent_count` agents: "flip_agent_7", "flip_world", "flip_recorder", "flip_tool_0".
+std::string participantName(uint32_t participant_index, uint32_t agent_count);
+
+// One identity per participant of the run's layout, granting exactly the role's topics: an agent
+// publishes trajectories and subscribes trajectories, clock, map and commands; the world
+// publishes the topics whose PublisherRole is the world's (clock, ground truth, map, events,
+// commands) and subscribes trajectories; the recorder and the tools subscribe everything and
+// publish nothing.
+std::vector<security::Identity> runIdentities(uint32_t agent_count);
+
+// The transport's SecurityConfig for identity `name` of `dir`, knowing every participant of the
+// run's layout (`agent_count` agents) by the identity tag of its certificate in `dir`. Errors name
+// the file ("security: <dir>/flip_agent_3_cert.pem: cannot open the certificate").
+Result<transport::SecurityConfig> securityConfigFor(const security::SecurityDir& dir,
+                                                    const std::string& name, uint32_t agent_count);
 
 // Participant index of a concrete endpoint, or protocol::kAnyParticipant for "*".
 uint32_t participantIndex(const scenario::Endpoint& endpoint, uint32_t agent_count);

@@ -191,6 +191,9 @@ struct Scenario {
   std::uint64_t seed = 1;    // base seed for everything random that has no seed of its own
   double duration_s = 60.0;  // sim seconds of flight after the start
   double timeout_s = 600.0;  // wall seconds before `flip run` aborts; --timeout overrides it
+  // DDS-Security (authentication, access control, encryption) for every participant of the run;
+  // `flip run --secure` sets it (docs/dds.md, "Secured runs").
+  bool security = false;
   AgentsSpec agents;
   WorldSpec world;
   PlannerSpec planner;

@@ -46,6 +46,22 @@ struct DiscoveryGateSettings {
   std::chrono::milliseconds heartbeat_refresh{10000};
 };
 
+// DDS-Security of one participant (docs/dds.md, "Secured runs"): the builtin PKI-DH
+// authentication, Access-Permissions access control and AES-GCM-GMAC crypto plugins over these
+// files. Every participant of a secured run uses the same CA and governance.
+struct SecurityConfig {
+  bool enabled = false;
+  std::string identity_ca;           // PEM certificate of the CA that signed every identity
+  std::string identity_certificate;  // PEM, this participant's identity
+  std::string private_key;           // PEM, its key (mode 0600)
+  std::string permissions_ca;        // PEM certificate of the CA that signed the documents below
+  std::string governance;            // S/MIME signed governance document (same for the run)
+  std::string permissions;           // S/MIME signed permissions of this identity
+  // The identity tag (GUID prefix bytes 0..5 under PKI-DH) of every participant of the run and
+  // its participant index: readers, discovery and the emulated network know senders by them.
+  std::vector<std::pair<protocol::IdentityTag, uint32_t>> identities;
+};
+
 struct ParticipantConfig {
   // DDS domain of the run; the launcher gives every run its own so runs never see each other.
   // With the shipped profile (500 ports per domain) at most 115.
@@ -84,6 +100,8 @@ struct ParticipantConfig {
   // Sample checks of this process's readers; agent_count and participant_count are filled from
   // the fields above when left 0.
   protocol::ValidationParams validation;
+  // DDS-Security; off by default.
+  SecurityConfig security;
   // Sink for the transport's rate-limited warnings (dropped samples); empty = stderr.
   std::function<void(std::string_view)> log;
 };
@@ -148,6 +166,7 @@ class Participant {
   void setSimTime(double now);
 
   const ParticipantConfig& config() const;
+  // The prefix Fast DDS uses: the FLIP prefix, or under security the one PKI-DH derived.
   protocol::GuidPrefix guidPrefix() const;
   // Ports of participant `index` of this participant's domain.
   ParticipantPorts portsOf(uint32_t index) const;

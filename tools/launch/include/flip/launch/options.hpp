@@ -29,7 +29,8 @@ struct LaunchOptions {
   std::filesystem::path world_bin;
   std::filesystem::path recorder_bin;
   std::filesystem::path agent_bin;
-  bool quiet = false;  // --quiet: no progress line, only events and the summary
+  bool quiet = false;   // --quiet: no progress line, only events and the summary
+  bool secure = false;  // --secure: same as --set security=true (DDS-Security)
 };
 
 // Parses argv (without the program name); no arguments, `help`, -h and --help give the usage.
