@@ -73,5 +73,53 @@ TEST(SenderTest, RunLayoutPutsAgentsFirstThenWorldRecorderAndTools) {
   EXPECT_EQ(layout.participantCount(), 124u);
 }
 
+TEST(SenderTest, TheIdentityTagIsTheSubjectDigestShiftedRightWithTheTopBitSet) {
+  std::array<uint8_t, kSubjectDigestSize> digest{};
+  digest[0] = 0x31;  // 0011 0001
+  digest[1] = 0xE2;  // 1110 0010
+  digest[2] = 0x45;
+  digest[3] = 0x00;
+  digest[4] = 0xFF;
+  digest[5] = 0x01;
+  const IdentityTag tag = identityTagFromSubjectDigest(digest);
+  EXPECT_EQ(tag[0], 0x80 | (0x31 >> 1));
+  EXPECT_EQ(tag[1], ((0x31 << 7) & 0xFF) | (0xE2 >> 1));
+  EXPECT_EQ(tag[2], ((0xE2 << 7) & 0xFF) | (0x45 >> 1));
+  EXPECT_EQ(tag[3], ((0x45 << 7) & 0xFF) | 0x00);
+  EXPECT_EQ(tag[4], 0x7F);
+  EXPECT_EQ(tag[5], 0x80);
+  EXPECT_TRUE(isAuthenticatedPrefix(tag.data()));
+  EXPECT_FALSE(isAuthenticatedPrefix(makeGuidPrefix(3, 9).data()));
+}
+
+TEST(SenderTest, ASecuredDirectoryKnowsOnlyTheRunsIdentities) {
+  const SenderDirectory plain;
+  EXPECT_FALSE(plain.secured());
+  EXPECT_EQ(plain.resolve(makeGuidPrefix(4, 9).data())->index, 4u);
+
+  SenderDirectory secured;
+  const IdentityTag world = {0x98, 0xF1, 0x22, 0x19, 0x44, 0x6D};
+  secured.addIdentity(world, 20);
+  EXPECT_TRUE(secured.secured());
+  GuidPrefix prefix{};
+  std::copy(world.begin(), world.end(), prefix.begin());
+  prefix[6] = 0x01;
+  prefix[7] = 0x02;
+  prefix[8] = 0x03;
+  prefix[9] = 0x04;
+  const std::optional<SenderId> id = secured.resolve(prefix.data());
+  ASSERT_TRUE(id.has_value());
+  EXPECT_EQ(id->index, 20u);
+  EXPECT_EQ(id->incarnation, 0x01020304u);
+  // A FLIP prefix never authenticated, and an unknown identity is nobody.
+  EXPECT_FALSE(secured.resolve(makeGuidPrefix(20, 9).data()).has_value());
+  prefix[5] ^= 1;
+  EXPECT_FALSE(secured.resolve(prefix.data()).has_value());
+  prefix[5] ^= 1;
+  const std::vector<uint8_t> datagram = rtpsDatagram(prefix, 16);
+  EXPECT_EQ(secured.datagramSender(datagram.data(), datagram.size())->index, 20u);
+  EXPECT_FALSE(secured.datagramSender(datagram.data(), 10).has_value());
+}
+
 }  // namespace
 }  // namespace flip::protocol
