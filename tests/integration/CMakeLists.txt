@@ -11,3 +11,16 @@ add_dependencies(integration_flight_test flip_launch flip_world_process flip_rec
 gtest_discover_tests(integration_flight_test
   PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL TRUE
   DISCOVERY_TIMEOUT 60)
+
+# The secured flight (./flip run --secure) with outsiders in this test process: plain and
+# foreign-CA participants must neither read trajectories nor command the swarm.
+add_executable(integration_secured_flight_test secured_flight_test.cpp)
+target_link_libraries(integration_secured_flight_test PRIVATE flip_test_support
+  flip::participant_setup flip::security flip::transport nlohmann_json::nlohmann_json flip_warnings)
+target_compile_definitions(integration_secured_flight_test PRIVATE
+  FLIP_LAUNCH_BIN="$<TARGET_FILE:flip_launch>"
+  FLIP_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(integration_secured_flight_test flip_launch flip_world_process flip_recorder flip_agent)
+gtest_discover_tests(integration_secured_flight_test
+  PROPERTIES LABELS integration TIMEOUT 400 RUN_SERIAL TRUE
+  DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,187 @@
+// A secured multi-process flight through the real launcher (`./flip run --secure`): the swarm
+// authenticates, flies to the goal, and an outsider gets nothing in or out. A plain participant
+// and one with a certificate from another CA (its own permissions let it publish commands) read
+// no trajectory and their commands never reach an agent, while the run's own tool identity
+// reads trajectories in the same window (so the zero is security's, not a broken reader).
+// The outsiders' commands send the swarm elsewhere: the swarm must still reach its goal.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <Eigen/Core>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "flip/participant_setup/participant_setup.hpp"
+#include "flip/security/run_pki.hpp"
+#include "flip/transport/participant.hpp"
+#include "flip_test/child_process.hpp"
+#include "flip_test/temp_dir.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+using flip::testing::ChildProcess;
+namespace transport = flip::transport;
+namespace protocol = flip::protocol;
+
+constexpr int kAgents = 5;
+
+json readJson(const fs::path& file) {
+  std::ifstream in(file);
+  return json::parse(in, nullptr, /*allow_exceptions=*/false);
+}
+
+// Participant `index` of a layout with two extra slots beyond the run's (the intruders').
+transport::ParticipantConfig outsiderConfig(uint32_t domain, uint32_t index) {
+  const protocol::RunLayout layout{kAgents};
+  transport::ParticipantConfig c;
+  c.domain_id = domain;
+  c.participant_index = index;
+  c.participant_count = layout.participantCount() + 2;
+  c.agent_count = kAgents;
+  c.name = "flip_outsider_" + std::to_string(index);
+  return c;
+}
+
+std::unique_ptr<transport::Participant> make(const transport::ParticipantConfig& c) {
+  auto p = transport::Participant::create(c);
+  if (!p) {
+    ADD_FAILURE() << p.error().message;
+    return nullptr;
+  }
+  return std::move(p).value();
+}
+
+// Send every agent back behind the start, now: an agent that took it would miss the goal. The
+// goal is one the world never sends, so the recorder's log tells whether anyone got it.
+const Eigen::Vector3d kHijackGoal(-40.0, 7.0, 2.5);
+protocol::Command hijackCommand(uint32_t seq) {
+  protocol::Command c;
+  c.seq = seq;
+  c.kind = protocol::CommandKind::kGoalChange;
+  c.sim_time = 0.0;
+  c.target = protocol::kNoAgent;
+  c.goal = kHijackGoal;
+  return c;
+}
+
+struct Outsider {
+  std::unique_ptr<transport::Participant> participant;
+  std::unique_ptr<transport::Reader<protocol::AgentTrajectory>> trajectories;
+  std::unique_ptr<transport::Writer<protocol::Command>> commands;
+};
+
+// `claimed` is the participant index its GUID prefix claims (a plain participant can claim any).
+Outsider outsider(const transport::ParticipantConfig& c, uint32_t claimed) {
+  Outsider o;
+  auto p = transport::Participant::createClaiming(c, claimed);
+  EXPECT_TRUE(p) << p.error().message;
+  if (p) o.participant = std::move(p).value();
+  if (!o.participant) return o;
+  auto reader = o.participant->createReader<protocol::AgentTrajectory>();
+  EXPECT_TRUE(reader) << reader.error().message;
+  if (reader) o.trajectories = std::move(*reader);
+  auto writer = o.participant->createWriter<protocol::Command>();
+  EXPECT_TRUE(writer) << writer.error().message;  // its own permissions allow it: a real attempt
+  if (writer) o.commands = std::move(*writer);
+  return o;
+}
+
+TEST(SecuredFlightTest, ASecuredSwarmFliesAndOutsidersNeitherReadNorCommandIt) {
+  const flip_test::TempDir temp("flight_secured");
+  const fs::path run = temp / "run";
+  ChildProcess launcher(
+      {FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--agents",
+       std::to_string(kAgents), "--secure", "--out", run.string(), "--quiet"},
+      {}, std::chrono::seconds(30));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(run / "ready.json") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ASSERT_TRUE(fs::exists(run / "ready.json")) << "the secured swarm never became ready";
+  const int domain = readJson(run / "processes.json").value("domain_id", -1);
+  ASSERT_GE(domain, 0);
+  const auto d = static_cast<uint32_t>(domain);
+  const protocol::RunLayout layout{kAgents};
+
+  // The run's own observer identity: the control.
+  transport::ParticipantConfig tool = outsiderConfig(d, layout.toolIndex(0));
+  auto tool_security = flip::participant_setup::securityConfigFor(
+      flip::security::SecurityDir::ofRun(run), "flip_tool_0", kAgents);
+  ASSERT_TRUE(tool_security) << tool_security.error().message;
+  tool.security = std::move(*tool_security);
+  auto observer = make(tool);
+  ASSERT_TRUE(observer);
+  auto watched = std::move(observer->createReader<protocol::AgentTrajectory>()).value();
+  EXPECT_FALSE(observer->createWriter<protocol::Command>());  // an observer only reads
+
+  // A plain participant that claims to be the world (a plain run would take its commands), and
+  // the world of another CA: same subject as the run's world, so only the CA tells them apart.
+  Outsider plain = outsider(outsiderConfig(d, layout.participantCount()), layout.worldIndex());
+  const flip::security::SecurityDir other(temp / "other_ca");
+  const flip::Status made =
+      flip::security::createRunPki(other, flip::participant_setup::runIdentities(kAgents), d);
+  ASSERT_TRUE(made) << made.error().message;
+  transport::ParticipantConfig foreign_config = outsiderConfig(d, layout.participantCount() + 1);
+  auto foreign_security = flip::participant_setup::securityConfigFor(other, "flip_world", kAgents);
+  ASSERT_TRUE(foreign_security) << foreign_security.error().message;
+  foreign_config.security = std::move(*foreign_security);
+  Outsider foreign = outsider(foreign_config, foreign_config.participant_index);
+  ASSERT_TRUE(plain.trajectories && plain.commands && foreign.trajectories && foreign.commands);
+
+  std::vector<protocol::AgentTrajectory> seen;
+  std::vector<protocol::AgentTrajectory> stolen;
+  uint32_t seq = 1;
+  const auto start = std::chrono::steady_clock::now();
+  // At least 8 s of attempts, until the control has read trajectories (at most 30 s).
+  while (std::chrono::steady_clock::now() - start < std::chrono::seconds(30) &&
+         (std::chrono::steady_clock::now() - start < std::chrono::seconds(8) || seen.size() < 5)) {
+    EXPECT_TRUE(plain.commands->publish(hijackCommand(seq)).ok());
+    EXPECT_TRUE(foreign.commands->publish(hijackCommand(seq)).ok());
+    ++seq;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    watched->take(seen);
+    plain.trajectories->take(stolen);
+    foreign.trajectories->take(stolen);
+  }
+  EXPECT_GE(seen.size(), 5u) << "the run's own observer identity read too little";
+  EXPECT_TRUE(stolen.empty()) << stolen.size() << " trajectories reached an outsider";
+  EXPECT_EQ(plain.trajectories->counts().accepted, 0u);
+  EXPECT_EQ(foreign.trajectories->counts().accepted, 0u);
+
+  const auto launched = launcher.waitExit(std::chrono::seconds(240));
+  ASSERT_TRUE(launched) << "flip run did not finish";
+  EXPECT_EQ(launched->code, 0) << launched->describe();
+  const json summary = readJson(run / "summary.json");
+  ASSERT_TRUE(summary.is_object()) << "summary.json does not parse";
+  EXPECT_EQ(summary.value("agents_reached_goal", -1), kAgents);  // nobody obeyed the hijack
+  EXPECT_EQ(summary.value("collisions_agent", -1), 0);
+  EXPECT_EQ(summary.value("collisions_obstacle", -1), 0);
+  EXPECT_EQ(summary.value("processes_crashed", -1), 0);
+  // The recorder (which subscribes commands) saw the world's commands and never the hijack.
+  std::ifstream events(run / "events.jsonl");
+  std::string line;
+  int commands = 0;
+  int hijacks = 0;
+  while (std::getline(events, line)) {
+    const json e = json::parse(line, nullptr, false);
+    if (!e.is_object() || e.value("type", "") != "command") continue;
+    ++commands;
+    if (e.contains("goal") && e["goal"] == json::array({-40.0, 7.0, 2.5})) ++hijacks;
+  }
+  EXPECT_GE(commands, 1);  // the world's start
+  EXPECT_EQ(hijacks, 0);
+  // The keys stayed the owner's.
+  const auto key = flip::security::SecurityDir::ofRun(run).identity("flip_agent_0").private_key;
+  EXPECT_EQ(fs::status(key).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+}
+
+}  // namespace
