@@ -13,8 +13,10 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "flip/participant_setup/participant_setup.hpp"
@@ -94,13 +96,52 @@ Outsider outsider(const transport::ParticipantConfig& c, uint32_t claimed) {
   return o;
 }
 
+// Reads events.jsonl: the commands the recorder logged, and how many sent the swarm to `goal`.
+std::pair<int, int> loggedCommands(const fs::path& run, const json& goal) {
+  std::ifstream events(run / "events.jsonl");
+  std::string line;
+  int commands = 0;
+  int to_goal = 0;
+  while (std::getline(events, line)) {
+    const json e = json::parse(line, nullptr, false);
+    if (!e.is_object() || e.value("type", "") != "command") continue;
+    ++commands;
+    if (e.contains("goal") && e["goal"] == goal) ++to_goal;
+  }
+  return {commands, to_goal};
+}
+
+TEST(SecuredFlightTest, ASecuredSwarmFliesWithItsDefaultStaticCatalogue) {
+  const flip_test::TempDir temp("flight_secured_static");
+  const fs::path run = temp / "run";
+  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml",
+                         "--agents", "4", "--secure", "--out", run.string(), "--quiet"},
+                        {}, std::chrono::seconds(30));
+  const auto launched = launcher.waitExit(std::chrono::seconds(240));
+  ASSERT_TRUE(launched) << "flip run did not finish";
+  EXPECT_EQ(launched->code, 0) << launched->describe();
+  const json summary = readJson(run / "summary.json");
+  ASSERT_TRUE(summary.is_object()) << "summary.json does not parse";
+  EXPECT_EQ(summary.value("agents_reached_goal", -1), 4);
+  EXPECT_EQ(summary.value("collisions_agent", -1), 0);
+  EXPECT_EQ(summary.value("collisions_obstacle", -1), 0);
+  EXPECT_EQ(summary.value("processes_crashed", -1), 0);
+  std::ifstream scenario_copy(run / "scenario.yaml");
+  const std::string flown((std::istreambuf_iterator<char>(scenario_copy)),
+                          std::istreambuf_iterator<char>());
+  EXPECT_NE(flown.find("security: true"), std::string::npos);
+  EXPECT_TRUE(fs::exists(flip::security::SecurityDir::ofRun(run).governance()));
+}
+
 TEST(SecuredFlightTest, ASecuredSwarmFliesAndOutsidersNeitherReadNorCommandIt) {
   const flip_test::TempDir temp("flight_secured");
   const fs::path run = temp / "run";
-  ChildProcess launcher(
-      {FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml", "--agents",
-       std::to_string(kAgents), "--secure", "--out", run.string(), "--quiet"},
-      {}, std::chrono::seconds(30));
+  // SEDP, so that any participant could match the run's endpoints but for security (a static
+  // catalogue would leave out participants outside the run's layout by itself).
+  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml",
+                         "--agents", std::to_string(kAgents), "--secure", "--set",
+                         "network.endpoint_discovery=simple", "--out", run.string(), "--quiet"},
+                        {}, std::chrono::seconds(30));
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!fs::exists(run / "ready.json") && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
@@ -166,16 +207,8 @@ TEST(SecuredFlightTest, ASecuredSwarmFliesAndOutsidersNeitherReadNorCommandIt) {
   EXPECT_EQ(summary.value("collisions_obstacle", -1), 0);
   EXPECT_EQ(summary.value("processes_crashed", -1), 0);
   // The recorder (which subscribes commands) saw the world's commands and never the hijack.
-  std::ifstream events(run / "events.jsonl");
-  std::string line;
-  int commands = 0;
-  int hijacks = 0;
-  while (std::getline(events, line)) {
-    const json e = json::parse(line, nullptr, false);
-    if (!e.is_object() || e.value("type", "") != "command") continue;
-    ++commands;
-    if (e.contains("goal") && e["goal"] == json::array({-40.0, 7.0, 2.5})) ++hijacks;
-  }
+  const auto [commands, hijacks] =
+      loggedCommands(run, json::array({kHijackGoal.x(), kHijackGoal.y(), kHijackGoal.z()}));
   EXPECT_GE(commands, 1);  // the world's start
   EXPECT_EQ(hijacks, 0);
   // The keys stayed the owner's.

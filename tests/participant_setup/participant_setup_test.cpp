@@ -35,6 +35,9 @@ TEST(ParticipantSetupTest, AutoEndpointDiscoveryIsStaticFromEightyAgents) {
             EndpointDiscovery::kStatic);
   EXPECT_EQ(toEndpointDiscovery(Mode::kSimple, 120), EndpointDiscovery::kSimple);
   EXPECT_EQ(toEndpointDiscovery(Mode::kStatic, 2), EndpointDiscovery::kStatic);
+  // A secured run is static at any size; an explicit choice still wins.
+  EXPECT_EQ(toEndpointDiscovery(Mode::kAuto, 4, /*secured=*/true), EndpointDiscovery::kStatic);
+  EXPECT_EQ(toEndpointDiscovery(Mode::kSimple, 4, /*secured=*/true), EndpointDiscovery::kSimple);
 }
 
 TEST(ParticipantSetupTest, LinkFieldsConvertWithTheirUnits) {

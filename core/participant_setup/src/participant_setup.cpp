@@ -65,8 +65,8 @@ Result<transport::ParticipantConfig> participantConfigFor(const scenario::Scenar
     return emulation.error();
   }
   config.emulation = std::move(*emulation);
-  config.endpoint_discovery =
-      toEndpointDiscovery(scenario.network.endpoint_discovery, scenario.agents.count);
+  config.endpoint_discovery = toEndpointDiscovery(scenario.network.endpoint_discovery,
+                                                  scenario.agents.count, scenario.security);
   if (scenario.security) {
     if (run_dir.empty()) {
       return Error{"security: a secured run needs its run directory (--run-dir) for its keys"};
@@ -207,8 +207,8 @@ Result<protocol::NetworkEmulation> toNetworkEmulation(const scenario::NetworkSpe
 }
 
 transport::EndpointDiscovery toEndpointDiscovery(scenario::EndpointDiscoveryMode mode,
-                                                 int agent_count) {
-  return scenario::resolveEndpointDiscovery(mode, agent_count) ==
+                                                 int agent_count, bool secured) {
+  return scenario::resolveEndpointDiscovery(mode, agent_count, secured) ==
                  scenario::EndpointDiscoveryMode::kStatic
              ? transport::EndpointDiscovery::kStatic
              : transport::EndpointDiscovery::kSimple;

@@ -73,12 +73,13 @@ std::optional<EndpointDiscoveryMode> endpointDiscoveryModeFromString(std::string
   return lookup(kDiscoveryModes, name);
 }
 
-EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int agent_count) {
+EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int agent_count,
+                                               bool secured) {
   if (mode != EndpointDiscoveryMode::kAuto) {
     return mode;
   }
-  return agent_count >= kStaticDiscoveryFromAgents ? EndpointDiscoveryMode::kStatic
-                                                   : EndpointDiscoveryMode::kSimple;
+  return secured || agent_count >= kStaticDiscoveryFromAgents ? EndpointDiscoveryMode::kStatic
+                                                              : EndpointDiscoveryMode::kSimple;
 }
 
 const std::vector<std::string>& plannerParameterNames() { return planning::plannerParamNames(); }

@@ -159,7 +159,7 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
   params.agents = s.agents.count;
   params.domain = lease->domain();
   params.endpoint_discovery = scenario::toString(
-      scenario::resolveEndpointDiscovery(s.network.endpoint_discovery, s.agents.count));
+      scenario::resolveEndpointDiscovery(s.network.endpoint_discovery, s.agents.count, s.security));
   params.duration_s = s.duration_s;
   params.timeout_s = o.timeout_s.value_or(s.timeout_s);
   params.grace_s = o.grace_s;

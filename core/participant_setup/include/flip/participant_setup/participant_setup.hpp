@@ -68,8 +68,8 @@ Result<protocol::NetworkEmulation> toNetworkEmulation(const scenario::NetworkSpe
                                                       uint32_t agent_count);
 
 // network.endpoint_discovery resolved for a run of `agent_count` agents: auto is static from
-// scenario::kStaticDiscoveryFromAgents agents up, simple below.
+// scenario::kStaticDiscoveryFromAgents agents up, simple below, and static in a secured run.
 transport::EndpointDiscovery toEndpointDiscovery(scenario::EndpointDiscoveryMode mode,
-                                                 int agent_count);
+                                                 int agent_count, bool secured = false);
 
 }  // namespace flip::participant_setup

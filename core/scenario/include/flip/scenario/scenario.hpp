@@ -140,13 +140,16 @@ struct LinkOverride {
 // How the run's DDS participants learn each other's endpoints (docs/dds.md, "Endpoint
 // discovery"): SEDP (any DDS tool, ROS 2 included, sees the topics) or Fast DDS's static
 // catalogue (no per-pair endpoint traffic; SEDP tools see no topics). kAuto: static from
-// kStaticDiscoveryFromAgents agents up, where SEDP dominates the start-up.
+// kStaticDiscoveryFromAgents agents up, where SEDP dominates the start-up, and always in a
+// secured run (no tool without the run's keys sees its topics anyway; docs/dds.md, "Secured runs").
 enum class EndpointDiscoveryMode { kAuto, kSimple, kStatic };
 const char* toString(EndpointDiscoveryMode mode);
 std::optional<EndpointDiscoveryMode> endpointDiscoveryModeFromString(std::string_view name);
 inline constexpr int kStaticDiscoveryFromAgents = 80;
-// kSimple or kStatic, never kAuto: what a run of `agent_count` agents uses.
-EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int agent_count);
+// kSimple or kStatic, never kAuto: what a run of `agent_count` agents (`secured`: with
+// DDS-Security) uses.
+EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int agent_count,
+                                               bool secured = false);
 
 struct NetworkSpec {
   EndpointDiscoveryMode endpoint_discovery = EndpointDiscoveryMode::kAuto;
