@@ -29,7 +29,7 @@ constexpr uint32_t kCount = kAgents + 2 + 1;  // agents, world, recorder, one to
 // A run's PKI for `domain` in <temp>/<name>.
 security::SecurityDir makePki(const flip_test::TempDir& temp, const std::string& name,
                               uint32_t domain) {
-  const security::SecurityDir dir(temp / name);
+  security::SecurityDir dir(temp / name);
   const Status made =
       security::createRunPki(dir, participant_setup::runIdentities(kAgents), domain);
   EXPECT_TRUE(made) << made.error().message;
@@ -139,6 +139,10 @@ TEST(SecuredParticipantTest, OnlyParticipantsOfTheRunsCaReadTrajectories) {
   EXPECT_TRUE(intruded.empty());
   EXPECT_EQ(plain_reader->counts().accepted, 0u);
   EXPECT_EQ(foreign_reader->counts().accepted, 0u);
+  // Discovery counts only authenticated peers: the foreign participant claims the subject of the
+  // run's flip_tool_0 (index 4) in plain SPDP, yet the recorder knows only the agent.
+  EXPECT_EQ(recorder->discoveredIndices(), std::vector<uint32_t>{1});
+  EXPECT_TRUE(foreign->discoveredIndices().empty());
 }
 
 }  // namespace

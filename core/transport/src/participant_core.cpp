@@ -39,7 +39,23 @@ void DiscoveryListener::on_participant_discovery(
     case Status::REMOVED_PARTICIPANT:
     case Status::DROPPED_PARTICIPANT:
       alive_.erase(prefix);
+      authenticated_.erase(prefix);
       break;
+  }
+}
+
+void DiscoveryListener::onParticipantAuthentication(
+    dds::DomainParticipant* /*participant*/,
+    eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) {
+  using Status = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo::AUTHENTICATION_STATUS;
+  protocol::GuidPrefix prefix;
+  std::copy(std::begin(info.guid.guidPrefix.value), std::end(info.guid.guidPrefix.value),
+            prefix.begin());
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (info.status == Status::AUTHORIZED_PARTICIPANT) {
+    authenticated_.insert(prefix);
+  } else {
+    authenticated_.erase(prefix);
   }
 }
 
@@ -48,6 +64,9 @@ std::vector<uint32_t> DiscoveryListener::alive() const {
   std::vector<uint32_t> indices;
   indices.reserve(alive_.size());
   for (const auto& entry : alive_) {
+    if (senders_->secured() && authenticated_.count(entry.first) == 0) {
+      continue;
+    }
     indices.push_back(entry.second);
   }
   std::sort(indices.begin(), indices.end());

@@ -17,6 +17,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <string>
 
 #include "discovery_gates.hpp"
@@ -30,19 +31,24 @@ namespace flip::transport::detail {
 
 namespace dds = eprosima::fastdds::dds;
 
-// Tracks which FLIP participants of the domain are alive.
+// Tracks which FLIP participants of the domain are alive. In a secured run only those that also
+// authenticated count: discovery (SPDP) is plain and reports anyone who claims an identity.
 class DiscoveryListener : public dds::DomainParticipantListener {
  public:
   explicit DiscoveryListener(std::shared_ptr<const protocol::SenderDirectory> senders)
       : senders_(std::move(senders)) {}
   void on_participant_discovery(dds::DomainParticipant* participant,
                                 eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override;
+  void onParticipantAuthentication(
+      dds::DomainParticipant* participant,
+      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override;
   std::vector<uint32_t> alive() const;
 
  private:
   std::shared_ptr<const protocol::SenderDirectory> senders_;
   mutable std::mutex mutex_;
   std::map<protocol::GuidPrefix, uint32_t> alive_;  // prefix -> participant index
+  std::set<protocol::GuidPrefix> authenticated_;    // secured runs only
 };
 
 // Accepted / rejected sample counters that many threads update.
