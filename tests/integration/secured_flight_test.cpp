@@ -14,6 +14,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <utility>
@@ -111,6 +113,23 @@ std::pair<int, int> loggedCommands(const fs::path& run, const json& goal) {
   return {commands, to_goal};
 }
 
+// Each agent's last x position in positions.csv (sim_time_s,agent,x,...).
+std::map<int, double> finalX(const fs::path& run) {
+  std::ifstream in(run / "positions.csv");
+  std::string line;
+  std::getline(in, line);  // header
+  std::map<int, double> last;
+  while (std::getline(in, line)) {
+    std::stringstream row(line);
+    std::string time, agent, x;
+    if (std::getline(row, time, ',') && std::getline(row, agent, ',') &&
+        std::getline(row, x, ',')) {
+      last[std::stoi(agent)] = std::stod(x);
+    }
+  }
+  return last;
+}
+
 TEST(SecuredFlightTest, ASecuredSwarmFliesWithItsDefaultStaticCatalogue) {
   const flip_test::TempDir temp("flight_secured_static");
   const fs::path run = temp / "run";
@@ -202,7 +221,12 @@ TEST(SecuredFlightTest, ASecuredSwarmFliesAndOutsidersNeitherReadNorCommandIt) {
   EXPECT_EQ(launched->code, 0) << launched->describe();
   const json summary = readJson(run / "summary.json");
   ASSERT_TRUE(summary.is_object()) << "summary.json does not parse";
-  EXPECT_EQ(summary.value("agents_reached_goal", -1), kAgents);  // nobody obeyed the hijack
+  EXPECT_EQ(summary.value("agents_reached_goal", -1), kAgents);
+  // Nobody obeyed the hijack: every agent ended at the scenario's goal (x = 30), not at x = -40
+  // (where the same outsiders send a plain run's swarm).
+  const std::map<int, double> ended = finalX(run);
+  EXPECT_EQ(ended.size(), static_cast<size_t>(kAgents));
+  for (const auto& [agent, x] : ended) EXPECT_GT(x, 25.0) << "agent " << agent;
   EXPECT_EQ(summary.value("collisions_agent", -1), 0);
   EXPECT_EQ(summary.value("collisions_obstacle", -1), 0);
   EXPECT_EQ(summary.value("processes_crashed", -1), 0);
