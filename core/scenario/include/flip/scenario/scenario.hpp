@@ -140,13 +140,16 @@ struct LinkOverride {
 // How the run's DDS participants learn each other's endpoints (docs/dds.md, "Endpoint
 // discovery"): SEDP (any DDS tool, ROS 2 included, sees the topics) or Fast DDS's static
 // catalogue (no per-pair endpoint traffic; SEDP tools see no topics). kAuto: static from
-// kStaticDiscoveryFromAgents agents up, where SEDP dominates the start-up.
+// kStaticDiscoveryFromAgents agents up, where SEDP dominates the start-up, and always in a
+// secured run (no tool without the run's keys sees its topics anyway; docs/dds.md, "Secured runs").
 enum class EndpointDiscoveryMode { kAuto, kSimple, kStatic };
 const char* toString(EndpointDiscoveryMode mode);
 std::optional<EndpointDiscoveryMode> endpointDiscoveryModeFromString(std::string_view name);
 inline constexpr int kStaticDiscoveryFromAgents = 80;
-// kSimple or kStatic, never kAuto: what a run of `agent_count` agents uses.
-EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int agent_count);
+// kSimple or kStatic, never kAuto: what a run of `agent_count` agents (`secured`: with
+// DDS-Security) uses.
+EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int agent_count,
+                                               bool secured = false);
 
 // A network partition: every datagram between the two groups is lost, both ways, while the sim
 // clock is in [from_s, until_s). Links inside a group, and of processes in neither, are as the
@@ -232,6 +235,9 @@ struct Scenario {
   std::uint64_t seed = 1;    // base seed for everything random that has no seed of its own
   double duration_s = 60.0;  // sim seconds of flight after the start
   double timeout_s = 600.0;  // wall seconds before `flip run` aborts; --timeout overrides it
+  // DDS-Security (authentication, access control, encryption) for every participant of the run;
+  // `flip run --secure` sets it (docs/dds.md, "Secured runs").
+  bool security = false;
   AgentsSpec agents;
   WorldSpec world;
   PlannerSpec planner;
