@@ -117,9 +117,9 @@ Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options
   io.map = std::move(*mr);
   io.commands = std::move(*kr);
   for (const scenario::ProcessFaultSpec& f : sc.process_faults) {
-    node->joins_in_flight_ = node->joins_in_flight_ ||
-                             (f.kind == scenario::ProcessFaultKind::kLateJoin &&
-                              f.agent == static_cast<int>(options.agent_id));
+    node->joins_in_flight_ =
+        node->joins_in_flight_ || (f.kind == scenario::ProcessFaultKind::kLateJoin &&
+                                   f.agent == static_cast<int>(options.agent_id));
   }
   node->joins_in_flight_ = node->joins_in_flight_ || options.rejoin;
   if (options.rejoin) {

@@ -28,8 +28,8 @@ std::string problemAt(const Eigen::Vector3d& p, double radius, const WorldMap& m
     map.tree->getMetricMin(x0, y0, z0);
     map.tree->getMetricMax(x1, y1, z1);
     if (p.x() < x0 || p.x() > x1 || p.y() < y0 || p.y() > y1) {
-      std::snprintf(text, sizeof(text),
-                    "outside the map's extent x [%.2f, %.2f], y [%.2f, %.2f]", x0, x1, y0, y1);
+      std::snprintf(text, sizeof(text), "outside the map's extent x [%.2f, %.2f], y [%.2f, %.2f]",
+                    x0, x1, y0, y1);
       return text;
     }
   }

@@ -65,8 +65,7 @@ TEST(HostileToolTest, EveryHostileKindIsDroppedAndCountedAndNothingCrashes) {
   for (protocol::SampleCheck reason :
        {protocol::SampleCheck::kNonFinite, protocol::SampleCheck::kBadSize,
         protocol::SampleCheck::kBadDuration, protocol::SampleCheck::kBadTime,
-        protocol::SampleCheck::kKeyMismatch,
-        protocol::SampleCheck::kUnauthorized}) {
+        protocol::SampleCheck::kKeyMismatch, protocol::SampleCheck::kUnauthorized}) {
     EXPECT_GE(c.of(reason), 5u) << toString(reason);
   }
   // "stale" repeats sequence 1: older than the parked sample (2), or, when that one was missed, a

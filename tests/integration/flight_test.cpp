@@ -173,10 +173,10 @@ TEST(FlightTest, NormalAgentsFlyAroundHoveringWanderingAndDriftingAgentsWithoutA
 TEST(FlightTest, KilledRestartedAndLateAgentsLeaveTheSwarmSafeAndRejoinIt) {
   const flip_test::TempDir temp("flight_process_faults");
   const fs::path run = temp / "run";
-  ChildProcess launcher({FLIP_LAUNCH_BIN, "run",
-                         std::string(FLIP_SCENARIO_DIR) + "/process_faults20.yaml", "--out",
-                         run.string(), "--quiet"},
-                        {}, kLauncherGrace);
+  ChildProcess launcher(
+      {FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/process_faults20.yaml", "--out",
+       run.string(), "--quiet"},
+      {}, kLauncherGrace);
   const auto launched = launcher.waitExit(std::chrono::seconds(300));
   ASSERT_TRUE(launched) << "flip run did not finish";
   EXPECT_EQ(launched->code, 0) << launched->describe();
@@ -228,10 +228,10 @@ std::vector<std::pair<double, double>> edistNormalSeries(const fs::path& run) {
 TEST(FlightTest, APartitionOfHalfTheSwarmForFiveSecondsIsSafeAndTheFormationReconverges) {
   const flip_test::TempDir temp("flight_partition");
   const fs::path run = temp / "run";
-  ChildProcess launcher({FLIP_LAUNCH_BIN, "run",
-                         std::string(FLIP_SCENARIO_DIR) + "/partition20.yaml", "--out",
-                         run.string(), "--quiet"},
-                        {}, kLauncherGrace);
+  ChildProcess launcher(
+      {FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/partition20.yaml", "--out",
+       run.string(), "--quiet"},
+      {}, kLauncherGrace);
   const auto launched = launcher.waitExit(std::chrono::seconds(300));
   ASSERT_TRUE(launched) << "flip run did not finish";
   EXPECT_EQ(launched->code, 0) << launched->describe();

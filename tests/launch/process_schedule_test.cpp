@@ -11,7 +11,7 @@ using Kind = ProcessAction::Kind;
 
 TEST(ProcessActions, KillsRestartsAndLateJoinsInTimeOrderWithKillsFirst) {
   const std::vector<ProcessFault> faults = {
-      {true, 3, 8.0, 12.0},          // kill and restart
+      {true, 3, 8.0, 12.0},           // kill and restart
       {false, 5, 4.0, std::nullopt},  // late join
       {true, 1, 12.0, std::nullopt},  // kill for good, at the restart's instant
   };
@@ -53,7 +53,7 @@ TEST(SimClockEstimate, AClockThatGoesBackStartsTheRateAfresh) {
   flip::launch::SimClockEstimate clock(2.0);
   clock.observe(0.0, 10.0);
   clock.observe(1.0, 10.5);
-  clock.observe(2.0, 1.0);                 // a restarted recorder
+  clock.observe(2.0, 1.0);                // a restarted recorder
   EXPECT_DOUBLE_EQ(*clock.at(2.5), 2.0);  // nominal rate again
 }
 

@@ -398,8 +398,7 @@ TEST_F(SupervisorTest, CheckAndRunRefuseAgentsPlacedBelowTheGround) {
   const fs::path low = dir_ / "low.yaml";
   std::ofstream(low) << "agents: {count: 8, start_center: [0, 0, 0.5]}\n"
                         "world: {map: {kind: empty}}\n";
-  EXPECT_EQ(finish(spawn({FLIP_LAUNCH_BIN, "check", low.string()}, {}, dir_ / "low.out"), 10.0),
-            2);
+  EXPECT_EQ(finish(spawn({FLIP_LAUNCH_BIN, "check", low.string()}, {}, dir_ / "low.out"), 10.0), 2);
   const std::string out = slurp(dir_ / "low.out");
   EXPECT_NE(out.find(low.string() + ": agents.start_center: agent 0 at (-0.90, -0.90, -0.40): "
                                     "below the ground (z < radius 0.15 m)"),

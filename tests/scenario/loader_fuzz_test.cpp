@@ -32,13 +32,49 @@ std::vector<std::string> corpus() {
 }
 
 // Tokens that reach deep branches: structure, numbers at the edges, names of every enum.
-const std::vector<std::string> kTokens = {
-    ":",     "- ",     "[",       "]",        "{",          "}",         ", ",        "\n  ",
-    "\n",    "&a ",    "*a",      "!!str ",   "---\n",      "-1",        "0",         "1e308",
-    "1e-9",  ".nan",   ".inf",    "99999999999999999999",      "explicit",  "rocket",    "kill",
-    "late_join",       "crash",   "wander",   "0-9",        "world",     "recorder",  "*",
-    "octomap",         "static",  "null",     "~",          "\"",        "'",         "#",
-    "until_s: ",       "at_s: ",  "groups: ", "points: ",   "count: ",   "faults:\n  - "};
+const std::vector<std::string> kTokens = {":",
+                                          "- ",
+                                          "[",
+                                          "]",
+                                          "{",
+                                          "}",
+                                          ", ",
+                                          "\n  ",
+                                          "\n",
+                                          "&a ",
+                                          "*a",
+                                          "!!str ",
+                                          "---\n",
+                                          "-1",
+                                          "0",
+                                          "1e308",
+                                          "1e-9",
+                                          ".nan",
+                                          ".inf",
+                                          "99999999999999999999",
+                                          "explicit",
+                                          "rocket",
+                                          "kill",
+                                          "late_join",
+                                          "crash",
+                                          "wander",
+                                          "0-9",
+                                          "world",
+                                          "recorder",
+                                          "*",
+                                          "octomap",
+                                          "static",
+                                          "null",
+                                          "~",
+                                          "\"",
+                                          "'",
+                                          "#",
+                                          "until_s: ",
+                                          "at_s: ",
+                                          "groups: ",
+                                          "points: ",
+                                          "count: ",
+                                          "faults:\n  - "};
 
 std::string mutate(std::string text, const std::vector<std::string>& all, std::mt19937_64& rng) {
   const int edits = 1 + static_cast<int>(rng() % 4);
@@ -103,8 +139,9 @@ bool checkOne(const std::string& text) {
     ADD_FAILURE() << "the written scenario does not read back the same; input:\n"
                   << text << "\nwritten:\n"
                   << written
-                  << (again.problems.empty() ? "" : "\nfirst problem: " +
-                                                        again.problems.front().toString());
+                  << (again.problems.empty()
+                          ? ""
+                          : "\nfirst problem: " + again.problems.front().toString());
     return false;
   }
   return true;
@@ -127,7 +164,8 @@ TEST(LoaderFuzzTest, MutatedScenariosNeverCrashAndAcceptedOnesRoundTrip) {
     failures += ok ? 0 : 1;
     ++inputs;
     // Count what the loader accepted, to see the mutations are not all rejected at the first byte.
-    accepted += ok && parseScenario(ParseInput{text, "f", "/nonexistent", "f", {}}).scenario ? 1 : 0;
+    accepted +=
+        ok && parseScenario(ParseInput{text, "f", "/nonexistent", "f", {}}).scenario ? 1 : 0;
   }
   EXPECT_GT(inputs, 500);  // inputs that trip yaml-cpp's endless allocation take ~4 s each
   EXPECT_GT(accepted, inputs / 50) << "mutations too destructive: the fuzzer tests only the parser";

@@ -309,8 +309,9 @@ TEST(LoaderTest, AYamlTextThatMakesTheParserAllocateWithoutEndIsAProblemNotACras
         << outcome.problems[0].toString();
   }
   // --set values are parsed under the same budget (yaml-cpp reads a lone ',' as nothing there).
-  EXPECT_TRUE(hasProblem(parse("seed: 3\n", {"seed=,"}), "--set seed=,: seed: expected a value "
-                                                          "after '='"));
+  EXPECT_TRUE(hasProblem(parse("seed: 3\n", {"seed=,"}),
+                         "--set seed=,: seed: expected a value "
+                         "after '='"));
   EXPECT_TRUE(parse("seed: 3\n").scenario);  // the budget is lifted afterwards
 }
 
@@ -357,35 +358,41 @@ TEST(LoaderTest, ReadsPartitionsWithRangesAndChecksThem) {
   ASSERT_TRUE(again.scenario);
   EXPECT_EQ(again.scenario->network.partitions, partitions);
 
-  const std::vector<std::string> bad = messages(parse(
-      "agents: {count: 6}\n"
-      "network:\n"
-      "  partitions:\n"
-      "    - {groups: [['0-2'], ['2-9']], from_s: 8, until_s: 4}\n"
-      "    - {groups: [['5-1', '*'], []]}\n"
-      "    - {groups: [[1]]}\n"));
-  EXPECT_TRUE(contains(bad, "x.yaml: network.partitions[1].groups[0][0]: expected an agent id, "
-                            "an 'a-b' id range (a <= b < 1000), world or recorder, got '5-1'"))
+  const std::vector<std::string> bad =
+      messages(parse("agents: {count: 6}\n"
+                     "network:\n"
+                     "  partitions:\n"
+                     "    - {groups: [['0-2'], ['2-9']], from_s: 8, until_s: 4}\n"
+                     "    - {groups: [['5-1', '*'], []]}\n"
+                     "    - {groups: [[1]]}\n"));
+  EXPECT_TRUE(contains(bad,
+                       "x.yaml: network.partitions[1].groups[0][0]: expected an agent id, "
+                       "an 'a-b' id range (a <= b < 1000), world or recorder, got '5-1'"))
       << ::testing::PrintToString(bad);
-  EXPECT_TRUE(contains(bad, "x.yaml: network.partitions[1].groups[0][1]: '*' is not a group "
-                            "member; list the agents"));
-  EXPECT_TRUE(contains(bad, "x.yaml: network.partitions[1].groups[1]: expected a non-empty list "
-                            "of agent ids, 'a-b' id ranges, world or recorder, got a sequence "
-                            "of 0 items"))
+  EXPECT_TRUE(contains(bad,
+                       "x.yaml: network.partitions[1].groups[0][1]: '*' is not a group "
+                       "member; list the agents"));
+  EXPECT_TRUE(contains(bad,
+                       "x.yaml: network.partitions[1].groups[1]: expected a non-empty list "
+                       "of agent ids, 'a-b' id ranges, world or recorder, got a sequence "
+                       "of 0 items"))
       << ::testing::PrintToString(bad);
-  EXPECT_TRUE(contains(bad, "x.yaml: network.partitions[2].groups: expected two groups, got a "
-                            "sequence of 1 item"))
+  EXPECT_TRUE(contains(bad,
+                       "x.yaml: network.partitions[2].groups: expected two groups, got a "
+                       "sequence of 1 item"))
       << ::testing::PrintToString(bad);
   EXPECT_EQ(bad.size(), 4u) << ::testing::PrintToString(bad);
-  const std::vector<std::string> cross = messages(parse(
-      "agents: {count: 6}\n"
-      "network: {partitions: [{groups: [['0-2'], ['2-9']], from_s: 8, until_s: 4}]}\n"));
-  EXPECT_TRUE(contains(cross, "x.yaml: network.partitions[0].groups[1]: agent 6 does not exist "
-                              "(agents.count is 6)"))
+  const std::vector<std::string> cross = messages(
+      parse("agents: {count: 6}\n"
+            "network: {partitions: [{groups: [['0-2'], ['2-9']], from_s: 8, until_s: 4}]}\n"));
+  EXPECT_TRUE(contains(cross,
+                       "x.yaml: network.partitions[0].groups[1]: agent 6 does not exist "
+                       "(agents.count is 6)"))
       << ::testing::PrintToString(cross);
   EXPECT_TRUE(contains(cross, "x.yaml: network.partitions[0].groups: 2 is in both groups"));
-  EXPECT_TRUE(contains(cross, "x.yaml: network.partitions[0].until_s: expected a time after "
-                              "from_s (8), got 4"));
+  EXPECT_TRUE(contains(cross,
+                       "x.yaml: network.partitions[0].until_s: expected a time after "
+                       "from_s (8), got 4"));
 }
 
 TEST(LoaderTest, ReadsKillsRestartsAndLateJoinsAsProcessFaults) {
@@ -429,10 +436,10 @@ TEST(LoaderTest, ChecksProcessFaults) {
       "  - {agent: 1, type: kill, at_s: 10}\n"
       "  - {agent: 0, type: kill, at_s: 1, params: {body: fall}}\n");
   const std::vector<std::string> m = messages(outcome);
-  EXPECT_TRUE(contains(m, "x.yaml: faults[4].until_s: a late_join has no end (it starts the "
-                          "agent at at_s)"));
-  EXPECT_TRUE(contains(m, "x.yaml: faults[6].params: unknown key"))
-      << ::testing::PrintToString(m);
+  EXPECT_TRUE(contains(m,
+                       "x.yaml: faults[4].until_s: a late_join has no end (it starts the "
+                       "agent at at_s)"));
+  EXPECT_TRUE(contains(m, "x.yaml: faults[6].params: unknown key")) << ::testing::PrintToString(m);
   EXPECT_EQ(m.size(), 2u) << ::testing::PrintToString(m);
   // Once the fields read cleanly, the cross-field checks speak.
   const auto cross = parse(
@@ -445,17 +452,22 @@ TEST(LoaderTest, ChecksProcessFaults) {
       "  - {agent: 2, type: late_join, at_s: 0}\n"
       "  - {agent: 1, type: kill, at_s: 10}\n");
   const std::vector<std::string> c = messages(cross);
-  EXPECT_TRUE(contains(c, "x.yaml: faults (kill of agent 7 at 1 s).agent: agent 7 does not "
-                          "exist (agents.count is 3)"))
+  EXPECT_TRUE(contains(c,
+                       "x.yaml: faults (kill of agent 7 at 1 s).agent: agent 7 does not "
+                       "exist (agents.count is 3)"))
       << ::testing::PrintToString(c);
-  EXPECT_TRUE(contains(c, "x.yaml: faults (kill of agent 0 at 8 s).until_s: expected a time "
-                          "after at_s (8), got 6"));
-  EXPECT_TRUE(contains(c, "x.yaml: faults (kill of agent 1 at 8 s).until_s: expected a time "
-                          "before the end of the run (duration_s 30), got 40"));
-  EXPECT_TRUE(contains(c, "x.yaml: faults (late_join of agent 2 at 0 s).at_s: a late join needs "
-                          "at_s > 0"));
-  EXPECT_TRUE(contains(c, "x.yaml: faults (kill of agent 1 at 10 s): overlaps the kill at 8 s of "
-                          "the same agent; an agent's process is absent once at a time"));
+  EXPECT_TRUE(contains(c,
+                       "x.yaml: faults (kill of agent 0 at 8 s).until_s: expected a time "
+                       "after at_s (8), got 6"));
+  EXPECT_TRUE(contains(c,
+                       "x.yaml: faults (kill of agent 1 at 8 s).until_s: expected a time "
+                       "before the end of the run (duration_s 30), got 40"));
+  EXPECT_TRUE(contains(c,
+                       "x.yaml: faults (late_join of agent 2 at 0 s).at_s: a late join needs "
+                       "at_s > 0"));
+  EXPECT_TRUE(contains(c,
+                       "x.yaml: faults (kill of agent 1 at 10 s): overlaps the kill at 8 s of "
+                       "the same agent; an agent's process is absent once at a time"));
   EXPECT_EQ(c.size(), 5u) << ::testing::PrintToString(c);
   EXPECT_TRUE(hasProblem(parse("agents: {count: 2}\n"
                                "faults: [{agent: 0, type: late_join, at_s: 1},\n"

@@ -85,7 +85,7 @@ TEST(SecuredParticipantTest, AnAgentIdentityMayPublishTrajectoriesButNotCommands
   EXPECT_FALSE(command_writer);  // create_datawriter fails per the permissions
   EXPECT_FALSE(agent->createWriter<protocol::ClockTick>());
   EXPECT_TRUE(agent->createReader<protocol::GroundTruth>());  // a restart reads its body once
-  EXPECT_FALSE(agent->createWriter<protocol::Event>());  // not granted either
+  EXPECT_FALSE(agent->createWriter<protocol::Event>());       // not granted either
   // The world's identity may publish commands.
   auto world = make(secured(d, kAgents, kCount, dir, "flip_world"));
   ASSERT_TRUE(world);

@@ -189,8 +189,8 @@ TEST(AgentTracksTest, AKilledAgentIsDownAndFliesItsLastTrajectoryUntilANewProces
   EXPECT_EQ(events[0].kind, protocol::EventKind::kAgentDown);
   EXPECT_EQ(events[0].detail, "killed (scheduled)");
   // A last sample of the dying process still moves the body, but does not bring it back up.
-  const planning::Trajectory last = line(Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(0, 1, 0), 2.0,
-                                         5.0);
+  const planning::Trajectory last =
+      line(Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(0, 1, 0), 2.0, 5.0);
   EXPECT_EQ(tracks.update(sample(0, 5, 2.0, last), 2.05, 7), TrackUpdate::kAccepted);
   events.clear();
   tracks.updateLiveness(2.1, true, events);

@@ -19,10 +19,10 @@ WorldMap mapWith(const std::vector<Eigen::Vector3d>& occupied) {
     for (double dx = -0.3; dx <= 0.3; dx += 0.1) {
       for (double dy = -0.3; dy <= 0.3; dy += 0.1) {
         for (double dz = -0.3; dz <= 0.3; dz += 0.1) {
-          map.tree->updateNode(octomap::point3d(static_cast<float>(p.x() + dx),
-                                                static_cast<float>(p.y() + dy),
-                                                static_cast<float>(p.z() + dz)),
-                               true);
+          map.tree->updateNode(
+              octomap::point3d(static_cast<float>(p.x() + dx), static_cast<float>(p.y() + dy),
+                               static_cast<float>(p.z() + dz)),
+              true);
         }
       }
     }
@@ -67,8 +67,8 @@ TEST(PlacementCheckTest, AGoalCommandIsCheckedAndAnOctomapFileBoundsTheFlight) {
   far.goal_center = Eigen::Vector3d(40.0, 0.0, 2.0);
   s.commands = {far};
   // The file's known area spans x in [-3, 12], y in [-5.3, 5.3]: the commanded goal is beyond.
-  const std::vector<PlacementProblem> problems = checkPlacement(
-      s, mapWith({Eigen::Vector3d(-2.7, -5, 5), Eigen::Vector3d(11.7, 5, 5)}));
+  const std::vector<PlacementProblem> problems =
+      checkPlacement(s, mapWith({Eigen::Vector3d(-2.7, -5, 5), Eigen::Vector3d(11.7, 5, 5)}));
   ASSERT_EQ(problems.size(), 8u);
   for (const PlacementProblem& p : problems) {
     EXPECT_EQ(p.field, "commands[0]");

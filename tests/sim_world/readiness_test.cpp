@@ -52,9 +52,9 @@ TEST(ReadinessTest, LateJoinersAreNeitherAwaitedNorCountedAsNeighbours) {
   tracks.markJoiningLate(3);
   const auto ready = protocol::toCode(protocol::AgentStatus::kReady);
   for (uint32_t id = 0; id < 3; ++id) {
-    ASSERT_EQ(tracks.update(sample(id, 1, 0.0, hover(Eigen::Vector3d::Zero(), 0, 10), ready, 2),
-                            0.0),
-              TrackUpdate::kAccepted);
+    ASSERT_EQ(
+        tracks.update(sample(id, 1, 0.0, hover(Eigen::Vector3d::Zero(), 0, 10), ready, 2), 0.0),
+        TrackUpdate::kAccepted);
   }
   const ReadyCheck c = checkReady(tracks, true);
   EXPECT_TRUE(c.ready);

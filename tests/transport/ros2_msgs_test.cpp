@@ -89,8 +89,7 @@ std::vector<Field> msgFields(const std::string& path) {
     if (!std::regex_match(l, m, line)) {
       continue;  // comments and blank lines
     }
-    const std::string scalar =
-        m[2].matched ? "string<" + m[2].str() + ">" : canonicalScalar(m[1]);
+    const std::string scalar = m[2].matched ? "string<" + m[2].str() + ">" : canonicalScalar(m[1]);
     std::ostringstream type;
     if (!m[3].matched) {
       type << scalar;

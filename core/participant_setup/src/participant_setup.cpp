@@ -115,10 +115,10 @@ std::vector<security::Identity> runIdentities(uint32_t agent_count) {
   }
   // What each process reads (agent_node.cpp, world_node.cpp): nothing more. An agent restarted
   // after a scheduled kill (--rejoin) reads the ground truth once, for its body's position.
-  const security::Grant agent{agent_topics,
-                              {trajectory, topicName<protocol::ClockTick>(),
-                               topicName<protocol::ObstacleMap>(), topicName<protocol::Command>(),
-                               topicName<protocol::GroundTruth>()}};
+  const security::Grant agent{
+      agent_topics,
+      {trajectory, topicName<protocol::ClockTick>(), topicName<protocol::ObstacleMap>(),
+       topicName<protocol::Command>(), topicName<protocol::GroundTruth>()}};
   const security::Grant world{world_topics, {trajectory}};
   const security::Grant observer{{}, everything};
   const protocol::RunLayout layout{agent_count};

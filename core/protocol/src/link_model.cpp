@@ -71,9 +71,8 @@ Status checkLinkParams(const LinkParams& params) { return checkLink(params, "");
 int NetworkEmulation::ruleFor(uint32_t from, uint32_t to, double now) const {
   for (size_t i = 0; i < rules.size(); ++i) {
     const LinkRule& r = rules[i];
-    const bool wildcard_on_simulator =
-        simulator && ((from == *simulator && r.wildcardFrom()) ||
-                      (to == *simulator && r.wildcardTo()));
+    const bool wildcard_on_simulator = simulator && ((from == *simulator && r.wildcardFrom()) ||
+                                                     (to == *simulator && r.wildcardTo()));
     if (r.matches(from, to, now) && !wildcard_on_simulator) {
       return static_cast<int>(i);
     }

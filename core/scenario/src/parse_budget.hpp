@@ -30,9 +30,8 @@ class ParseBudget {
       std::fclose(statm);
     }
     if (pages <= 0) return;
-    const auto limit =
-        static_cast<rlim_t>(pages * static_cast<long long>(sysconf(_SC_PAGESIZE)) +
-                            kParseBudgetBytes);
+    const auto limit = static_cast<rlim_t>(pages * static_cast<long long>(sysconf(_SC_PAGESIZE)) +
+                                           kParseBudgetBytes);
     if (saved_.rlim_cur != RLIM_INFINITY && saved_.rlim_cur <= limit) return;
     rlimit lowered = saved_;
     lowered.rlim_cur = limit;

@@ -69,8 +69,10 @@ std::vector<Endpoint> readGroup(const YAML::Node& node, const std::string& field
                                 Diagnostics& diag) {
   std::vector<Endpoint> group;
   if (!node.IsSequence() || node.size() == 0) {
-    diag.add(field, "expected a non-empty list of agent ids, 'a-b' id ranges, world or recorder, "
-                    "got " + describe(node));
+    diag.add(field,
+             "expected a non-empty list of agent ids, 'a-b' id ranges, world or recorder, "
+             "got " +
+                 describe(node));
     return group;
   }
   for (std::size_t i = 0; i < node.size(); ++i) {

@@ -86,8 +86,7 @@ void readForest(const YAML::Node& node, const std::string& path, Diagnostics& di
   r.vec3("region_min", forest.region_min);
   r.vec3("region_max", forest.region_max);
   const bool has_count = r.has("obstacle_count");
-  r.integer("obstacle_count", forest.obstacle_count,
-            NumberRange::integers(0, kMaxForestObstacles));
+  r.integer("obstacle_count", forest.obstacle_count, NumberRange::integers(0, kMaxForestObstacles));
   const YAML::Node density = r.take("density_per_m2");
   if (density.IsDefined()) {
     if (has_count) {

@@ -15,12 +15,11 @@ std::vector<ProcessAction> processActions(const std::vector<ProcessFault>& fault
     actions.push_back({ProcessAction::Kind::kKill, f.agent, f.at_s, false});
     if (f.until_s) actions.push_back({ProcessAction::Kind::kStart, f.agent, *f.until_s, true});
   }
-  std::stable_sort(actions.begin(), actions.end(),
-                   [](const ProcessAction& a, const ProcessAction& b) {
-                     if (a.at_s != b.at_s) return a.at_s < b.at_s;
-                     return a.kind == ProcessAction::Kind::kKill &&
-                            b.kind == ProcessAction::Kind::kStart;
-                   });
+  std::stable_sort(
+      actions.begin(), actions.end(), [](const ProcessAction& a, const ProcessAction& b) {
+        if (a.at_s != b.at_s) return a.at_s < b.at_s;
+        return a.kind == ProcessAction::Kind::kKill && b.kind == ProcessAction::Kind::kStart;
+      });
   return actions;
 }
 

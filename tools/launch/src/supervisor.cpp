@@ -393,11 +393,10 @@ ChildSpec agentSpec(const SupervisorParams& p, int agent, int incarnation, bool 
   } else {
     std::snprintf(name, sizeof(name), "agent_%03d", agent);
   }
-  std::vector<std::string> args = {"--scenario", p.paths.scenario().string(),
-                                    "--domain",   std::to_string(p.domain),
-                                    "--index",    std::to_string(agent),
-                                    "--run-dir",  p.paths.dir.string(),
-                                    "--agent-id", std::to_string(agent)};
+  std::vector<std::string> args = {
+      "--scenario", p.paths.scenario().string(), "--domain",  std::to_string(p.domain),
+      "--index",    std::to_string(agent),       "--run-dir", p.paths.dir.string(),
+      "--agent-id", std::to_string(agent)};
   if (rejoin) args.emplace_back("--rejoin");
   return {name, p.agent_bin, args, p.paths.log(name)};
 }

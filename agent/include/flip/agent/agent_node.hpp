@@ -95,7 +95,7 @@ class AgentNode {
   double sim_time_ = 0.0;
   bool clock_running_ = false;
   bool lockstep_ = false;
-  bool awaiting_body_ = false;  // --rejoin: no ground truth of its own body yet
+  bool awaiting_body_ = false;    // --rejoin: no ground truth of its own body yet
   bool joins_in_flight_ = false;  // --rejoin, or the scenario's late joiner
   bool clock_seen_ = false;       // any clock tick taken
   // Sim time from which a mid-flight joiner may plan; -inf for an agent there from the start.

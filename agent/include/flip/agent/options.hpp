@@ -23,7 +23,8 @@ struct AgentOptions {
   bool rejoin = false;
 };
 
-// Every option but --rejoin is required (flip_launch always gives them all); errors name the option.
+// Every option but --rejoin is required (flip_launch always gives them all); errors name the
+// option.
 Result<cli::Parsed<AgentOptions>> parseAgentOptions(const std::vector<std::string>& args);
 
 }  // namespace flip::agent

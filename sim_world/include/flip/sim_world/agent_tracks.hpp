@@ -65,7 +65,7 @@ struct AgentTrack {
   // trajectories still move the body: it flies what the others hold of it.
   bool absent = false;
   bool joins_late = false;  // not started yet: its body waits off the airspace at `start`
-  std::optional<uint32_t> dead_source;  // the killed process, while absent after a kill
+  std::optional<uint32_t> dead_source;             // the killed process, while absent after a kill
   Eigen::Vector3d hold = Eigen::Vector3d::Zero();  // m: crash position
 };
 

@@ -1,5 +1,6 @@
 // The start condition (docs/runtime.md, Start-up 3): every agent reports kReady with all N - 1
-// neighbours (late joiners are neither awaited nor counted), and the recorder's ground-truth reader is matched.
+// neighbours (late joiners are neither awaited nor counted), and the recorder's ground-truth reader
+// is matched.
 #pragma once
 
 #include "flip/sim_world/agent_tracks.hpp"

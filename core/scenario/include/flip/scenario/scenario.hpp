@@ -159,8 +159,8 @@ struct PartitionSpec {
   double from_s = 0.0;
   std::optional<double> until_s;  // none: to the end of the run
   bool operator==(const PartitionSpec& other) const {
-    return groups[0] == other.groups[0] && groups[1] == other.groups[1] &&
-           from_s == other.from_s && until_s == other.until_s;
+    return groups[0] == other.groups[0] && groups[1] == other.groups[1] && from_s == other.from_s &&
+           until_s == other.until_s;
   }
   bool activeAt(double t) const { return t >= from_s && t < until_s.value_or(1e300); }
   // True when `from` and `to` are on opposite sides.
@@ -169,7 +169,7 @@ struct PartitionSpec {
 
 struct NetworkSpec {
   EndpointDiscoveryMode endpoint_discovery = EndpointDiscoveryMode::kAuto;
-  LinkSpec default_link;            // every sender -> receiver pair without an override
+  LinkSpec default_link;  // every sender -> receiver pair without an override
   std::vector<PartitionSpec> partitions;
   std::vector<LinkOverride> links;  // the first entry that matches a link wins
   std::uint64_t seed = 1;           // impairment seed; defaults to the scenario seed
@@ -177,9 +177,10 @@ struct NetworkSpec {
 };
 
 // The link model for packets from `from` to `to` (both concrete, never kAny): loss 1 across an
-// active partition, else the first matching override, else the default (the order flip::protocol::NetworkEmulation::rules uses too).
-// `now` (sim seconds) decides which windowed entries apply. The world's links (it simulates the
-// agents' bodies) take only an override that names `world`: no `*` entry, no default.
+// active partition, else the first matching override, else the default (the order
+// flip::protocol::NetworkEmulation::rules uses too). `now` (sim seconds) decides which windowed
+// entries apply. The world's links (it simulates the agents' bodies) take only an override that
+// names `world`: no `*` entry, no default.
 LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoint& to,
                  double now = 0.0);
 
@@ -204,7 +205,7 @@ const char* toString(ProcessFaultKind kind);  // "kill", "late_join"
 std::optional<ProcessFaultKind> processFaultKindFromString(std::string_view name);
 
 struct ProcessFaultSpec {
-  int agent = 0;                  // agent id in [0, agents.count)
+  int agent = 0;  // agent id in [0, agents.count)
   ProcessFaultKind kind = ProcessFaultKind::kKill;
   double at_s = 0.0;              // sim time of the kill, or of the late start, seconds
   std::optional<double> until_s;  // kKill only: sim time of the restart; none = stays dead
@@ -244,7 +245,7 @@ struct Scenario {
   NetworkSpec network;
   std::vector<FaultSpec> faults;                 // behaviour faults (the world commands them)
   std::vector<ProcessFaultSpec> process_faults;  // kill and late_join entries of `faults`
-  std::vector<CommandSpec> commands;  // sorted by at_s
+  std::vector<CommandSpec> commands;             // sorted by at_s
   RecorderSpec recorder;
   bool operator==(const Scenario&) const = default;
 };

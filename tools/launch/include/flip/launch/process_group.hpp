@@ -23,10 +23,10 @@ struct ChildSpec {
 
 enum class ProcessState {
   kRunning,
-  kExited,   // exit code 0
-  kCrashed,  // non-zero exit code, or a signal the launcher did not send
-  kStopped,  // died of the SIGTERM the launcher sent (a clean stop)
-  kKilled,   // needed the launcher's SIGKILL: did not stop within the grace period
+  kExited,             // exit code 0
+  kCrashed,            // non-zero exit code, or a signal the launcher did not send
+  kStopped,            // died of the SIGTERM the launcher sent (a clean stop)
+  kKilled,             // needed the launcher's SIGKILL: did not stop within the grace period
   kKilledAsScheduled,  // the scenario's kill: the launcher's SIGKILL at its time (not a failure)
 };
 const char* toString(ProcessState state);
@@ -42,7 +42,7 @@ struct ProcessRecord {
   bool sent_term = false;
   bool sent_kill = false;
   bool scheduled_kill = false;  // killScheduled() sent its SIGKILL
-  double ended_after_s = 0.0;  // wall seconds from ProcessGroup::open() to the reap
+  double ended_after_s = 0.0;   // wall seconds from ProcessGroup::open() to the reap
 };
 
 class ProcessGroup {
@@ -68,9 +68,9 @@ class ProcessGroup {
   // Reaps every ended child without blocking; returns the indices of records that ended now.
   std::vector<std::size_t> reap();
 
-  void terminate(std::size_t index);  // SIGTERM to one running child
+  void terminate(std::size_t index);      // SIGTERM to one running child
   void killScheduled(std::size_t index);  // SIGKILL to one running child, as the scenario says
-  void terminateAll();                // SIGTERM to the whole group (the anchor ignores it)
+  void terminateAll();                    // SIGTERM to the whole group (the anchor ignores it)
   // SIGKILL to the group (to each running child by PID once the anchor is gone, since its group
   // id may then be reused), then reaps every descendant; strays that left the group but were
   // re-parented to the launcher are killed by PID. Waits at most `wait_s`. True when none is left.

@@ -21,7 +21,7 @@ struct ProcessAction {
 
 // One scenario process fault, as the launcher's caller translates it.
 struct ProcessFault {
-  bool kill = true;               // false: a late join at at_s
+  bool kill = true;  // false: a late join at at_s
   int agent = 0;
   double at_s = 0.0;
   std::optional<double> until_s;  // kill only: restart time

@@ -52,13 +52,13 @@ struct RunReport {
   bool ready = false;          // ready.json appeared
   double ready_after_s = 0.0;  // wall seconds from the start to ready.json
   double wall_s = 0.0;
-  bool all_reaped = false;  // no descendant was left after teardown
-  int crashed = 0;          // records in kCrashed
-  int killed = 0;           // records in kKilled
+  bool all_reaped = false;      // no descendant was left after teardown
+  int crashed = 0;              // records in kCrashed
+  int killed = 0;               // records in kKilled
   int killed_as_scheduled = 0;  // records in kKilledAsScheduled
   int started_in_flight = 0;    // agent processes started by the schedule (restarts, late joins)
   int start_failures = 0;       // scheduled starts that failed (the run fails)
-  std::string detail;       // why a start failed
+  std::string detail;           // why a start failed
   std::vector<ProcessRecord> processes;
 };
 
