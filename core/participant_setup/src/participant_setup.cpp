@@ -2,6 +2,7 @@
 #include "flip/participant_setup/participant_setup.hpp"
 
 #include <algorithm>
+#include <array>
 #include <string>
 #include <utility>
 
@@ -197,14 +198,14 @@ Result<protocol::NetworkEmulation> toNetworkEmulation(const scenario::NetworkSpe
   for (const scenario::PartitionSpec& partition : network.partitions) {
     // An empty group cuts nothing (in a rule it would mean everyone).
     if (partition.groups[0].empty() || partition.groups[1].empty()) continue;
-    std::vector<uint32_t> sides[2];
-    for (int k = 0; k < 2; ++k) {
+    std::array<std::vector<uint32_t>, 2> sides;
+    for (size_t k = 0; k < 2; ++k) {
       for (const scenario::Endpoint& e : partition.groups[k]) {
         sides[k].push_back(participantIndex(e, agent_count));
       }
       std::sort(sides[k].begin(), sides[k].end());
     }
-    for (int k = 0; k < 2; ++k) {
+    for (size_t k = 0; k < 2; ++k) {
       protocol::LinkRule rule;
       rule.from_group = sides[k];
       rule.to_group = sides[1 - k];

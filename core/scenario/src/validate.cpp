@@ -157,11 +157,10 @@ void validateAcrossFields(const Scenario& s, Diagnostics& diag) {
   for (std::size_t i = 0; i < s.network.partitions.size(); ++i) {
     const PartitionSpec& partition = s.network.partitions[i];
     const std::string path = indexPath("network.partitions", i);
-    for (int k = 0; k < 2; ++k) {
+    for (size_t k = 0; k < 2; ++k) {
       for (const Endpoint& e : partition.groups[k]) {
         if (e.kind == Endpoint::Kind::kAgent) {
-          checkAgentId(e.agent_id, agents, indexPath(path + ".groups", static_cast<size_t>(k)),
-                       diag);
+          checkAgentId(e.agent_id, agents, indexPath(path + ".groups", k), diag);
         }
       }
     }

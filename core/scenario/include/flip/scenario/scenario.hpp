@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <array>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -155,13 +156,10 @@ EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int a
 // clock is in [from_s, until_s). Links inside a group, and of processes in neither, are as the
 // rest of the network section says. A partition wins over the link overrides.
 struct PartitionSpec {
-  std::vector<Endpoint> groups[2];  // concrete endpoints: agents, the world, the recorder
+  std::array<std::vector<Endpoint>, 2> groups;  // concrete: agents, the world, the recorder
   double from_s = 0.0;
   std::optional<double> until_s;  // none: to the end of the run
-  bool operator==(const PartitionSpec& other) const {
-    return groups[0] == other.groups[0] && groups[1] == other.groups[1] && from_s == other.from_s &&
-           until_s == other.until_s;
-  }
+  bool operator==(const PartitionSpec&) const = default;
   bool activeAt(double t) const { return t >= from_s && t < until_s.value_or(1e300); }
   // True when `from` and `to` are on opposite sides.
   bool cuts(const Endpoint& from, const Endpoint& to) const;
