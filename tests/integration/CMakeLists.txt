@@ -21,8 +21,8 @@ target_compile_definitions(integration_secured_flight_test PRIVATE
   FLIP_LAUNCH_BIN="$<TARGET_FILE:flip_launch>"
   FLIP_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 add_dependencies(integration_secured_flight_test flip_launch flip_world_process flip_recorder flip_agent)
-# Labelled secured_flight as well: `./flip test` leaves them out (a known start-up stall,
+# Labelled secured_flight (not integration): `./flip test` leaves them out (a known start-up stall,
 # docs/dds.md "Secured runs"); `./flip test -L secured_flight` runs them.
 gtest_discover_tests(integration_secured_flight_test
-  PROPERTIES LABELS "integration;secured_flight" TIMEOUT 400 RUN_SERIAL TRUE
+  PROPERTIES LABELS secured_flight TIMEOUT 400 RUN_SERIAL TRUE
   DISCOVERY_TIMEOUT 60)
