@@ -424,17 +424,19 @@ TEST(LoaderTest, ReadsKillsRestartsAndLateJoinsAsProcessFaults) {
 }
 
 TEST(LoaderTest, ChecksProcessFaults) {
-  const auto outcome = parse(
+  // Four entries every parse below shares: indices 0-3.
+  const std::string head =
       "duration_s: 30\n"
       "agents: {count: 3}\n"
       "faults:\n"
       "  - {agent: 7, type: kill, at_s: 1}\n"
       "  - {agent: 0, type: kill, at_s: 8, until_s: 6}\n"
       "  - {agent: 1, type: kill, at_s: 8, until_s: 40}\n"
-      "  - {agent: 2, type: late_join, at_s: 0}\n"
-      "  - {agent: 2, type: late_join, at_s: 4, until_s: 9}\n"
-      "  - {agent: 1, type: kill, at_s: 10}\n"
-      "  - {agent: 0, type: kill, at_s: 1, params: {body: fall}}\n");
+      "  - {agent: 2, type: late_join, at_s: 0}\n";
+  const std::string kill_at_10 = "  - {agent: 1, type: kill, at_s: 10}\n";
+  const auto outcome =
+      parse(head + "  - {agent: 2, type: late_join, at_s: 4, until_s: 9}\n" + kill_at_10 +
+            "  - {agent: 0, type: kill, at_s: 1, params: {body: fall}}\n");
   const std::vector<std::string> m = messages(outcome);
   EXPECT_TRUE(contains(m,
                        "x.yaml: faults[4].until_s: a late_join has no end (it starts the "
@@ -442,15 +444,7 @@ TEST(LoaderTest, ChecksProcessFaults) {
   EXPECT_TRUE(contains(m, "x.yaml: faults[6].params: unknown key")) << ::testing::PrintToString(m);
   EXPECT_EQ(m.size(), 2u) << ::testing::PrintToString(m);
   // Once the fields read cleanly, the cross-field checks speak.
-  const auto cross = parse(
-      "duration_s: 30\n"
-      "agents: {count: 3}\n"
-      "faults:\n"
-      "  - {agent: 7, type: kill, at_s: 1}\n"
-      "  - {agent: 0, type: kill, at_s: 8, until_s: 6}\n"
-      "  - {agent: 1, type: kill, at_s: 8, until_s: 40}\n"
-      "  - {agent: 2, type: late_join, at_s: 0}\n"
-      "  - {agent: 1, type: kill, at_s: 10}\n");
+  const auto cross = parse(head + kill_at_10);
   const std::vector<std::string> c = messages(cross);
   EXPECT_TRUE(contains(c,
                        "x.yaml: faults (kill of agent 7 at 1 s).agent: agent 7 does not "
