@@ -1,7 +1,6 @@
 // Start and goal positions against the ground, the map's extent and its obstacles.
 #include "flip/sim_world/placement_check.hpp"
 
-#include "flip/scenario/formation.hpp"
 #include "flip/world/collision.hpp"
 
 #include <cstdio>
@@ -37,48 +36,32 @@ std::string problemAt(const Eigen::Vector3d& p, double radius, const WorldMap& m
   return "";
 }
 
-struct Formation {
-  std::string field;
-  Eigen::Vector3d center;
-  Eigen::Matrix3Xd shape;
-};
-
 }  // namespace
 
 std::vector<PlacementProblem> checkPlacement(const scenario::Scenario& s, const WorldMap& map,
                                              int max_reported) {
   std::vector<PlacementProblem> problems;
-  Result<Eigen::Matrix3Xd> initial = scenario::desiredFormation(s.agents.formation, s.agents.count);
-  if (!initial || !map.tree) return problems;  // the loader and buildWorldMap report those
-  std::vector<Formation> formations = {{"agents.start_center", s.agents.start_center, *initial},
-                                       {"agents.goal_center", s.agents.goal_center, *initial}};
-  Formation goal = formations.back();
-  for (size_t i = 0; i < s.commands.size(); ++i) {
-    const scenario::CommandSpec& c = s.commands[i];
-    if (c.formation) {
-      Result<Eigen::Matrix3Xd> shape = scenario::desiredFormation(*c.formation, s.agents.count);
-      if (!shape) continue;
-      goal.shape = *shape;
-    }
-    if (c.goal_center) goal.center = *c.goal_center;
-    goal.field = "commands[" + std::to_string(i) + "]";
-    formations.push_back(goal);
-  }
+  const Result<std::vector<Placement>> placed = placements(s);
+  if (!placed || !map.tree) return problems;  // the loader and buildWorldMap report those
   const world::CollisionWorld obstacles(map.tree);
   const bool file_map = s.world.map.kind == scenario::MapKind::kOctomap;
-  for (const Formation& f : formations) {
+  for (size_t k = 0; k < placed->size(); ++k) {
+    const Placement& f = (*placed)[k];
+    const std::string field = k == 0   ? "agents.start_center"
+                              : k == 1 ? "agents.goal_center"
+                                       : "commands[" + std::to_string(k - 2) + "]";
     int found = 0;
-    for (Eigen::Index i = 0; i < f.shape.cols(); ++i) {
-      const Eigen::Vector3d p = f.center + f.shape.col(i);
+    for (Eigen::Index i = 0; i < f.formation.cols(); ++i) {
+      const Eigen::Vector3d p = f.center + f.formation.col(i);
       const std::string reason = problemAt(p, s.agents.radius_m, map, obstacles, file_map);
       if (reason.empty()) continue;
       if (++found <= max_reported) {
-        problems.push_back({f.field, where(static_cast<int>(i), p) + ": " + reason});
+        problems.push_back({field, where(static_cast<int>(i), p) + ": " + reason});
       }
     }
     if (found > max_reported) {
       problems.push_back(
-          {f.field, "and " + std::to_string(found - max_reported) + " more agents placed so"});
+          {field, "and " + std::to_string(found - max_reported) + " more agents placed so"});
     }
   }
   return problems;

@@ -21,11 +21,19 @@ world::Aabb boxOf(const Eigen::Vector3d& center, const Eigen::Matrix3Xd& formati
   return box.inflated(margin);
 }
 
-// Every formation the agents take: the initial one and each commanded one, with its goal centre.
-struct Placement {
-  Eigen::Vector3d center;
-  Eigen::Matrix3Xd formation;
-};
+world::Aabb flightBox(const std::vector<Eigen::Vector3d>& points, double margin, double headroom) {
+  world::Aabb box{points.front(), points.front()};
+  for (const Eigen::Vector3d& p : points) {
+    box.min = box.min.cwiseMin(p);
+    box.max = box.max.cwiseMax(p);
+  }
+  box.min.head<2>().array() -= margin;
+  box.max.head<2>().array() += margin;
+  box.max.z() += headroom;
+  return box;
+}
+
+}  // namespace
 
 Result<std::vector<Placement>> placements(const scenario::Scenario& s) {
   Result<Eigen::Matrix3Xd> initial = scenario::desiredFormation(s.agents.formation, s.agents.count);
@@ -50,20 +58,6 @@ Result<std::vector<Placement>> placements(const scenario::Scenario& s) {
   }
   return out;
 }
-
-world::Aabb flightBox(const std::vector<Eigen::Vector3d>& points, double margin, double headroom) {
-  world::Aabb box{points.front(), points.front()};
-  for (const Eigen::Vector3d& p : points) {
-    box.min = box.min.cwiseMin(p);
-    box.max = box.max.cwiseMax(p);
-  }
-  box.min.head<2>().array() -= margin;
-  box.max.head<2>().array() += margin;
-  box.max.z() += headroom;
-  return box;
-}
-
-}  // namespace
 
 Result<std::vector<Eigen::Vector3d>> flightPoints(const scenario::Scenario& scenario) {
   Result<std::vector<Placement>> placed = placements(scenario);

@@ -112,26 +112,28 @@ std::string mutate(std::string text, const std::vector<std::string>& all, std::m
   return text;
 }
 
-// The invariants every input must keep; returns false (and records a failure) otherwise.
-bool checkOne(const std::string& text) {
+enum class Verdict { kAccepted, kRejected, kBroken };
+
+// The invariants every input must keep; kBroken (and a recorded failure) when one does not hold.
+Verdict checkOne(const std::string& text) {
   ParseOutcome outcome;
   try {
     outcome = parseScenario(ParseInput{text, "fuzz.yaml", "/nonexistent", "fuzz", {}});
   } catch (const std::exception& e) {
     ADD_FAILURE() << "parseScenario threw " << e.what() << " on:\n" << text;
-    return false;
+    return Verdict::kBroken;
   }
   if (outcome.scenario.has_value() == !outcome.problems.empty()) {
     ADD_FAILURE() << "a scenario and problems, or neither, for:\n" << text;
-    return false;
+    return Verdict::kBroken;
   }
   for (const Problem& p : outcome.problems) {
     if (p.reason.empty()) {
       ADD_FAILURE() << "a problem without a reason (" << p.field << ") for:\n" << text;
-      return false;
+      return Verdict::kBroken;
     }
   }
-  if (!outcome.scenario) return true;
+  if (!outcome.scenario) return Verdict::kRejected;
   const std::string written = toYaml(*outcome.scenario);
   const ParseOutcome again =
       parseScenario(ParseInput{written, "again.yaml", "/nonexistent", "fuzz", {}});
@@ -142,9 +144,9 @@ bool checkOne(const std::string& text) {
                   << (again.problems.empty()
                           ? ""
                           : "\nfirst problem: " + again.problems.front().toString());
-    return false;
+    return Verdict::kBroken;
   }
-  return true;
+  return Verdict::kAccepted;
 }
 
 TEST(LoaderFuzzTest, MutatedScenariosNeverCrashAndAcceptedOnesRoundTrip) {
@@ -160,12 +162,11 @@ TEST(LoaderFuzzTest, MutatedScenariosNeverCrashAndAcceptedOnesRoundTrip) {
     std::string text = all[rng() % all.size()];
     const int rounds = 1 + static_cast<int>(rng() % 3);
     for (int r = 0; r < rounds; ++r) text = mutate(std::move(text), all, rng);
-    const bool ok = checkOne(text);
-    failures += ok ? 0 : 1;
+    const Verdict verdict = checkOne(text);
+    failures += verdict == Verdict::kBroken ? 1 : 0;
     ++inputs;
     // Count what the loader accepted, to see the mutations are not all rejected at the first byte.
-    accepted +=
-        ok && parseScenario(ParseInput{text, "f", "/nonexistent", "f", {}}).scenario ? 1 : 0;
+    accepted += verdict == Verdict::kAccepted ? 1 : 0;
   }
   EXPECT_GT(inputs, 500);  // inputs that trip yaml-cpp's endless allocation take ~4 s each
   EXPECT_GT(accepted, inputs / 50) << "mutations too destructive: the fuzzer tests only the parser";

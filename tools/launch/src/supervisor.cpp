@@ -370,16 +370,22 @@ int exitCode(const RunReport& report) {
   return 1;
 }
 
+namespace {
+
+// The arguments every child gets (docs/processes.md, section 2).
+std::vector<std::string> commonArgs(const SupervisorParams& p, int index) {
+  return {"--scenario", p.paths.scenario().string(), "--domain",  std::to_string(p.domain),
+          "--index",    std::to_string(index),       "--run-dir", p.paths.dir.string()};
+}
+
+}  // namespace
+
 std::vector<ChildSpec> childSpecs(const SupervisorParams& p) {
-  const auto common = [&p](int index) {
-    return std::vector<std::string>{
-        "--scenario", p.paths.scenario().string(), "--domain",  std::to_string(p.domain),
-        "--index",    std::to_string(index),       "--run-dir", p.paths.dir.string()};
-  };
   // Spawn order world, recorder, agents; DDS indices follow protocol::RunLayout (agents first).
   std::vector<ChildSpec> specs;
-  specs.push_back({"world", p.world_bin, common(p.agents), p.paths.log("world")});
-  specs.push_back({"recorder", p.recorder_bin, common(p.agents + 1), p.paths.log("recorder")});
+  specs.push_back({"world", p.world_bin, commonArgs(p, p.agents), p.paths.log("world")});
+  specs.push_back(
+      {"recorder", p.recorder_bin, commonArgs(p, p.agents + 1), p.paths.log("recorder")});
   for (int i = 0; i < p.agents; ++i) {
     if (p.late_joiners.count(i) == 0) specs.push_back(agentSpec(p, i, 1, false));
   }
@@ -393,10 +399,8 @@ ChildSpec agentSpec(const SupervisorParams& p, int agent, int incarnation, bool 
   } else {
     std::snprintf(name, sizeof(name), "agent_%03d", agent);
   }
-  std::vector<std::string> args = {
-      "--scenario", p.paths.scenario().string(), "--domain",  std::to_string(p.domain),
-      "--index",    std::to_string(agent),       "--run-dir", p.paths.dir.string(),
-      "--agent-id", std::to_string(agent)};
+  std::vector<std::string> args = commonArgs(p, agent);
+  args.insert(args.end(), {"--agent-id", std::to_string(agent)});
   if (rejoin) args.emplace_back("--rejoin");
   return {name, p.agent_bin, args, p.paths.log(name)};
 }

@@ -39,6 +39,15 @@ struct WorldMap {
   bool incomplete = false;                // a forest with fewer obstacles than asked for
 };
 
+// Every formation the agents take, with its centre: [0] the start, [1] the goal, then one per
+// scenario command in order (commands[i] at [i + 2]), each keeping what the command leaves out.
+// Errors are desiredFormation's, naming the field.
+struct Placement {
+  Eigen::Vector3d center;
+  Eigen::Matrix3Xd formation;
+};
+Result<std::vector<Placement>> placements(const scenario::Scenario& scenario);
+
 // Where the formation flies: every start and every goal (also after the scenario's goal and
 // formation commands), as agent-centre points. Errors are desiredFormation's.
 Result<std::vector<Eigen::Vector3d>> flightPoints(const scenario::Scenario& scenario);
