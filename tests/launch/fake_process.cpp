@@ -49,9 +49,13 @@ int main(int argc, char** argv) {
   std::string scenario_path, run_dir;
   int domain = -1, index = -1, agent_id = -1;
   bool rejoin = false;
+  bool resume = false;
   int args = argc;
   if (args > 1 && std::string(argv[args - 1]) == "--rejoin") {  // flip_agent's only flag, last
     rejoin = true;
+    --args;
+  } else if (args > 1 && std::string(argv[args - 1]) == "--resume") {  // flip_recorder's
+    resume = true;
     --args;
   }
   for (int i = 1; i + 1 < args; i += 2) {
@@ -80,14 +84,18 @@ int main(int argc, char** argv) {
   const bool is_agent = index < n;
   if (index > n + 1 || is_agent != (agent_id >= 0) || (is_agent && agent_id != index)) return 64;
   if (rejoin && !is_agent) return 64;
+  if (resume && index != n + 1) return 64;
 
   char name[32];
   if (is_agent) std::snprintf(name, sizeof(name), "agent_%03d", agent_id);
-  const std::string who = index == n ? "world" : index == n + 1 ? "recorder" : name;
+  const std::string role = index == n ? "world" : index == n + 1 ? "recorder" : name;
   const std::filesystem::path dir(run_dir);
+  // A restarted recorder gets its own pid file, so the survivor check sees both incarnations.
+  const std::string who = resume ? role + "." + std::to_string(getpid()) : role;
   std::filesystem::create_directories(dir / "pids");
   writeAtomically(dir / "pids" / (who + ".pid"), std::to_string(getpid()) + "\n");
-  std::printf("%s: domain %d index %d%s\n", who.c_str(), domain, index, rejoin ? " rejoin" : "");
+  std::printf("%s: domain %d index %d%s%s\n", who.c_str(), domain, index, rejoin ? " rejoin" : "",
+              resume ? " resume" : "");
   std::fflush(stdout);
 
   std::signal(SIGTERM, listed("FLIP_FAKE_IGNORE_TERM", who) ? SIG_IGN : onTerm);
@@ -120,9 +128,17 @@ int main(int argc, char** argv) {
         ready = true;
       }
       if (g_stop || t >= ready_after + world_run) return 0;
-    } else if (who == "recorder") {
+    } else if (role == "recorder") {
+      // Sim time is wall time since the world wrote its pid file, so that a restarted recorder
+      // continues the clock.
+      std::error_code ec;
+      const auto world_at = std::filesystem::last_write_time(dir / "pids" / "world.pid", ec);
+      const double sim = ec ? t
+                            : std::chrono::duration<double>(
+                                  std::filesystem::file_time_type::clock::now() - world_at)
+                                  .count();
       writeAtomically(dir / "progress.json",
-                      "{\"started\": true, \"sim_time_s\": " + std::to_string(t) +
+                      "{\"started\": true, \"sim_time_s\": " + std::to_string(sim) +
                           ", \"real_time_factor\": 1.0, \"e_dist\": 0.25, \"collisions\": 0}\n");
       if (g_stop) {
         writeAtomically(dir / "summary.json",

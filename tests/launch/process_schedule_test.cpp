@@ -25,6 +25,21 @@ TEST(ProcessActions, KillsRestartsAndLateJoinsInTimeOrderWithKillsFirst) {
   EXPECT_EQ(flip::launch::lateJoiners(faults), std::set<int>{5});
 }
 
+TEST(ProcessActions, ARecorderKillBecomesAKillAndAResumingStart) {
+  using flip::launch::ScheduledProcess;
+  const std::vector<ProcessFault> faults = {
+      {true, 0, 6.0, 9.0, ScheduledProcess::kRecorder},
+      {true, 0, 7.0, std::nullopt},  // agent 0, killed for good
+  };
+  const std::vector<ProcessAction> expected = {
+      {Kind::kKill, 0, 6.0, false, ScheduledProcess::kRecorder},
+      {Kind::kKill, 0, 7.0, false, ScheduledProcess::kAgent},
+      {Kind::kStart, 0, 9.0, true, ScheduledProcess::kRecorder},
+  };
+  EXPECT_EQ(flip::launch::processActions(faults), expected);
+  EXPECT_TRUE(flip::launch::lateJoiners(faults).empty());
+}
+
 TEST(ProcessActions, DueActionsCountsFromTheNextOne) {
   const std::vector<ProcessAction> actions = {
       {Kind::kKill, 0, 1.0, false}, {Kind::kKill, 1, 2.0, false}, {Kind::kStart, 0, 3.0, true}};
@@ -47,6 +62,18 @@ TEST(SimClockEstimate, ExtrapolatesAtTheMeasuredRateAndNoFurtherThanItsLimit) {
   clock.observe(11.5, 4.5);                // an unchanged reading changes nothing
   EXPECT_DOUBLE_EQ(*clock.at(12.0), 5.0);
   EXPECT_DOUBLE_EQ(*clock.lastReading(), 4.5);
+}
+
+TEST(SimClockEstimate, ExtrapolatesWithoutItsLimitWhileTheRecorderIsDownOnSchedule) {
+  flip::launch::SimClockEstimate clock(1.0, 2.0);
+  clock.observe(0.0, 0.0);
+  clock.observe(1.0, 0.5);
+  clock.setRecorderAbsent(true);
+  EXPECT_DOUBLE_EQ(*clock.at(9.0), 4.5);  // 8 s of wall at the measured half rate
+  clock.setRecorderAbsent(false);
+  EXPECT_DOUBLE_EQ(*clock.at(9.0), 1.5);
+  clock.observe(9.5, 4.6);  // the restarted recorder's first reading continues the rate
+  EXPECT_DOUBLE_EQ(*clock.at(10.5), 4.6 + (4.6 - 0.5) / 8.5);
 }
 
 TEST(SimClockEstimate, AClockThatGoesBackStartsTheRateAfresh) {

@@ -277,6 +277,36 @@ TEST_F(SupervisorTest, KillsRestartsAndStartsAgentsOnTheScenarioSchedule) {
   EXPECT_TRUE(settledSurvivors().empty());
 }
 
+TEST_F(SupervisorTest, KillsTheRecorderAndStartsItAgainWithResume) {
+  std::ofstream(dir_ / "recorder_kill.yaml")
+      << "name: recorder_kill\nduration_s: 5\nagents: {count: 3}\n"
+         "world: {map: {kind: empty}}\n"
+         "faults:\n"
+         "  - {process: recorder, type: kill, at_s: 0.4, until_s: 3.0}\n";
+  scenario_ = dir_ / "recorder_kill.yaml";
+  const int code = finish(start("rec", {}, {{"FLIP_FAKE_WORLD_RUN_S", "4"}}), 20.0);
+  EXPECT_EQ(code, 0) << output("rec");
+  const auto procs = processesByName("rec");
+  ASSERT_EQ(procs.size(), 6u) << output("rec");  // world, 2 recorders, 3 agents
+  EXPECT_EQ(procs.at("recorder")["state"], "killed_as_scheduled");
+  EXPECT_EQ(procs.at("recorder.2")["state"], "exited");
+  EXPECT_EQ(procs.at("recorder.2")["exit_code"], 0);
+  EXPECT_NE(slurp(dir_ / "rec" / "logs" / "recorder.2.log").find("resume"), std::string::npos);
+  // The restart waits for the sim time of until_s although progress.json stood still meanwhile
+  // (more than the 2 s the launcher's clock extrapolates a silent recorder).
+  const std::string out = output("rec");
+  const auto kill = out.find("killed the recorder (scheduled at 0.4 s)");
+  const auto restart = out.find("started recorder.2 (restart at 3.0 s");
+  ASSERT_NE(kill, std::string::npos) << out;
+  ASSERT_NE(restart, std::string::npos) << out;
+  EXPECT_LT(kill, restart);
+  const auto summary = readJson(dir_ / "rec" / "summary.json");  // the second recorder's
+  EXPECT_EQ(summary["processes_killed_as_scheduled"], 1);
+  EXPECT_EQ(summary["processes_started_in_flight"], 1);
+  EXPECT_EQ(readJson(dir_ / "rec" / "processes.json")["outcome"], "completed");
+  EXPECT_TRUE(settledSurvivors().empty());
+}
+
 TEST_F(SupervisorTest, AClosedStdoutDoesNotKillTheLauncherBeforeItsTeardown) {
   const int code = finish(start("pipe", {"--agents", "3"}, {}, /*stdout_closed=*/true), 20.0);
   EXPECT_EQ(code, 0) << "exit " << code << " (141 = SIGPIPE)\n" << output("pipe");

@@ -234,7 +234,9 @@ TEST(LoaderTest, RequiresFaultAndCommandFields) {
   const auto outcome = parse(
       "faults: [{type: drift, at_s: 1}]\n"
       "commands: [{at_s: 3}, {goal_center: [1, 2, 3]}]\n");
-  EXPECT_TRUE(hasProblem(outcome, "x.yaml: faults[0].agent: required (the abnormal agent's id)"));
+  EXPECT_TRUE(hasProblem(
+      outcome,
+      "x.yaml: faults[0].agent: required (the abnormal agent's id; or process: recorder)"));
   EXPECT_TRUE(hasProblem(outcome,
                          "x.yaml: faults[0].params.velocity_mps: required ([vx, vy, vz] "
                          "in m/s for a drift fault)"));
@@ -468,6 +470,59 @@ TEST(LoaderTest, ChecksProcessFaults) {
                                "         {agent: 1, type: late_join, at_s: 2}]\n"),
                          "x.yaml: faults: every agent joins late; at least one must fly from "
                          "the start"));
+}
+
+TEST(LoaderTest, ReadsRecorderKillsAsServiceFaults) {
+  const auto outcome = parse(
+      "duration_s: 30\n"
+      "agents: {count: 5}\n"
+      "faults:\n"
+      "  - {agent: 1, type: kill, at_s: 8, until_s: 12}\n"
+      "  - {process: recorder, type: kill, at_s: 6, until_s: 9}\n");
+  ASSERT_TRUE(outcome.scenario) << messages(outcome).front();
+  const Scenario& s = *outcome.scenario;
+  ASSERT_EQ(s.process_faults.size(), 1u);
+  ASSERT_EQ(s.service_faults.size(), 1u);
+  EXPECT_EQ(s.service_faults[0], (ServiceFaultSpec{ServiceProcess::kRecorder, 6.0, 9.0}));
+  const auto again = parseScenario(ParseInput{toYaml(s), "copy.yaml", "/", "x", {}});
+  ASSERT_TRUE(again.scenario);
+  EXPECT_EQ(again.scenario->service_faults, s.service_faults);
+  EXPECT_EQ(again.scenario->process_faults, s.process_faults);
+}
+
+TEST(LoaderTest, ChecksServiceFaults) {
+  const std::vector<std::string> m =
+      messages(parse("duration_s: 30\n"
+                     "faults:\n"
+                     "  - {process: world, type: kill, at_s: 6, until_s: 9}\n"
+                     "  - {process: recorder, type: hover, at_s: 6, until_s: 9}\n"
+                     "  - {process: recorder, type: kill, at_s: 6}\n"));
+  EXPECT_TRUE(contains(m, "x.yaml: faults[0].process: expected one of recorder, got 'world'"))
+      << ::testing::PrintToString(m);
+  EXPECT_TRUE(contains(m,
+                       "x.yaml: faults[1].type: expected kill (a service process is only killed "
+                       "and restarted)"));
+  EXPECT_TRUE(contains(m,
+                       "x.yaml: faults[2].until_s: required (sim time of the restart, seconds "
+                       "(the run needs the process back))"));
+  EXPECT_EQ(m.size(), 3u) << ::testing::PrintToString(m);
+  const std::vector<std::string> c =
+      messages(parse("duration_s: 30\n"
+                     "faults:\n"
+                     "  - {process: recorder, type: kill, at_s: 6, until_s: 5}\n"
+                     "  - {process: recorder, type: kill, at_s: 20, until_s: 40}\n"
+                     "  - {process: recorder, type: kill, at_s: 22, until_s: 25}\n"));
+  EXPECT_TRUE(contains(c,
+                       "x.yaml: faults (kill of the recorder at 6 s).until_s: expected a time "
+                       "after at_s (6), got 5"))
+      << ::testing::PrintToString(c);
+  EXPECT_TRUE(contains(c,
+                       "x.yaml: faults (kill of the recorder at 20 s).until_s: expected a time "
+                       "before the end of the run (duration_s 30), got 40"));
+  EXPECT_TRUE(contains(c,
+                       "x.yaml: faults (kill of the recorder at 22 s): overlaps the kill at 20 s "
+                       "of the same process"));
+  EXPECT_EQ(c.size(), 3u) << ::testing::PrintToString(c);
 }
 
 TEST(LoaderTest, AsksThePlannerWhichCountsAShapeAllows) {

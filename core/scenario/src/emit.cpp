@@ -163,8 +163,21 @@ void network(YAML::Emitter& out, const NetworkSpec& n) {
 }
 
 void faults(YAML::Emitter& out, const std::vector<FaultSpec>& list,
-            const std::vector<ProcessFaultSpec>& process) {
+            const std::vector<ProcessFaultSpec>& process,
+            const std::vector<ServiceFaultSpec>& services) {
   out << YAML::BeginSeq;
+  for (const auto& f : services) {
+    out << YAML::BeginMap;
+    key(out, "process");
+    out << toString(f.process);
+    key(out, "type");
+    out << "kill";
+    key(out, "at_s");
+    number(out, f.at_s);
+    key(out, "until_s");
+    number(out, f.until_s);
+    out << YAML::EndMap;
+  }
   for (const auto& f : process) {
     out << YAML::BeginMap;
     key(out, "agent");
@@ -272,7 +285,7 @@ std::string toYaml(const Scenario& s) {
   key(out, "network");
   network(out, s.network);
   key(out, "faults");
-  faults(out, s.faults, s.process_faults);
+  faults(out, s.faults, s.process_faults, s.service_faults);
   key(out, "commands");
   commands(out, s.commands);
   key(out, "recorder");

@@ -99,7 +99,7 @@ ParseOutcome parseScenario(const ParseInput& input) {
   readWorld(root, input.base_dir, s.world);
   readPlanner(root, s.planner);
   readNetwork(root, s.network);
-  readFaults(root, s.faults, s.process_faults);
+  readFaults(root, s.faults, s.process_faults, s.service_faults);
   readCommands(root, s.agents.formation, s.commands);
   readRecorder(root, s.recorder);
   root.finish();

@@ -213,9 +213,32 @@ namespace {
 
 // One `faults` entry; kill and late_join go to the process faults, the rest to the behaviour
 // faults, so each list keeps the order of the file.
+// A `process:` entry: the kill and restart of the recorder.
+void readServiceFault(MapReader& r, std::vector<ServiceFaultSpec>& service_faults) {
+  requireKey(r, "type", "kill (the only fault of a service process)");
+  requireKey(r, "at_s", "sim time of the kill, seconds");
+  requireKey(r, "until_s", "sim time of the restart, seconds (the run needs the process back)");
+  ServiceFaultSpec fault;
+  r.choice("process", fault.process, serviceProcessFromString,
+           enumNames(ServiceProcess::kRecorder));
+  const YAML::Node type = r.take("type");
+  if (type.IsDefined() && !(type.IsScalar() && type.Scalar() == "kill")) {
+    r.diag().add(r.field("type"), "expected kill (a service process is only killed and restarted)");
+  }
+  r.number("at_s", fault.at_s, NumberRange::nonNegative());
+  r.number("until_s", fault.until_s, NumberRange::nonNegative());
+  r.finish();
+  service_faults.push_back(fault);
+}
+
 void readFault(MapReader& r, std::vector<FaultSpec>& faults,
-               std::vector<ProcessFaultSpec>& process_faults) {
-  requireKey(r, "agent", "the abnormal agent's id");
+               std::vector<ProcessFaultSpec>& process_faults,
+               std::vector<ServiceFaultSpec>& service_faults) {
+  if (r.has("process") && !r.has("agent")) {
+    readServiceFault(r, service_faults);
+    return;
+  }
+  requireKey(r, "agent", "the abnormal agent's id; or process: recorder");
   requireKey(r, "type", "hover, drift, wander, ignore_formation, silent, crash, kill or late_join");
   requireKey(r, "at_s", "sim time the fault starts, seconds");
   int agent = 0;
@@ -267,14 +290,15 @@ void readFault(MapReader& r, std::vector<FaultSpec>& faults,
 }  // namespace
 
 void readFaults(MapReader& root, std::vector<FaultSpec>& faults,
-                std::vector<ProcessFaultSpec>& process_faults) {
+                std::vector<ProcessFaultSpec>& process_faults,
+                std::vector<ServiceFaultSpec>& service_faults) {
   const YAML::Node list = root.take("faults");
   if (!isListOrAbsent(list, "faults", "{agent, type, at_s} faults", root.diag(), kMaxFaults)) {
     return;
   }
   for (std::size_t i = 0; i < list.size(); ++i) {
     MapReader r(list[i], indexPath("faults", i), root.diag());
-    readFault(r, faults, process_faults);
+    readFault(r, faults, process_faults, service_faults);
   }
 }
 

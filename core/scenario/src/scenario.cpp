@@ -59,11 +59,20 @@ constexpr std::array<std::pair<ProcessFaultKind, const char*>, 2> kProcessFaults
     {ProcessFaultKind::kLateJoin, "late_join"},
 }};
 
+constexpr std::array<std::pair<ServiceProcess, const char*>, 1> kServiceProcesses{{
+    {ServiceProcess::kRecorder, "recorder"},
+}};
+
 }  // namespace
 
 const char* toString(ProcessFaultKind kind) { return nameOf(kProcessFaults, kind); }
 std::optional<ProcessFaultKind> processFaultKindFromString(std::string_view name) {
   return lookup(kProcessFaults, name);
+}
+
+const char* toString(ServiceProcess process) { return nameOf(kServiceProcesses, process); }
+std::optional<ServiceProcess> serviceProcessFromString(std::string_view name) {
+  return lookup(kServiceProcesses, name);
 }
 
 const char* toString(FormationShape shape) { return nameOf(kShapes, shape); }

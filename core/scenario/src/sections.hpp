@@ -14,7 +14,8 @@ void readWorld(MapReader& root, const std::filesystem::path& base_dir, WorldSpec
 void readPlanner(MapReader& root, PlannerSpec& planner);
 void readNetwork(MapReader& root, NetworkSpec& network);
 void readFaults(MapReader& root, std::vector<FaultSpec>& faults,
-                std::vector<ProcessFaultSpec>& process_faults);
+                std::vector<ProcessFaultSpec>& process_faults,
+                std::vector<ServiceFaultSpec>& service_faults);
 // Command formations start from `base` (the agents' formation): a command may change only the
 // shape.
 void readCommands(MapReader& root, const FormationSpec& base, std::vector<CommandSpec>& commands);

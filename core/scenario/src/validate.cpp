@@ -140,6 +140,28 @@ void checkProcessFaults(const Scenario& s, Diagnostics& diag) {
   }
 }
 
+// Kills of the recorder: each in the flight and back before its end, one at a time.
+void checkServiceFaults(const Scenario& s, Diagnostics& diag) {
+  for (std::size_t i = 0; i < s.service_faults.size(); ++i) {
+    const ServiceFaultSpec& f = s.service_faults[i];
+    const std::string path =
+        "faults (kill of the " + std::string(toString(f.process)) + " at " + num(f.at_s) + " s)";
+    checkTime(f.at_s, s.duration_s, path + ".at_s", diag);
+    if (f.until_s <= f.at_s) {
+      diag.add(path + ".until_s",
+               "expected a time after at_s (" + num(f.at_s) + "), got " + num(f.until_s));
+    } else {
+      checkTime(f.until_s, s.duration_s, path + ".until_s", diag);
+    }
+    for (std::size_t j = 0; j < i; ++j) {
+      const ServiceFaultSpec& g = s.service_faults[j];
+      if (g.process == f.process && f.at_s < g.until_s && g.at_s < f.until_s) {
+        diag.add(path, "overlaps the kill at " + num(g.at_s) + " s of the same process");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void validateAcrossFields(const Scenario& s, Diagnostics& diag) {
@@ -154,6 +176,7 @@ void validateAcrossFields(const Scenario& s, Diagnostics& diag) {
   if (s.world.map.kind == MapKind::kForest) checkForest(s.world.map.forest, diag);
   checkFaults(s, diag);
   checkProcessFaults(s, diag);
+  checkServiceFaults(s, diag);
   for (std::size_t i = 0; i < s.network.partitions.size(); ++i) {
     const PartitionSpec& partition = s.network.partitions[i];
     const std::string path = indexPath("network.partitions", i);

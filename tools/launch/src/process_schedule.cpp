@@ -1,4 +1,5 @@
-// Scheduled kills and starts of agent processes, and the launcher's estimate of the sim clock.
+// Scheduled kills and starts of agent and recorder processes, and the launcher's estimate of the
+// sim clock.
 #include "flip/launch/process_schedule.hpp"
 
 #include <algorithm>
@@ -9,11 +10,13 @@ std::vector<ProcessAction> processActions(const std::vector<ProcessFault>& fault
   std::vector<ProcessAction> actions;
   for (const ProcessFault& f : faults) {
     if (!f.kill) {
-      actions.push_back({ProcessAction::Kind::kStart, f.agent, f.at_s, false});
+      actions.push_back({ProcessAction::Kind::kStart, f.agent, f.at_s, false, f.process});
       continue;
     }
-    actions.push_back({ProcessAction::Kind::kKill, f.agent, f.at_s, false});
-    if (f.until_s) actions.push_back({ProcessAction::Kind::kStart, f.agent, *f.until_s, true});
+    actions.push_back({ProcessAction::Kind::kKill, f.agent, f.at_s, false, f.process});
+    if (f.until_s) {
+      actions.push_back({ProcessAction::Kind::kStart, f.agent, *f.until_s, true, f.process});
+    }
   }
   std::stable_sort(
       actions.begin(), actions.end(), [](const ProcessAction& a, const ProcessAction& b) {
@@ -26,7 +29,7 @@ std::vector<ProcessAction> processActions(const std::vector<ProcessFault>& fault
 std::set<int> lateJoiners(const std::vector<ProcessFault>& faults) {
   std::set<int> late;
   for (const ProcessFault& f : faults) {
-    if (!f.kill) late.insert(f.agent);
+    if (!f.kill && f.process == ScheduledProcess::kAgent) late.insert(f.agent);
   }
   return late;
 }
@@ -45,7 +48,8 @@ std::optional<double> SimClockEstimate::at(double wall_s) const {
   if (!last_) return std::nullopt;
   double rate = nominal_rate_;
   if (previous_) rate = (last_->sim_s - previous_->sim_s) / (last_->wall_s - previous_->wall_s);
-  const double ahead = std::clamp(wall_s - last_->wall_s, 0.0, max_extrapolation_s_);
+  const double limit = recorder_absent_ ? 1e300 : max_extrapolation_s_;
+  const double ahead = std::clamp(wall_s - last_->wall_s, 0.0, limit);
   return last_->sim_s + rate * ahead;
 }
 

@@ -69,6 +69,8 @@ class Run {
   void finish();
   void runProcessActions();  // the scheduled kills and starts that are due
   void act(const ProcessAction& action, double now);
+  void actOnRecorder(const ProcessAction& action, double now);
+  bool isAgentRecord(std::size_t i) const { return i >= 2 && i != recorder_record_; }
 
   const SupervisorParams& p_;
   std::ostream& out_;
@@ -84,6 +86,8 @@ class Run {
   std::size_t next_action_ = 0;
   std::map<int, std::size_t> agent_record_;  // agent id -> its newest process record
   std::map<int, int> incarnations_;          // agent id -> processes started for it
+  std::size_t recorder_record_ = 1;          // the newest recorder's process record
+  int recorder_incarnations_ = 1;
 };
 
 void Run::runProcessActions() {
@@ -103,6 +107,10 @@ void Run::runProcessActions() {
 
 void Run::act(const ProcessAction& action, double now) {
   char line[160];
+  if (action.process == ScheduledProcess::kRecorder) {
+    actOnRecorder(action, now);
+    return;
+  }
   const std::string agent = agentSpec(p_, action.agent, 1, false).name;
   if (action.kind == ProcessAction::Kind::kKill) {
     const auto found = agent_record_.find(action.agent);
@@ -132,6 +140,44 @@ void Run::act(const ProcessAction& action, double now) {
   std::snprintf(line, sizeof(line), "sim %.1f s: started %s (%s at %.1f s); log: %s", now,
                 spec.name.c_str(), action.rejoin ? "restart" : "late join", action.at_s,
                 spec.log.c_str());
+  event(line);
+  writeProcesses();
+}
+
+void Run::actOnRecorder(const ProcessAction& action, double now) {
+  char line[200];
+  if (action.kind == ProcessAction::Kind::kKill) {
+    if (!group_.running(recorder_record_)) {
+      std::snprintf(line, sizeof(line),
+                    "sim %.1f s: the kill of the recorder at %.1f s found no "
+                    "process",
+                    now, action.at_s);
+      event(line);
+      return;
+    }
+    group_.killScheduled(recorder_record_);
+    sim_clock_.setRecorderAbsent(true);  // no progress.json updates until it is back
+    std::snprintf(line, sizeof(line), "sim %.1f s: killed the recorder (scheduled at %.1f s)", now,
+                  action.at_s);
+    event(line);
+    return;
+  }
+  const ChildSpec spec = recorderSpec(p_, ++recorder_incarnations_);
+  Result<std::size_t> spawned = group_.spawn(spec);
+  sim_clock_.setRecorderAbsent(false);
+  if (!spawned) {
+    ++report_.start_failures;
+    report_.detail = "the recorder could not be started again";
+    std::snprintf(line, sizeof(line), "sim %.1f s: could not start %s: ", now, spec.name.c_str());
+    event(line + spawned.error().message);
+    return;
+  }
+  recorder_record_ = *spawned;
+  ++report_.started_in_flight;
+  std::snprintf(line, sizeof(line),
+                "sim %.1f s: started %s (restart at %.1f s, appending to the "
+                "run's files); log: %s",
+                now, spec.name.c_str(), action.at_s, spec.log.c_str());
   event(line);
   writeProcesses();
 }
@@ -187,7 +233,8 @@ bool Run::handleEnded() {
       }
       end = true;
     }
-    if (i == 1 && !r.sent_term && !world_finished_) {
+    if (i == recorder_record_ && !r.sent_term && !world_finished_ &&
+        r.state != ProcessState::kKilledAsScheduled) {
       report_.detail = "the recorder ended before the flight did";
       end = true;
     }
@@ -213,17 +260,19 @@ void Run::waitFor(Done done, double seconds) {
 void Run::teardown(bool orderly) {
   const auto agentsDone = [this] {
     for (std::size_t i = 2; i < group_.records().size(); ++i) {
-      if (group_.running(i)) return false;
+      if (isAgentRecord(i) && group_.running(i)) return false;
     }
     return true;
   };
   if (orderly && report_.signal == 0) {
     // Agents first, then the recorder, so the recorder's summary sees the whole flight.
-    for (std::size_t i = 2; i < group_.records().size(); ++i) group_.terminate(i);
+    for (std::size_t i = 2; i < group_.records().size(); ++i) {
+      if (isAgentRecord(i)) group_.terminate(i);
+    }
     waitFor(agentsDone, p_.grace_s);
     if (report_.signal == 0 && group_.records().size() > 1) {
-      group_.terminate(1);
-      waitFor([this] { return !group_.running(1); }, p_.grace_s);
+      group_.terminate(recorder_record_);
+      waitFor([this] { return !group_.running(recorder_record_); }, p_.grace_s);
     }
   }
   if (report_.signal == 0 || !orderly) {
@@ -384,8 +433,7 @@ std::vector<ChildSpec> childSpecs(const SupervisorParams& p) {
   // Spawn order world, recorder, agents; DDS indices follow protocol::RunLayout (agents first).
   std::vector<ChildSpec> specs;
   specs.push_back({"world", p.world_bin, commonArgs(p, p.agents), p.paths.log("world")});
-  specs.push_back(
-      {"recorder", p.recorder_bin, commonArgs(p, p.agents + 1), p.paths.log("recorder")});
+  specs.push_back(recorderSpec(p, 1));
   for (int i = 0; i < p.agents; ++i) {
     if (p.late_joiners.count(i) == 0) specs.push_back(agentSpec(p, i, 1, false));
   }
@@ -403,6 +451,16 @@ ChildSpec agentSpec(const SupervisorParams& p, int agent, int incarnation, bool 
   args.insert(args.end(), {"--agent-id", std::to_string(agent)});
   if (rejoin) args.emplace_back("--rejoin");
   return {name, p.agent_bin, args, p.paths.log(name)};
+}
+
+ChildSpec recorderSpec(const SupervisorParams& p, int incarnation) {
+  std::string name = "recorder";
+  std::vector<std::string> args = commonArgs(p, p.agents + 1);
+  if (incarnation > 1) {
+    name += "." + std::to_string(incarnation);
+    args.emplace_back("--resume");
+  }
+  return {name, p.recorder_bin, args, p.paths.log(name)};
 }
 
 RunReport supervise(const SupervisorParams& params, std::ostream& out) {

@@ -216,6 +216,21 @@ struct ProcessFaultSpec {
   }
 };
 
+// A kill and restart of the run's world or recorder process (a `faults` entry with `process:`
+// instead of `agent:`, docs/scenario_format.md). The launcher SIGKILLs it at at_s and starts it
+// again at until_s with --resume: the recorder appends to the run directory; the agents fly on
+// meanwhile. A service always comes back (until_s is required): the run needs both at its end.
+enum class ServiceProcess { kRecorder };
+const char* toString(ServiceProcess process);  // "recorder"
+std::optional<ServiceProcess> serviceProcessFromString(std::string_view name);
+
+struct ServiceFaultSpec {
+  ServiceProcess process = ServiceProcess::kRecorder;
+  double at_s = 0.0;     // sim time of the kill, seconds
+  double until_s = 0.0;  // sim time of the restart
+  bool operator==(const ServiceFaultSpec&) const = default;
+};
+
 // A timed command from the world to every agent: a new goal centre and/or a new formation.
 struct CommandSpec {
   double at_s = 0.0;                           // sim time the command is published, seconds
@@ -243,6 +258,7 @@ struct Scenario {
   NetworkSpec network;
   std::vector<FaultSpec> faults;                 // behaviour faults (the world commands them)
   std::vector<ProcessFaultSpec> process_faults;  // kill and late_join entries of `faults`
+  std::vector<ServiceFaultSpec> service_faults;  // `process:` entries of `faults`
   std::vector<CommandSpec> commands;             // sorted by at_s
   RecorderSpec recorder;
   bool operator==(const Scenario&) const = default;

@@ -1,6 +1,7 @@
-// The agent processes the launcher kills and starts during a run (the scenario's kill and
-// late_join faults, docs/scenario_format.md), and the sim clock it times them on: the recorder's
-// progress.json, extrapolated between its updates. Pure: no files, no processes.
+// The processes the launcher kills and starts during a run (the scenario's kill and late_join
+// faults of agents and the kills of the recorder, docs/scenario_format.md), and the sim clock it
+// times them on: the recorder's progress.json, extrapolated between its updates. Pure: no files,
+// no processes.
 #pragma once
 
 #include <cstddef>
@@ -10,21 +11,27 @@
 
 namespace flip::launch {
 
+enum class ScheduledProcess { kAgent, kRecorder };
+
 struct ProcessAction {
   enum class Kind { kKill, kStart };
   Kind kind = Kind::kKill;
-  int agent = 0;
-  double at_s = 0.0;    // sim time, seconds
-  bool rejoin = false;  // kStart of a killed agent: its body is flying (flip_agent --rejoin)
+  int agent = 0;      // kAgent only
+  double at_s = 0.0;  // sim time, seconds
+  // kStart of a killed process: an agent whose body is flying (flip_agent --rejoin), or a
+  // recorder that appends to the run's files (flip_recorder --resume).
+  bool rejoin = false;
+  ScheduledProcess process = ScheduledProcess::kAgent;
   bool operator==(const ProcessAction&) const = default;
 };
 
 // One scenario process fault, as the launcher's caller translates it.
 struct ProcessFault {
-  bool kill = true;  // false: a late join at at_s
-  int agent = 0;
+  bool kill = true;  // false: a late join at at_s (agents only)
+  int agent = 0;     // kAgent only
   double at_s = 0.0;
-  std::optional<double> until_s;  // kill only: restart time
+  std::optional<double> until_s;  // kill only: restart time (required for the recorder)
+  ScheduledProcess process = ScheduledProcess::kAgent;
 };
 
 // The actions of `faults` in time order (a kill before a start at the same time).
@@ -36,11 +43,14 @@ std::set<int> lateJoiners(const std::vector<ProcessFault>& faults);
 // extrapolated at the rate of the last two distinct readings (or `nominal_rate`, the scenario's
 // real-time factor, until there are two), never further than `max_extrapolation_s` of wall time
 // past the last reading: a stalled recorder must not let the launcher run ahead of the flight.
+// While the recorder is down on schedule there are no readings, and the flight goes on: then the
+// estimate extrapolates without that limit (setRecorderAbsent).
 class SimClockEstimate {
  public:
   explicit SimClockEstimate(double nominal_rate, double max_extrapolation_s = 2.0)
       : nominal_rate_(nominal_rate), max_extrapolation_s_(max_extrapolation_s) {}
   void observe(double wall_s, double sim_s);
+  void setRecorderAbsent(bool absent) { recorder_absent_ = absent; }
   std::optional<double> at(double wall_s) const;  // none before the first reading
   std::optional<double> lastReading() const;      // the sim time last observed
 
@@ -51,6 +61,7 @@ class SimClockEstimate {
   };
   double nominal_rate_;
   double max_extrapolation_s_;
+  bool recorder_absent_ = false;
   std::optional<Reading> previous_;
   std::optional<Reading> last_;
 };

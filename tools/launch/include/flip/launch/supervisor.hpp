@@ -73,6 +73,9 @@ std::vector<ChildSpec> childSpecs(const SupervisorParams& params);
 // Agent `agent`'s process; `incarnation` > 1 names a restart ("agent_003.2", its own log) and
 // `rejoin` adds --rejoin (its body is flying: it starts from the world's ground truth).
 ChildSpec agentSpec(const SupervisorParams& params, int agent, int incarnation, bool rejoin);
+// The recorder's process; from the second incarnation on, "recorder.2", ... with --resume (it
+// appends to the run's files).
+ChildSpec recorderSpec(const SupervisorParams& params, int incarnation);
 
 // Runs the whole life cycle. Blocks SIGINT, SIGTERM, SIGHUP and SIGCHLD while it runs (they are
 // waited for with sigtimedwait) and restores the mask afterwards. Writes processes.json as
