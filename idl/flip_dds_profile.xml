@@ -236,7 +236,8 @@
       </qos>
     </data_reader>
 
-    <!-- events and commands: rare, every one matters; commands are kept for a restarted agent -->
+    <!-- events and commands: rare, every one matters; the history is kept for a restarted agent
+         (commands) and a restarted recorder (events and commands) -->
     <data_writer profile_name="flip_events">
       <topic>
         <historyQos>
@@ -252,7 +253,7 @@
           </max_blocking_time>
         </reliability>
         <durability>
-          <kind>VOLATILE</kind>
+          <kind>TRANSIENT_LOCAL</kind>
         </durability>
         <data_sharing>
           <kind>OFF</kind>
@@ -271,7 +272,7 @@
           <kind>RELIABLE</kind>
         </reliability>
         <durability>
-          <kind>VOLATILE</kind>
+          <kind>TRANSIENT_LOCAL</kind>
         </durability>
         <data_sharing>
           <kind>OFF</kind>

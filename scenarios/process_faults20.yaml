@@ -2,7 +2,9 @@
 # 10 % of the swarm (agents 3 and 11) is SIGKILLed at 8 s, agent 3 is started again at 13 s
 # (a restart: it takes its body's position from the ground truth and rejoins), and agent 16 joins
 # late, at 6 s, from its start position. The bodies of killed agents keep flying their last
-# committed trajectory (what the others hold of them). docs/resilience.md has the numbers.
+# committed trajectory (what the others hold of them). The recorder is killed at 10 s and started
+# again at 16 s: it appends to the run's files and takes up their statistics.
+# docs/resilience.md has the numbers.
 name: process_faults20
 seed: 20
 duration_s: 45
@@ -43,3 +45,4 @@ faults:
   - {agent: 3, type: kill, at_s: 8, until_s: 13}
   - {agent: 11, type: kill, at_s: 8}
   - {agent: 16, type: late_join, at_s: 6}
+  - {process: recorder, type: kill, at_s: 10, until_s: 16}

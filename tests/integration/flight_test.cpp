@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <fstream>
@@ -107,6 +108,26 @@ void checkCompleteRun(const fs::path& run, int agents, double edist_bound, int n
   EXPECT_EQ(agent_pids.size(), static_cast<size_t>(agent_processes < 0 ? agents : agent_processes));
 }
 
+// Every row of a CSV file has `columns` fields and the sim times (column 0) never go back:
+// nothing half-written or written twice by a restarted recorder.
+void expectWholeTimeOrderedRows(const fs::path& file, size_t columns) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  double last = -1.0;
+  size_t rows = 0;
+  while (std::getline(in, line)) {
+    ++rows;
+    ASSERT_EQ(static_cast<size_t>(std::count(line.begin(), line.end(), ',')) + 1, columns)
+        << file << " row " << rows << ": " << line;
+    const double t = std::stod(line.substr(0, line.find(',')));
+    if (std::isnan(t)) continue;  // a trajectory before the recorder saw the clock
+    ASSERT_GE(t, last) << file << " row " << rows << " goes back in time";
+    last = t;
+  }
+  EXPECT_GT(rows, 0u) << file;
+}
+
 // Sim time of the first agent_up event of `agent` at or after `after_s`, or -1.
 double firstUpAfter(const fs::path& run, int agent, double after_s) {
   std::ifstream events(run / "events.jsonl");
@@ -183,8 +204,15 @@ TEST(FlightTest, KilledRestartedAndLateAgentsLeaveTheSwarmSafeAndRejoinIt) {
   // Agent 11 stays dead (abnormal, no goal); 20 agents + agent 3's second process.
   checkCompleteRun(run, 20, kFaultsEdistBound, 19, 21);
   const json summary = readJson(run / "summary.json");
-  EXPECT_EQ(summary.value("processes_killed_as_scheduled", -1), 2);
-  EXPECT_EQ(summary.value("processes_started_in_flight", -1), 2);
+  EXPECT_EQ(summary.value("processes_killed_as_scheduled", -1), 3);  // agents 3, 11, the recorder
+  EXPECT_EQ(summary.value("processes_started_in_flight", -1), 3);
+  // The recorder was down from 10 to 16 s: its successor appended to the same files.
+  EXPECT_EQ(summary.value("recorder_restarts", -1), 1);
+  const double gap = summary.value("recorder_gap_s", -1.0);
+  EXPECT_GE(gap, 6.0 - 0.5) << "the rows of the recorder's absence cannot exist";
+  EXPECT_LT(gap, 6.0 + 4.0) << "the restarted recorder took too long to write rows again";
+  expectWholeTimeOrderedRows(run / "metrics.csv", 21);
+  expectWholeTimeOrderedRows(run / "planning.csv", 16);
   const double restart_up = firstUpAfter(run, 3, 13.0);
   const double late_up = firstUpAfter(run, 16, 6.0);
   ASSERT_GT(restart_up, 0.0) << "the restarted agent 3 was never heard";

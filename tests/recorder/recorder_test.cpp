@@ -205,7 +205,7 @@ TEST(RecorderTest, SummarisesPlanningNetworkAndCollisionsFromTheMessages) {
   EXPECT_EQ(s["collisions_obstacle"], 1);
   EXPECT_EQ(s["collisions_agent"], 1);
   EXPECT_EQ(lines(f.dir.path() / "planning.csv").size(), 1u + 1u + plan_ms.size());
-  EXPECT_EQ(lines(f.dir.path() / "events.jsonl").size(), 4u);
+  EXPECT_EQ(lines(f.dir.path() / "events.jsonl").size(), 5u);  // the start record and 4 events
   const auto agents = lines(f.dir.path() / "agents.csv");
   EXPECT_EQ(agents.size(), 1u + kAgents);
   const auto network = lines(f.dir.path() / "network.csv");
@@ -255,6 +255,162 @@ TEST(RecorderTest, TickFlushesWithinThePeriodSoACrashLosesLessThanASecond) {
   const nlohmann::json interim = readJson(f.dir.path() / "summary.json");  // before finish
   EXPECT_EQ(interim["final"], false);
   EXPECT_EQ(interim["agents"], kAgents);
+}
+
+// A flight fed in wall-second steps k = from..to (sim = wall): the formation moving to the goal,
+// every agent's trajectory each step, a goal change, and collisions at steps 30 and 70.
+void fly(Recorder& r, int from, int to, std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> ms(5.0, 50.0);
+  protocol::AgentTrajectory t;
+  t.trajectory = planning::Trajectory(0.0, Eigen::VectorXd::Constant(1, 2.0),
+                                      planning::Coefficients::Zero(6, 3));
+  protocol::ReceiveInfo info;
+  for (int k = from; k <= to; ++k) {
+    const double now = 0.1 * k;
+    r.onClock(tickAt(now), now);
+    if (k == 1) {
+      protocol::Command change;
+      change.seq = 1;
+      change.kind = protocol::CommandKind::kGoalChange;
+      change.sim_time = 5.0;
+      change.goal = Eigen::Vector3d(20, 0, 2);
+      r.onCommand(change, now);
+    }
+    r.onGroundTruth(formationAt(now, Eigen::Vector3d(2.0 * now, 0, 2), k % 7,
+                                Eigen::Vector3d(0.1 * (k % 3), 0, 0)),
+                    now);
+    for (uint32_t id = 0; id < kAgents; ++id) {
+      t.agent_id = id;
+      t.seq = static_cast<uint32_t>(k * kAgents + id);
+      t.stamp = now - 0.05;
+      t.planner.status = (k + id) % 17 == 0 ? 4 : 0;
+      t.planner.plan_time_ms = ms(rng);
+      t.wall_stamp_ns = static_cast<int64_t>(k) * 100'000'000LL;
+      info.receive_wall_ns = t.wall_stamp_ns + 1'000'000LL * (1 + (k + id) % 9);
+      t.network.datagrams_received = 100u * static_cast<uint64_t>(k);
+      t.network.datagrams_dropped = static_cast<uint64_t>(k);
+      r.onTrajectory(t, info);
+    }
+    for (int at : {30, 70}) {
+      if (k != at) continue;
+      protocol::Event e;
+      e.seq = static_cast<uint32_t>(at);
+      e.kind = protocol::EventKind::kCollisionAgent;
+      e.agent_id = 1;
+      e.other_id = 2;
+      e.sim_time = e.end_time = now;
+      r.onEvent(e);
+    }
+    ASSERT_TRUE(r.tick(now).ok());
+  }
+}
+
+TEST(RecorderTest, ARestartedRecorderAppendsAndTakesUpTheStatisticsOfItsFiles) {
+  // Reference: one recorder that saw the flight but for steps 41-60 (when the other was down).
+  Fixture whole;
+  std::mt19937_64 rng_whole = flip_test::seededRng(7);
+  fly(*whole.recorder, 1, 40, rng_whole);
+  fly(*whole.recorder, 61, 100, rng_whole);
+  protocol::NetworkStats own;
+  own.datagrams_dropped = 8;
+  whole.recorder->setOwnNetwork(own);
+  ASSERT_TRUE(whole.recorder->finish(10.0).ok());
+
+  // The same flight with a kill after step 40 and a restart at step 61.
+  flip_test::TempDir dir("recorder_resume");
+  RecorderParams params;
+  params.run_dir = dir.path();
+  params.rate_hz = 10.0;
+  params.summary_period_s = 0.0;
+  std::mt19937_64 rng = flip_test::seededRng(7);
+  {
+    auto first = Recorder::create(params, Eigen::Vector3d(30, 0, 2), cube());
+    ASSERT_TRUE(first.ok());
+    fly(**first, 1, 40, rng);
+    own.datagrams_dropped = 5;
+    (*first)->setOwnNetwork(own);
+    ASSERT_TRUE((*first)->tick(4.6).ok());  // its last flush before the kill
+  }
+  // The kill interrupted two writes: half lines without a newline.
+  std::ofstream(dir.path() / "metrics.csv", std::ios::app) << "4.1,4.1,ok,8,8";
+  std::ofstream(dir.path() / "planning.csv", std::ios::app) << "4.1,3,";
+  params.resume = true;
+  auto second = Recorder::create(params, Eigen::Vector3d(30, 0, 2), cube());
+  ASSERT_TRUE(second.ok()) << second.error().message;
+  Recorder& r = **second;
+  EXPECT_NE(r.resumeNote().find("40 rows"), std::string::npos) << r.resumeNote();
+  EXPECT_EQ(r.summary().collisions_agent, 1);  // taken up from events.jsonl
+  // The world's transient-local history comes again: the goal change and the first collision.
+  protocol::Command change;
+  change.seq = 1;
+  change.kind = protocol::CommandKind::kGoalChange;
+  change.sim_time = 5.0;
+  change.goal = Eigen::Vector3d(20, 0, 2);
+  r.onCommand(change, 6.0);
+  protocol::Event again;
+  again.seq = 30;
+  again.kind = protocol::EventKind::kCollisionAgent;
+  again.agent_id = 1;
+  again.other_id = 2;
+  again.sim_time = again.end_time = 3.0;
+  r.onEvent(again);
+  fly(r, 61, 100, rng);
+  own.datagrams_dropped = 3;
+  r.setOwnNetwork(own);
+  ASSERT_TRUE(r.finish(10.0).ok());
+
+  const nlohmann::json a = readJson(whole.dir.path() / "summary.json");
+  const nlohmann::json b = readJson(dir.path() / "summary.json");
+  for (const char* key :
+       {"rows", "plans", "plan_failures", "collisions_agent", "collisions_obstacle",
+        "agents_reached_goal", "messages_dropped", "network_processes"}) {
+    EXPECT_EQ(b[key], a[key]) << key;
+  }
+  for (const char* key :
+       {"e_dist_mean", "e_dist_normal_mean", "e_dist_final", "t_plan_mean_ms", "t_plan_std_ms",
+        "message_age_mean_s", "latency_p50_ms", "latency_p99_ms", "min_agent_distance_m",
+        "sim_duration_s", "wall_duration_s", "real_time_factor"}) {
+    ASSERT_TRUE(a[key].is_number() && b[key].is_number()) << key;
+    EXPECT_NEAR(b[key].get<double>(), a[key].get<double>(), 1e-9) << key;
+  }
+  EXPECT_EQ(a["recorder_restarts"], 0);
+  EXPECT_EQ(b["recorder_restarts"], 1);
+  EXPECT_NEAR(b["recorder_gap_s"].get<double>(), 6.1 - 4.0, 1e-9);  // last row 4.0, next 6.1
+
+  // Whole files: one header, every row complete, nothing recorded twice.
+  const auto metrics = lines(dir.path() / "metrics.csv");
+  EXPECT_EQ(metrics, lines(whole.dir.path() / "metrics.csv"));
+  const auto planning = lines(dir.path() / "planning.csv");
+  EXPECT_EQ(planning.size(), lines(whole.dir.path() / "planning.csv").size());
+  for (const std::string& line : planning) {
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 15) << line;
+  }
+  int collision_lines = 0, command_lines = 0, restarted = 0, resumed = 0;
+  for (const std::string& line : lines(dir.path() / "events.jsonl")) {
+    const nlohmann::json j = nlohmann::json::parse(line);
+    collision_lines += j.value("kind", "") == "collision_agent" ? 1 : 0;
+    command_lines += j.value("type", "") == "command" ? 1 : 0;
+    restarted += j.value("record", "") == "restarted" ? 1 : 0;
+    resumed += j.value("record", "") == "resumed" ? 1 : 0;
+  }
+  EXPECT_EQ(collision_lines, 2);
+  EXPECT_EQ(command_lines, 1);
+  EXPECT_EQ(restarted, 1);
+  EXPECT_EQ(resumed, 1);
+}
+
+TEST(RecorderTest, ResumeRefusesAFileOfAnotherFormat) {
+  flip_test::TempDir dir("recorder_resume");
+  std::ofstream(dir.path() / "metrics.csv") << "time,x,y\n1,2,3\n";
+  RecorderParams params;
+  params.run_dir = dir.path();
+  params.resume = true;
+  const auto r = Recorder::create(params, Eigen::Vector3d(30, 0, 2), cube());
+  ASSERT_FALSE(r.ok());
+  EXPECT_NE(r.error().message.find("metrics.csv: cannot append: its first line is not the header"),
+            std::string::npos)
+      << r.error().message;
+  EXPECT_EQ(lines(dir.path() / "metrics.csv").size(), 2u);  // left as it was
 }
 
 TEST(RecorderTest, RefusesBadParametersAndAnUnwritableDirectory) {

@@ -43,6 +43,37 @@ TEST(RowWriterTest, WritesTheHeaderAtOnceAndRowsOnlyWhenFlushed) {
   EXPECT_EQ(slurp(dir.path() / "a.csv"), "x,y\n1,2\n3,4\n5,6\n");
 }
 
+TEST(RowWriterTest, OpenForAppendKeepsWholeLinesAndCutsAnUnfinishedOne) {
+  flip_test::TempDir dir("row_writer");
+  const auto path = dir.path() / "m.csv";
+  uint64_t cut = 99;
+  {
+    auto w = RowWriter::openForAppend(path, "a,b", &cut);  // a new file: the header
+    ASSERT_TRUE(w.ok());
+    EXPECT_EQ(cut, 0u);
+    (*w)->append("1,2");
+  }
+  std::ofstream(path, std::ios::app) << "3,";  // a write the kill interrupted
+  {
+    auto w = RowWriter::openForAppend(path, "a,b", &cut);
+    ASSERT_TRUE(w.ok());
+    EXPECT_EQ(cut, 2u);
+    (*w)->append("3,4");
+  }
+  EXPECT_EQ(slurp(path), "a,b\n1,2\n3,4\n");
+  // Nothing whole at all (a header cut short): started again with the header.
+  std::ofstream(path, std::ios::trunc) << "a,";
+  {
+    auto w = RowWriter::openForAppend(path, "a,b", &cut);
+    ASSERT_TRUE(w.ok());
+    EXPECT_EQ(cut, 2u);
+  }
+  EXPECT_EQ(slurp(path), "a,b\n");
+  // A symbolic link is not followed.
+  std::filesystem::create_symlink(path, dir.path() / "link.csv");
+  EXPECT_FALSE(RowWriter::openForAppend(dir.path() / "link.csv", "a,b").ok());
+}
+
 TEST(RowWriterTest, FlushIfDueKeepsThePeriod) {
   flip_test::TempDir dir("row_writer");
   auto w = std::move(RowWriter::open(dir.path() / "b.csv", "")).value();

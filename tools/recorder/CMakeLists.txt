@@ -9,6 +9,7 @@ add_library(flip_recorder_lib STATIC
   src/record_lines.cpp
   src/recorder.cpp
   src/recorder_output.cpp
+  src/recorder_resume.cpp
   src/row_writer.cpp
   src/run_statistics.cpp
   src/sample_metrics.cpp

@@ -14,6 +14,8 @@ Result<cli::Parsed<Options>> parseOptions(const std::vector<std::string>& args) 
       "flip_recorder"};
   cli::addRunArguments(app, o.scenario, o.domain, o.index, o.run_dir, "agents.count + 1");
   app.add_flag("--no-positions", no_positions, "leave out the positions.csv rows");
+  app.add_flag("--resume", o.resume,
+               "a restart: append to the run directory's files and take up their statistics");
   auto parsed = cli::parse(app, args);
   if (!parsed) {
     return parsed.error();

@@ -89,7 +89,7 @@ std::string positionLine(double sim_time, const protocol::AgentState& a) {
 
 const char* const kPlanningHeader =
     "sim_time_s,agent,seq,stamp_s,start_time_s,pieces,duration_s,status,iterations,plan_ms,"
-    "ofps_ms,inliers,neighbours,age_s,latency_ms";
+    "ofps_ms,inliers,neighbours,age_s,latency_ms,after_start";
 
 std::string planningLine(double sim_time, const protocol::AgentTrajectory& t,
                          const TrajectoryReceipt& receipt) {
@@ -99,7 +99,7 @@ std::string planningLine(double sim_time, const protocol::AgentTrajectory& t,
   line.add(static_cast<int>(t.planner.status)).add(t.planner.iterations);
   line.add(t.planner.plan_time_ms).add(t.planner.ofps_time_ms);
   line.add(t.planner.inliers).add(t.planner.neighbours);
-  line.add(receipt.age_s).add(receipt.latency_ms);
+  line.add(receipt.age_s).add(receipt.latency_ms).add(receipt.after_start ? 1 : 0);
   return line.str();
 }
 
@@ -167,6 +167,43 @@ std::string mapJson(const protocol::ObstacleMap& map) {
   j["source"] = map.source;
   j["bytes"] = map.octomap_binary.size();
   return j.dump();
+}
+
+std::string startJson(double start_sim, double anchor_wall_s, double anchor_sim) {
+  nlohmann::ordered_json j;
+  j["type"] = "recorder";
+  j["record"] = "start";
+  j["sim_time"] = num(start_sim);
+  j["anchor_wall_s"] = num(anchor_wall_s);
+  j["anchor_sim_time"] = num(anchor_sim);
+  return j.dump();
+}
+
+std::string restartedJson(int restart) {
+  nlohmann::ordered_json j;
+  j["type"] = "recorder";
+  j["record"] = "restarted";
+  j["restart"] = restart;
+  return j.dump();
+}
+
+std::string resumedJson(double last_row_before_s, double first_row_after_s) {
+  nlohmann::ordered_json j;
+  j["type"] = "recorder";
+  j["record"] = "resumed";
+  j["last_row_before_s"] = num(last_row_before_s);
+  j["first_row_after_s"] = num(first_row_after_s);
+  return j.dump();
+}
+
+std::optional<protocol::EventKind> eventKindFromName(std::string_view name) {
+  for (protocol::EventKind kind :
+       {protocol::EventKind::kCollisionObstacle, protocol::EventKind::kCollisionAgent,
+        protocol::EventKind::kFaultStart, protocol::EventKind::kFaultEnd,
+        protocol::EventKind::kAgentUp, protocol::EventKind::kAgentDown}) {
+    if (name == eventName(kind)) return kind;
+  }
+  return std::nullopt;
 }
 
 const char* const kAgentsHeader =

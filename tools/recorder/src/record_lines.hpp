@@ -7,7 +7,9 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <string>
+#include <string_view>
 
 namespace flip::recorder::detail {
 
@@ -29,6 +31,13 @@ std::string networkLine(double sim_time, uint32_t participant, const protocol::N
 std::string eventJson(const protocol::Event& event, bool counted_start);
 std::string commandJson(const protocol::Command& command, const char* outcome);
 std::string mapJson(const protocol::ObstacleMap& map);
+// The recorder's own records ("type": "recorder"): the start (sim time and the (wall, sim) anchor
+// of the wall times) and the first row after a restart.
+std::string startJson(double start_sim, double anchor_wall_s, double anchor_sim);
+std::string restartedJson(int restart);
+std::string resumedJson(double last_row_before_s, double first_row_after_s);
+// eventJson's "kind" back to the event kind.
+std::optional<protocol::EventKind> eventKindFromName(std::string_view name);
 
 extern const char* const kAgentsHeader;
 

@@ -33,6 +33,10 @@ Result<std::unique_ptr<Recorder>> Recorder::create(const RecorderParams& params,
   if (!r->evaluator_.setDesired(desired)) return Error{"recorder: unusable desired formation"};
   const Status opened = r->openFiles();
   if (!opened) return opened.error();
+  if (params.resume) {
+    const Status resumed = r->resumeFromFiles();
+    if (!resumed) return resumed.error();
+  }
   return r;
 }
 
@@ -58,7 +62,10 @@ void Recorder::observeTime(double sim_time, double wall_s, bool running) {
   if (!std::isfinite(sim_time) || (!std::isnan(sim_time_) && sim_time < sim_time_)) return;
   sim_time_ = sim_time;
   if (!started_ || !running) return;
-  if (!anchor_) anchor_ = std::make_pair(wall_s, sim_time);
+  if (!anchor_) {
+    anchor_ = std::make_pair(wall_s, sim_time);
+    recordStart();
+  }
   latest_ = {wall_s, sim_time};
   if (window_.empty() || wall_s - window_.back().first >= 0.1) {
     window_.emplace_back(wall_s, sim_time);
@@ -79,10 +86,14 @@ void Recorder::onCommand(const protocol::Command& command, double wall_s) {
     observeTime(command.sim_time, wall_s, true);
   }
   const CommandOutcome outcome = goals_.add(command);
+  // A restarted recorder receives the command history again (transient local): into the goals,
+  // not into the file a second time.
+  if (recorded_commands_.count(command.seq) != 0) return;
   events_->append(detail::commandJson(command, toString(outcome)));
 }
 
 void Recorder::onEvent(const protocol::Event& event) {
+  if (recorded_events_.count(event.seq) != 0) return;  // counted by an earlier life
   const bool counted = collisions_.add(event);
   events_->append(detail::eventJson(event, counted));
 }
@@ -96,6 +107,7 @@ void Recorder::onGroundTruth(const protocol::GroundTruth& sample, double wall_s)
   if (sample.sim_time + kTimeSlack < next_row_sim_) return;
 
   const SampleMetrics m = evaluator_.evaluate(sample);
+  if (resumed_after_s_) recordResumedRow(m.sim_time);
   series_.add(m);
   last_row_ = m;
   writeRow(sample, m, wall_s);
@@ -126,7 +138,7 @@ Status Recorder::onMap(const protocol::ObstacleMap& map) {
   std::shared_ptr<const octomap::OcTree> shared = std::move(tree).value();
   evaluator_.setObstacles(std::make_shared<const world::CollisionWorld>(shared));
   map_version_ = map.version;
-  events_->append(detail::mapJson(map));
+  if (recorded_maps_.count(map.version) == 0) events_->append(detail::mapJson(map));
   return Status::success();
 }
 

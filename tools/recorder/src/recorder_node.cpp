@@ -40,6 +40,7 @@ Result<std::unique_ptr<RecorderNode>> RecorderNode::create(
   params.rate_hz = s.recorder.rate_hz;
   params.metrics.agent_radius_m = s.agents.radius_m;
   params.write_positions = options.positions;
+  params.resume = options.resume;
   auto recorder = Recorder::create(params, s.agents.goal_center, *desired);
   if (!recorder) return recorder.error();
   node->recorder_ = std::move(recorder).value();
@@ -63,9 +64,12 @@ Result<std::unique_ptr<RecorderNode>> RecorderNode::create(
                            makeReader(p, node->commands_), makeReader(p, node->map_)}) {
     if (!st) return st.error();
   }
-  std::fprintf(stderr, "flip_recorder: %d agents, domain %u, index %u, emulation %s, writing %s\n",
-               n, options.domain, options.index, config->emulation.enabled ? "on" : "off",
-               options.run_dir.c_str());
+  std::fprintf(stderr, "flip_recorder: %d agents, domain %u, index %u, emulation %s, %s %s\n", n,
+               options.domain, options.index, config->emulation.enabled ? "on" : "off",
+               options.resume ? "resuming" : "writing", options.run_dir.c_str());
+  if (options.resume) {
+    std::fprintf(stderr, "flip_recorder: %s\n", node->recorder_->resumeNote().c_str());
+  }
   return node;
 }
 

@@ -20,7 +20,8 @@ void keepFirst(Status& first, const Status& next) {
 Status Recorder::openFiles() {
   const std::filesystem::path& dir = params_.run_dir;
   auto open = [&](const char* name, const char* header, std::unique_ptr<RowWriter>& out) {
-    auto w = RowWriter::open(dir / name, header);
+    auto w = params_.resume ? RowWriter::openForAppend(dir / name, header)
+                            : RowWriter::open(dir / name, header);
     if (!w) return Status(w.error());
     out = std::move(w).value();
     return Status::success();
@@ -58,7 +59,9 @@ void Recorder::writeNetworkRows() {
     if (mark != own_network_written_) {
       own_network_written_ = mark;
       const auto self = static_cast<uint32_t>(planning_.agents() + 1);  // RunLayout recorder
-      network_rows_->append(detail::networkLine(t, self, *own_network_));
+      // Over all the recorder's lives, so that the last row is the total.
+      network_rows_->append(
+          detail::networkLine(t, self, combined(own_network_before_, *own_network_)));
     }
   }
 }
@@ -136,11 +139,16 @@ RunSummary Recorder::summary() const {
   s.message_age_mean_s = planning_.age().mean();
   s.latency_p50_ms = planning_.latencyQuantile(0.5);
   s.latency_p99_ms = planning_.latencyQuantile(0.99);
-  const NetworkTotals net = planning_.network(own_network_ ? &*own_network_ : nullptr);
+  const protocol::NetworkStats own =
+      combined(own_network_before_, own_network_.value_or(protocol::NetworkStats{}));
+  const bool has_own = own_network_ || restarts_ > 0;
+  const NetworkTotals net = planning_.network(has_own ? &own : nullptr);
   s.messages_dropped = net.messagesDropped();
   s.messages_delayed = net.datagrams_delayed;
   s.samples_rejected = net.samples_rejected;
   s.network_processes = net.processes;
+  s.recorder_restarts = restarts_;
+  s.recorder_gap_s = gap_s_;
   if (started_ && anchor_) {
     s.sim_duration_s = latest_.second - start_sim_;
     s.wall_duration_s = latest_.first - anchor_->first;

@@ -2,6 +2,7 @@
 #include "flip/recorder/row_writer.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -40,6 +41,63 @@ Result<std::unique_ptr<RowWriter>> RowWriter::open(const std::filesystem::path& 
     writer->buffer_.push_back('\n');
     const Status s = writer->flush();
     if (!s) return s.error();
+  }
+  return writer;
+}
+
+namespace {
+
+// Length of `fd`'s content up to and including its last newline (0 when it has none).
+Result<off_t> completeLength(int fd, off_t size, const std::filesystem::path& path) {
+  constexpr off_t kChunk = 4096;
+  char buf[kChunk];
+  for (off_t end = size; end > 0;) {
+    const off_t begin = end > kChunk ? end - kChunk : 0;
+    const ssize_t n = ::pread(fd, buf, static_cast<size_t>(end - begin), begin);
+    if (n != end - begin) return Error{path.string() + ": read failed: " + reason()};
+    for (ssize_t i = n; i > 0; --i) {
+      if (buf[i - 1] == '\n') return begin + i;
+    }
+    end = begin;
+  }
+  return off_t{0};
+}
+
+// True when the file starts with `header` and a newline.
+bool startsWithHeader(int fd, std::string_view header) {
+  std::string first(header.size() + 1, '\0');
+  const ssize_t n = ::pread(fd, first.data(), first.size(), 0);
+  return n == static_cast<ssize_t>(first.size()) && first.compare(0, header.size(), header) == 0 &&
+         first.back() == '\n';
+}
+
+}  // namespace
+
+Result<std::unique_ptr<RowWriter>> RowWriter::openForAppend(const std::filesystem::path& path,
+                                                            std::string_view header,
+                                                            uint64_t* cut_bytes) {
+  const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0644);
+  if (fd < 0) return Error{path.string() + ": cannot open: " + reason()};
+  std::unique_ptr<RowWriter> writer(new RowWriter(path, fd));
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) return Error{path.string() + ": cannot stat: " + reason()};
+  if (!S_ISREG(st.st_mode)) return Error{path.string() + ": not a regular file"};
+  const Result<off_t> complete = completeLength(fd, st.st_size, path);
+  if (!complete) return complete.error();
+  if (cut_bytes != nullptr) *cut_bytes = static_cast<uint64_t>(st.st_size - *complete);
+  if (*complete != st.st_size && ::ftruncate(fd, *complete) != 0) {
+    return Error{path.string() + ": cannot cut its unfinished last line: " + reason()};
+  }
+  if (*complete == 0) {
+    if (!header.empty()) {
+      writer->buffer_.append(header);
+      writer->buffer_.push_back('\n');
+      const Status s = writer->flush();
+      if (!s) return s.error();
+    }
+  } else if (!header.empty() && !startsWithHeader(fd, header)) {
+    return Error{path.string() + ": cannot append: its first line is not the header " +
+                 std::string(header.substr(0, 40)) + "..."};
   }
   return writer;
 }

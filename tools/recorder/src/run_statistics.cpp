@@ -42,6 +42,28 @@ void NetworkTotals::add(const protocol::NetworkStats& stats) {
   samples_rejected += stats.samples_rejected;
 }
 
+protocol::NetworkStats combined(const protocol::NetworkStats& a, const protocol::NetworkStats& b) {
+  protocol::NetworkStats c;
+  c.datagrams_received = a.datagrams_received + b.datagrams_received;
+  c.datagrams_dropped = a.datagrams_dropped + b.datagrams_dropped;
+  c.datagrams_delayed = a.datagrams_delayed + b.datagrams_delayed;
+  if (c.datagrams_delayed > 0) {
+    c.delay_mean_ms = (a.delay_mean_ms * static_cast<double>(a.datagrams_delayed) +
+                       b.delay_mean_ms * static_cast<double>(b.datagrams_delayed)) /
+                      static_cast<double>(c.datagrams_delayed);
+  }
+  c.samples_accepted = a.samples_accepted + b.samples_accepted;
+  c.samples_rejected = a.samples_rejected + b.samples_rejected;
+  return c;
+}
+
+void PlanningStatistics::restoreNetwork(int agent, const protocol::NetworkStats& stats) {
+  if (agent < 0 || agent >= agents()) return;
+  AgentPlanning& a = agents_[static_cast<size_t>(agent)];
+  a.has_network = true;
+  a.network = stats;
+}
+
 PlanningStatistics::PlanningStatistics(int agents, size_t max_latency_samples)
     : agents_(static_cast<size_t>(std::max(agents, 0))),
       max_latency_samples_(max_latency_samples) {}

@@ -36,6 +36,8 @@ std::string toJson(const RunSummary& s) {
   j["real_time_factor"] = s.real_time_factor;
   j["processes_crashed"] = s.processes_crashed;
   j["rows"] = s.rows;
+  j["recorder_restarts"] = s.recorder_restarts;
+  j["recorder_gap_s"] = s.recorder_gap_s;
   return j.dump(2) + "\n";
 }
 

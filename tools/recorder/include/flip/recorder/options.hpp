@@ -17,9 +17,10 @@ struct Options {
   uint32_t index = 0;              // --index: this participant's index (N + 1 in a run)
   std::filesystem::path run_dir;   // --run-dir: where the files go (must exist)
   bool positions = true;           // --no-positions: skip positions.csv rows
+  bool resume = false;             // --resume: a restart; append to the run's files
 };
 
-// Every option is required except --no-positions. Errors name the option:
+// Every option is required except --no-positions and --resume. Errors name the option:
 // "flip_recorder: --domain: Value 300 not in range 0 to 232 ...".
 Result<cli::Parsed<Options>> parseOptions(const std::vector<std::string>& args);
 

@@ -17,6 +17,8 @@
 #include <filesystem>
 #include <memory>
 #include <optional>
+#include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -40,6 +42,11 @@ struct RecorderParams {
   double rtf_window_s = 5.0;
   // false: no positions.csv rows (it is the largest file: N lines per row).
   bool write_positions = true;
+  // true: a restarted recorder (flip_recorder --resume). It appends to the files in run_dir
+  // (cutting a last line a kill left unfinished) and takes up what they hold: the rows' time
+  // averages, the trajectories' planning statistics, the events' collision counts and the network
+  // counters. Events and commands the world sends again (transient local) are not recorded twice.
+  bool resume = false;
 };
 
 // Files in run_dir: metrics.csv, positions.csv, planning.csv, network.csv, events.jsonl
@@ -73,6 +80,8 @@ class Recorder {
   // The final record: last sample's metrics, agents.csv, summary.json (final), all flushed.
   Status finish(double wall_s);
 
+  // What a resumed recorder took up (one line for its log); empty for a fresh one.
+  const std::string& resumeNote() const { return resume_note_; }
   RunSummary summary() const;
   Progress progress(double wall_s) const;
   bool started() const { return started_; }
@@ -87,6 +96,15 @@ class Recorder {
   Recorder(const RecorderParams& params, const Eigen::Vector3d& goal_center,
            const Eigen::Matrix3Xd& desired);
   Status openFiles();
+  // recorder_resume.cpp: takes up the record in run_dir's files.
+  Status resumeFromFiles();
+  void replayEventLine(const std::string& line);
+  void replayMetricsRow(const std::vector<double>& f);
+  void replayPlanningRow(const std::vector<double>& f);
+  // The start record in events.jsonl (once per run): what a restarted recorder needs of the start.
+  void recordStart();
+  // The first row after a restart: its gap goes into the summary and events.jsonl.
+  void recordResumedRow(double sim_time);
   void startAt(double sim_time);
   // Advances simTime(); running observations after the start also extend the time span.
   void observeTime(double sim_time, double wall_s, bool running);
@@ -121,6 +139,17 @@ class Recorder {
   std::optional<protocol::NetworkStats> own_network_;
   std::vector<uint64_t> network_written_;  // per agent: trajectories count at the last row
   uint64_t own_network_written_ = ~uint64_t{0};
+  protocol::NetworkStats own_network_before_;  // the recorder's earlier lives (network.csv)
+  // What the files held when this recorder resumed: the world sends those again (transient
+  // local), and they must not be recorded twice.
+  std::set<uint32_t> recorded_events_;    // seq
+  std::set<uint32_t> recorded_commands_;  // seq
+  std::set<uint32_t> recorded_maps_;      // version
+  bool start_recorded_ = false;
+  std::optional<double> resumed_after_s_;  // sim time of the last row before this restart
+  int restarts_ = 0;
+  double gap_s_ = 0.0;
+  std::string resume_note_;
   double last_flush_s_ = -1.0;
   double last_progress_s_ = -1.0;
   double last_summary_s_ = -1.0;

@@ -21,6 +21,13 @@ class RowWriter {
   // Errors: "<path>: cannot open: <reason>".
   static Result<std::unique_ptr<RowWriter>> open(const std::filesystem::path& path,
                                                  std::string_view header);
+  // Opens `path` to append to it (a restarted recorder): a missing or empty file is created with
+  // `header`; otherwise the last line is cut if it has no newline (a write the kill interrupted),
+  // and a file whose first line is not `header` is refused (it is not this file's format).
+  // cut_bytes, when given, receives how many bytes were cut.
+  static Result<std::unique_ptr<RowWriter>> openForAppend(const std::filesystem::path& path,
+                                                          std::string_view header,
+                                                          uint64_t* cut_bytes = nullptr);
   ~RowWriter();  // flushes
   RowWriter(const RowWriter&) = delete;
   RowWriter& operator=(const RowWriter&) = delete;

@@ -70,6 +70,9 @@ struct NetworkTotals {
   void add(const protocol::NetworkStats& stats);
 };
 
+// Counters of one process over two lives (a restarted recorder's before and since its restart).
+protocol::NetworkStats combined(const protocol::NetworkStats& a, const protocol::NetworkStats& b);
+
 class PlanningStatistics {
  public:
   // agents: N; trajectories of other ids are ignored. max_latency_samples bounds the memory
@@ -88,6 +91,8 @@ class PlanningStatistics {
   uint64_t planFailures() const { return failures_; }
   // q in [0, 1] of the kept wall latencies (ms), linear between order statistics; NaN if none.
   double latencyQuantile(double q) const;
+  // Sets an agent's latest counters (a restarted recorder reads them back from network.csv).
+  void restoreNetwork(int agent, const protocol::NetworkStats& stats);
   // The agents' latest counters, plus `own` (the recorder's) when given.
   NetworkTotals network(const protocol::NetworkStats* own = nullptr) const;
 

@@ -42,6 +42,10 @@ struct RunSummary {
   double real_time_factor = kNoValue;  // sim_duration_s / wall_duration_s
   int processes_crashed = 0;           // always 0 here; the launcher sets it
   int rows = 0;                        // metric rows after the start
+  int recorder_restarts = 0;           // restarted recorders that took up this record
+  // Sim s between the last row before and the first row after each restart, summed (rows are
+  // otherwise 1 / recorder.rate_hz apart): the span the record has no rows for.
+  double recorder_gap_s = 0.0;
 };
 
 // One JSON object, keys in the order of the struct, two-space indent, a final newline.
