@@ -10,7 +10,8 @@ add_library(flip_agent_lib STATIC
   src/options.cpp
   src/prestart_broadcast.cpp
   src/progress_monitor.cpp
-  src/replan_schedule.cpp)
+  src/replan_schedule.cpp
+  src/sim_clock_follower.cpp)
 add_library(flip::agent ALIAS flip_agent_lib)
 target_include_directories(flip_agent_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(flip_agent_lib

@@ -55,6 +55,7 @@ AgentNode::AgentNode(const AgentOptions& options, const scenario::Scenario& scen
                     : params.replan_period_s * options.agent_id / scenario.agents.count),
       prestart_(scenario.agents.count),
       repeats_(params.repeat_count, params.repeat_interval_s),
+      clock_(SimClockFollowerParams{scenario.world.clock.real_time_factor}),
       created_s_(steadySeconds()),
       lockstep_(scenario.world.clock.lockstep) {}
 
@@ -185,7 +186,11 @@ void AgentNode::takeInputs() {
       log("joining the flight at t = " + std::to_string(ticks.back().sim_time));
     }
     clock_seen_ = !awaiting_body_;
-    sim_time_ = ticks.back().sim_time;
+    if (clock_.extrapolating())
+      log("the world's clock is back at t = " + std::to_string(ticks.back().sim_time));
+    clock_.onTick(ticks.back().sim_time, ticks.back().running, ticks.back().lockstep,
+                  steadySeconds());
+    sim_time_ = clock_.now(steadySeconds());
     clock_running_ = ticks.back().running;
     // A running clock is the start signal too: a lost or missed kStart command must not leave
     // this agent hovering while the others fly.
@@ -193,6 +198,15 @@ void AgentNode::takeInputs() {
     lockstep_ = ticks.back().lockstep;
     io_->trajectories->setSimTime(sim_time_);
     participant_->setSimTime(sim_time_);  // windowed link rules of the emulated network
+  } else if (clock_seen_) {
+    // No tick: the world may be down (a restart); the swarm flies on on its own clock.
+    const bool was = clock_.extrapolating();
+    sim_time_ = clock_.now(steadySeconds());
+    if (clock_.extrapolating()) {
+      if (!was) log("no clock tick for 1 s: keeping time from t = " + std::to_string(sim_time_));
+      io_->trajectories->setSimTime(sim_time_);
+      participant_->setSimTime(sim_time_);
+    }
   }
   std::vector<protocol::ObstacleMap> maps;
   if (io_->map->take(maps) > 0) onMap(maps.back());
@@ -213,6 +227,8 @@ void AgentNode::takeInputs() {
   std::vector<protocol::Command> commands;
   io_->commands->take(commands);
   for (const protocol::Command& c : commands) {
+    if (c.seq != 0 && c.seq <= last_command_seq_) continue;  // applied already
+    last_command_seq_ = std::max(last_command_seq_, c.seq);
     if (!mission_.apply(c, stateAt(sim_time_).col(0))) continue;
     if (c.kind == protocol::CommandKind::kGoalChange ||
         c.kind == protocol::CommandKind::kFormationChange) {

@@ -3,6 +3,7 @@
 
 #include "flip/world/forest.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <utility>
@@ -192,6 +193,14 @@ void AgentTracks::sample(double now, std::vector<protocol::AgentState>& out) {
       }
     }
     s.flags = t.liveness == Liveness::kDown ? protocol::kAgentDown : 0;
+  }
+}
+
+void AgentTracks::restore(std::vector<AgentTrack> tracks, double now) {
+  if (tracks.size() != tracks_.size()) return;
+  tracks_ = std::move(tracks);
+  for (AgentTrack& t : tracks_) {
+    if (t.liveness == Liveness::kUp) t.last_heard_s = std::max(t.last_heard_s, now);
   }
 }
 

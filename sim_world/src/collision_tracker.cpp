@@ -50,6 +50,10 @@ void CollisionTracker::update(double now, const std::vector<Contact>& contacts,
     events.push_back(eventOf(it->first, it->second, now, true));
     it = open_.erase(it);
   }
+  listColliding();
+}
+
+void CollisionTracker::listColliding() {
   colliding_.clear();
   for (const auto& [key, o] : open_) {
     colliding_.push_back(std::get<1>(key));
@@ -58,6 +62,29 @@ void CollisionTracker::update(double now, const std::vector<Contact>& contacts,
     }
   }
   std::sort(colliding_.begin(), colliding_.end());
+}
+
+std::vector<OpenContact> CollisionTracker::openContacts() const {
+  std::vector<OpenContact> out;
+  for (const auto& [key, o] : open_) {
+    out.push_back({static_cast<protocol::EventKind>(std::get<0>(key)), std::get<1>(key),
+                   std::get<2>(key), o.start_s, o.deepest_m, o.position});
+  }
+  return out;
+}
+
+void CollisionTracker::restore(const std::vector<OpenContact>& open,
+                               const CollisionCounts& counts) {
+  open_.clear();
+  for (const OpenContact& c : open) {
+    Open& o = open_[Key{static_cast<uint8_t>(c.kind), c.agent, c.other}];
+    o.start_s = c.start_s;
+    o.deepest_m = c.deepest_m;
+    o.position = c.position;
+    o.seen = generation_;
+  }
+  counts_ = counts;
+  listColliding();
 }
 
 void CollisionTracker::closeAll(double end_s, std::vector<protocol::Event>& events) {

@@ -79,6 +79,36 @@ void WorldSim::start() {
   next_tick_ = 0;
 }
 
+WorldSnapshot WorldSim::snapshot() const {
+  WorldSnapshot s;
+  s.tick = next_tick_ == 0 ? 0 : next_tick_ - 1;
+  s.tracks = tracks_.all();
+  s.open_contacts = collisions_.openContacts();
+  s.collision_counts = collisions_.counts();
+  return s;
+}
+
+void WorldSim::resume(const WorldSnapshot& snapshot, uint64_t next_tick,
+                      std::vector<protocol::Command>& reissued) {
+  std::vector<FaultTransition> transitions;
+  for (uint64_t k = 0; k <= snapshot.tick; ++k) {
+    const size_t before = reissued.size();
+    runner_.advance(static_cast<double>(k) / tick_hz_, reissued, transitions);
+    for (size_t i = before; i < reissued.size(); ++i) goals_.apply(reissued[i]);
+    transitions.clear();
+  }
+  const double last = static_cast<double>(snapshot.tick) / tick_hz_;
+  for (size_t i = 0; i < process_faults_.size(); ++i) {
+    const scenario::ProcessFaultSpec& f = process_faults_[i];
+    kill_applied_[i] = f.kind == scenario::ProcessFaultKind::kKill && f.at_s <= last;
+  }
+  started_ = true;
+  next_tick_ = std::max(next_tick, snapshot.tick + 1);
+  now_ = static_cast<double>(next_tick_) / tick_hz_;
+  tracks_.restore(snapshot.tracks, now_);
+  collisions_.restore(snapshot.open_contacts, snapshot.collision_counts);
+}
+
 void WorldSim::applySchedule(std::vector<FaultTransition>& transitions) {
   const size_t before = out_.commands.size();
   runner_.advance(now_, out_.commands, transitions);

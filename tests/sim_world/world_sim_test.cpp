@@ -238,6 +238,72 @@ TEST(WorldSimTest, KilledAndLateAgentsAreAbnormalWhileAbsentAndTheRunWaitsForThe
   EXPECT_EQ(countEvents(events, protocol::EventKind::kAgentUp), 4);
 }
 
+TEST(WorldSimTest, AResumedWorldTakesUpTheBodiesContactsScheduleAndKillsOfTheFirst) {
+  scenario::Scenario s = smallScenario(3);
+  scenario::FaultSpec hover_fault;
+  hover_fault.agent = 2;
+  hover_fault.fault.kind = protocol::FaultKind::kHover;
+  hover_fault.at_s = 0.5;
+  hover_fault.until_s = 6.0;
+  s.faults = {hover_fault};
+  scenario::CommandSpec goal;
+  goal.at_s = 0.8;
+  goal.goal_center = Eigen::Vector3d(5, 5, 2);
+  s.commands = {goal};
+  s.process_faults = {{1, scenario::ProcessFaultKind::kKill, 1.0, std::nullopt}};
+  const auto feed = [](WorldSim& sim) {
+    // Agent 0 hovers where agent 2 flies through from t = 1.2 to 1.8: a contact open at t = 1.6.
+    sim.onTrajectory(sample(0, 1, 0.0, hover(Eigen::Vector3d(1.5, 0, 2), 0.0, 9.0)), 3);
+    sim.onTrajectory(
+        sample(1, 1, 0.0, line(Eigen::Vector3d(0, 3, 2), Eigen::Vector3d(1, 0, 0), 0.0, 9.0)), 4);
+    sim.onTrajectory(
+        sample(2, 1, 0.0, line(Eigen::Vector3d(0, 0, 2), Eigen::Vector3d(1, 0, 0), 0.0, 9.0)), 5);
+  };
+  WorldSim first = makeSim(s);
+  feed(first);
+  first.start();
+  std::vector<protocol::Command> issued;
+  for (int k = 0; k <= 80; ++k) {  // to t = 1.6: agent 2 inside agent 0's sphere
+    const TickOutput& out = first.tick();
+    issued.insert(issued.end(), out.commands.begin(), out.commands.end());
+  }
+  ASSERT_EQ(first.collisions().counts().agent, 1u);
+  ASSERT_EQ(issued.size(), 2u);  // the hover fault, the goal change
+  const WorldSnapshot snap = first.snapshot();
+  EXPECT_EQ(snap.tick, 80u);
+
+  WorldSim second = makeSim(s);  // no trajectory: agent 1 is dead and nobody sent one yet
+  std::vector<protocol::Command> reissued;
+  second.resume(snap, 85, reissued);  // the swarm flew on 0.1 s meanwhile
+  ASSERT_EQ(reissued.size(), issued.size());
+  for (size_t i = 0; i < issued.size(); ++i) {
+    EXPECT_EQ(reissued[i].kind, issued[i].kind) << i;
+    EXPECT_EQ(reissued[i].sim_time, issued[i].sim_time) << i;
+  }
+  EXPECT_TRUE(second.goals().center.isApprox(Eigen::Vector3d(5, 5, 2)));
+  const TickOutput& out = second.tick();
+  EXPECT_NEAR(out.ground_truth.sim_time, 1.7, 1e-12);
+  EXPECT_TRUE(out.commands.empty()) << "issued by the first world";
+  // The killed agent's body flies its last trajectory on; the others theirs.
+  EXPECT_TRUE(out.ground_truth.agents[1].position.isApprox(Eigen::Vector3d(1.7, 3, 2), 1e-9));
+  EXPECT_TRUE(out.ground_truth.agents[2].position.isApprox(Eigen::Vector3d(1.7, 0, 2), 1e-9));
+  EXPECT_NE(out.ground_truth.agents[1].flags & protocol::kAgentDown, 0);
+  EXPECT_NE(out.ground_truth.agents[2].flags & protocol::kAgentAbnormal, 0);  // still hovering
+  EXPECT_EQ(out.ground_truth.agents[0].flags & protocol::kAgentDown, 0) << "not overdue";
+  // The contact goes on: not a second start.
+  EXPECT_EQ(countEvents(out.events, protocol::EventKind::kCollisionAgent), 0);
+  EXPECT_EQ(second.collisions().counts().agent, 1u);
+  EXPECT_EQ(countEvents(out.events, protocol::EventKind::kAgentDown), 0);
+  std::vector<protocol::Event> events;
+  for (int k = 0; k < 10; ++k) {
+    const TickOutput& o = second.tick();
+    events.insert(events.end(), o.events.begin(), o.events.end());
+  }
+  ASSERT_EQ(countEvents(events, protocol::EventKind::kCollisionAgent), 1);  // its end
+  EXPECT_NEAR(events.front().sim_time, 1.22, 1e-9);  // the start the first world saw
+  EXPECT_NEAR(events.front().end_time, 1.80, 1e-9);  // centres 2 r apart: no longer touching
+}
+
 TEST(WorldSimTest, TheRunEndsAtItsDurationOrWhenTheGoalsAreHeld) {
   scenario::Scenario s = smallScenario(2);
   s.duration_s = 1.0;

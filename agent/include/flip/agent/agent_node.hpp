@@ -18,6 +18,7 @@
 #include "flip/agent/prestart_broadcast.hpp"
 #include "flip/agent/progress_monitor.hpp"
 #include "flip/agent/replan_schedule.hpp"
+#include "flip/agent/sim_clock_follower.hpp"
 #include "flip/common/result.hpp"
 #include "flip/planning/planner.hpp"
 #include "flip/scenario/scenario.hpp"
@@ -81,6 +82,7 @@ class AgentNode {
   PreStartBroadcast prestart_;
   ProgressMonitor progress_;
   BroadcastRepeats repeats_;
+  SimClockFollower clock_;
 
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<Endpoints> io_;
@@ -94,6 +96,8 @@ class AgentNode {
   std::optional<protocol::AgentTrajectory> last_sent_;  // what the others last heard from it
   double sim_time_ = 0.0;
   bool clock_running_ = false;
+  // The newest command applied: a restarted world sends the history again with the same seqs.
+  std::uint32_t last_command_seq_ = 0;
   bool lockstep_ = false;
   bool awaiting_body_ = false;    // --rejoin: no ground truth of its own body yet
   bool joins_in_flight_ = false;  // --rejoin, or the scenario's late joiner

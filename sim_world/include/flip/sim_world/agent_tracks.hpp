@@ -111,6 +111,11 @@ class AgentTracks {
   // `out` (resized to N; ids set; the other flags cleared).
   void sample(double now, std::vector<protocol::AgentState>& out);
 
+  // Every track, and the same back at `now` (a restarted world): an agent that was up stays up
+  // for down_after_s from `now`, as its next trajectory may be a replanning period away.
+  const std::vector<AgentTrack>& all() const { return tracks_; }
+  void restore(std::vector<AgentTrack> tracks, double now);
+
   size_t size() const { return tracks_.size(); }
   const AgentTrack& track(uint32_t agent) const { return tracks_[agent]; }
   const TrackCounters& counters() const { return counters_; }

@@ -28,6 +28,16 @@ struct CollisionCounts {
   uint64_t agent = 0;     // agent-agent contacts started
 };
 
+// A contact that has started and not ended (what a restarted world takes up).
+struct OpenContact {
+  protocol::EventKind kind = protocol::EventKind::kCollisionObstacle;
+  uint32_t agent = 0;
+  uint32_t other = protocol::kNoAgent;
+  double start_s = 0.0;
+  double deepest_m = 0.0;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+};
+
 class CollisionTracker {
  public:
   // `contacts`: every contact of the tick at `now` (any order, no duplicates). Appends a start
@@ -39,6 +49,11 @@ class CollisionTracker {
   // Ends every open contact with end_time `end_s` (the run is over; pass the time of the tick
   // that would have come next, so even a contact of the last tick has end_time > sim_time).
   void closeAll(double end_s, std::vector<protocol::Event>& events);
+
+  // The open contacts and counts, and the same back: a restarted world's contact that is still
+  // there is not a new one, and one that ended while no world looked ends at its first tick.
+  std::vector<OpenContact> openContacts() const;
+  void restore(const std::vector<OpenContact>& open, const CollisionCounts& counts);
 
   bool colliding(uint32_t agent) const;  // in an open contact (after the last update)
   size_t open() const { return open_.size(); }
@@ -53,6 +68,7 @@ class CollisionTracker {
     uint64_t seen = 0;  // update() generation that last saw it
   };
   static protocol::Event eventOf(const Key& key, const Open& open, double end_s, bool ended);
+  void listColliding();
 
   std::map<Key, Open> open_;
   std::vector<uint32_t> colliding_;  // per agent: open contacts

@@ -52,6 +52,14 @@ struct TickOutput {
   FinishReason finish = FinishReason::kNotYet;
 };
 
+// What a restarted world takes up from the one before (world_checkpoint.hpp stores it).
+struct WorldSnapshot {
+  uint64_t tick = 0;  // the last tick run
+  std::vector<AgentTrack> tracks;
+  std::vector<OpenContact> open_contacts;
+  CollisionCounts collision_counts;
+};
+
 struct WorldCounters {
   uint64_t ticks = 0;
   uint64_t skipped_positions = 0;  // non-finite agent positions left out of collision checks
@@ -70,7 +78,17 @@ class WorldSim {
   void idle(std::vector<protocol::Event>& events);
   // Starts the clock: the next tick() is tick 0 at sim time 0.
   void start();
-  // Runs the next tick at sim time tick / tick_hz (call start() first).
+  // The state at the last tick, for a restarted world.
+  WorldSnapshot snapshot() const;
+  // A restarted world (instead of start()): the schedule and the process kills are issued up to
+  // the snapshot's tick as the first world issued them, tick by tick, their commands appended to
+  // `reissued` in that order (the commands' history, to send again); the tracks and the open
+  // contacts are taken up, and the clock goes on at `next_tick` (> snapshot.tick: the sim time
+  // the swarm flew on meanwhile). The ticks in between are not simulated: nobody checked them
+  // for collisions.
+  void resume(const WorldSnapshot& snapshot, uint64_t next_tick,
+              std::vector<protocol::Command>& reissued);
+  // Runs the next tick at sim time tick / tick_hz (call start() or resume() first).
   const TickOutput& tick();
   // The run is over: closes open collisions (end_time = the next tick's time) into `events`.
   void finish(std::vector<protocol::Event>& events);
