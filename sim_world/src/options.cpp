@@ -12,6 +12,8 @@ Result<cli::Parsed<WorldOptions>> parseWorldOptions(const std::vector<std::strin
       "Started by flip_launch (docs/processes.md, docs/runtime.md).",
       "flip_world"};
   cli::addRunArguments(app, o.scenario, o.domain, o.index, o.run_dir, "agents.count");
+  app.add_flag("--resume", o.resume,
+               "a restart: take up the run directory's world_state.json and fly on");
   return cli::parseInto(app, args, o);
 }
 

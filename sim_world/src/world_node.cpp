@@ -63,6 +63,9 @@ Result<std::unique_ptr<WorldNode>> WorldNode::create(const WorldOptions& options
   node->map_ = std::move(map);
   node->signal_fd_ = signal_fd;
   node->sim_ = std::make_unique<WorldSim>(std::move(*setup));
+  for (const scenario::ServiceFaultSpec& f : scenario.service_faults) {
+    node->checkpoints_ = node->checkpoints_ || f.process == scenario::ServiceProcess::kWorld;
+  }
   node->gate_ = std::make_unique<LockstepGate>(LockstepParams{planner->replan_period_s, 5.0});
   const auto& clock = scenario.world.clock;
   PacerParams pacing;
@@ -232,9 +235,9 @@ void WorldNode::holdLockstep() {
   pacer_->restart(wall());
 }
 
-bool WorldNode::fly() {
-  sim_->start();
-  rate_.start(wall(), 0.0);
+bool WorldNode::fly(bool resumed) {
+  if (!resumed) sim_->start();
+  rate_.start(wall(), sim_->now());
   while (true) {
     takeTrajectories();
     const double cpu0 = threadCpu();
@@ -255,6 +258,7 @@ bool WorldNode::fly() {
       return true;
     }
     logStatus(true);
+    checkpointIfDue();
     holdLockstep();
     if (!waitUntil(pacer_->next(wall()))) {
       return false;
@@ -278,6 +282,18 @@ int WorldNode::run() {
     line("cannot publish the map");
     return 1;
   }
+  if (options_.resume) {
+    if (!resumeFromCheckpoint()) return 1;
+    start_wall_ = wall();
+    next_status_ = start_wall_ + kStatusPeriodS;
+    pacer_->restart(wall());
+    if (!fly(true)) {
+      publishClock(false);
+      return 0;
+    }
+    waitUntil(wall() + kStopLingerS);
+    return 0;
+  }
   if (!discover()) {
     return 0;
   }
@@ -291,7 +307,7 @@ int WorldNode::run() {
   publishCommand(start);
   start_wall_ = wall();
   next_status_ = start_wall_ + kStatusPeriodS;
-  if (!fly()) {
+  if (!fly(false)) {
     publishClock(false);
     return 0;
   }

@@ -45,6 +45,11 @@ using flip::testing::ChildProcess;
 // they have PR_SET_PDEATHSIG).
 constexpr auto kLauncherGrace = std::chrono::seconds(30);
 
+std::string slurp(const fs::path& file) {
+  std::ifstream in(file);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
 json readJson(const fs::path& file) {
   std::ifstream in(file);
   return json::parse(in, nullptr, /*allow_exceptions=*/false);
@@ -189,8 +194,10 @@ TEST(FlightTest, NormalAgentsFlyAroundHoveringWanderingAndDriftingAgentsWithoutA
 }
 
 // The launcher SIGKILLs agents 3 and 11 at 8 s and starts agent 3 again at 13 s; agent 16 joins
-// late at 6 s (process_faults20). A scheduled kill is not a failure; the others avoid the killed
-// bodies; the restarted and the late agent rejoin within 5 s of their start and reach the goal.
+// late at 6 s, the recorder killed from 10 to 16 s and the world from 20 to 24 s
+// (process_faults20). A scheduled kill is not a failure; the others avoid the killed bodies; the
+// restarted and the late agent rejoin within 5 s of their start and reach the goal; the record
+// stays whole.
 TEST(FlightTest, KilledRestartedAndLateAgentsLeaveTheSwarmSafeAndRejoinIt) {
   const flip_test::TempDir temp("flight_process_faults");
   const fs::path run = temp / "run";
@@ -204,8 +211,16 @@ TEST(FlightTest, KilledRestartedAndLateAgentsLeaveTheSwarmSafeAndRejoinIt) {
   // Agent 11 stays dead (abnormal, no goal); 20 agents + agent 3's second process.
   checkCompleteRun(run, 20, kFaultsEdistBound, 19, 21);
   const json summary = readJson(run / "summary.json");
-  EXPECT_EQ(summary.value("processes_killed_as_scheduled", -1), 3);  // agents 3, 11, the recorder
-  EXPECT_EQ(summary.value("processes_started_in_flight", -1), 3);
+  // Agents 3 and 11, the recorder, the world.
+  EXPECT_EQ(summary.value("processes_killed_as_scheduled", -1), 4);
+  EXPECT_EQ(summary.value("processes_started_in_flight", -1), 4);
+  // The world was down from 20 to 24 s (and its successor needs a second to come up): the swarm
+  // flew on, unobserved, and the new world took up its checkpoint.
+  const double world_gap = summary.value("ground_truth_gap_s", -1.0);
+  EXPECT_GE(world_gap, 4.0 - 0.5);
+  EXPECT_LT(world_gap, 4.0 + 4.0);
+  const std::string world2 = slurp(run / "logs" / "world.2.log");
+  EXPECT_NE(world2.find("resumed from"), std::string::npos) << world2;
   // The recorder was down from 10 to 16 s: its successor appended to the same files.
   EXPECT_EQ(summary.value("recorder_restarts", -1), 1);
   const double gap = summary.value("recorder_gap_s", -1.0);

@@ -54,7 +54,7 @@ int main(int argc, char** argv) {
   if (args > 1 && std::string(argv[args - 1]) == "--rejoin") {  // flip_agent's only flag, last
     rejoin = true;
     --args;
-  } else if (args > 1 && std::string(argv[args - 1]) == "--resume") {  // flip_recorder's
+  } else if (args > 1 && std::string(argv[args - 1]) == "--resume") {  // world and recorder
     resume = true;
     --args;
   }
@@ -84,7 +84,7 @@ int main(int argc, char** argv) {
   const bool is_agent = index < n;
   if (index > n + 1 || is_agent != (agent_id >= 0) || (is_agent && agent_id != index)) return 64;
   if (rejoin && !is_agent) return 64;
-  if (resume && index != n + 1) return 64;
+  if (resume && index != n + 1 && index != n) return 64;  // the world's and the recorder's
 
   char name[32];
   if (is_agent) std::snprintf(name, sizeof(name), "agent_%03d", agent_id);
@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
       setrlimit(RLIMIT_CORE, &no_core);
       std::abort();
     }
-    if (who == "world") {
+    if (role == "world") {
       if (!ready && t >= ready_after) {
         writeAtomically(dir / "ready.json",
                         "{\"agents_matched\": " + std::to_string(scenario->agents.count) + "}\n");

@@ -64,16 +64,26 @@ TEST(SimClockEstimate, ExtrapolatesAtTheMeasuredRateAndNoFurtherThanItsLimit) {
   EXPECT_DOUBLE_EQ(*clock.lastReading(), 4.5);
 }
 
-TEST(SimClockEstimate, ExtrapolatesWithoutItsLimitWhileTheRecorderIsDownOnSchedule) {
+TEST(SimClockEstimate, GoesOnAtTheNominalRateWhileAServiceIsDownOnSchedule) {
   flip::launch::SimClockEstimate clock(1.0, 2.0);
   clock.observe(0.0, 0.0);
-  clock.observe(1.0, 0.5);
-  clock.setRecorderAbsent(true);
-  EXPECT_DOUBLE_EQ(*clock.at(9.0), 4.5);  // 8 s of wall at the measured half rate
-  clock.setRecorderAbsent(false);
-  EXPECT_DOUBLE_EQ(*clock.at(9.0), 1.5);
-  clock.observe(9.5, 4.6);  // the restarted recorder's first reading continues the rate
-  EXPECT_DOUBLE_EQ(*clock.at(10.5), 4.6 + (4.6 - 0.5) / 8.5);
+  clock.observe(1.0, 0.9);  // the world died 0.1 s before this reading: a rate too low
+  clock.setUnobserved(true, 1.0);
+  clock.observe(2.0, 0.9);                      // the recorder writes the frozen time again
+  EXPECT_DOUBLE_EQ(*clock.at(9.0), 0.9 + 8.0);  // 8 s at the agents' rate, past the 2 s limit
+  clock.setUnobserved(false, 9.0);
+  EXPECT_DOUBLE_EQ(*clock.at(9.0), 8.9);  // and on from there
+  EXPECT_DOUBLE_EQ(*clock.at(10.0), 9.9);
+  clock.observe(10.5, 10.4);  // the readings of the new world's clock
+  clock.observe(11.5, 11.4);
+  EXPECT_DOUBLE_EQ(*clock.at(12.0), 11.9);
+}
+
+TEST(SimClockEstimate, NeverRunsFasterThanTheScenariosFactor) {
+  flip::launch::SimClockEstimate clock(1.0);
+  clock.observe(0.0, 9.8);   // a stale reading
+  clock.observe(1.0, 16.2);  // and the flight's time: 6.4 sim s in one wall s
+  EXPECT_DOUBLE_EQ(*clock.at(2.0), 17.2);
 }
 
 TEST(SimClockEstimate, AClockThatGoesBackStartsTheRateAfresh) {

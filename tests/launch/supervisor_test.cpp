@@ -307,6 +307,31 @@ TEST_F(SupervisorTest, KillsTheRecorderAndStartsItAgainWithResume) {
   EXPECT_TRUE(settledSurvivors().empty());
 }
 
+TEST_F(SupervisorTest, KillsTheWorldAndStartsItAgainWithResumeAndTheRunEndsWithIt) {
+  std::ofstream(dir_ / "world_kill.yaml")
+      << "name: world_kill\nduration_s: 5\nagents: {count: 2}\n"
+         "world: {map: {kind: empty}}\n"
+         "faults:\n"
+         "  - {process: world, type: kill, at_s: 0.3, until_s: 2.8}\n";
+  scenario_ = dir_ / "world_kill.yaml";
+  const int code = finish(start("wk", {}, {{"FLIP_FAKE_WORLD_RUN_S", "1.0"}}), 20.0);
+  EXPECT_EQ(code, 0) << output("wk");
+  const auto procs = processesByName("wk");
+  ASSERT_EQ(procs.size(), 5u) << output("wk");  // 2 worlds, recorder, 2 agents
+  EXPECT_EQ(procs.at("world")["state"], "killed_as_scheduled");
+  EXPECT_EQ(procs.at("world.2")["state"], "exited");
+  EXPECT_NE(slurp(dir_ / "wk" / "logs" / "world.2.log").find("resume"), std::string::npos);
+  const std::string out = output("wk");
+  EXPECT_NE(out.find("killed the world (scheduled at 0.3 s)"), std::string::npos) << out;
+  EXPECT_NE(out.find("started world.2 (restart at 2.8 s, from its checkpoint)"), std::string::npos)
+      << out;
+  // The second world's end is the run's end: agents, then the recorder, stopped in order.
+  EXPECT_NE(out.find("the world finished the flight"), std::string::npos) << out;
+  EXPECT_EQ(procs.at("recorder")["state"], "exited");
+  EXPECT_EQ(readJson(dir_ / "wk" / "processes.json")["outcome"], "completed");
+  EXPECT_TRUE(settledSurvivors().empty());
+}
+
 TEST_F(SupervisorTest, AClosedStdoutDoesNotKillTheLauncherBeforeItsTeardown) {
   const int code = finish(start("pipe", {"--agents", "3"}, {}, /*stdout_closed=*/true), 20.0);
   EXPECT_EQ(code, 0) << "exit " << code << " (141 = SIGPIPE)\n" << output("pipe");

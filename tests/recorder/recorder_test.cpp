@@ -399,6 +399,44 @@ TEST(RecorderTest, ARestartedRecorderAppendsAndTakesUpTheStatisticsOfItsFiles) {
   EXPECT_EQ(resumed, 1);
 }
 
+TEST(RecorderTest, AWorldRestartIsAGroundTruthGapAndTrajectoriesMeanwhileHaveNoAge) {
+  Fixture f;
+  Recorder& r = *f.recorder;
+  protocol::AgentTrajectory t;
+  t.trajectory = planning::Trajectory(0.0, Eigen::VectorXd::Constant(1, 2.0),
+                                      planning::Coefficients::Zero(6, 3));
+  protocol::ReceiveInfo info;
+  uint32_t seq = 0;
+  const auto trajectoryAt = [&](double stamp) {
+    t.seq = ++seq;
+    t.stamp = stamp;
+    r.onTrajectory(t, info);
+  };
+  for (int k = 1; k <= 50; ++k) {  // 1 s of flight, trajectories 0.1 s old
+    const double now = 0.02 * k;
+    r.onClock(tickAt(now), now);
+    r.onGroundTruth(formationAt(now, Eigen::Vector3d(0, 0, 2)), now);
+    if (k % 10 == 0) trajectoryAt(now - 0.1);
+  }
+  // The world is down from wall 1 s to 5 s; the agents fly on and keep publishing.
+  for (int k = 1; k <= 8; ++k) {
+    ASSERT_TRUE(r.tick(1.0 + 0.5 * k).ok());
+    // Stamped on the agents' own clocks, ahead of the recorder's, once it is 1 s silent.
+    if (k >= 2) trajectoryAt(1.0 + 0.5 * k);
+  }
+  for (int k = 0; k < 50; ++k) {  // the new world goes on at 5 s
+    const double now = 5.0 + 0.02 * k;
+    r.onClock(tickAt(now), now);
+    r.onGroundTruth(formationAt(now, Eigen::Vector3d(0, 0, 2)), now);
+  }
+  trajectoryAt(5.88);  // at 5.98: 0.1 s old
+  ASSERT_TRUE(r.finish(6.0).ok());
+  const RunSummary s = r.summary();
+  EXPECT_NEAR(s.ground_truth_gap_s, 5.0 - 1.0, 1e-9);
+  EXPECT_NEAR(s.message_age_mean_s, 0.1, 1e-9) << "the silent clock's trajectories have no age";
+  EXPECT_EQ(s.recorder_restarts, 0);
+}
+
 TEST(RecorderTest, ResumeRefusesAFileOfAnotherFormat) {
   flip_test::TempDir dir("recorder_resume");
   std::ofstream(dir.path() / "metrics.csv") << "time,x,y\n1,2,3\n";

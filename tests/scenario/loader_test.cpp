@@ -234,9 +234,9 @@ TEST(LoaderTest, RequiresFaultAndCommandFields) {
   const auto outcome = parse(
       "faults: [{type: drift, at_s: 1}]\n"
       "commands: [{at_s: 3}, {goal_center: [1, 2, 3]}]\n");
-  EXPECT_TRUE(hasProblem(
-      outcome,
-      "x.yaml: faults[0].agent: required (the abnormal agent's id; or process: recorder)"));
+  EXPECT_TRUE(hasProblem(outcome,
+                         "x.yaml: faults[0].agent: required (the abnormal agent's id; or process: "
+                         "world or recorder)"));
   EXPECT_TRUE(hasProblem(outcome,
                          "x.yaml: faults[0].params.velocity_mps: required ([vx, vy, vz] "
                          "in m/s for a drift fault)"));
@@ -478,12 +478,14 @@ TEST(LoaderTest, ReadsRecorderKillsAsServiceFaults) {
       "agents: {count: 5}\n"
       "faults:\n"
       "  - {agent: 1, type: kill, at_s: 8, until_s: 12}\n"
-      "  - {process: recorder, type: kill, at_s: 6, until_s: 9}\n");
+      "  - {process: recorder, type: kill, at_s: 6, until_s: 9}\n"
+      "  - {process: world, type: kill, at_s: 14, until_s: 16}\n");
   ASSERT_TRUE(outcome.scenario) << messages(outcome).front();
   const Scenario& s = *outcome.scenario;
   ASSERT_EQ(s.process_faults.size(), 1u);
-  ASSERT_EQ(s.service_faults.size(), 1u);
+  ASSERT_EQ(s.service_faults.size(), 2u);
   EXPECT_EQ(s.service_faults[0], (ServiceFaultSpec{ServiceProcess::kRecorder, 6.0, 9.0}));
+  EXPECT_EQ(s.service_faults[1], (ServiceFaultSpec{ServiceProcess::kWorld, 14.0, 16.0}));
   const auto again = parseScenario(ParseInput{toYaml(s), "copy.yaml", "/", "x", {}});
   ASSERT_TRUE(again.scenario);
   EXPECT_EQ(again.scenario->service_faults, s.service_faults);
@@ -494,10 +496,11 @@ TEST(LoaderTest, ChecksServiceFaults) {
   const std::vector<std::string> m =
       messages(parse("duration_s: 30\n"
                      "faults:\n"
-                     "  - {process: world, type: kill, at_s: 6, until_s: 9}\n"
+                     "  - {process: clock, type: kill, at_s: 6, until_s: 9}\n"
                      "  - {process: recorder, type: hover, at_s: 6, until_s: 9}\n"
                      "  - {process: recorder, type: kill, at_s: 6}\n"));
-  EXPECT_TRUE(contains(m, "x.yaml: faults[0].process: expected one of recorder, got 'world'"))
+  EXPECT_TRUE(
+      contains(m, "x.yaml: faults[0].process: expected one of world or recorder, got 'clock'"))
       << ::testing::PrintToString(m);
   EXPECT_TRUE(contains(m,
                        "x.yaml: faults[1].type: expected kill (a service process is only killed "
@@ -523,6 +526,11 @@ TEST(LoaderTest, ChecksServiceFaults) {
                        "x.yaml: faults (kill of the recorder at 22 s): overlaps the kill at 20 s "
                        "of the same process"));
   EXPECT_EQ(c.size(), 3u) << ::testing::PrintToString(c);
+  EXPECT_TRUE(hasProblem(parse("world: {clock: {lockstep: true}}\n"
+                               "faults: [{process: world, type: kill, at_s: 6, until_s: 9}]\n"),
+                         "x.yaml: faults (kill of the world at 6 s).process: the world cannot be "
+                         "restarted in lockstep (world.clock.lockstep): the agents wait for its "
+                         "ticks"));
 }
 
 TEST(LoaderTest, AsksThePlannerWhichCountsAShapeAllows) {

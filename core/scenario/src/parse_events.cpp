@@ -213,7 +213,7 @@ namespace {
 
 // One `faults` entry; kill and late_join go to the process faults, the rest to the behaviour
 // faults, so each list keeps the order of the file.
-// A `process:` entry: the kill and restart of the recorder.
+// A `process:` entry: the kill and restart of the world or the recorder.
 void readServiceFault(MapReader& r, std::vector<ServiceFaultSpec>& service_faults) {
   requireKey(r, "type", "kill (the only fault of a service process)");
   requireKey(r, "at_s", "sim time of the kill, seconds");
@@ -238,7 +238,7 @@ void readFault(MapReader& r, std::vector<FaultSpec>& faults,
     readServiceFault(r, service_faults);
     return;
   }
-  requireKey(r, "agent", "the abnormal agent's id; or process: recorder");
+  requireKey(r, "agent", "the abnormal agent's id; or process: world or recorder");
   requireKey(r, "type", "hover, drift, wander, ignore_formation, silent, crash, kill or late_join");
   requireKey(r, "at_s", "sim time the fault starts, seconds");
   int agent = 0;

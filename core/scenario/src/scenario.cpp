@@ -59,7 +59,8 @@ constexpr std::array<std::pair<ProcessFaultKind, const char*>, 2> kProcessFaults
     {ProcessFaultKind::kLateJoin, "late_join"},
 }};
 
-constexpr std::array<std::pair<ServiceProcess, const char*>, 1> kServiceProcesses{{
+constexpr std::array<std::pair<ServiceProcess, const char*>, 2> kServiceProcesses{{
+    {ServiceProcess::kWorld, "world"},
     {ServiceProcess::kRecorder, "recorder"},
 }};
 

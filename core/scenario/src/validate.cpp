@@ -140,13 +140,19 @@ void checkProcessFaults(const Scenario& s, Diagnostics& diag) {
   }
 }
 
-// Kills of the recorder: each in the flight and back before its end, one at a time.
+// Kills of the world and the recorder: each in the flight and back before its end, one at a time;
+// the world's only with a free-running clock (in lockstep the agents wait for its ticks).
 void checkServiceFaults(const Scenario& s, Diagnostics& diag) {
   for (std::size_t i = 0; i < s.service_faults.size(); ++i) {
     const ServiceFaultSpec& f = s.service_faults[i];
     const std::string path =
         "faults (kill of the " + std::string(toString(f.process)) + " at " + num(f.at_s) + " s)";
     checkTime(f.at_s, s.duration_s, path + ".at_s", diag);
+    if (f.process == ServiceProcess::kWorld && s.world.clock.lockstep) {
+      diag.add(path + ".process",
+               "the world cannot be restarted in lockstep (world.clock.lockstep): the agents wait "
+               "for its ticks");
+    }
     if (f.until_s <= f.at_s) {
       diag.add(path + ".until_s",
                "expected a time after at_s (" + num(f.at_s) + "), got " + num(f.until_s));

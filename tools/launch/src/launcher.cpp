@@ -184,7 +184,10 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
         {f.kind == scenario::ProcessFaultKind::kKill, f.agent, f.at_s, f.until_s});
   }
   for (const scenario::ServiceFaultSpec& f : s.service_faults) {
-    process_faults.push_back({true, 0, f.at_s, f.until_s, ScheduledProcess::kRecorder});
+    process_faults.push_back({true, 0, f.at_s, f.until_s,
+                              f.process == scenario::ServiceProcess::kWorld
+                                  ? ScheduledProcess::kWorld
+                                  : ScheduledProcess::kRecorder});
   }
   params.process_actions = processActions(process_faults);
   params.late_joiners = lateJoiners(process_faults);

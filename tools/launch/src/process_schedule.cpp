@@ -44,12 +44,32 @@ void SimClockEstimate::observe(double wall_s, double sim_s) {
   last_ = Reading{wall_s, sim_s};
 }
 
+void SimClockEstimate::setUnobserved(bool unobserved, double wall_s) {
+  if (unobserved == unobserved_) return;
+  const std::optional<double> now = at(wall_s);
+  unobserved_ = unobserved;
+  if (!now) return;
+  if (unobserved) {
+    unobserved_from_ = Reading{wall_s, *now};
+  } else {
+    previous_.reset();  // readings resume from the estimate, at the nominal rate until two
+    last_ = Reading{wall_s, *now};
+  }
+}
+
 std::optional<double> SimClockEstimate::at(double wall_s) const {
+  if (unobserved_ && unobserved_from_) {
+    return unobserved_from_->sim_s +
+           nominal_rate_ * std::max(0.0, wall_s - unobserved_from_->wall_s);
+  }
   if (!last_) return std::nullopt;
   double rate = nominal_rate_;
-  if (previous_) rate = (last_->sim_s - previous_->sim_s) / (last_->wall_s - previous_->wall_s);
-  const double limit = recorder_absent_ ? 1e300 : max_extrapolation_s_;
-  const double ahead = std::clamp(wall_s - last_->wall_s, 0.0, limit);
+  if (previous_) {
+    // Never faster than the scenario's factor: the world paces its ticks at most at that rate.
+    rate = std::min(nominal_rate_,
+                    (last_->sim_s - previous_->sim_s) / (last_->wall_s - previous_->wall_s));
+  }
+  const double ahead = std::clamp(wall_s - last_->wall_s, 0.0, max_extrapolation_s_);
   return last_->sim_s + rate * ahead;
 }
 

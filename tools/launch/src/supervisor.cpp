@@ -69,8 +69,11 @@ class Run {
   void finish();
   void runProcessActions();  // the scheduled kills and starts that are due
   void act(const ProcessAction& action, double now);
-  void actOnRecorder(const ProcessAction& action, double now);
-  bool isAgentRecord(std::size_t i) const { return i >= 2 && i != recorder_record_; }
+  void actOnService(const ProcessAction& action, double now);  // the world or the recorder
+  bool isAgentRecord(std::size_t i) const {
+    const std::string& name = group_.records()[i].spec.name;
+    return name.rfind("agent_", 0) == 0;
+  }
 
   const SupervisorParams& p_;
   std::ostream& out_;
@@ -86,7 +89,10 @@ class Run {
   std::size_t next_action_ = 0;
   std::map<int, std::size_t> agent_record_;  // agent id -> its newest process record
   std::map<int, int> incarnations_;          // agent id -> processes started for it
+  std::size_t world_record_ = 0;             // the newest world's process record
   std::size_t recorder_record_ = 1;          // the newest recorder's process record
+  int world_incarnations_ = 1;
+  int services_down_ = 0;  // world and recorder processes killed and not started again yet
   int recorder_incarnations_ = 1;
 };
 
@@ -107,8 +113,8 @@ void Run::runProcessActions() {
 
 void Run::act(const ProcessAction& action, double now) {
   char line[160];
-  if (action.process == ScheduledProcess::kRecorder) {
-    actOnRecorder(action, now);
+  if (action.process != ScheduledProcess::kAgent) {
+    actOnService(action, now);
     return;
   }
   const std::string agent = agentSpec(p_, action.agent, 1, false).name;
@@ -144,40 +150,43 @@ void Run::act(const ProcessAction& action, double now) {
   writeProcesses();
 }
 
-void Run::actOnRecorder(const ProcessAction& action, double now) {
+void Run::actOnService(const ProcessAction& action, double now) {
+  const bool world = action.process == ScheduledProcess::kWorld;
+  const char* who = world ? "the world" : "the recorder";
+  std::size_t& record = world ? world_record_ : recorder_record_;
   char line[200];
   if (action.kind == ProcessAction::Kind::kKill) {
-    if (!group_.running(recorder_record_)) {
-      std::snprintf(line, sizeof(line),
-                    "sim %.1f s: the kill of the recorder at %.1f s found no "
-                    "process",
-                    now, action.at_s);
+    if (!group_.running(record)) {
+      std::snprintf(line, sizeof(line), "sim %.1f s: the kill of %s at %.1f s found no process",
+                    now, who, action.at_s);
       event(line);
       return;
     }
-    group_.killScheduled(recorder_record_);
-    sim_clock_.setRecorderAbsent(true);  // no progress.json updates until it is back
-    std::snprintf(line, sizeof(line), "sim %.1f s: killed the recorder (scheduled at %.1f s)", now,
+    group_.killScheduled(record);
+    // No progress.json updates (no recorder, or no clock for it) until it is back.
+    ++services_down_;
+    sim_clock_.setUnobserved(true, elapsed());
+    std::snprintf(line, sizeof(line), "sim %.1f s: killed %s (scheduled at %.1f s)", now, who,
                   action.at_s);
     event(line);
     return;
   }
-  const ChildSpec spec = recorderSpec(p_, ++recorder_incarnations_);
+  const ChildSpec spec =
+      world ? worldSpec(p_, ++world_incarnations_) : recorderSpec(p_, ++recorder_incarnations_);
   Result<std::size_t> spawned = group_.spawn(spec);
-  sim_clock_.setRecorderAbsent(false);
+  if (--services_down_ == 0) sim_clock_.setUnobserved(false, elapsed());
   if (!spawned) {
     ++report_.start_failures;
-    report_.detail = "the recorder could not be started again";
+    report_.detail = std::string(who) + " could not be started again";
     std::snprintf(line, sizeof(line), "sim %.1f s: could not start %s: ", now, spec.name.c_str());
     event(line + spawned.error().message);
     return;
   }
-  recorder_record_ = *spawned;
+  record = *spawned;
   ++report_.started_in_flight;
-  std::snprintf(line, sizeof(line),
-                "sim %.1f s: started %s (restart at %.1f s, appending to the "
-                "run's files); log: %s",
-                now, spec.name.c_str(), action.at_s, spec.log.c_str());
+  std::snprintf(line, sizeof(line), "sim %.1f s: started %s (restart at %.1f s, %s); log: %s", now,
+                spec.name.c_str(), action.at_s,
+                world ? "from its checkpoint" : "appending to the run's files", spec.log.c_str());
   event(line);
   writeProcesses();
 }
@@ -221,10 +230,10 @@ bool Run::handleEnded() {
       event(describeEnd(r) + "; log: " + r.spec.log.string());
     } else if (r.state == ProcessState::kKilledAsScheduled) {
       // act() reported it
-    } else if (!r.sent_term && i != 0) {
+    } else if (!r.sent_term && i != world_record_) {
       event(describeEnd(r) + " before the end of the run");
     }
-    if (i == 0 && !r.sent_term) {
+    if (i == world_record_ && !r.sent_term && r.state != ProcessState::kKilledAsScheduled) {
       world_finished_ = r.state == ProcessState::kExited;
       if (world_finished_) {
         char line[96];
@@ -432,7 +441,7 @@ std::vector<std::string> commonArgs(const SupervisorParams& p, int index) {
 std::vector<ChildSpec> childSpecs(const SupervisorParams& p) {
   // Spawn order world, recorder, agents; DDS indices follow protocol::RunLayout (agents first).
   std::vector<ChildSpec> specs;
-  specs.push_back({"world", p.world_bin, commonArgs(p, p.agents), p.paths.log("world")});
+  specs.push_back(worldSpec(p, 1));
   specs.push_back(recorderSpec(p, 1));
   for (int i = 0; i < p.agents; ++i) {
     if (p.late_joiners.count(i) == 0) specs.push_back(agentSpec(p, i, 1, false));
@@ -451,6 +460,16 @@ ChildSpec agentSpec(const SupervisorParams& p, int agent, int incarnation, bool 
   args.insert(args.end(), {"--agent-id", std::to_string(agent)});
   if (rejoin) args.emplace_back("--rejoin");
   return {name, p.agent_bin, args, p.paths.log(name)};
+}
+
+ChildSpec worldSpec(const SupervisorParams& p, int incarnation) {
+  std::string name = "world";
+  std::vector<std::string> args = commonArgs(p, p.agents);
+  if (incarnation > 1) {
+    name += "." + std::to_string(incarnation);
+    args.emplace_back("--resume");
+  }
+  return {name, p.world_bin, args, p.paths.log(name)};
 }
 
 ChildSpec recorderSpec(const SupervisorParams& p, int incarnation) {

@@ -6,6 +6,7 @@
 
 #include "flip/world/map_io.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string_view>
@@ -15,6 +16,12 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Row times are compared with this slack (s), so a tick at 0.1 - 1e-12 still makes the row.
 constexpr double kTimeSlack = 1e-9;
+// Wall s since the last clock tick or ground truth within which the recorder's sim time is
+// current (ticks come at 50 Hz).
+constexpr double kClockFreshS = 1.0;
+// Sim s between two ground-truth samples that count as a gap (a world restart): samples come
+// every tick, and even 50 % loss leaves no second without one.
+constexpr double kGroundTruthGapS = 1.0;
 }  // namespace
 
 Result<std::unique_ptr<Recorder>> Recorder::create(const RecorderParams& params,
@@ -59,7 +66,10 @@ void Recorder::startAt(double sim_time) {
 }
 
 void Recorder::observeTime(double sim_time, double wall_s, bool running) {
-  if (!std::isfinite(sim_time) || (!std::isnan(sim_time_) && sim_time < sim_time_)) return;
+  if (!std::isfinite(sim_time)) return;
+  latest_wall_s_ = std::max(latest_wall_s_, wall_s);
+  time_heard_wall_s_ = wall_s;
+  if (!std::isnan(sim_time_) && sim_time < sim_time_) return;
   sim_time_ = sim_time;
   if (!started_ || !running) return;
   if (!anchor_) {
@@ -100,6 +110,9 @@ void Recorder::onEvent(const protocol::Event& event) {
 
 void Recorder::onGroundTruth(const protocol::GroundTruth& sample, double wall_s) {
   if (!started_ && sample.sim_time > 0.0) startAt(0.0);
+  if (started_ && last_sample_ && sample.sim_time - last_sample_->sim_time > kGroundTruthGapS) {
+    ground_truth_gap_s_ += sample.sim_time - last_sample_->sim_time;
+  }
   observeTime(sample.sim_time, wall_s, true);
   last_sample_ = sample;
   if (!started_) return;
@@ -118,7 +131,11 @@ void Recorder::onGroundTruth(const protocol::GroundTruth& sample, double wall_s)
 void Recorder::onTrajectory(const protocol::AgentTrajectory& trajectory,
                             const protocol::ReceiveInfo& info) {
   TrajectoryReceipt receipt;
-  receipt.age_s = sim_time_ - trajectory.stamp;
+  // An age needs the current sim time: none while the clock is silent (a world restart) or not
+  // heard yet by a restarted recorder.
+  if (latest_wall_s_ - time_heard_wall_s_ < kClockFreshS) {
+    receipt.age_s = sim_time_ - trajectory.stamp;
+  }
   const int64_t sent_ns =
       trajectory.wall_stamp_ns != 0 ? trajectory.wall_stamp_ns : info.source_wall_ns;
   if (sent_ns != 0 && info.receive_wall_ns != 0) {

@@ -4,6 +4,7 @@
 
 #include "record_lines.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -76,6 +77,7 @@ Status Recorder::flushAll() {
 }
 
 Status Recorder::tick(double wall_s) {
+  latest_wall_s_ = std::max(latest_wall_s_, wall_s);
   Status first;
   // One period for every file: they flush together, so a crash loses at most one period.
   if (last_flush_s_ < 0.0 || wall_s - last_flush_s_ >= params_.flush_period_s) {
@@ -83,7 +85,11 @@ Status Recorder::tick(double wall_s) {
     writeNetworkRows();
     keepFirst(first, flushAll());
   }
-  if (last_progress_s_ < 0.0 || wall_s - last_progress_s_ >= params_.progress_period_s) {
+  // A resumed recorder reports progress once it hears the clock: until then its sim time is its
+  // predecessor's last row, and the launcher times the scheduled faults by it.
+  const bool time_known = !params_.resume || time_heard_wall_s_ > -1e300;
+  if (time_known &&
+      (last_progress_s_ < 0.0 || wall_s - last_progress_s_ >= params_.progress_period_s)) {
     last_progress_s_ = wall_s;
     keepFirst(first,
               writeFileAtomically(params_.run_dir / "progress.json", toJson(progress(wall_s))));
@@ -149,6 +155,7 @@ RunSummary Recorder::summary() const {
   s.network_processes = net.processes;
   s.recorder_restarts = restarts_;
   s.recorder_gap_s = gap_s_;
+  s.ground_truth_gap_s = ground_truth_gap_s_;
   if (started_ && anchor_) {
     s.sim_duration_s = latest_.second - start_sim_;
     s.wall_duration_s = latest_.first - anchor_->first;

@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -158,6 +159,7 @@ void Recorder::replayPlanningRow(const std::vector<double>& f) {
   receipt.latency_ms = f[14];
   receipt.after_start = f[15] == 1.0;
   planning_.add(t, receipt);
+  if (std::isfinite(f[0])) sim_time_ = std::isnan(sim_time_) ? f[0] : std::max(sim_time_, f[0]);
 }
 
 Status Recorder::resumeFromFiles() {

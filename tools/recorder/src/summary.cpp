@@ -38,6 +38,7 @@ std::string toJson(const RunSummary& s) {
   j["rows"] = s.rows;
   j["recorder_restarts"] = s.recorder_restarts;
   j["recorder_gap_s"] = s.recorder_gap_s;
+  j["ground_truth_gap_s"] = s.ground_truth_gap_s;
   return j.dump(2) + "\n";
 }
 

@@ -16,10 +16,11 @@ struct WorldOptions {
   uint32_t domain = 0;   // DDS domain id of the run
   uint32_t index = 0;    // this participant's index: must be agents.count (protocol::RunLayout)
   std::string run_dir;   // where ready.json goes
+  bool resume = false;   // --resume: a restart; take up world_state.json and fly on
 };
 
-// Every option is required, once. Errors name the option ("flip_world: --domain: Value 300 not
-// in range 0 to 232 ..."); --help gives the usage text.
+// Every option is required, once, but --resume. Errors name the option ("flip_world: --domain:
+// Value 300 not in range 0 to 232 ..."); --help gives the usage text.
 Result<cli::Parsed<WorldOptions>> parseWorldOptions(const std::vector<std::string>& args);
 
 }  // namespace flip::sim_world

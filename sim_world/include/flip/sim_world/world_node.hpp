@@ -41,8 +41,13 @@ class WorldNode {
   void publishEvents(std::vector<protocol::Event>& events);
   void publishCommand(protocol::Command command);
   void publishClock(bool running);
-  bool discover();  // false: interrupted
-  bool fly();       // false: interrupted
+  bool discover();         // false: interrupted
+  bool fly(bool resumed);  // false: interrupted
+  // A restarted world: the checkpoint taken up, the commands' history sent again; false (logged)
+  // when the checkpoint is missing or damaged.
+  bool resumeFromCheckpoint();
+  // world_state.json every kCheckpointPeriodS, in runs that schedule a world restart.
+  void checkpointIfDue();
   void holdLockstep();
   void logStatus(bool flying);
   void logEvent(const protocol::Event& e);
@@ -80,6 +85,8 @@ class WorldNode {
   uint64_t tick_count_ = 0;    // ticks since the last status line
   double process_cpu0_ = 0.0;  // process CPU s at the last status line
   double status_wall_ = 0.0;   // wall s of the last status line
+  bool checkpoints_ = false;   // the scenario restarts the world: write world_state.json
+  double last_checkpoint_wall_ = -1e300;
 };
 
 }  // namespace flip::sim_world

@@ -218,10 +218,11 @@ struct ProcessFaultSpec {
 
 // A kill and restart of the run's world or recorder process (a `faults` entry with `process:`
 // instead of `agent:`, docs/scenario_format.md). The launcher SIGKILLs it at at_s and starts it
-// again at until_s with --resume: the recorder appends to the run directory; the agents fly on
-// meanwhile. A service always comes back (until_s is required): the run needs both at its end.
-enum class ServiceProcess { kRecorder };
-const char* toString(ServiceProcess process);  // "recorder"
+// again at until_s with --resume: the recorder appends to the run directory, the world takes up
+// its checkpoint; the agents fly their committed trajectories on meanwhile, on their own clocks.
+// A service always comes back (until_s is required): the run needs both at its end.
+enum class ServiceProcess { kWorld, kRecorder };
+const char* toString(ServiceProcess process);  // "world", "recorder"
 std::optional<ServiceProcess> serviceProcessFromString(std::string_view name);
 
 struct ServiceFaultSpec {

@@ -73,8 +73,10 @@ std::vector<ChildSpec> childSpecs(const SupervisorParams& params);
 // Agent `agent`'s process; `incarnation` > 1 names a restart ("agent_003.2", its own log) and
 // `rejoin` adds --rejoin (its body is flying: it starts from the world's ground truth).
 ChildSpec agentSpec(const SupervisorParams& params, int agent, int incarnation, bool rejoin);
-// The recorder's process; from the second incarnation on, "recorder.2", ... with --resume (it
-// appends to the run's files).
+// The world's and the recorder's processes; from the second incarnation on "world.2" with
+// --resume (it takes up its checkpoint) and "recorder.2" with --resume (it appends to the run's
+// files).
+ChildSpec worldSpec(const SupervisorParams& params, int incarnation);
 ChildSpec recorderSpec(const SupervisorParams& params, int incarnation);
 
 // Runs the whole life cycle. Blocks SIGINT, SIGTERM, SIGHUP and SIGCHLD while it runs (they are

@@ -150,6 +150,9 @@ class Recorder {
   int restarts_ = 0;
   double gap_s_ = 0.0;
   std::string resume_note_;
+  double ground_truth_gap_s_ = 0.0;    // sim s of ground-truth gaps this recorder saw
+  double latest_wall_s_ = -1e300;      // the newest wall time of any call
+  double time_heard_wall_s_ = -1e300;  // wall time of the last clock tick or ground truth
   double last_flush_s_ = -1.0;
   double last_progress_s_ = -1.0;
   double last_summary_s_ = -1.0;

@@ -46,6 +46,9 @@ struct RunSummary {
   // Sim s between the last row before and the first row after each restart, summed (rows are
   // otherwise 1 / recorder.rate_hz apart): the span the record has no rows for.
   double recorder_gap_s = 0.0;
+  // Sim s between consecutive ground-truth samples more than 1 s apart, summed: a world restart
+  // (the swarm flew on without anyone checking it), or a very long loss burst.
+  double ground_truth_gap_s = 0.0;
 };
 
 // One JSON object, keys in the order of the struct, two-space indent, a final newline.
