@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# check_format.sh: every C++ file of the repository against .clang-format (Google style, 100
+# check_format.sh: every C++ and C file of the repository against .clang-format (Google style, 100
 # columns). Lists the files clang-format would change and exits 1; --fix rewrites them instead.
 # Run by ./flip test before the tests.
 set -euo pipefail
@@ -12,7 +12,7 @@ elif [[ $# -gt 0 ]]; then
   echo "usage: tools/check_format.sh [--fix]" >&2
   exit 2
 fi
-mapfile -t files < <(git ls-files -co --exclude-standard '*.cpp' '*.hpp' '*.h' | sort)
+mapfile -t files < <(git ls-files -co --exclude-standard '*.cpp' '*.hpp' '*.h' '*.c' | sort)
 if ((fix)); then
   clang-format -i "${files[@]}"
   echo "check_format: formatted ${#files[@]} files"
