@@ -1,9 +1,12 @@
 // Multi-process flights through the real launcher (`./flip run`): what a user would check after
 // a run — every agent was its own OS process, everyone reached the goal, nothing collided, the
-// formation held, the run directory is complete, and hostile or lost traffic was counted.
+// formation held, the run directory is complete, hostile or lost traffic was counted, and a DDS
+// reader of another vendor (Cyclone DDS) reads the run's trajectories.
 #include <gtest/gtest.h>
 
+#include "flip/protocol/run_layout.hpp"
 #include "flip_test/child_process.hpp"
+#include "flip_test/cyclone_probe.hpp"
 #include "flip_test/temp_dir.hpp"
 
 #include <nlohmann/json.hpp>
@@ -325,6 +328,47 @@ TEST(FlightTest, HostileTrajectoriesAreDroppedAndCountedWhileTheSwarmFlies) {
   const std::string flown((std::istreambuf_iterator<char>(scenario_copy)),
                           std::istreambuf_iterator<char>());
   EXPECT_NE(flown.find("endpoint_discovery: static"), std::string::npos);
+}
+
+// Another vendor reads a normal run: Debian's Cyclone DDS (tools/cyclone_probe), given the run's
+// domain, FLIP's port layout and the run's participants as unicast peers, discovers the agents'
+// trajectory writers with SEDP (`auto` below 80 agents) and receives every agent's samples, while
+// the swarm still flies to its goal.
+TEST(FlightTest, ACycloneDdsReaderReceivesEveryAgentsTrajectoriesFromANormalRun) {
+  const flip_test::TempDir temp("flight_cyclone");
+  const fs::path run = temp / "run";
+  constexpr int kAgents = 4;
+  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml",
+                         "--agents", std::to_string(kAgents), "--out", run.string(), "--quiet"},
+                        {}, kLauncherGrace);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(run / "ready.json") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ASSERT_TRUE(fs::exists(run / "ready.json")) << "the swarm never became ready";
+  const int domain = readJson(run / "processes.json").value("domain_id", -1);
+  ASSERT_GE(domain, 0);
+  const uint32_t participants = flip::protocol::RunLayout{kAgents}.participantCount();
+
+  const flip_test::CycloneProbeRun probe = flip_test::runCycloneProbe(
+      FLIP_CYCLONE_PROBE_BIN, domain, participants, 5, temp / "cyclone_probe.log");
+  ASSERT_TRUE(probe.exit) << "flip_cyclone_probe did not end";
+  EXPECT_EQ(probe.exit->code, 0) << probe.exit->describe() << "\n" << probe.output;
+  const json seen = json::parse(probe.json_line, nullptr, /*allow_exceptions=*/false);
+  ASSERT_TRUE(seen.is_object()) << "no JSON line from flip_cyclone_probe:\n" << probe.output;
+  EXPECT_GT(seen.value("samples", -1), 0) << probe.json_line;
+  EXPECT_EQ(seen.value("agents", -1), kAgents) << probe.json_line;
+  EXPECT_EQ(seen.value("matched_writers", -1), kAgents) << probe.json_line;
+
+  const auto launched = launcher.waitExit(std::chrono::seconds(240));
+  ASSERT_TRUE(launched) << "flip run did not finish";
+  EXPECT_EQ(launched->code, 0) << launched->describe();
+  const json summary = readJson(run / "summary.json");
+  ASSERT_TRUE(summary.is_object()) << "summary.json does not parse";
+  EXPECT_EQ(summary.value("agents_reached_goal", -1), kAgents);
+  EXPECT_EQ(summary.value("collisions_agent", -1), 0);
+  EXPECT_EQ(summary.value("collisions_obstacle", -1), 0);
+  EXPECT_EQ(summary.value("processes_crashed", -1), 0);
 }
 
 }  // namespace

@@ -3,7 +3,8 @@
 // and one with a certificate from another CA (its own permissions let it publish commands) read
 // no trajectory and their commands never reach an agent, while the run's own tool identity
 // reads trajectories in the same window (so the zero is security's, not a broken reader).
-// The outsiders' commands send the swarm elsewhere: the swarm must still reach its goal.
+// The outsiders' commands send the swarm elsewhere: the swarm must still reach its goal. Another
+// vendor's reader (Cyclone DDS, tools/cyclone_probe) sees the run's participants and reads nothing.
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
@@ -25,6 +26,7 @@
 #include "flip/security/run_pki.hpp"
 #include "flip/transport/participant.hpp"
 #include "flip_test/child_process.hpp"
+#include "flip_test/cyclone_probe.hpp"
 #include "flip_test/temp_dir.hpp"
 
 namespace {
@@ -239,6 +241,66 @@ TEST(SecuredFlightTest, ASecuredSwarmFliesAndOutsidersNeitherReadNorCommandIt) {
   const auto key = flip::security::SecurityDir::ofRun(run).identity("flip_agent_0").private_key;
   EXPECT_EQ(fs::status(key).permissions() & fs::perms::all,
             fs::perms::owner_read | fs::perms::owner_write);
+}
+
+// progress.json's sim time (s), or -1 before the world starts the clock (the recorder replaces
+// the file whole, by rename).
+double simTime(const fs::path& run) {
+  const json progress = readJson(run / "progress.json");
+  if (!progress.is_object() || !progress.value("started", false)) return -1.0;
+  return progress.value("sim_time_s", -1.0);
+}
+
+// Debian's Cyclone DDS with the run's domain, ports and peers, and no security of its own: the
+// same probe that reads a plain run's trajectories
+// (FlightTest.ACycloneDdsReaderReceivesEveryAgentsTrajectoriesFromANormalRun) discovers the
+// secured run's participants (SPDP stays plain) and receives nothing while the swarm flies. SEDP,
+// as with the plain run: under the static catalogue a foreign reader would match nothing anyway.
+TEST(SecuredFlightTest, ACycloneDdsReaderSeesTheSecuredRunsParticipantsButReadsNothing) {
+  const flip_test::TempDir temp("flight_secured_cyclone");
+  const fs::path run = temp / "run";
+  constexpr int kProbedAgents = 4;
+  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml",
+                         "--agents", std::to_string(kProbedAgents), "--secure", "--set",
+                         "network.endpoint_discovery=simple", "--out", run.string(), "--quiet"},
+                        {}, std::chrono::seconds(30));
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (!fs::exists(run / "ready.json") && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  ASSERT_TRUE(fs::exists(run / "ready.json")) << "the secured swarm never became ready";
+  const int domain = readJson(run / "processes.json").value("domain_id", -1);
+  ASSERT_GE(domain, 0);
+  const protocol::RunLayout layout{kProbedAgents};
+
+  // The recorder reports the running clock about once a second after the start.
+  while (simTime(run) < 0.0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  const double flying_from = simTime(run);
+  ASSERT_GE(flying_from, 0.0) << "the secured swarm never started flying";
+  const flip_test::CycloneProbeRun probe = flip_test::runCycloneProbe(
+      FLIP_CYCLONE_PROBE_BIN, domain, layout.participantCount(), 6, temp / "cyclone_probe.log");
+  const double flying_to = simTime(run);
+  ASSERT_TRUE(probe.exit) << "flip_cyclone_probe did not end";
+  EXPECT_EQ(probe.exit->code, 0) << probe.exit->describe() << "\n" << probe.output;
+  const json seen = json::parse(probe.json_line, nullptr, /*allow_exceptions=*/false);
+  ASSERT_TRUE(seen.is_object()) << "no JSON line from flip_cyclone_probe:\n" << probe.output;
+  EXPECT_EQ(seen.value("samples", -1), 0) << probe.json_line;
+  EXPECT_EQ(seen.value("matched_writers", -1), 0) << probe.json_line;
+  // It was there: every agent, the world and the recorder announced themselves to it.
+  EXPECT_GE(seen.value("participants", -1), kProbedAgents + 2) << probe.json_line;
+  // And the swarm flew the whole time it listened (the sim clock ran at about real time).
+  EXPECT_GT(flying_to - flying_from, 4.0) << "sim time " << flying_from << " -> " << flying_to;
+
+  const auto launched = launcher.waitExit(std::chrono::seconds(240));
+  ASSERT_TRUE(launched) << "flip run did not finish";
+  EXPECT_EQ(launched->code, 0) << launched->describe();
+  const json summary = readJson(run / "summary.json");
+  ASSERT_TRUE(summary.is_object()) << "summary.json does not parse";
+  EXPECT_EQ(summary.value("agents_reached_goal", -1), kProbedAgents);
+  EXPECT_EQ(summary.value("collisions_agent", -1), 0);
+  EXPECT_EQ(summary.value("processes_crashed", -1), 0);
 }
 
 }  // namespace
