@@ -64,7 +64,9 @@ TEST(WorldCheckpointTest, ReadsBackWhatItWrote) {
     EXPECT_EQ(b.current.durations(), a.current.durations());
     EXPECT_EQ(b.current.coeffs(), a.current.coeffs());
     EXPECT_EQ(b.pending.empty(), a.pending.empty());
-    if (!a.pending.empty()) EXPECT_EQ(b.pending.coeffs(), a.pending.coeffs());
+    if (!a.pending.empty()) {
+      EXPECT_EQ(b.pending.coeffs(), a.pending.coeffs());
+    }
     EXPECT_EQ(b.seq, a.seq);
     EXPECT_EQ(b.source, a.source);
     EXPECT_EQ(b.liveness, a.liveness);
