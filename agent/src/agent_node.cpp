@@ -5,6 +5,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
+#include <string_view>
 #include <utility>
 
 #include "flip/agent/motion.hpp"
@@ -143,6 +145,12 @@ Eigen::Matrix3d AgentNode::stateAt(double t) const {
 }
 
 void AgentNode::onMap(const protocol::ObstacleMap& map) {
+  // A restarted world publishes the same map again: the field stands (rebuilding it costs every
+  // agent a CPU burst at once).
+  const std::size_t digest = std::hash<std::string_view>{}(std::string_view(
+      reinterpret_cast<const char*>(map.octomap_binary.data()), map.octomap_binary.size()));
+  if (esdf_ && map_digest_ && *map_digest_ == std::make_pair(map.version, digest)) return;
+  map_digest_ = std::make_pair(map.version, digest);
   const double t0 = steadySeconds();
   auto field = buildObstacleField(map);
   if (!field) {

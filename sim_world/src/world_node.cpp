@@ -283,7 +283,7 @@ int WorldNode::run() {
     return 1;
   }
   if (options_.resume) {
-    if (!resumeFromCheckpoint()) return 1;
+    if (!resumeFromCheckpoint()) return signal_ != 0 ? 0 : 1;  // a stop signal while waiting
     start_wall_ = wall();
     next_status_ = start_wall_ + kStatusPeriodS;
     pacer_->restart(wall());

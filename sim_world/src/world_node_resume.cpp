@@ -14,6 +14,10 @@ namespace flip::sim_world {
 namespace {
 
 constexpr double kCheckpointPeriodS = 0.25;  // wall s: what a restart may miss of the last moments
+// Wall s a restarted world waits for every publishing agent's first trajectory: discovery of the
+// new participant takes seconds at 60 agents, and agents publish every replanning period.
+constexpr double kFreshTracksWaitS = 15.0;
+constexpr double kFreshTracksPollS = 0.05;
 constexpr const char* kCheckpointFile = "world_state.json";
 // A checkpoint has one track per agent; this bounds a damaged or planted file's read.
 constexpr std::streamoff kMaxCheckpointBytes = 64LL << 20;
@@ -80,11 +84,28 @@ bool WorldNode::resumeFromCheckpoint() {
   command_seq_ = std::max(command_seq_, c->command_seq);
   event_seq_ = c->event_seq;
   clock_tick_ = c->clock_tick;
+  // The bodies move along the agents' newest plans, which the checkpoint does not have: hear every
+  // agent that publishes before the first tick.
+  const double wait_from = wall();
+  std::vector<uint32_t> stale = sim_->staleTracks(c->sim_time);
+  while (!stale.empty() && wall() - wait_from < kFreshTracksWaitS) {
+    if (!waitUntil(wall() + kFreshTracksPollS)) return false;
+    takeTrajectories();
+    stale = sim_->staleTracks(c->sim_time);
+  }
+  if (!stale.empty()) {
+    line(
+        "warning: %zu agent(s) sent no trajectory within %.0f s of the resume (the first: %u); "
+        "their bodies fly their last known plans",
+        stale.size(), kFreshTracksWaitS, stale.front());
+  }
+  sim_->skipTo(resumeTick(*c, wall(), scenario_.world.clock.tick_hz));
   line(
       "resumed from %s at t = %.2f s (tick %llu): the checkpoint of t = %.2f s, %.2f s of sim "
-      "time without a world (no collision checks), %zu open contacts taken up",
-      path.c_str(), sim_->now(), static_cast<unsigned long long>(next), c->sim_time,
-      sim_->now() - c->sim_time, c->sim.open_contacts.size());
+      "time without a world (no collision checks; %.2f wall s hearing the agents), %zu open "
+      "contacts taken up",
+      path.c_str(), sim_->now(), static_cast<unsigned long long>(sim_->nextTick()), c->sim_time,
+      sim_->now() - c->sim_time, wall() - wait_from, c->sim.open_contacts.size());
   return true;
 }
 

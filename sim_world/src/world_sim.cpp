@@ -109,6 +109,28 @@ void WorldSim::resume(const WorldSnapshot& snapshot, uint64_t next_tick,
   collisions_.restore(snapshot.open_contacts, snapshot.collision_counts);
 }
 
+std::vector<uint32_t> WorldSim::staleTracks(double since) const {
+  std::vector<uint32_t> stale;
+  for (uint32_t id = 0; id < tracks_.size(); ++id) {
+    const AgentTrack& t = tracks_.track(id);
+    if (t.liveness != Liveness::kUp || t.absent || t.crashed || t.stamp > since) continue;
+    const FaultWindow* fault = runner_.activeFault(id, now_);
+    if (fault != nullptr && fault->kind() == protocol::FaultKind::kSilent) continue;
+    bool killed = false;
+    for (const scenario::ProcessFaultSpec& f : process_faults_) {
+      killed = killed || (f.agent == static_cast<int>(id) &&
+                          f.kind == scenario::ProcessFaultKind::kKill && f.at_s <= now_);
+    }
+    if (!killed) stale.push_back(id);
+  }
+  return stale;
+}
+
+void WorldSim::skipTo(uint64_t next_tick) {
+  next_tick_ = std::max(next_tick_, next_tick);
+  now_ = static_cast<double>(next_tick_) / tick_hz_;
+}
+
 void WorldSim::applySchedule(std::vector<FaultTransition>& transitions) {
   const size_t before = out_.commands.size();
   runner_.advance(now_, out_.commands, transitions);

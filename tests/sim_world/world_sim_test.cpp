@@ -274,7 +274,16 @@ TEST(WorldSimTest, AResumedWorldTakesUpTheBodiesContactsScheduleAndKillsOfTheFir
 
   WorldSim second = makeSim(s);  // no trajectory: agent 1 is dead and nobody sent one yet
   std::vector<protocol::Command> reissued;
-  second.resume(snap, 85, reissued);  // the swarm flew on 0.1 s meanwhile
+  second.resume(snap, 84, reissued);  // the swarm flew on meanwhile
+  // Agents 0 and 2 publish (agent 1 is dead): heard since the checkpoint, they are no longer stale.
+  EXPECT_EQ(second.staleTracks(1.6), (std::vector<uint32_t>{0, 2}));
+  second.onTrajectory(sample(0, 2, 1.66, hover(Eigen::Vector3d(1.5, 0, 2), 1.66, 9.0)), 3);
+  EXPECT_EQ(second.staleTracks(1.6), (std::vector<uint32_t>{2}));
+  second.onTrajectory(
+      sample(2, 2, 1.66, line(Eigen::Vector3d(1.66, 0, 2), Eigen::Vector3d(1, 0, 0), 1.66, 9.0)),
+      5);
+  EXPECT_TRUE(second.staleTracks(1.6).empty());
+  second.skipTo(85);  // the time spent hearing them
   ASSERT_EQ(reissued.size(), issued.size());
   for (size_t i = 0; i < issued.size(); ++i) {
     EXPECT_EQ(reissued[i].kind, issued[i].kind) << i;

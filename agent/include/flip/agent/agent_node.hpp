@@ -11,6 +11,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "flip/agent/broadcast_repeats.hpp"
 #include "flip/agent/mission.hpp"
@@ -87,6 +88,7 @@ class AgentNode {
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<Endpoints> io_;
   std::unique_ptr<world::EsdfMap> esdf_;
+  std::optional<std::pair<uint32_t, std::size_t>> map_digest_;  // version and bytes of esdf_'s map
 
   std::map<uint32_t, protocol::AgentTrajectory> others_;  // latest valid trajectory per agent
   double created_s_ = 0.0;  // steady clock at creation: start-up milestones are logged after it

@@ -88,6 +88,12 @@ class WorldSim {
   // for collisions.
   void resume(const WorldSnapshot& snapshot, uint64_t next_tick,
               std::vector<protocol::Command>& reissued);
+  // After resume(): the agents that publish (up, not absent, crashed, silent or killed by now) but
+  // have sent no trajectory stamped after `since` (the checkpoint's time). Until they have, their
+  // bodies would fly plans the swarm replaced while no world looked.
+  std::vector<uint32_t> staleTracks(double since) const;
+  // After resume(): the clock goes on at `next_tick` instead (the time spent waiting for them).
+  void skipTo(uint64_t next_tick);
   // Runs the next tick at sim time tick / tick_hz (call start() or resume() first).
   const TickOutput& tick();
   // The run is over: closes open collisions (end_time = the next tick's time) into `events`.
