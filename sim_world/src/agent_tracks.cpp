@@ -80,6 +80,7 @@ TrackUpdate AgentTracks::update(const protocol::AgentTrajectory& sample, double 
   }
   if (t.absent && (!t.dead_source || source != *t.dead_source)) {
     t.absent = false;
+    t.hovering = false;
     t.joins_late = false;
     t.dead_source.reset();
     ++counters_.rejoined;
@@ -115,6 +116,21 @@ void AgentTracks::crash(uint32_t agent, double now) {
   AgentTrack& t = tracks_[agent];
   t.hold = positionAt(t, now, nullptr);
   t.crashed = true;
+}
+
+void AgentTracks::hoverAt(uint32_t agent, double now) {
+  if (agent >= tracks_.size() || tracks_[agent].crashed) return;
+  AgentTrack& t = tracks_[agent];
+  t.hold = positionAt(t, now, nullptr);
+  t.hovering = true;
+}
+
+void AgentTracks::fallFrom(uint32_t agent, double now) {
+  if (agent >= tracks_.size() || tracks_[agent].crashed) return;
+  AgentTrack& t = tracks_[agent];
+  t.hold = positionAt(t, now, nullptr);
+  t.falling = true;
+  t.fall_start_s = now;
 }
 
 namespace {
@@ -159,7 +175,18 @@ Eigen::Vector3d AgentTracks::positionAt(AgentTrack& t, double now,
   if (velocity != nullptr) {
     velocity->setZero();
   }
-  if (t.crashed) {
+  if (t.crashed || t.hovering || t.landed) {
+    return t.hold;
+  }
+  if (t.falling) {
+    const double dt = std::max(0.0, now - t.fall_start_s);
+    const double z = t.hold.z() - 0.5 * params_.gravity_mps2 * dt * dt;
+    if (z > params_.rest_z_m) {
+      if (velocity != nullptr) velocity->z() = -params_.gravity_mps2 * dt;
+      return {t.hold.x(), t.hold.y(), z};
+    }
+    t.hold.z() = std::min(t.hold.z(), params_.rest_z_m);
+    t.landed = true;
     return t.hold;
   }
   if (!t.pending.empty() && t.pending.startTime() <= now) {

@@ -124,6 +124,10 @@ json trackJson(const AgentTrack& t) {
   j["joins_late"] = t.joins_late;
   j["dead_source"] = t.dead_source ? json(*t.dead_source) : json();
   j["hold"] = vec(t.hold);
+  j["hovering"] = t.hovering;
+  j["falling"] = t.falling;
+  j["fall_start_s"] = t.fall_start_s;
+  j["landed"] = t.landed;
   return j;
 }
 
@@ -150,6 +154,10 @@ AgentTrack trackFromJson(const json& j, const std::string& path, std::string& er
     t.dead_source = static_cast<uint32_t>(f.count("dead_source"));
   }
   t.hold = f.vec3("hold");
+  t.hovering = f.flag("hovering");
+  t.falling = f.flag("falling");
+  t.fall_start_s = f.number("fall_start_s");
+  t.landed = f.flag("landed");
   return t;
 }
 

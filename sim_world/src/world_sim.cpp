@@ -35,6 +35,7 @@ Result<WorldSetup> setupFromScenario(const scenario::Scenario& scenario,
   setup.process_faults = scenario.process_faults;
   setup.tracks.tracking_noise_m = scenario.world.tracking_noise_m;
   setup.tracks.seed = scenario.seed;
+  setup.tracks.rest_z_m = scenario.agents.radius_m;
   setup.finish.duration_s = scenario.duration_s;
   setup.agent_radius_m = scenario.agents.radius_m;
   setup.tick_hz = scenario.world.clock.tick_hz;
@@ -118,8 +119,10 @@ std::vector<uint32_t> WorldSim::staleTracks(double since) const {
     if (fault != nullptr && fault->kind() == protocol::FaultKind::kSilent) continue;
     bool killed = false;
     for (const scenario::ProcessFaultSpec& f : process_faults_) {
-      killed = killed || (f.agent == static_cast<int>(id) &&
-                          f.kind == scenario::ProcessFaultKind::kKill && f.at_s <= now_);
+      // Killed and not (yet) started again: its process is gone, and nobody sends for it.
+      killed = killed ||
+               (f.agent == static_cast<int>(id) && f.kind == scenario::ProcessFaultKind::kKill &&
+                f.at_s <= now_ && (!f.until_s || *f.until_s > now_));
     }
     if (!killed) stale.push_back(id);
   }
@@ -150,7 +153,10 @@ void WorldSim::applyProcessFaults() {
     const scenario::ProcessFaultSpec& f = process_faults_[i];
     if (f.kind != scenario::ProcessFaultKind::kKill || kill_applied_[i] || f.at_s > now_) continue;
     kill_applied_[i] = true;
-    tracks_.markKilled(static_cast<uint32_t>(f.agent));
+    const auto agent = static_cast<uint32_t>(f.agent);
+    tracks_.markKilled(agent);
+    if (f.body == scenario::KilledBody::kHover) tracks_.hoverAt(agent, now_);
+    if (f.body == scenario::KilledBody::kFall) tracks_.fallFrom(agent, now_);
   }
 }
 
@@ -182,6 +188,8 @@ void WorldSim::checkCollisions() {
   counters_.skipped_positions += static_cast<uint64_t>(check.skipped_agents);
   contacts_.clear();
   for (int k : check.obstacle_collisions) {
+    // A dead body falling through the trees is not the swarm's collision; into an agent it is.
+    if (tracks_.falling(ids_[static_cast<size_t>(k)])) continue;
     const Eigen::Vector3d& p = positions_[static_cast<size_t>(k)];
     const world::SphereClearance c = world_.sphereClearance(p, radius_m_, penetration_cap_m_);
     const double depth = std::isfinite(c.clearance_m) ? std::max(0.0, -c.clearance_m) : 0.0;

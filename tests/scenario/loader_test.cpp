@@ -405,12 +405,17 @@ TEST(LoaderTest, ReadsKillsRestartsAndLateJoinsAsProcessFaults) {
       "  - {agent: 1, type: hover, at_s: 2, until_s: 4}\n"
       "  - {agent: 1, type: kill, at_s: 8, until_s: 12}\n"
       "  - {agent: 2, type: kill, at_s: 9}\n"
-      "  - {agent: 4, type: late_join, at_s: 5}\n");
+      "  - {agent: 4, type: late_join, at_s: 5}\n"
+      "  - {agent: 0, type: kill, at_s: 3, params: {body: fall}}\n"
+      "  - {agent: 3, type: kill, at_s: 20, until_s: 25, params: {body: hover}}\n");
   ASSERT_TRUE(outcome.scenario) << messages(outcome).front();
   const Scenario& s = *outcome.scenario;
   ASSERT_EQ(s.faults.size(), 1u);
+  ASSERT_EQ(s.process_faults.size(), 5u);
+  EXPECT_EQ(s.process_faults[0].body, KilledBody::kCoast);
+  EXPECT_EQ(s.process_faults[3].body, KilledBody::kFall);
+  EXPECT_EQ(s.process_faults[4].body, KilledBody::kHover);
   EXPECT_EQ(s.faults[0].fault.kind, protocol::FaultKind::kHover);
-  ASSERT_EQ(s.process_faults.size(), 3u);
   EXPECT_EQ(s.process_faults[0],
             (ProcessFaultSpec{1, ProcessFaultKind::kKill, 8.0, std::optional<double>(12.0)}));
   EXPECT_EQ(s.process_faults[1], (ProcessFaultSpec{2, ProcessFaultKind::kKill, 9.0, {}}));
@@ -438,12 +443,15 @@ TEST(LoaderTest, ChecksProcessFaults) {
   const std::string kill_at_10 = "  - {agent: 1, type: kill, at_s: 10}\n";
   const auto outcome =
       parse(head + "  - {agent: 2, type: late_join, at_s: 4, until_s: 9}\n" + kill_at_10 +
-            "  - {agent: 0, type: kill, at_s: 1, params: {body: fall}}\n");
+            "  - {agent: 0, type: kill, at_s: 1, params: {body: glide}}\n");
   const std::vector<std::string> m = messages(outcome);
   EXPECT_TRUE(contains(m,
                        "x.yaml: faults[4].until_s: a late_join has no end (it starts the "
                        "agent at at_s)"));
-  EXPECT_TRUE(contains(m, "x.yaml: faults[6].params: unknown key")) << ::testing::PrintToString(m);
+  EXPECT_TRUE(contains(m,
+                       "x.yaml: faults[6].params.body: expected one of coast, hover or fall, got "
+                       "'glide'"))
+      << ::testing::PrintToString(m);
   EXPECT_EQ(m.size(), 2u) << ::testing::PrintToString(m);
   // Once the fields read cleanly, the cross-field checks speak.
   const auto cross = parse(head + kill_at_10);
@@ -465,6 +473,13 @@ TEST(LoaderTest, ChecksProcessFaults) {
                        "x.yaml: faults (kill of agent 1 at 10 s): overlaps the kill at 8 s of "
                        "the same agent; an agent's process is absent once at a time"));
   EXPECT_EQ(c.size(), 5u) << ::testing::PrintToString(c);
+  EXPECT_TRUE(hasProblem(parse("faults: [{agent: 0, type: kill, at_s: 1, until_s: 4, "
+                               "params: {body: fall}}]\n"),
+                         "x.yaml: faults (kill of agent 0 at 1 s).until_s: a body that fell does "
+                         "not fly again: restart a coast or hover"));
+  EXPECT_TRUE(hasProblem(parse("faults: [{agent: 0, type: late_join, at_s: 1, "
+                               "params: {body: hover}}]\n"),
+                         "x.yaml: faults[0].params: unknown key"));
   EXPECT_TRUE(hasProblem(parse("agents: {count: 2}\n"
                                "faults: [{agent: 0, type: late_join, at_s: 1},\n"
                                "         {agent: 1, type: late_join, at_s: 2}]\n"),

@@ -211,6 +211,47 @@ TEST(AgentTracksTest, AKilledAgentIsDownAndFliesItsLastTrajectoryUntilANewProces
   EXPECT_EQ(events[0].kind, protocol::EventKind::kAgentUp);
 }
 
+TEST(AgentTracksTest, AKilledBodyThatHoversStopsAtTheKillUntilANewProcessSpeaks) {
+  AgentTracks tracks(starts(1), TrackParams{});
+  tracks.update(
+      sample(0, 4, 0.0, line(Eigen::Vector3d(0, 0, 3), Eigen::Vector3d(1, 0, 0), 0.0, 9.0)), 0.0,
+      7);
+  tracks.markKilled(0);
+  tracks.hoverAt(0, 2.0);
+  std::vector<protocol::AgentState> out;
+  tracks.sample(5.0, out);
+  EXPECT_TRUE(out[0].position.isApprox(Eigen::Vector3d(2, 0, 3)));  // not at x = 5
+  EXPECT_TRUE(out[0].velocity.isZero());
+  EXPECT_TRUE(tracks.inAirspace(0));
+  tracks.update(sample(0, 1, 6.0, hover(Eigen::Vector3d(2, 0, 3.5), 6.0, 5.0)), 6.0, 9);
+  tracks.sample(7.0, out);  // the new process flies it
+  EXPECT_TRUE(out[0].position.isApprox(Eigen::Vector3d(2, 0, 3.5)));
+}
+
+TEST(AgentTracksTest, AKilledBodyThatFallsDropsToTheGroundAndLeavesTheAirspace) {
+  TrackParams params;
+  params.rest_z_m = 0.15;
+  AgentTracks tracks(starts(1), params);
+  tracks.update(
+      sample(0, 4, 0.0, line(Eigen::Vector3d(0, 1, 5.05), Eigen::Vector3d(1, 0, 0), 0.0, 9.0)), 0.0,
+      7);
+  tracks.markKilled(0);
+  tracks.fallFrom(0, 2.0);
+  std::vector<protocol::AgentState> out;
+  tracks.sample(2.5, out);  // 0.5 s of free fall: 1.226 m down, at 4.905 m/s
+  EXPECT_NEAR(out[0].position.z(), 5.05 - 0.5 * 9.81 * 0.25, 1e-12);
+  EXPECT_NEAR(out[0].position.x(), 2.0, 1e-12);
+  EXPECT_NEAR(out[0].velocity.z(), -4.905, 1e-12);
+  EXPECT_TRUE(tracks.inAirspace(0));  // on its way down it can hit an agent
+  EXPECT_TRUE(tracks.falling(0));
+  tracks.sample(3.0, out);  // 4.9 m down at 1 s: on the ground (after 0.9995 s)
+  EXPECT_TRUE(out[0].position.isApprox(Eigen::Vector3d(2, 1, 0.15)));
+  EXPECT_TRUE(out[0].velocity.isZero());
+  EXPECT_FALSE(tracks.inAirspace(0));
+  tracks.sample(9.0, out);
+  EXPECT_TRUE(out[0].position.isApprox(Eigen::Vector3d(2, 1, 0.15)));
+}
+
 TEST(AgentTracksTest, ALateJoinerIsDownAndOffTheAirspaceUntilItsFirstTrajectory) {
   AgentTracks tracks(starts(2), TrackParams{});
   tracks.markJoiningLate(1);

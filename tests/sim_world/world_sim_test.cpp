@@ -250,7 +250,8 @@ TEST(WorldSimTest, AResumedWorldTakesUpTheBodiesContactsScheduleAndKillsOfTheFir
   goal.at_s = 0.8;
   goal.goal_center = Eigen::Vector3d(5, 5, 2);
   s.commands = {goal};
-  s.process_faults = {{1, scenario::ProcessFaultKind::kKill, 1.0, std::nullopt}};
+  s.process_faults = {{1, scenario::ProcessFaultKind::kKill, 1.0, std::nullopt},
+                      {0, scenario::ProcessFaultKind::kKill, 0.2, std::optional<double>(0.4)}};
   const auto feed = [](WorldSim& sim) {
     // Agent 0 hovers where agent 2 flies through from t = 1.2 to 1.8: a contact open at t = 1.6.
     sim.onTrajectory(sample(0, 1, 0.0, hover(Eigen::Vector3d(1.5, 0, 2), 0.0, 9.0)), 3);
@@ -264,6 +265,9 @@ TEST(WorldSimTest, AResumedWorldTakesUpTheBodiesContactsScheduleAndKillsOfTheFir
   first.start();
   std::vector<protocol::Command> issued;
   for (int k = 0; k <= 80; ++k) {  // to t = 1.6: agent 2 inside agent 0's sphere
+    if (k == 25) {  // agent 0's new process (source 13), after its kill from 0.2 to 0.4 s
+      first.onTrajectory(sample(0, 1, 0.5, hover(Eigen::Vector3d(1.5, 0, 2), 0.5, 9.0)), 13);
+    }
     const TickOutput& out = first.tick();
     issued.insert(issued.end(), out.commands.begin(), out.commands.end());
   }
@@ -275,9 +279,10 @@ TEST(WorldSimTest, AResumedWorldTakesUpTheBodiesContactsScheduleAndKillsOfTheFir
   WorldSim second = makeSim(s);  // no trajectory: agent 1 is dead and nobody sent one yet
   std::vector<protocol::Command> reissued;
   second.resume(snap, 84, reissued);  // the swarm flew on meanwhile
-  // Agents 0 and 2 publish (agent 1 is dead): heard since the checkpoint, they are no longer stale.
+  // Agents 0 (killed and restarted before) and 2 publish, agent 1 is dead: once heard since the
+  // checkpoint, they are no longer stale.
   EXPECT_EQ(second.staleTracks(1.6), (std::vector<uint32_t>{0, 2}));
-  second.onTrajectory(sample(0, 2, 1.66, hover(Eigen::Vector3d(1.5, 0, 2), 1.66, 9.0)), 3);
+  second.onTrajectory(sample(0, 2, 1.66, hover(Eigen::Vector3d(1.5, 0, 2), 1.66, 9.0)), 13);
   EXPECT_EQ(second.staleTracks(1.6), (std::vector<uint32_t>{2}));
   second.onTrajectory(
       sample(2, 2, 1.66, line(Eigen::Vector3d(1.66, 0, 2), Eigen::Vector3d(1, 0, 0), 1.66, 9.0)),

@@ -190,6 +190,13 @@ void faults(YAML::Emitter& out, const std::vector<FaultSpec>& list,
       key(out, "until_s");
       number(out, *f.until_s);
     }
+    if (f.body != KilledBody::kCoast) {
+      key(out, "params");
+      out << YAML::BeginMap;
+      key(out, "body");
+      out << toString(f.body);
+      out << YAML::EndMap;
+    }
     out << YAML::EndMap;
   }
   for (const auto& f : list) {

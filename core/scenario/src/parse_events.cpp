@@ -261,6 +261,11 @@ void readFault(MapReader& r, std::vector<FaultSpec>& faults,
           fault.until_s = until;
         }
       }
+      if (*process == ProcessFaultKind::kKill) {
+        MapReader params(r.take("params"), r.field("params"), r.diag());
+        params.choice("body", fault.body, killedBodyFromString, enumNames(KilledBody::kFall));
+        params.finish();
+      }
       r.finish();
       process_faults.push_back(fault);
       return;

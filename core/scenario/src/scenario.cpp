@@ -59,6 +59,12 @@ constexpr std::array<std::pair<ProcessFaultKind, const char*>, 2> kProcessFaults
     {ProcessFaultKind::kLateJoin, "late_join"},
 }};
 
+constexpr std::array<std::pair<KilledBody, const char*>, 3> kKilledBodies{{
+    {KilledBody::kCoast, "coast"},
+    {KilledBody::kHover, "hover"},
+    {KilledBody::kFall, "fall"},
+}};
+
 constexpr std::array<std::pair<ServiceProcess, const char*>, 2> kServiceProcesses{{
     {ServiceProcess::kWorld, "world"},
     {ServiceProcess::kRecorder, "recorder"},
@@ -69,6 +75,11 @@ constexpr std::array<std::pair<ServiceProcess, const char*>, 2> kServiceProcesse
 const char* toString(ProcessFaultKind kind) { return nameOf(kProcessFaults, kind); }
 std::optional<ProcessFaultKind> processFaultKindFromString(std::string_view name) {
   return lookup(kProcessFaults, name);
+}
+
+const char* toString(KilledBody body) { return nameOf(kKilledBodies, body); }
+std::optional<KilledBody> killedBodyFromString(std::string_view name) {
+  return lookup(kKilledBodies, name);
 }
 
 const char* toString(ServiceProcess process) { return nameOf(kServiceProcesses, process); }

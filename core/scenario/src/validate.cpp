@@ -118,6 +118,9 @@ void checkProcessFaults(const Scenario& s, Diagnostics& diag) {
       ++late;
       if (f.at_s <= 0.0) diag.add(path + ".at_s", "a late join needs at_s > 0");
     }
+    if (f.until_s && f.body == KilledBody::kFall) {
+      diag.add(path + ".until_s", "a body that fell does not fly again: restart a coast or hover");
+    }
     if (f.until_s) {
       if (*f.until_s <= f.at_s) {
         diag.add(path + ".until_s",

@@ -26,6 +26,10 @@ struct TrackParams {
   // publish every replanning period (1 s); 6 s tolerates five lost broadcasts in a row, which
   // 20 % loss produces now and then in a 20-agent flight (3 s flagged healthy agents down).
   double down_after_s = 6.0;
+  // A killed body that falls (scenario::KilledBody::kFall) drops straight down at this
+  // acceleration to rest_z_m (the ground at z = 0 plus the agent's radius).
+  double gravity_mps2 = 9.81;
+  double rest_z_m = 0.15;
 };
 
 enum class TrackUpdate {
@@ -66,7 +70,11 @@ struct AgentTrack {
   bool absent = false;
   bool joins_late = false;  // not started yet: its body waits off the airspace at `start`
   std::optional<uint32_t> dead_source;             // the killed process, while absent after a kill
-  Eigen::Vector3d hold = Eigen::Vector3d::Zero();  // m: crash position
+  Eigen::Vector3d hold = Eigen::Vector3d::Zero();  // m: crash, hover or fall-start position
+  bool hovering = false;      // killed with body hover: held at `hold` until a new process speaks
+  bool falling = false;       // killed with body fall: dropping from `hold` since fall_start_s
+  double fall_start_s = 0.0;  // s
+  bool landed = false;        // a fall that reached the ground: off the airspace
 };
 
 // Counters of what the tracks dropped.
@@ -98,10 +106,15 @@ class AgentTracks {
   void markJoiningLate(uint32_t agent);
   // False for a late joiner not heard yet: its body is not flying.
   bool inAirspace(uint32_t agent) const {
-    return !tracks_[agent].joins_late && !tracks_[agent].crashed;
+    return !tracks_[agent].joins_late && !tracks_[agent].crashed && !tracks_[agent].landed;
   }
   // The agent stops where it is at `now` (position held, velocity zero) and stays down.
   void crash(uint32_t agent, double now);
+  // A killed agent's body (after markKilled) hovers where it is at `now` until a new process
+  // speaks for it, or falls from there to the ground and stays.
+  void hoverAt(uint32_t agent, double now);
+  void fallFrom(uint32_t agent, double now);
+  bool falling(uint32_t agent) const { return tracks_[agent].falling; }
   // Up and down transitions at `now`: kAgentUp when an agent is first heard (or heard again after
   // being down); kAgentDown when it has crashed or, once `started`, nothing came for
   // down_after_s (also if it was never heard). Appends events (seq 0; the publisher numbers

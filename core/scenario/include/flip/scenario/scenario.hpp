@@ -196,17 +196,25 @@ struct FaultSpec {
 // runtime.md, "Process faults"). kKill: SIGKILL at at_s; with until_s, a new process for the same
 // agent starts then (a restart) and rejoins the swarm. kLateJoin: the agent's process first starts
 // at at_s (until then its body waits at its start position, outside the collision checks).
-// Meanwhile the body of a killed agent keeps flying its last committed trajectory and holds its
-// end, which is what the others predict of it.
 enum class ProcessFaultKind { kKill, kLateJoin };
+
+// What a killed agent's body does (a kill's `params: {body: ...}`). kCoast: it flies its last
+// committed trajectory on and holds its end (a flight controller keeping its last setpoints),
+// which is what the others predict of it. kHover: it stops where it is at the kill. kFall: it
+// drops to the ground and stays there (no restart). The others hold its last broadcast either
+// way: a hover or a fall is not what they predict.
+enum class KilledBody { kCoast, kHover, kFall };
+const char* toString(KilledBody body);  // "coast", "hover", "fall"
+std::optional<KilledBody> killedBodyFromString(std::string_view name);
 const char* toString(ProcessFaultKind kind);  // "kill", "late_join"
 std::optional<ProcessFaultKind> processFaultKindFromString(std::string_view name);
 
 struct ProcessFaultSpec {
   int agent = 0;  // agent id in [0, agents.count)
   ProcessFaultKind kind = ProcessFaultKind::kKill;
-  double at_s = 0.0;              // sim time of the kill, or of the late start, seconds
-  std::optional<double> until_s;  // kKill only: sim time of the restart; none = stays dead
+  double at_s = 0.0;                     // sim time of the kill, or of the late start, seconds
+  std::optional<double> until_s;         // kKill only: sim time of the restart; none = stays dead
+  KilledBody body = KilledBody::kCoast;  // kKill only
   bool operator==(const ProcessFaultSpec&) const = default;
   // Sim-time window in which the agent has no process: [at_s, until_s) for a kill, [0, at_s) for
   // a late join.
