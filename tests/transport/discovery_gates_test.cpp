@@ -313,6 +313,51 @@ TEST(DiscoveryGates, AnnouncementsThinOutOnceThePeerTalksToUsAndResumeWhenItRest
   EXPECT_EQ(gates.announcementsSuppressed(), 1u);
 }
 
+// An INFO_DST submessage naming `prefix`.
+Bytes destination(const protocol::GuidPrefix& prefix) {
+  return Bytes(prefix.begin(), prefix.end());
+}
+
+TEST(DiscoveryGates, OnlyTrafficAddressedToUsSaysWhatAPeerHasOfOurs) {
+  const auto t0 = DiscoveryGates::Clock::time_point{} + 100s;
+  DiscoveryGateParams params = bothGates();
+  params.own_prefix = protocol::makeGuidPrefix(20, 2);  // a restarted world
+  DiscoveryGates gates(params);
+  const protocol::GuidPrefix predecessor = protocol::makeGuidPrefix(20, 1);
+  Datagram heartbeat;
+  heartbeat.sub(rtps_id::kHeartbeat, heartbeatBody(kSedpPublicationsWriter, 1, 6));
+  const auto beat = gates.classify(heartbeat.data(), heartbeat.size());
+  ASSERT_TRUE(beat);
+  const uint32_t host = 0x7f000001;
+  const uint32_t peer7 = 7410 + 2 * 7;
+  EXPECT_TRUE(gates.allow(*beat, host, peer7, t0));
+  // Participant 7 still acknowledges the dead predecessor's writer (it had 9 changes) on our
+  // ports: that is not what it holds of ours, so our heartbeats keep going.
+  Datagram stale;
+  stale.sub(rtps_id::kInfoDestination, destination(predecessor))
+      .sub(rtps_id::kAckNack, ackNackBody(kSedpPublicationsWriter, 10));
+  gates.onArrival(stale.data(), stale.size(), 7, 1);
+  EXPECT_TRUE(gates.allow(*beat, host, peer7, t0 + 1s));
+  EXPECT_TRUE(gates.allow(*beat, host, peer7, t0 + 2s));
+  EXPECT_EQ(gates.heartbeatsSuppressed(), 0u);
+  // Its ACKNACK to us does.
+  Datagram ours;
+  ours.sub(rtps_id::kInfoDestination, destination(params.own_prefix))
+      .sub(rtps_id::kAckNack, ackNackBody(kSedpPublicationsWriter, 7));
+  gates.onArrival(ours.data(), ours.size(), 7, 1);
+  EXPECT_TRUE(gates.allow(*beat, host, peer7, t0 + 3s));  // the one after its first ACKNACK
+  EXPECT_FALSE(gates.allow(*beat, host, peer7, t0 + 4s));
+  // Announcements: the stale traffic did not make us think it knows us (0.5 s resends).
+  Datagram announcement;
+  announcement.sub(rtps_id::kData, dataBody(kSpdpWriter, {1, 2}));
+  const auto spdp = gates.classify(announcement.data(), announcement.size());
+  ASSERT_TRUE(spdp);
+  DiscoveryGates fresh(params);
+  fresh.onArrival(stale.data(), stale.size(), 7, 1);
+  EXPECT_TRUE(fresh.allow(*spdp, host, peer7, t0));
+  EXPECT_TRUE(fresh.allow(*spdp, host, peer7, t0 + 600ms));
+}
+
 TEST(RtpsCensus, ClassifiesSubmessagesByKindAndFamily) {
   Datagram d;
   d.sub(rtps_id::kInfoTimestamp, timestamp(1))

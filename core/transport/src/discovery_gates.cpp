@@ -3,6 +3,8 @@
 
 #include <algorithm>
 
+#include "rtps_wire.hpp"
+
 namespace flip::transport::detail {
 
 DiscoveryGates::DiscoveryGates(const DiscoveryGateParams& params) : params_(params) {
@@ -63,9 +65,41 @@ bool DiscoveryGates::allow(const Outgoing& datagram, uint32_t ipv4, uint32_t por
   return needed;
 }
 
+namespace {
+
+// True when the datagram carries an INFO_DST naming `prefix`.
+bool addressedTo(const uint8_t* data, uint32_t size, const protocol::GuidPrefix& prefix) {
+  bool found = false;
+  forEachSubmessage(data, size, [&](const WireSubmessage& m) {
+    if (m.id == rtps_id::kInfoDestination && m.body_size >= prefix.size() &&
+        std::equal(prefix.begin(), prefix.end(), m.body)) {
+      found = true;
+      return false;
+    }
+    return true;
+  });
+  return found;
+}
+
+}  // namespace
+
+void DiscoveryGates::setOwnPrefix(const protocol::GuidPrefix& prefix) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  params_.own_prefix = prefix;
+}
+
 void DiscoveryGates::onArrival(const uint8_t* data, uint32_t size, uint32_t index,
                                uint32_t incarnation) {
   const bool announcement = spdpAnnouncementHash(data, size).has_value();
+  protocol::GuidPrefix own;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    own = params_.own_prefix;
+  }
+  const bool own_known = std::any_of(own.begin(), own.end(), [](uint8_t b) { return b != 0; });
+  if (!announcement && own_known && !addressedTo(data, size, own)) {
+    return;  // for someone else (a predecessor on our ports): says nothing of what it has of ours
+  }
   std::vector<std::pair<uint32_t, int64_t>> acks;
   if (!announcement && heartbeats_) {
     acks = sedpAckNacks(data, size);

@@ -29,6 +29,12 @@ struct DiscoveryGateParams {
   uint32_t participant_gain = 2;
   // Who sent an arriving datagram; null = FLIP prefixes only (a plain run).
   std::shared_ptr<const protocol::SenderDirectory> senders;
+  // This participant's GUID prefix (all zero: not known). Once known, only traffic addressed to
+  // it (an INFO_DST naming it) tells the gates what a peer has of ours: a peer still talking to
+  // a dead predecessor on our ports (a restarted process inherits its index and ports, and the
+  // peer keeps the old proxy for its lease) knows nothing of us, and its ACKNACKs count that
+  // predecessor's sequence numbers.
+  protocol::GuidPrefix own_prefix{};
 
   bool any() const {
     return announcement_min_interval.count() > 0 || heartbeat_refresh.count() > 0;
@@ -60,6 +66,8 @@ class DiscoveryGates {
   }
   // A datagram from run participant (index, incarnation) reached Fast DDS.
   void onArrival(const uint8_t* data, uint32_t size, uint32_t index, uint32_t incarnation);
+  // The prefix Fast DDS gave the participant (a secured one differs from the one asked for).
+  void setOwnPrefix(const protocol::GuidPrefix& prefix);
 
   uint64_t announcementsSuppressed() const;
   uint64_t heartbeatsSuppressed() const;

@@ -378,6 +378,7 @@ Result<std::unique_ptr<Participant>> Participant::make(const ParticipantConfig& 
   gates.first_metatraffic_port = port.getUnicastPort(domain, 0);
   gates.participant_gain = port.participantIDGain;
   gates.senders = core->senders;
+  gates.own_prefix = core->prefix;
   if (gates.any()) {
     core->gates = std::make_shared<detail::DiscoveryGates>(gates);
   }
@@ -415,6 +416,7 @@ Result<std::unique_ptr<Participant>> Participant::make(const ParticipantConfig& 
   }
   const auto& actual = core->participant->guid().guidPrefix.value;
   std::copy(std::begin(actual), std::end(actual), core->prefix.begin());
+  if (core->gates) core->gates->setOwnPrefix(core->prefix);
   if (config.security.enabled && !protocol::isAuthenticatedPrefix(core->prefix.data())) {
     // Fast DDS 2.9 silently runs a participant unsecured when a plugin name is unknown.
     return Error{where.str() +
