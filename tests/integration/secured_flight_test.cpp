@@ -154,22 +154,32 @@ TEST(SecuredFlightTest, ASecuredSwarmFliesWithItsDefaultStaticCatalogue) {
   EXPECT_TRUE(fs::exists(flip::security::SecurityDir::ofRun(run).governance()));
 }
 
-TEST(SecuredFlightTest, ASecuredSwarmFliesAndOutsidersNeitherReadNorCommandIt) {
-  const flip_test::TempDir temp("flight_secured");
-  const fs::path run = temp / "run";
-  // SEDP, so that any participant could match the run's endpoints but for security (a static
-  // catalogue would leave out participants outside the run's layout by itself).
-  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml",
-                         "--agents", std::to_string(kAgents), "--secure", "--set",
-                         "network.endpoint_discovery=simple", "--out", run.string(), "--quiet"},
-                        {}, std::chrono::seconds(30));
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+// `flip run smoke20.yaml --agents N --secure` with SEDP, so that any participant could match the
+// run's endpoints but for security (a static catalogue would leave out participants outside the
+// run's layout by itself).
+ChildProcess launchSecuredSmoke(const fs::path& run, int agents) {
+  return ChildProcess({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml",
+                       "--agents", std::to_string(agents), "--secure", "--set",
+                       "network.endpoint_discovery=simple", "--out", run.string(), "--quiet"},
+                      {}, std::chrono::seconds(30));
+}
+
+// The run's DDS domain once it is ready (ready.json), or -1 if it is not by `deadline`.
+int readyDomain(const fs::path& run, std::chrono::steady_clock::time_point deadline) {
   while (!fs::exists(run / "ready.json") && std::chrono::steady_clock::now() < deadline) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
-  ASSERT_TRUE(fs::exists(run / "ready.json")) << "the secured swarm never became ready";
-  const int domain = readJson(run / "processes.json").value("domain_id", -1);
-  ASSERT_GE(domain, 0);
+  if (!fs::exists(run / "ready.json")) return -1;
+  return readJson(run / "processes.json").value("domain_id", -1);
+}
+
+TEST(SecuredFlightTest, ASecuredSwarmFliesAndOutsidersNeitherReadNorCommandIt) {
+  const flip_test::TempDir temp("flight_secured");
+  const fs::path run = temp / "run";
+  ChildProcess launcher = launchSecuredSmoke(run, kAgents);
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  const int domain = readyDomain(run, deadline);
+  ASSERT_GE(domain, 0) << "the secured swarm never became ready";
   const auto d = static_cast<uint32_t>(domain);
   const protocol::RunLayout layout{kAgents};
 
@@ -260,17 +270,10 @@ TEST(SecuredFlightTest, ACycloneDdsReaderSeesTheSecuredRunsParticipantsButReadsN
   const flip_test::TempDir temp("flight_secured_cyclone");
   const fs::path run = temp / "run";
   constexpr int kProbedAgents = 4;
-  ChildProcess launcher({FLIP_LAUNCH_BIN, "run", std::string(FLIP_SCENARIO_DIR) + "/smoke20.yaml",
-                         "--agents", std::to_string(kProbedAgents), "--secure", "--set",
-                         "network.endpoint_discovery=simple", "--out", run.string(), "--quiet"},
-                        {}, std::chrono::seconds(30));
+  ChildProcess launcher = launchSecuredSmoke(run, kProbedAgents);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (!fs::exists(run / "ready.json") && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  }
-  ASSERT_TRUE(fs::exists(run / "ready.json")) << "the secured swarm never became ready";
-  const int domain = readJson(run / "processes.json").value("domain_id", -1);
-  ASSERT_GE(domain, 0);
+  const int domain = readyDomain(run, deadline);
+  ASSERT_GE(domain, 0) << "the secured swarm never became ready";
   const protocol::RunLayout layout{kProbedAgents};
 
   // The recorder reports the running clock about once a second after the start.
