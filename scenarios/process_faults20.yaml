@@ -2,10 +2,8 @@
 # 10 % of the swarm (agents 3 and 11) is SIGKILLed at 8 s, agent 3 is started again at 13 s
 # (a restart: it takes its body's position from the ground truth and rejoins), and agent 16 joins
 # late, at 6 s, from its start position. The bodies of killed agents keep flying their last
-# committed trajectory (what the others hold of them). The recorder is killed at 10 s and started
-# again at 16 s: it appends to the run's files and takes up their statistics. The world is killed
-# at 20 s and started again at 24 s: meanwhile the agents keep time on their own clocks and fly
-# on; the new world takes up its checkpoint (world_state.json).
+# committed trajectory (what the others hold of them). restarts20.yaml restarts the world and the
+# recorder instead.
 # docs/resilience.md has the numbers.
 name: process_faults20
 seed: 20
@@ -47,5 +45,3 @@ faults:
   - {agent: 3, type: kill, at_s: 8, until_s: 13}
   - {agent: 11, type: kill, at_s: 8}
   - {agent: 16, type: late_join, at_s: 6}
-  - {process: recorder, type: kill, at_s: 10, until_s: 16}
-  - {process: world, type: kill, at_s: 20, until_s: 24}

@@ -90,6 +90,9 @@ bool WorldNode::resumeFromCheckpoint() {
   std::vector<uint32_t> stale = sim_->staleTracks(c->sim_time);
   while (!stale.empty() && wall() - wait_from < kFreshTracksWaitS) {
     if (!waitUntil(wall() + kFreshTracksPollS)) return false;
+    // The swarm's clocks go on meanwhile: judge its trajectories at their time, not the wait's
+    // start (else they look ahead of time and are dropped).
+    sim_->skipTo(resumeTick(*c, wall(), scenario_.world.clock.tick_hz));
     takeTrajectories();
     stale = sim_->staleTracks(c->sim_time);
   }
