@@ -202,7 +202,10 @@ void AgentNode::takeInputs() {
     clock_running_ = ticks.back().running;
     // A running clock is the start signal too: a lost or missed kStart command must not leave
     // this agent hovering while the others fly.
-    if (clock_running_) mission_.start();
+    if (clock_running_) {
+      mission_.start();
+      participant_->clockStarted();  // network.impair_from: clock_start
+    }
     lockstep_ = ticks.back().lockstep;
     io_->trajectories->setSimTime(sim_time_);
     participant_->setSimTime(sim_time_);  // windowed link rules of the emulated network

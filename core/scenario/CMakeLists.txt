@@ -12,6 +12,7 @@ add_library(flip_scenario STATIC
   src/parse_sections.cpp
   src/planner_params.cpp
   src/scenario.cpp
+  src/sweep.cpp
   src/validate.cpp
   src/yaml_reader.cpp)
 add_library(flip::scenario ALIAS flip_scenario)

@@ -187,6 +187,7 @@ void WorldNode::publishClock(bool running) {
   c.rate = scenario_.world.clock.real_time_factor;
   c.running = running;
   c.lockstep = scenario_.world.clock.lockstep;
+  if (running) participant_->clockStarted();  // network.impair_from: clock_start
   if (!clock_->publish(c)) {
     ++publish_failures_;
   }

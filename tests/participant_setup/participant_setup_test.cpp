@@ -131,6 +131,9 @@ TEST(ParticipantSetupTest, AnUnimpairedNetworkIsDisabled) {
   s.network.links.push_back({agent(1), any(), {}});
   s.network.links.back().link.latency_ms = 5.0;
   EXPECT_TRUE(toNetworkEmulation(s.network, 3)->enabled);
+  EXPECT_FALSE(toNetworkEmulation(s.network, 3)->from_clock_start);
+  s.network.impair_from = scenario::ImpairFrom::kClockStart;
+  EXPECT_TRUE(toNetworkEmulation(s.network, 3)->from_clock_start);
 }
 
 TEST(ParticipantSetupTest, EveryRoleGetsItsPlaceInTheRunLayout) {

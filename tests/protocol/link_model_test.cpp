@@ -271,6 +271,23 @@ TEST(LinkModelTest, MetatrafficAndForeignDatagramsPassWhenExempted) {
   EXPECT_EQ(emulator.counters().total.received, 4u);  // reset keeps the counters
 }
 
+TEST(LinkModelTest, ImpairmentsWaitForTheClockWhenAskedAndStayOnOnceItStarted) {
+  NetworkEmulation e;
+  e.enabled = true;
+  e.defaults.loss = 1.0;
+  e.from_clock_start = true;
+  NetworkEmulator emulator(e, 0);
+  EXPECT_FALSE(emulator.onDatagram(1, Channel::kMetatraffic).drop);  // discovery: clean
+  EXPECT_FALSE(emulator.onDatagram(1, Channel::kUserData).drop);
+  emulator.clockStarted();
+  EXPECT_TRUE(emulator.onDatagram(1, Channel::kMetatraffic).drop);
+  EXPECT_TRUE(emulator.onDatagram(1, Channel::kUserData).drop);
+  emulator.reset(e);  // new parameters mid-run: the clock has still started
+  EXPECT_TRUE(emulator.onDatagram(1, Channel::kUserData).drop);
+  EXPECT_EQ(emulator.counters().total.received, 5u);
+  EXPECT_EQ(emulator.counters().total.dropped(), 3u);
+}
+
 TEST(LinkModelTest, RejectsInvalidParametersNamingTheField) {
   LinkParams p;
   EXPECT_TRUE(checkLinkParams(p).ok());

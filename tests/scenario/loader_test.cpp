@@ -196,6 +196,18 @@ TEST(LoaderTest, ReadsTheEndpointDiscoveryMode) {
                          "static, got 'statik' (did you mean 'static'?)"));
 }
 
+TEST(LoaderTest, ReadsWhenTheImpairmentsStart) {
+  const auto fallback = parse(kMinimal);
+  ASSERT_TRUE(fallback.scenario);
+  EXPECT_EQ(fallback.scenario->network.impair_from, ImpairFrom::kDiscovery);
+  const auto late = parse(kMinimal, {"network.impair_from=clock_start"});
+  ASSERT_TRUE(late.scenario) << messages(late).front();
+  EXPECT_EQ(late.scenario->network.impair_from, ImpairFrom::kClockStart);
+  EXPECT_TRUE(hasProblem(parse("agents: {count: 4}\nnetwork: {impair_from: start}\n"),
+                         "x.yaml: network.impair_from: expected one of discovery or clock_start, "
+                         "got 'start'"));
+}
+
 TEST(LoaderTest, ReadsTheSimTimeWindowOfALinkOverride) {
   const auto windowed = parse(
       "agents: {count: 8}\nnetwork:\n  links:\n"

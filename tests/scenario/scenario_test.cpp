@@ -134,6 +134,7 @@ Scenario randomScenario(std::mt19937_64& rng) {
   s.network.default_link = {100.0 * u(rng), 10.0 * u(rng), u(rng),
                             GilbertElliottSpec{u(rng), u(rng), u(rng)}};
   s.network.endpoint_discovery = static_cast<EndpointDiscoveryMode>(rng() % 3);
+  s.network.impair_from = static_cast<ImpairFrom>(rng() % 2);
   s.network.links = {
       {agent(1), kWorld, {u(rng), 0.0, 0.2, std::nullopt}, 2.0 + u(rng), 10.0 + u(rng)},
       {kAny, Endpoint{Endpoint::Kind::kRecorder, -1}, {0.0, 1.0, 0.0, std::nullopt}}};

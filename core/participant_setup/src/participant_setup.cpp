@@ -193,6 +193,7 @@ Result<protocol::NetworkEmulation> toNetworkEmulation(const scenario::NetworkSpe
   emulation.seed = network.seed;
   emulation.defaults = toLinkParams(network.default_link);
   emulation.enabled = emulation.defaults.impaired();
+  emulation.from_clock_start = network.impair_from == scenario::ImpairFrom::kClockStart;
   emulation.simulator = protocol::RunLayout{agent_count}.worldIndex();
   // Partitions first: a cut wins over any override of the same link.
   for (const scenario::PartitionSpec& partition : network.partitions) {

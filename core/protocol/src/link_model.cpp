@@ -206,7 +206,8 @@ Verdict NetworkEmulator::onDatagram(const std::optional<uint32_t>& sender, Chann
   } else {
     ++counters_.foreign;
   }
-  if (!emulation_.enabled || (!sender && !emulation_.impair_foreign) ||
+  if (!emulation_.enabled || (emulation_.from_clock_start && !clock_started_) ||
+      (!sender && !emulation_.impair_foreign) ||
       (channel == Channel::kMetatraffic && !emulation_.impair_metatraffic)) {
     return {};
   }

@@ -115,6 +115,8 @@ void network(YAML::Emitter& out, const NetworkSpec& n) {
   out << std::to_string(n.seed);
   key(out, "endpoint_discovery");
   out << toString(n.endpoint_discovery);
+  key(out, "impair_from");
+  out << toString(n.impair_from);
   key(out, "default");
   out << YAML::BeginMap;
   linkFields(out, n.default_link);

@@ -146,6 +146,8 @@ void readNetwork(MapReader& root, NetworkSpec& network) {
   r.seed("seed", network.seed);
   r.choice("endpoint_discovery", network.endpoint_discovery, endpointDiscoveryModeFromString,
            enumNames(EndpointDiscoveryMode::kStatic));
+  r.choice("impair_from", network.impair_from, impairFromFromString,
+           enumNames(ImpairFrom::kClockStart));
   MapReader def(r.take("default"), r.field("default"), r.diag());
   readLinkFields(def, network.default_link);
   def.finish();

@@ -54,6 +54,11 @@ constexpr std::array<std::pair<EndpointDiscoveryMode, const char*>, 3> kDiscover
     {EndpointDiscoveryMode::kStatic, "static"},
 }};
 
+constexpr std::array<std::pair<ImpairFrom, const char*>, 2> kImpairFrom{{
+    {ImpairFrom::kDiscovery, "discovery"},
+    {ImpairFrom::kClockStart, "clock_start"},
+}};
+
 constexpr std::array<std::pair<ProcessFaultKind, const char*>, 2> kProcessFaults{{
     {ProcessFaultKind::kKill, "kill"},
     {ProcessFaultKind::kLateJoin, "late_join"},
@@ -103,6 +108,11 @@ std::optional<PlannerMethod> plannerMethodFromString(std::string_view name) {
 const char* toString(EndpointDiscoveryMode mode) { return nameOf(kDiscoveryModes, mode); }
 std::optional<EndpointDiscoveryMode> endpointDiscoveryModeFromString(std::string_view name) {
   return lookup(kDiscoveryModes, name);
+}
+
+const char* toString(ImpairFrom from) { return nameOf(kImpairFrom, from); }
+std::optional<ImpairFrom> impairFromFromString(std::string_view name) {
+  return lookup(kImpairFrom, name);
 }
 
 EndpointDiscoveryMode resolveEndpointDiscovery(EndpointDiscoveryMode mode, int agent_count,

@@ -69,7 +69,7 @@ void Diagnostics::blame(const std::string& field, const std::string& reason, boo
   // unknown key is also blamed on an override that wrote below it, since the override created it.
   for (auto it = overrides_.rbegin(); it != overrides_.rend(); ++it) {
     if (covers(it->path, field) || (created && covers(field, it->path))) {
-      addForSource("--set " + it->argument, field, reason);
+      addForSource(it->source.empty() ? "--set " + it->argument : it->source, field, reason);
       return;
     }
   }

@@ -58,6 +58,11 @@ void EmulatorHub::setSimTime(double now) {
   emulator_.setSimTime(now);
 }
 
+void EmulatorHub::clockStarted() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  emulator_.clockStarted();
+}
+
 void EmulatorHub::reset(protocol::NetworkEmulation emulation) {
   std::lock_guard<std::mutex> lock(mutex_);
   emulator_.reset(std::move(emulation));

@@ -42,6 +42,7 @@ class EmulatorHub {
                    std::chrono::steady_clock::time_point now);
   void reset(protocol::NetworkEmulation emulation);
   void setSimTime(double now);
+  void clockStarted();
   protocol::NetworkCounters counters() const;
   void addQueued(int64_t delta) { queued_.fetch_add(delta, std::memory_order_relaxed); }
 

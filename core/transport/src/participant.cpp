@@ -468,6 +468,8 @@ Status Participant::setEmulation(const protocol::NetworkEmulation& emulation) {
 
 void Participant::setSimTime(double now) { core_->hub->setSimTime(now); }
 
+void Participant::clockStarted() { core_->hub->clockStarted(); }
+
 const ParticipantConfig& Participant::config() const { return core_->config; }
 
 protocol::GuidPrefix Participant::guidPrefix() const { return core_->prefix; }

@@ -192,6 +192,7 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
   params.process_actions = processActions(process_faults);
   params.late_joiners = lateJoiners(process_faults);
   params.real_time_factor = s.world.clock.real_time_factor;
+  params.impair_from = scenario::toString(s.network.impair_from);
   params.world_bin = bins.world;
   params.recorder_bin = bins.recorder;
   params.agent_bin = bins.agent;

@@ -1,6 +1,8 @@
 // Supervisor life cycle: spawn, wait for ready, progress, timeout, signals, staged teardown.
 #include "flip/launch/supervisor.hpp"
 
+#include "flip/launch/blocked_signals.hpp"
+
 #include <signal.h>
 #include <unistd.h>
 
@@ -14,39 +16,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr double kPipeProgressPeriodS = 10.0;  // status line period when stdout is not a TTY
-
-// Blocks the signals the supervisor waits for; restores the previous mask when destroyed.
-class BlockedSignals {
- public:
-  BlockedSignals() {
-    sigemptyset(&set_);
-    for (int sig : {SIGINT, SIGTERM, SIGHUP, SIGCHLD}) sigaddset(&set_, sig);
-    sigprocmask(SIG_BLOCK, &set_, &previous_);
-  }
-  ~BlockedSignals() {
-    // Drop what is still pending (late SIGCHLDs) before unblocking, so nothing fires afterwards.
-    timespec zero{0, 0};
-    while (sigtimedwait(&set_, nullptr, &zero) > 0) {
-    }
-    sigprocmask(SIG_SETMASK, &previous_, nullptr);
-  }
-  BlockedSignals(const BlockedSignals&) = delete;
-  BlockedSignals& operator=(const BlockedSignals&) = delete;
-
-  // Waits up to `seconds`; returns the signal number, or 0 on timeout.
-  int wait(double seconds) const {
-    timespec t{static_cast<time_t>(seconds),
-               static_cast<long>((seconds - static_cast<time_t>(seconds)) * 1e9)};
-    const int sig = sigtimedwait(&set_, nullptr, &t);
-    return sig > 0 ? sig : 0;
-  }
-
- private:
-  sigset_t set_;
-  sigset_t previous_;
-};
-
-bool isStopSignal(int sig) { return sig == SIGINT || sig == SIGTERM || sig == SIGHUP; }
 
 class Run {
  public:
@@ -322,6 +291,11 @@ void Run::finish() {
     (*summary)["processes_killed_as_scheduled"] = report_.killed_as_scheduled;
     (*summary)["processes_started_in_flight"] = report_.started_in_flight;
     (*summary)["process_start_failures"] = report_.start_failures;
+    // What a sweep compares besides the flight: the start-up, the whole run, how the network was
+    // impaired during it.
+    (*summary)["impair_from"] = p_.impair_from;
+    (*summary)["discovery_wall_s"] = report_.ready_after_s;
+    (*summary)["launch_wall_s"] = report_.wall_s;
     if (auto s = writeFileAtomically(p_.paths.summary(), summary->dump(2) + "\n"); !s) {
       event(s.error().message);
     }

@@ -83,7 +83,10 @@ void RecorderNode::logLimited(const std::string& message, double wall_s) {
 void RecorderNode::drain(double wall_s) {
   std::vector<protocol::ClockTick> ticks;
   clock_->take(ticks);
-  for (const protocol::ClockTick& t : ticks) recorder_->onClock(t, wall_s);
+  for (const protocol::ClockTick& t : ticks) {
+    recorder_->onClock(t, wall_s);
+    if (t.running) participant_->clockStarted();  // network.impair_from: clock_start
+  }
   trajectories_->setSimTime(recorder_->simTime());
   participant_->setSimTime(recorder_->simTime());  // windowed link rules of the emulated network
 

@@ -78,6 +78,9 @@ struct NetworkEmulation {
   std::vector<LinkRule> rules;     // first match wins; e.g. {3, kAny, loss 1} cuts agent 3 off
   bool impair_metatraffic = true;  // false: discovery and heartbeats pass unimpaired
   bool impair_foreign = false;     // true: also impair datagrams from non-FLIP participants
+  // true: every datagram passes untouched (still counted) until NetworkEmulator::clockStarted():
+  // discovery runs on clean links and only the flight is impaired.
+  bool from_clock_start = false;
   // The simulator's participant (the world: the agents' bodies, the clock, the ground truth).
   // Neither the defaults nor a rule with a wildcard on its side apply to its links, only a rule
   // that names it: a body flies the plan its agent made, whatever the radio delivers to others.
@@ -151,6 +154,9 @@ class NetworkEmulator {
   Verdict onDatagram(const std::optional<uint32_t>& sender, Channel channel);
   // The run's sim time, which decides the windowed rules in force (0 until the clock runs).
   void setSimTime(double now) { now_s_ = now; }
+  // This process has seen the run's clock start (sticky): impairments apply from now on when
+  // NetworkEmulation::from_clock_start.
+  void clockStarted() { clock_started_ = true; }
   const NetworkCounters& counters() const { return counters_; }
   const NetworkEmulation& emulation() const { return emulation_; }
   // New parameters; link states restart, counters are kept.
@@ -162,6 +168,7 @@ class NetworkEmulator {
   NetworkEmulation emulation_;
   uint32_t self_;
   double now_s_ = 0.0;
+  bool clock_started_ = false;
   // One model per (sender, channel, rule in force): key (rule + 1) << 33 | sender << 1 | channel.
   std::map<uint64_t, LinkModel> models_;
   NetworkCounters counters_;

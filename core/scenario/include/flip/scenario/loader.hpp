@@ -18,6 +18,8 @@ struct Override {
   std::string argument;  // the text as given, for messages
   std::string path;
   std::string value;
+  // Who gave it, in messages; empty: "--set <argument>" (a sweep names its file and field).
+  std::string source;
 };
 
 // Splits "key=value"; the error names the argument ("--set agents.count: expected key=value").

@@ -165,8 +165,16 @@ struct PartitionSpec {
   bool cuts(const Endpoint& from, const Endpoint& to) const;
 };
 
+// When the emulated impairments start to apply. kDiscovery: from the first datagram, so a lossy
+// network slows the start-up too. kClockStart: once a process has seen the run's clock start;
+// discovery runs on clean links and only the flight is impaired (a faster sweep under heavy loss).
+enum class ImpairFrom { kDiscovery, kClockStart };
+const char* toString(ImpairFrom from);
+std::optional<ImpairFrom> impairFromFromString(std::string_view name);
+
 struct NetworkSpec {
   EndpointDiscoveryMode endpoint_discovery = EndpointDiscoveryMode::kAuto;
+  ImpairFrom impair_from = ImpairFrom::kDiscovery;
   LinkSpec default_link;  // every sender -> receiver pair without an override
   std::vector<PartitionSpec> partitions;
   std::vector<LinkOverride> links;  // the first entry that matches a link wins

@@ -164,6 +164,9 @@ class Participant {
   // The run's sim time as this process last saw it: it decides which windowed link rules
   // (LinkRule::from_s, until_s) are in force. Processes call it as their clock advances.
   void setSimTime(double now);
+  // This process has seen the run's clock running (sticky; cheap to repeat): impairments that
+  // wait for the clock (NetworkEmulation::from_clock_start) apply from now on.
+  void clockStarted();
 
   const ParticipantConfig& config() const;
   // The prefix Fast DDS uses: the FLIP prefix, or under security the one PKI-DH derived.

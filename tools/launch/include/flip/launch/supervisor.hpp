@@ -32,6 +32,7 @@ struct SupervisorParams {
   std::vector<ProcessAction> process_actions;
   std::set<int> late_joiners;
   double real_time_factor = 1.0;  // the scenario's: the sim clock's rate before it is measured
+  std::string impair_from = "discovery";  // network.impair_from, copied into summary.json
   std::filesystem::path world_bin;
   std::filesystem::path recorder_bin;
   std::filesystem::path agent_bin;
