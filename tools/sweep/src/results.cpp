@@ -125,15 +125,16 @@ std::string resultsMarkdown(const ReportHeader& h, const std::vector<RunResult>&
   out << "Per cell, mean ± standard deviation over the runs that completed (`ok`): the fraction "
          "of normal agents at their goal, collisions (obstacle + agent starts), e_dist over the "
          "normal agents (m), planning time (ms), messages dropped (emulated losses and rejected "
-         "samples, all processes) and the wall time of one run (s). Every run's numbers are in "
+         "samples, all processes), the real-time factor the flight kept and the wall time of one "
+         "run (s). Every run's numbers are in "
          "results.csv.\n\n";
   out << "| cell | settings | ok | goal reached | collisions | e_dist normal | t_plan ms | "
-         "dropped | wall s |\n";
-  out << "|---:|---|---:|---|---|---|---|---|---|\n";
+         "dropped | rtf | wall s |\n";
+  out << "|---:|---|---:|---|---|---|---|---|---|---|\n";
   std::size_t i = 0;
   while (i < results.size()) {
     const int cell = results[i].run->cell;
-    std::vector<double> goal, collisions, e_dist, t_plan, dropped, wall;
+    std::vector<double> goal, collisions, e_dist, t_plan, dropped, rtf, wall;
     int ok = 0;
     int runs = 0;
     int failed = 0;
@@ -157,13 +158,15 @@ std::string resultsMarkdown(const ReportHeader& h, const std::vector<RunResult>&
       if (const auto v = field(s, "e_dist_normal_mean")) e_dist.push_back(*v);
       if (const auto v = field(s, "t_plan_mean_ms")) t_plan.push_back(*v);
       if (const auto v = field(s, "messages_dropped")) dropped.push_back(*v);
+      if (const auto v = field(s, "real_time_factor")) rtf.push_back(*v);
       wall.push_back(r.record->wall_s);
     }
     out << "| " << cell << " | " << label << " | " << ok << "/" << runs
         << (failed > 0 ? " (" + std::to_string(failed) + " failed)" : "") << " | "
         << meanSd(spreadOf(goal), 2) << " | " << meanSd(spreadOf(collisions), 1) << " | "
         << meanSd(spreadOf(e_dist), 3) << " | " << meanSd(spreadOf(t_plan), 2) << " | "
-        << meanSd(spreadOf(dropped), 0) << " | " << meanSd(spreadOf(wall), 1) << " |\n";
+        << meanSd(spreadOf(dropped), 0) << " | " << meanSd(spreadOf(rtf), 2) << " | "
+        << meanSd(spreadOf(wall), 1) << " |\n";
   }
   return out.str();
 }

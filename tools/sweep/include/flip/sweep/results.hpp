@@ -46,7 +46,7 @@ struct ReportHeader {
 
 // Per cell: runs ok of runs, then mean ± sd over its ok runs of the fraction of normal agents at
 // their goal, collisions (obstacle + agent), e_dist over the normal agents, planning time, the
-// messages dropped and the wall time of a run.
+// messages dropped, the real-time factor kept and the wall time of a run.
 std::string resultsMarkdown(const ReportHeader& header, const std::vector<RunResult>& results);
 
 }  // namespace flip::sweep
