@@ -136,6 +136,25 @@ TEST(ParticipantSetupTest, AnUnimpairedNetworkIsDisabled) {
   EXPECT_TRUE(toNetworkEmulation(s.network, 3)->from_clock_start);
 }
 
+TEST(ParticipantSetupTest, LatencyIsSimTimeSoAFasterClockHoldsDatagramsShorter) {
+  scenario::Scenario s;
+  s.agents.count = 4;
+  s.network.default_link.latency_ms = 200.0;
+  s.network.default_link.jitter_ms = 40.0;
+  s.network.links.push_back({agent(1), any(), {}});
+  s.network.links.back().link.latency_ms = 100.0;
+  s.world.clock.real_time_factor = 4.0;
+  const auto fast = participantConfigFor(s, Role::kAgent, 0, 1);
+  ASSERT_TRUE(fast.ok()) << fast.error().message;
+  EXPECT_DOUBLE_EQ(fast->emulation.defaults.latency_mean_s, 0.05);
+  EXPECT_DOUBLE_EQ(fast->emulation.defaults.latency_jitter_s, 0.01);
+  ASSERT_FALSE(fast->emulation.rules.empty());
+  EXPECT_DOUBLE_EQ(fast->emulation.rules.front().params.latency_mean_s, 0.025);
+  s.world.clock.lockstep = true;  // no fixed rate: wall time as given
+  EXPECT_DOUBLE_EQ(participantConfigFor(s, Role::kAgent, 0, 1)->emulation.defaults.latency_mean_s,
+                   0.2);
+}
+
 TEST(ParticipantSetupTest, EveryRoleGetsItsPlaceInTheRunLayout) {
   scenario::Scenario s;
   s.agents.count = 20;

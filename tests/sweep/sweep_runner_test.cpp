@@ -171,6 +171,24 @@ TEST_F(SweepRunnerTest, AnInterruptedSweepLeavesNoProcessAndResumesWhereItStoppe
   EXPECT_NE(slurp(tmp_.path() / "changed.log").find("holds another sweep"), std::string::npos);
 }
 
+TEST_F(SweepRunnerTest, OnlyFliesTheMatchingRuns) {
+  const fs::path out = tmp_.path() / "out";
+  ChildProcess p = sweep({sweepFile("only", "[1, 2]", "[1, 2]").string(), "--out", out.string(),
+                          "--only", "^000-.*-s2$"},
+                         "only.log");
+  const auto status = p.waitExit(30s);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->code, 0) << slurp(tmp_.path() / "only.log");  // the crashing cell never ran
+  EXPECT_EQ(lines(out / "records.jsonl").size(), 1u);
+  EXPECT_TRUE(fs::exists(out / "runs" / "000-count=1-s2" / "summary.json"));
+  EXPECT_NE(slurp(out / "results.md").find("1 of 4 runs done"), std::string::npos);
+  ChildProcess bad = sweep({sweepFile("only", "[1, 2]", "[1, 2]").string(), "--out",
+                            (tmp_.path() / "out2").string(), "--only", "(unclosed"},
+                           "bad_only.log");
+  EXPECT_EQ(bad.waitExit(30s)->code, 2);
+  EXPECT_FALSE(fs::exists(tmp_.path() / "out2"));
+}
+
 TEST_F(SweepRunnerTest, ABadSweepFileStartsNothing) {
   const fs::path file = tmp_.path() / "bad.yaml";
   std::ofstream(file) << "base: base.yaml\naxes: {agents.count: [0, 2]}\nseeds: [1]\n";

@@ -67,6 +67,9 @@ Result<transport::ParticipantConfig> participantConfigFor(const scenario::Scenar
     return emulation.error();
   }
   config.emulation = std::move(*emulation);
+  if (!scenario.world.clock.lockstep) {
+    scaleLatencyToWallTime(config.emulation, scenario.world.clock.real_time_factor);
+  }
   config.endpoint_discovery = toEndpointDiscovery(scenario.network.endpoint_discovery,
                                                   scenario.agents.count, scenario.security);
   if (scenario.security) {
@@ -185,6 +188,16 @@ protocol::LinkParams toLinkParams(const scenario::LinkSpec& link) {
   }
   params.keep_order = true;
   return params;
+}
+
+void scaleLatencyToWallTime(protocol::NetworkEmulation& emulation, double real_time_factor) {
+  if (!(real_time_factor > 0.0)) return;
+  auto scale = [real_time_factor](protocol::LinkParams& p) {
+    p.latency_mean_s /= real_time_factor;
+    p.latency_jitter_s /= real_time_factor;
+  };
+  scale(emulation.defaults);
+  for (protocol::LinkRule& rule : emulation.rules) scale(rule.params);
 }
 
 Result<protocol::NetworkEmulation> toNetworkEmulation(const scenario::NetworkSpec& network,

@@ -20,6 +20,9 @@ Result<cli::Parsed<SweepOptions>> parseSweepCommandLine(const std::vector<std::s
   app.add_flag("--retry-failed", o.retry_failed,
                "with --resume: also fly again the runs recorded as failed or timed out");
   app.add_flag("--check", o.check, "validate the sweep file and every run's scenario only");
+  app.add_option("--only", o.only,
+                 "fly only the runs whose id matches this regular expression (e.g. '^000-.*-s1$'); "
+                 "the others stay without a record");
   app.add_option("--jobs", o.jobs, "flights side by side (default: the file's jobs, else 1)")
       ->check(CLI::Range(1, 64));
   app.add_option("--timeout", o.timeout_s, "wall-clock limit per flight in seconds")

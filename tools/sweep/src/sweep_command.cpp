@@ -11,6 +11,7 @@
 #include <ctime>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <thread>
 
 namespace flip::sweep {
@@ -140,6 +141,16 @@ int runSweepCommand(const SweepOptions& o, std::ostream& out, std::ostream& err)
         << " base(s) x cells x " << spec->seeds.size() << " seed(s)), every scenario valid\n";
     return 0;
   }
+  std::optional<std::regex> only;
+  if (!o.only.empty()) {
+    try {
+      only = std::regex(o.only, std::regex::extended);
+    } catch (const std::regex_error& e) {
+      err << "flip_sweep: --only '" << o.only << "': not a regular expression (" << e.what()
+          << ")\n";
+      return 2;
+    }
+  }
   Result<SweepDir> dir =
       o.resume ? SweepDir::resume(*o.out, runs)
                : SweepDir::create(o.out.value_or(defaultOut(spec->name)), o.sweep_file, runs);
@@ -158,6 +169,7 @@ int runSweepCommand(const SweepOptions& o, std::ostream& out, std::ostream& err)
     files.addPreviousWall(record.wall_s / o.jobs.value_or(spec->jobs));
 
   RunnerParams params;
+  params.only = only;
   params.launch_bin = o.launch_bin.empty() ? besideSelf("flip_launch") : o.launch_bin;
   params.jobs = o.jobs.value_or(spec->jobs);
   params.timeout_s = o.timeout_s ? o.timeout_s : spec->timeout_s;

@@ -62,7 +62,7 @@ class Runner {
 
   RunnerReport execute() {
     const std::vector<const scenario::SweepRun*> pending =
-        pendingRuns(runs_, dir_, p_.retry_failed);
+        pendingRuns(runs_, dir_, p_.retry_failed, p_.only);
     queue_.assign(pending.begin(), pending.end());
     if (const Status opened = group_.open(); !opened) {
       out_ << "flip_sweep: " << opened.error().message << "\n";
@@ -70,8 +70,8 @@ class Runner {
       report_.remaining = static_cast<int>(pending.size());
       return report_;
     }
-    out_ << "sweep: " << runs_.size() << " runs, " << (runs_.size() - pending.size())
-         << " already recorded, " << pending.size() << " to fly, " << p_.jobs << " at a time\n"
+    out_ << "sweep: " << runs_.size() << " runs, " << dir_.records().size() << " already recorded, "
+         << pending.size() << " to fly, " << p_.jobs << " at a time\n"
          << std::flush;
     while ((!queue_.empty() && report_.signal == 0) || !flights_.empty()) {
       while (report_.signal == 0 && !queue_.empty() &&
@@ -93,7 +93,7 @@ class Runner {
     }
     group_.killAll(5.0);
     report_.failed = countFailed();
-    report_.remaining = static_cast<int>(pendingRuns(runs_, dir_, false).size());
+    report_.remaining = static_cast<int>(pendingRuns(runs_, dir_, false, p_.only).size());
     report_.wall_s = since(started_);
     return report_;
   }
@@ -242,9 +242,11 @@ class Runner {
 }  // namespace
 
 std::vector<const scenario::SweepRun*> pendingRuns(const std::vector<scenario::SweepRun>& runs,
-                                                   const SweepDir& dir, bool retry_failed) {
+                                                   const SweepDir& dir, bool retry_failed,
+                                                   const std::optional<std::regex>& only) {
   std::vector<const scenario::SweepRun*> pending;
   for (const scenario::SweepRun& run : runs) {
+    if (only && !std::regex_search(run.id, *only)) continue;
     const auto it = dir.records().find(run.id);
     if (it == dir.records().end() || (retry_failed && it->second.status != RunStatus::kOk)) {
       pending.push_back(&run);

@@ -64,6 +64,11 @@ protocol::LinkParams toLinkParams(const scenario::LinkSpec& link);
 // The whole network section: the default link, the overrides as rules in file order (first match
 // wins in both), the network seed. Enabled when any link is impaired. Errors are
 // checkNetworkEmulation's (e.g. a burst that never ends), prefixed with "network: ".
+// Latency and jitter are sim time: a clock at real_time_factor r holds a datagram 1/r of the
+// scenario's latency in wall time, so a sweep at r = 4 sees the network a real-time flight sees.
+// Lockstep runs keep wall time (their clock has no fixed rate).
+void scaleLatencyToWallTime(protocol::NetworkEmulation& emulation, double real_time_factor);
+
 Result<protocol::NetworkEmulation> toNetworkEmulation(const scenario::NetworkSpec& network,
                                                       uint32_t agent_count);
 

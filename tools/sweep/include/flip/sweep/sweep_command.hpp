@@ -20,6 +20,7 @@ struct SweepOptions {
   bool resume = false;                       // continue the sweep in --out
   bool retry_failed = false;                 // with --resume: fly failed runs again too
   bool check = false;                        // validate only
+  std::string only;                          // a regular expression: fly only the matching ids
   std::optional<int> jobs;                   // flights side by side (else the file's `jobs`)
   std::optional<double> timeout_s;           // per flight (else the file's, else the scenario's)
   std::filesystem::path launch_bin;          // empty: flip_launch beside flip_sweep

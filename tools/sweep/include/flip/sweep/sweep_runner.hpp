@@ -12,6 +12,7 @@
 #include <functional>
 #include <optional>
 #include <ostream>
+#include <regex>
 #include <vector>
 
 namespace flip::sweep {
@@ -22,9 +23,10 @@ struct RunnerParams {
   std::optional<double> timeout_s;  // flip_launch --timeout (else each scenario's timeout_s)
   // flip_launch ends its own flight at the timeout; past it by this much the sweep stops it.
   double watchdog_margin_s = 120.0;
-  double stop_grace_s = 30.0;  // wall s a stopped flip_launch gets before SIGKILL
-  bool retry_failed = false;   // fly runs recorded as failed or timed out again
-  bool tty = false;            // progress rewritten in place
+  double stop_grace_s = 30.0;      // wall s a stopped flip_launch gets before SIGKILL
+  bool retry_failed = false;       // fly runs recorded as failed or timed out again
+  std::optional<std::regex> only;  // fly only the runs whose id matches
+  bool tty = false;                // progress rewritten in place
   double progress_period_s = 30.0;
   std::function<void()> after_each;  // called after each record (the results are rewritten)
 };
@@ -38,9 +40,11 @@ struct RunnerReport {
   double wall_s = 0.0;
 };
 
-// The runs still to fly: without a record, or (retry_failed) with a failed one.
+// The runs still to fly: selected by `only` (all when empty), without a record or (retry_failed)
+// with a failed one.
 std::vector<const scenario::SweepRun*> pendingRuns(const std::vector<scenario::SweepRun>& runs,
-                                                   const SweepDir& dir, bool retry_failed);
+                                                   const SweepDir& dir, bool retry_failed,
+                                                   const std::optional<std::regex>& only = {});
 
 RunnerReport runSweep(SweepDir& dir, const std::vector<scenario::SweepRun>& runs,
                       const RunnerParams& params, std::ostream& out);
