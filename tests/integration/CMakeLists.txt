@@ -32,3 +32,16 @@ add_dependencies(integration_secured_flight_test flip_launch flip_world_process 
 gtest_discover_tests(integration_secured_flight_test
   PROPERTIES LABELS secured_flight TIMEOUT 400 RUN_SERIAL TRUE
   DISCOVERY_TIMEOUT 60)
+
+# The cheapest cell of each shipped experiment sweep, through flip_sweep (docs/results.md).
+add_executable(integration_sweep_flight_test sweep_flight_test.cpp)
+target_link_libraries(integration_sweep_flight_test PRIVATE flip_test_support
+  nlohmann_json::nlohmann_json flip_warnings)
+target_compile_definitions(integration_sweep_flight_test PRIVATE
+  FLIP_SWEEP_BIN="$<TARGET_FILE:flip_sweep>"
+  FLIP_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
+add_dependencies(integration_sweep_flight_test flip_sweep flip_launch flip_world_process
+  flip_recorder flip_agent)
+gtest_discover_tests(integration_sweep_flight_test
+  PROPERTIES LABELS integration TIMEOUT 500 RUN_SERIAL TRUE
+  DISCOVERY_TIMEOUT 60)

@@ -126,7 +126,21 @@ TEST(SweepTest, ExplicitCellsAndSeveralBasesNameTheirRuns) {
   EXPECT_EQ(runs[0].id, "000-smoke20_method=flip-s1");
   EXPECT_EQ(runs[2].base_label, "cube40");
   EXPECT_EQ(runs[3].label, "base=cube40 formation={shape: heart, spacing_m: 1.8}");
-  EXPECT_EQ(runs[3].id, "003-cube40_formation=-shape-heart-spacing_m-1.8-s1");
+  EXPECT_EQ(runs[3].id, "003-cube40_formation#3-s1");  // a map by its cell's index
+}
+
+TEST(SweepTest, AMapValueOfAnAxisIsNamedByItsPlaceInTheRunId) {
+  const auto o = parse(
+      "base: smoke20.yaml\n"
+      "axes:\n"
+      "  world.map: [{kind: empty}, {kind: forest}]\n"
+      "  planner.method: [flip]\n"
+      "seeds: [1]\n");
+  ASSERT_TRUE(o.spec) << messages(o).front();
+  const std::vector<SweepRun> runs = expandSweep(*o.spec);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[1].id, "001-map#1_method=flip-s1");
+  EXPECT_EQ(runs[1].label, "map={kind: forest} method=flip");
 }
 
 TEST(SweepTest, ChecksEveryRunsScenarioBlamingTheSweepField) {

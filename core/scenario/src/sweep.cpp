@@ -220,12 +220,12 @@ std::size_t gridSize(const SweepSpec& spec) {
   return cells;
 }
 
-// Letters, digits and . _ = - only: the runs are directory names.
+// Letters, digits and . _ = - # only: the runs are directory names.
 std::string slug(const std::string& text) {
   std::string out;
   for (char c : text) {
-    const bool plain =
-        std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' || c == '=' || c == '-';
+    const bool plain = std::isalnum(static_cast<unsigned char>(c)) || c == '.' || c == '_' ||
+                       c == '=' || c == '-' || c == '#';
     if (plain) {
       out += c;
     } else if (!out.empty() && out.back() != '-') {
@@ -240,6 +240,19 @@ std::string slug(const std::string& text) {
 std::string lastSegment(const std::string& key) {
   const std::size_t dot = key.rfind('.');
   return dot == std::string::npos ? key : key.substr(dot + 1);
+}
+
+// A setting in a run id: "loss=0.3"; a map or list value by its place instead, "map#1" (the value
+// at index 1 of its axis; in an explicit cell, the cell's index), which keeps ids short and apart.
+std::string idPart(const SweepSetting& s, int cell) {
+  const bool compound = !s.value.empty() && (s.value.front() == '{' || s.value.front() == '[');
+  if (!compound) return lastSegment(s.key) + "=" + s.value;
+  std::string index = std::to_string(cell);
+  if (!s.field.empty() && s.field.back() == ']') {
+    const std::size_t open = s.field.rfind('[');
+    index = s.field.substr(open + 1, s.field.size() - open - 2);
+  }
+  return lastSegment(s.key) + "#" + index;
 }
 
 }  // namespace
@@ -374,9 +387,8 @@ std::vector<SweepRun> expandSweep(const SweepSpec& spec) {
       std::string label = spec.bases.size() > 1 ? "base=" + spec.base_labels[b] : std::string();
       std::string name = spec.bases.size() > 1 ? spec.base_labels[b] : std::string();
       for (const SweepSetting& s : cell) {
-        const std::string pair = lastSegment(s.key) + "=" + s.value;
-        label += (label.empty() ? "" : " ") + pair;
-        name += (name.empty() ? "" : "_") + pair;
+        label += (label.empty() ? "" : " ") + lastSegment(s.key) + "=" + s.value;
+        name += (name.empty() ? "" : "_") + idPart(s, index);
       }
       std::string number = std::to_string(index);
       number.insert(

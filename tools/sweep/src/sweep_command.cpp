@@ -180,9 +180,9 @@ int runSweepCommand(const SweepOptions& o, std::ostream& out, std::ostream& err)
   const RunnerReport report = runSweep(*dir, runs, params, out);
   files.write();
   out << (params.tty ? "\n" : "") << "sweep " << spec->name << ": " << report.flown
-      << " flown now, " << (runs.size() - static_cast<std::size_t>(report.remaining)) << " of "
-      << runs.size() << " recorded, " << report.failed << " failed or timed out, "
-      << report.remaining << " left; " << (dir->dir() / "results.md").string() << "\n";
+      << " flown now, " << dir->records().size() << " of " << runs.size() << " recorded, "
+      << report.failed << " failed or timed out, " << report.remaining << " selected still to fly; "
+      << (dir->dir() / "results.md").string() << "\n";
   if (report.signal != 0) return 128 + report.signal;
   return report.failed > 0 || report.remaining > 0 ? 1 : 0;
 }
