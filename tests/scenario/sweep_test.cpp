@@ -43,12 +43,16 @@ TEST(SweepTest, ListsEveryProblemOfTheFileWithItsField) {
       "axis: {}\n");
   EXPECT_FALSE(o.spec);
   const auto lines = messages(o);
-  for (const char* expected : {
-           "s.yaml: name: expected letters, digits, '-', '_' or '.' (it names the sweep "
-           "directory), got 'a b'",
-           "s.yaml: base[1]: no scenario file 'missing.yaml' beside the sweep file or in the "
-           "project",
-           "s.yaml: axes.network.default.loss[2]: '0' is listed twice (the cells would repeat)",
+  const std::string name_problem =
+      "s.yaml: name: expected letters, digits, '-', '_' or '.' (it names the sweep directory), "
+      "got 'a b'";
+  const std::string base_problem =
+      "s.yaml: base[1]: no scenario file 'missing.yaml' beside the sweep file or in the project";
+  for (const std::string& expected : std::vector<std::string>{
+           name_problem,
+           base_problem,
+           std::string("s.yaml: axes.network.default.loss[2]: '0' is listed twice (the cells "
+                       "would repeat)"),
            "s.yaml: axes.agents.count: expected a list of 1 to 1000 values, got 20",
            "s.yaml: axes.seed: the seed is set by `seeds`, not by an axis",
            "s.yaml: cells: a sweep has axes (a full grid) or cells (an explicit list), not both",

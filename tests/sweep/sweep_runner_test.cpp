@@ -51,7 +51,7 @@ class SweepRunnerTest : public ::testing::Test {
   }
   fs::path sweepFile(const std::string& name, const std::string& counts, const std::string& seeds,
                      int jobs = 1) {
-    const fs::path file = tmp_.path() / (name + ".yaml");
+    fs::path file = tmp_.path() / (name + ".yaml");
     std::ofstream(file) << "name: " << name
                         << "\nbase: base.yaml\naxes:\n  agents.count: " << counts
                         << "\nseeds: " << seeds << "\njobs: " << jobs << "\n";
