@@ -290,6 +290,108 @@ TEST(LaplacianDistanceTest, ReportsBadInput) {
   EXPECT_TRUE(std::isnan(distance.evaluate(bad).value));
 }
 
+// A random connected mask: a ring through all agents plus about a third of the other edges.
+EdgeMask randomMask(std::mt19937_64& rng, int n) {
+  EdgeMask mask = EdgeMask::Zero(n, n);
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    if (i != j) mask(i, j) = mask(j, i) = 1.0;
+  }
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (flip_test::uniform(rng, 0.0, 1.0) < 0.3) mask(i, j) = mask(j, i) = 1.0;
+    }
+  }
+  return mask;
+}
+
+TEST(MaskedLaplacianDistanceTest, IsZeroAtTheDesiredShapeAndItsSim3Images) {
+  std::mt19937_64 rng = flip_test::seededRng(12);
+  const Eigen::Matrix3Xd desired = shape(FormationShape::kCube);
+  const EdgeMask mask = randomMask(rng, 20);
+  LaplacianDistance distance;
+  ASSERT_EQ(distance.setDesired(desired, mask), LaplacianStatus::kOk);
+  EXPECT_TRUE(distance.masked());
+  EXPECT_LT(distance.evaluate(desired).value, 1e-24);
+  for (int trial = 0; trial < 3; ++trial) {
+    EXPECT_LT(distance.evaluate(randomSim3(rng).apply(desired)).value, 1e-20);
+  }
+}
+
+TEST(MaskedLaplacianDistanceTest, GradientMatchesFiniteDifferencesForAllAgentsAndOne) {
+  std::mt19937_64 rng = flip_test::seededRng(13);
+  for (const int n : {3, 8, 20}) {
+    const Eigen::Matrix3Xd desired = flatten3(flip_test::randomVector(rng, 3 * n, -3.0, 3.0));
+    const EdgeMask mask = randomMask(rng, n);
+    LaplacianDistance distance;
+    ASSERT_EQ(distance.setDesired(desired, mask), LaplacianStatus::kOk);
+    const auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) {
+      Eigen::Matrix3Xd grad;
+      const LaplacianResult r = distance.evaluate(flatten3(x), &grad);
+      g = Eigen::Map<const Eigen::VectorXd>(grad.data(), grad.size());
+      return r.value;
+    };
+    const Eigen::VectorXd x = flip_test::randomVector(rng, 3 * n, -3.0, 3.0);
+    const flip_test::GradientCheck check = flip_test::checkGradient(f, x, 1e-6, 1e-3);
+    EXPECT_LT(check.max_rel_error, 1e-5) << "n=" << n << " " << check.describe();
+    EXPECT_GT(check.analytic.norm(), 1e-3);
+    const Eigen::Matrix3Xd positions = flatten3(x);
+    for (const int k : {0, n - 1}) {
+      Eigen::Vector3d one;
+      ASSERT_EQ(distance.evaluateAgent(positions, k, &one).status, LaplacianStatus::kOk);
+      EXPECT_LT((one - flatten3(check.analytic).col(k)).norm(), 1e-9 * (1.0 + one.norm()));
+    }
+  }
+}
+
+TEST(MaskedLaplacianDistanceTest, AFullMaskIsTheCompleteGraph) {
+  std::mt19937_64 rng = flip_test::seededRng(14);
+  const Eigen::Matrix3Xd desired = shape(FormationShape::kCone);
+  const Eigen::Matrix3Xd p = desired + flatten3(flip_test::randomVector(rng, 60, -0.5, 0.5));
+  EdgeMask full = EdgeMask::Ones(20, 20);
+  full.diagonal().setZero();
+  Eigen::Matrix3Xd g_masked, g_complete;
+  const double masked = laplacianDistance(p, desired, full, &g_masked).value;
+  const double complete = laplacianDistance(p, desired, &g_complete).value;
+  EXPECT_NEAR(masked, complete, 1e-12 * complete);
+  EXPECT_LT((g_masked - g_complete).norm(), 1e-10 * g_complete.norm());
+}
+
+TEST(MaskedLaplacianDistanceTest, MovingAnAgentAlongNoEdgeOfItsOwnStillCountsThroughItsEdges) {
+  // A path 0-1-2-3: agent 0's only edge is to 1, so its distance to 3 does not enter f.
+  Eigen::Matrix3Xd desired(3, 4);
+  desired << 0, 1, 2, 3, 0, 0, 0, 0, 0, 0, 0, 0;
+  EdgeMask path = EdgeMask::Zero(4, 4);
+  for (int i = 0; i < 3; ++i) path(i, i + 1) = path(i + 1, i) = 1.0;
+  Eigen::Matrix3Xd moved = desired;
+  moved.col(0) = Eigen::Vector3d(1.0, 1.0, 0.0);  // same distance to agent 1, other distance to 3
+  const LaplacianResult r = laplacianDistance(moved, desired, path);
+  ASSERT_EQ(r.status, LaplacianStatus::kOk);
+  EXPECT_LT(r.value, 1e-24);
+  EXPECT_GT(laplacianDistance(moved, desired).value, 1e-3);
+}
+
+TEST(MaskedLaplacianDistanceTest, ReportsBadMasks) {
+  const Eigen::Matrix3Xd desired = shape(FormationShape::kCube, 6);
+  LaplacianDistance distance;
+  EXPECT_EQ(distance.setDesired(desired, EdgeMask::Zero(5, 5)), LaplacianStatus::kBadMask);
+  EdgeMask asymmetric = EdgeMask::Ones(6, 6);
+  asymmetric.diagonal().setZero();
+  asymmetric(0, 1) = 0.0;
+  EXPECT_EQ(distance.setDesired(desired, asymmetric), LaplacianStatus::kBadMask);
+  EdgeMask diagonal = EdgeMask::Ones(6, 6);
+  EXPECT_EQ(distance.setDesired(desired, diagonal), LaplacianStatus::kBadMask);
+  EdgeMask fractional = EdgeMask::Ones(6, 6) * 0.5;
+  fractional.diagonal().setZero();
+  EXPECT_EQ(distance.setDesired(desired, fractional), LaplacianStatus::kBadMask);
+  EdgeMask isolated = EdgeMask::Ones(6, 6);
+  isolated.diagonal().setZero();
+  isolated.row(3).setZero();
+  isolated.col(3).setZero();
+  EXPECT_EQ(distance.setDesired(desired, isolated), LaplacianStatus::kDegenerate);
+  EXPECT_EQ(distance.evaluate(desired).status, LaplacianStatus::kNoDesired);
+}
+
 // The paper's section V observation: on the elongated 13.5 m x 1.5 m rectangle the Laplacian
 // distance barely sees a short-axis error, while e_dist weighs both axes alike.
 TEST(LaplacianDistanceTest, IsBlindToShortAxisErrorsOfTheElongatedRectangle) {

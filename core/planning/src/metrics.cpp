@@ -1,5 +1,6 @@
 // Formation metrics: Sim(3)-aligned e_dist (FLIP Eq. 1, actual -> desired, mean unsquared residual)
-// and the normalized-Laplacian distance with its exact gradient (docs/metrics.md).
+// and the normalized-Laplacian distance (complete or masked graph) with its exact gradient
+// (docs/metrics.md).
 #include "flip/planning/metrics.hpp"
 
 #include <cmath>
@@ -50,17 +51,19 @@ FormationError alignedError(const Eigen::Matrix3Xd& actual, const Eigen::Matrix3
   return e;
 }
 
-// L = I - D^-1/2 A D^-1/2 from the points; also returns A and D^-1/2. False if a degree is ~0.
-bool fillLaplacian(const Eigen::Matrix3Xd& p, Eigen::MatrixXd& weights,
+// L = I - D^-1/2 A D^-1/2 from the points, A masked when `mask` is non-empty; also returns A and
+// D^-1/2. False if a degree is ~0.
+bool fillLaplacian(const Eigen::Matrix3Xd& p, const EdgeMask& mask, Eigen::MatrixXd& weights,
                    Eigen::VectorXd& inv_sqrt_degree, Eigen::MatrixXd& laplacian) {
   const Eigen::Index n = p.cols();
+  const bool masked = mask.size() > 0;
   weights.resize(n, n);
   inv_sqrt_degree.resize(n);
   laplacian.resize(n, n);
   for (Eigen::Index j = 0; j < n; ++j) {
     weights(j, j) = 0.0;
     for (Eigen::Index i = j + 1; i < n; ++i) {
-      const double a = (p.col(i) - p.col(j)).squaredNorm();
+      const double a = masked && mask(i, j) == 0.0 ? 0.0 : (p.col(i) - p.col(j)).squaredNorm();
       weights(i, j) = a;
       weights(j, i) = a;
     }
@@ -83,6 +86,17 @@ LaplacianStatus checkPoints(const Eigen::Matrix3Xd& points) {
   if (points.cols() < 2) return LaplacianStatus::kTooFewAgents;
   if (!points.allFinite()) return LaplacianStatus::kNonFinite;
   return LaplacianStatus::kOk;
+}
+
+bool validMask(const EdgeMask& mask, Eigen::Index n) {
+  if (mask.rows() != n || mask.cols() != n) return false;
+  for (Eigen::Index j = 0; j < n; ++j) {
+    if (mask(j, j) != 0.0) return false;
+    for (Eigen::Index i = j + 1; i < n; ++i) {
+      if ((mask(i, j) != 0.0 && mask(i, j) != 1.0) || mask(i, j) != mask(j, i)) return false;
+    }
+  }
+  return true;
 }
 
 }  // namespace
@@ -169,6 +183,8 @@ const char* toString(LaplacianStatus status) {
       return "agent index out of range";
     case LaplacianStatus::kNoDesired:
       return "no desired formation set";
+    case LaplacianStatus::kBadMask:
+      return "edge mask not N x N symmetric 0/1 with a zero diagonal";
   }
   return "unknown";
 }
@@ -178,16 +194,31 @@ LaplacianStatus normalizedLaplacian(const Eigen::Matrix3Xd& points, Eigen::Matri
   if (status != LaplacianStatus::kOk) return status;
   Eigen::MatrixXd weights;
   Eigen::VectorXd inv_sqrt_degree;
-  return fillLaplacian(points, weights, inv_sqrt_degree, laplacian) ? LaplacianStatus::kOk
-                                                                    : LaplacianStatus::kDegenerate;
+  return fillLaplacian(points, EdgeMask(), weights, inv_sqrt_degree, laplacian)
+             ? LaplacianStatus::kOk
+             : LaplacianStatus::kDegenerate;
 }
 
 LaplacianStatus LaplacianDistance::setDesired(const Eigen::Matrix3Xd& desired) {
+  mask_.resize(0, 0);
+  return store(desired);
+}
+
+LaplacianStatus LaplacianDistance::setDesired(const Eigen::Matrix3Xd& desired,
+                                              const EdgeMask& mask) {
+  mask_.resize(0, 0);
+  desired_laplacian_.resize(0, 0);
+  if (!validMask(mask, desired.cols())) return LaplacianStatus::kBadMask;
+  mask_ = mask;
+  return store(desired);
+}
+
+LaplacianStatus LaplacianDistance::store(const Eigen::Matrix3Xd& desired) {
   desired_laplacian_.resize(0, 0);
   const LaplacianStatus status = checkPoints(desired);
   if (status != LaplacianStatus::kOk) return status;
   Eigen::MatrixXd laplacian;
-  if (!fillLaplacian(desired, weights_, inv_sqrt_degree_, laplacian)) {
+  if (!fillLaplacian(desired, mask_, weights_, inv_sqrt_degree_, laplacian)) {
     return LaplacianStatus::kDegenerate;
   }
   desired_laplacian_ = std::move(laplacian);
@@ -201,7 +232,7 @@ LaplacianStatus LaplacianDistance::prepare(const Eigen::Matrix3Xd& positions) {
   if (positions.cols() != agents()) return LaplacianStatus::kSizeMismatch;
   const LaplacianStatus status = checkPoints(positions);
   if (status != LaplacianStatus::kOk) return status;
-  if (!fillLaplacian(positions, weights_, inv_sqrt_degree_, delta_)) {
+  if (!fillLaplacian(positions, mask_, weights_, inv_sqrt_degree_, delta_)) {
     return LaplacianStatus::kDegenerate;
   }
   delta_ -= desired_laplacian_;
@@ -219,9 +250,11 @@ void LaplacianDistance::computeEdgeTerms() {
   }
 }
 
-// df/dA_ik for the edge i-k (A_ik = A_ki one variable): direct term plus both degree terms.
+// df/dA_ik for the edge i-k (A_ik = A_ki one variable): direct term plus both degree terms; 0 off
+// the mask, where A_ik does not depend on the positions.
 double LaplacianDistance::edgeGrad(int i, int k) const {
-  return r_[i] + r_[k] - 4.0 * delta_(i, k) * inv_sqrt_degree_[i] * inv_sqrt_degree_[k];
+  return edgeFactor(i, k) *
+         (r_[i] + r_[k] - 4.0 * delta_(i, k) * inv_sqrt_degree_[i] * inv_sqrt_degree_[k]);
 }
 
 LaplacianResult LaplacianDistance::evaluate(const Eigen::Matrix3Xd& positions,
@@ -269,6 +302,16 @@ LaplacianResult laplacianDistance(const Eigen::Matrix3Xd& positions,
   LaplacianDistance distance;
   LaplacianResult result;
   result.status = distance.setDesired(desired);
+  if (result.status != LaplacianStatus::kOk) return result;
+  return distance.evaluate(positions, grad);
+}
+
+LaplacianResult laplacianDistance(const Eigen::Matrix3Xd& positions,
+                                  const Eigen::Matrix3Xd& desired, const EdgeMask& mask,
+                                  Eigen::Matrix3Xd* grad) {
+  LaplacianDistance distance;
+  LaplacianResult result;
+  result.status = distance.setDesired(desired, mask);
   if (result.status != LaplacianStatus::kOk) return result;
   return distance.evaluate(positions, grad);
 }

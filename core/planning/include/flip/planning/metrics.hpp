@@ -1,6 +1,6 @@
 // Formation metrics: the Sim(3)-aligned formation error e_dist (FLIP paper Eq. 1) and the
-// normalized-Laplacian formation distance of Quan et al. with its gradient. Definitions:
-// docs/metrics.md.
+// normalized-Laplacian formation distance of Quan et al. with its gradient, over the complete graph
+// or an edge mask. Definitions: docs/metrics.md.
 #pragma once
 
 #include "flip/planning/sim3.hpp"
@@ -65,9 +65,11 @@ enum class LaplacianStatus {
   kTooFewAgents,  // fewer than 2 agents
   kSizeMismatch,  // positions and the desired formation have different agent counts
   kNonFinite,     // NaN or infinity in the input
-  kDegenerate,    // an agent's degree D_i is ~0 (all agents coincide): L is undefined
+  kDegenerate,    // an agent's degree D_i is ~0 (all agents coincide, or an agent has no edge of
+                  // the mask): L is undefined
   kBadAgent,      // the agent index is out of range
   kNoDesired,     // evaluate called before a successful setDesired
+  kBadMask,       // the edge mask is not N x N, not symmetric 0/1, or has a diagonal entry
 };
 const char* toString(LaplacianStatus status);
 
@@ -76,16 +78,24 @@ struct LaplacianResult {
   double value = std::numeric_limits<double>::quiet_NaN();  // f, dimensionless
 };
 
+// Which edges a sparse Laplacian keeps: N x N, symmetric, 1 on an edge and 0 elsewhere (diagonal
+// 0). Stored as doubles so it multiplies the weight matrix directly.
+using EdgeMask = Eigen::MatrixXd;
+
 // Normalized-Laplacian formation distance (Quan et al., ICRA 2022; docs/metrics.md):
 // A_ij = ||p_i - p_j||^2, D_i = sum_j A_ij, L = I - D^-1/2 A D^-1/2, f = ||L(p) - L(p_des)||_F^2.
+// With an edge mask, A_ij = 0 off the mask and the degrees sum over the mask's edges only.
 // Invariant to translation, rotation and uniform scale. The gradients are the exact derivatives of
 // f (not Quan's normalized direction). Buffers are sized in setDesired and reused: evaluations
 // with the same N allocate nothing.
 class LaplacianDistance {
  public:
-  // Stores L(desired); desired is 3 x N.
+  // Stores L(desired) of the complete graph; desired is 3 x N.
   LaplacianStatus setDesired(const Eigen::Matrix3Xd& desired);
+  // The same over the edges of `mask` (N x N, see EdgeMask); every agent needs one edge at least.
+  LaplacianStatus setDesired(const Eigen::Matrix3Xd& desired, const EdgeMask& mask);
   int agents() const { return static_cast<int>(desired_laplacian_.rows()); }
+  bool masked() const { return mask_.size() > 0; }
 
   // f at positions (3 x N) and, when grad is given, df/dp for every agent (resized to 3 x N).
   LaplacianResult evaluate(const Eigen::Matrix3Xd& positions, Eigen::Matrix3Xd* grad = nullptr);
@@ -94,10 +104,13 @@ class LaplacianDistance {
                                 Eigen::Vector3d* grad);
 
  private:
+  LaplacianStatus store(const Eigen::Matrix3Xd& desired);
   LaplacianStatus prepare(const Eigen::Matrix3Xd& positions);
   void computeEdgeTerms();
   double edgeGrad(int i, int k) const;
+  double edgeFactor(int i, int k) const { return mask_.size() > 0 ? mask_(i, k) : 1.0; }
 
+  EdgeMask mask_;  // empty: the complete graph
   Eigen::MatrixXd desired_laplacian_;
   Eigen::MatrixXd weights_;          // A
   Eigen::MatrixXd delta_;            // L(p) - L(p_des)
@@ -111,6 +124,10 @@ LaplacianStatus normalizedLaplacian(const Eigen::Matrix3Xd& points, Eigen::Matri
 // One-shot f(positions, desired) with the optional all-agent gradient.
 LaplacianResult laplacianDistance(const Eigen::Matrix3Xd& positions,
                                   const Eigen::Matrix3Xd& desired,
+                                  Eigen::Matrix3Xd* grad = nullptr);
+// The same over the edges of `mask`.
+LaplacianResult laplacianDistance(const Eigen::Matrix3Xd& positions,
+                                  const Eigen::Matrix3Xd& desired, const EdgeMask& mask,
                                   Eigen::Matrix3Xd* grad = nullptr);
 
 }  // namespace flip::planning
