@@ -34,32 +34,51 @@ inline double cubic(double x, double w, double* dcost_dx) {
 
 }  // namespace
 
+std::optional<StampPoint> locateStamp(const TrajectoryView& traj, double t_abs) {
+  const int m = static_cast<int>(traj.durations.size());
+  double r = t_abs - traj.start_time;
+  if (m == 0 || r < 0.0) return std::nullopt;
+  const double total = traj.durations.sum();
+  StampPoint at;
+  double offset = 0.0;
+  at.past_end = r >= total;
+  if (at.past_end) {
+    at.piece = m - 1;
+    offset = total - traj.durations[m - 1];
+    r = total;
+  } else {
+    while (at.piece < m - 1 && r - offset > traj.durations[at.piece]) {
+      offset += traj.durations[at.piece++];
+    }
+  }
+  const Basis basis(r - offset);
+  const auto c = traj.coeffs.middleRows<kN>(kN * at.piece);
+  at.basis = basis.b[0];
+  at.position = (basis.b[0] * c).transpose();
+  at.velocity = (basis.b[1] * c).transpose();
+  return at;
+}
+
+void addStampGradient(const TrajectoryView& traj, const StampPoint& at, const Eigen::Vector3d& g,
+                      GradientSink grad) {
+  grad.coeffs.middleRows<kN>(kN * at.piece) += at.basis.transpose() * g.transpose();
+  if (at.past_end) {
+    // p = p_M(T_M): only the last duration moves the end point (at fixed C).
+    grad.durations[traj.durations.size() - 1] += g.dot(at.velocity);
+  } else {
+    // s = r - sum_{l < piece} T_l: each earlier duration shifts the local time back.
+    for (int l = 0; l < at.piece; ++l) grad.durations[l] -= g.dot(at.velocity);
+  }
+}
+
 double formationPenalty(const TrajectoryView& traj, const std::vector<FormationTarget>& targets,
                         double weight, double huber_m, GradientSink grad) {
-  const int m = static_cast<int>(traj.durations.size());
-  if (m == 0 || weight == 0.0) return 0.0;
-  const double total = traj.durations.sum();
+  if (weight == 0.0) return 0.0;
   double cost = 0.0;
   for (const FormationTarget& target : targets) {
-    double r = target.time - traj.start_time;
-    if (r < 0.0) continue;  // stamps before the start do not depend on this trajectory
-    // Locate the piece with the durations as they are now (the location moves with T).
-    int piece = 0;
-    double offset = 0.0;
-    bool past_end = r >= total;
-    if (past_end) {
-      piece = m - 1;
-      offset = total - traj.durations[m - 1];
-      r = total;
-    } else {
-      while (piece < m - 1 && r - offset > traj.durations[piece]) offset += traj.durations[piece++];
-    }
-    const double s = r - offset;
-    const Basis basis(s);
-    const auto c = traj.coeffs.middleRows<kN>(kN * piece);
-    const Eigen::Vector3d p = (basis.b[0] * c).transpose();
-    const Eigen::Vector3d v = (basis.b[1] * c).transpose();
-    const Eigen::Vector3d err = p - target.position;
+    const std::optional<StampPoint> at = locateStamp(traj, target.time);
+    if (!at) continue;
+    const Eigen::Vector3d err = at->position - target.position;
     const double e = err.norm();
     Eigen::Vector3d g;
     if (huber_m <= 0.0 || e <= huber_m) {
@@ -69,14 +88,7 @@ double formationPenalty(const TrajectoryView& traj, const std::vector<FormationT
       cost += weight * (2.0 * huber_m * e - huber_m * huber_m);
       g = (2.0 * weight * huber_m / e) * err;
     }
-    grad.coeffs.middleRows<kN>(kN * piece) += basis.b[0].transpose() * g.transpose();
-    if (past_end) {
-      // p = p_M(T_M): only the last duration moves the end point (at fixed C).
-      grad.durations[m - 1] += g.dot(v);
-    } else {
-      // s = r - sum_{l < piece} T_l: each earlier duration shifts the local time back.
-      for (int l = 0; l < piece; ++l) grad.durations[l] -= g.dot(v);
-    }
+    addStampGradient(traj, *at, g, grad);
   }
   return cost;
 }

@@ -11,6 +11,7 @@
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <vector>
 
 namespace flip::planning {
@@ -27,6 +28,25 @@ struct GradientSink {
   Coefficients& coeffs;
   Eigen::VectorXd& durations;
 };
+
+// Where an absolute time stamp falls on the trajectory being optimized, for the terms evaluated at
+// stamps (the formation terms). A stamp past the end takes the end position; the piece is located
+// with the durations as they are, so the location moves with T.
+struct StampPoint {
+  int piece = 0;
+  bool past_end = false;
+  Eigen::Matrix<double, 1, 6> basis;  // 1, s, ..., s^5 at the local time s
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
+};
+// nullopt when the trajectory has no piece or t_abs is before its start (the stamp does not depend
+// on it).
+std::optional<StampPoint> locateStamp(const TrajectoryView& traj, double t_abs);
+// Adds a stamp term's gradient g = dcost/dp(t_abs) into the (C, T) gradients: through the piece's
+// coefficients, and through the durations that shift the stamp's local time (all earlier pieces;
+// past the end only the last one, which moves the end point).
+void addStampGradient(const TrajectoryView& traj, const StampPoint& at, const Eigen::Vector3d& g,
+                      GradientSink grad);
 
 // One optimal formation position: absolute time stamp and target position.
 struct FormationTarget {
