@@ -1,5 +1,6 @@
-// PlanCost: the assembled cost of a planning cycle (time map, MINCO, energy, time, formation,
-// obstacle, swarm with a stale neighbour's margin, feasibility), against finite differences.
+// PlanCost: the assembled cost of a planning cycle (time map, MINCO, energy, time, formation -
+// OFPS targets or a Laplacian baseline's term - obstacle, swarm with a stale neighbour's margin,
+// feasibility), against finite differences.
 #include "flip/planning/plan_cost.hpp"
 
 #include <gtest/gtest.h>
@@ -123,6 +124,47 @@ TEST(PlanCostTest, ASwarmTermWithoutTheStaleMarginCostsLess) {
   a.evaluate(x, g);
   b.evaluate(x, g);
   EXPECT_GT(a.lastPenalties().swarm, b.lastPenalties().swarm);
+}
+
+TEST(PlanCostTest, TheAssembledGradientWithALaplacianTermMatchesFiniteDifferences) {
+  // The same scene with the Laplacian term instead of the targets: a 5-agent formation whose
+  // other four fly along +x beside the own agent (slot 0), in and out of shape.
+  Scene scene;
+  scene.setup.targets.clear();
+  Eigen::Matrix3Xd desired(3, 5);
+  desired << 0, 1.5, 1.5, -1.5, -1.5, 0, 1.5, -1.5, 1.5, -1.5, 0, 0.3, -0.2, 0.0, 0.4;
+  std::vector<Trajectory> others;
+  std::vector<Neighbor> neighbors;
+  others.reserve(4);
+  for (int k = 1; k < 5; ++k) {
+    const Eigen::Vector3d p = desired.col(k) + Eigen::Vector3d(0.2 * k, 0.0, 1.5);
+    others.push_back(line(p, Eigen::Vector3d(1.0, 0.05 * k, 0.0), 9.5, 5.0));
+    neighbors.push_back({k, &others.back()});
+  }
+  std::vector<double> stamps;
+  for (int m = 0; m <= 20; ++m) stamps.push_back(10.0 + 0.2 * m);
+  PredictedNeighbors predicted;
+  predictNeighbors(neighbors, stamps, NeighborFilter{5, 0, false, 10.0, nullptr}, predicted);
+  LaplacianStampsSetup term_setup;
+  term_setup.desired = &desired;
+  term_setup.self_slot = 0;
+  term_setup.predicted = &predicted;
+  LaplacianFormation term;
+  ASSERT_EQ(term.prepare(term_setup).stamps, 21);
+  scene.setup.laplacian = &term;
+  scene.setup.w_laplacian = 2000.0;
+  PlanCost cost;
+  cost.reset(scene.setup);
+  auto f = [&](const Eigen::VectorXd& x, Eigen::VectorXd& g) { return cost.evaluate(x, g); };
+  std::mt19937_64 rng = flip_test::seededRng(12);
+  for (int trial = 0; trial < 6; ++trial) {
+    const Eigen::VectorXd x = randomVariables(rng);
+    Eigen::VectorXd g;
+    cost.evaluate(x, g);
+    EXPECT_GT(cost.lastFormation(), 0.0) << trial;
+    const flip_test::GradientCheck r = flip_test::checkGradient(f, x, 1e-6, 1.0);
+    EXPECT_LT(r.max_rel_error, 1e-5) << "trial " << trial << ": " << r.describe();
+  }
 }
 
 }  // namespace

@@ -40,6 +40,9 @@ double PlanCost::evaluate(const Eigen::VectorXd& x, Eigen::VectorXd& grad) {
   last_penalties_ = integralPenalties(view, setup_.integral, setup_.field, setup_.swarm, sink);
   last_formation_ =
       formationPenalty(view, setup_.targets, setup_.w_formation, setup_.formation_huber_m, sink);
+  if (setup_.laplacian != nullptr) {
+    last_formation_ += setup_.laplacian->penalty(view, setup_.w_laplacian, sink);
+  }
   total += last_penalties_.total() + last_formation_;
 
   minco_.propagateGrad(grad_c_, grad_t_, grad_q_, grad_t_total_);

@@ -1,5 +1,6 @@
 // The cost one planning cycle minimises (FLIP paper Eq. 11): w_effort x jerk energy + w_time x
-// total time + the formation penalty + the integral obstacle, swarm and feasibility penalties,
+// total time + the formation penalty (FLIP's OFPS targets, or a Laplacian baseline's term) + the
+// integral obstacle, swarm and feasibility penalties,
 // as a function of x = [inner waypoints q (3 (M - 1)), time variables tau (M)] through the time
 // map T = timeFromTau(tau) and MINCO (s = 3). Exact gradient (finite-difference tested as a
 // whole); workspaces sized by reset() and reused by every evaluation.
@@ -10,6 +11,7 @@
 #include <vector>
 
 #include "flip/planning/distance_field.hpp"
+#include "flip/planning/laplacian_formation.hpp"
 #include "flip/planning/minco.hpp"
 #include "flip/planning/penalties.hpp"
 #include "flip/planning/swarm_predictor.hpp"
@@ -26,6 +28,10 @@ struct PlanCostSetup {
   std::vector<FormationTarget> targets;            // formation targets (OFPS), may be empty
   double w_formation = 0.0;
   double formation_huber_m = 1.0;
+  // The Laplacian baselines' formation term (prepared for this cycle), weighted by w_laplacian;
+  // null: none. Used instead of the targets, never with them.
+  LaplacianFormation* laplacian = nullptr;
+  double w_laplacian = 0.0;
   double w_effort = 80.0;
   double w_time = 80.0;
   IntegralPenaltyParams integral;
@@ -46,6 +52,7 @@ class PlanCost {
   // The trajectory of the last evaluated x, starting at setup().t0.
   Trajectory trajectory() const { return minco_.trajectory(setup_.t0); }
   const IntegralPenaltyBreakdown& lastPenalties() const { return last_penalties_; }
+  // The formation term of the last evaluation (targets and Laplacian term together).
   double lastFormation() const { return last_formation_; }
 
   // x for inner waypoints q (3 x (M - 1)) and durations T (M).
