@@ -133,6 +133,11 @@ Status validateParams(const PlannerParams& p) {
   nonNegative("prediction_stale_margin_max_m", p.prediction.stale_margin_max_m);
   if (p.lbfgs.max_iterations < 1)
     errors << "planner.lbfgs_max_iterations: must be >= 1, got " << p.lbfgs.max_iterations << "\n";
+  nonNegative("laplacian_weight", p.laplacian.weight);
+  if (!(p.laplacian.edge_fraction > 0.0 && p.laplacian.edge_fraction <= 1.0))
+    errors << "planner.laplacian_edge_fraction: must be in (0, 1], got "
+           << p.laplacian.edge_fraction << "\n";
+  positive("laplacian_clique_tolerance_m", p.laplacian.consistency.tolerance_m);
   const std::string text = errors.str();
   if (text.empty()) return Status::success();
   return Error{text.substr(0, text.size() - 1)};
@@ -340,6 +345,10 @@ PlanResult Planner::plan(const PlannerInput& in) {
     safe.diagnostics.optimize_ms += first.optimize_ms;
     safe.diagnostics.ofps_valid_stamps = first.ofps_valid_stamps;
     safe.diagnostics.ofps_mean_inliers = first.ofps_mean_inliers;
+    safe.diagnostics.laplacian_ms += first.laplacian_ms;
+    safe.diagnostics.laplacian_stamps = first.laplacian_stamps;
+    safe.diagnostics.laplacian_mean_agents = first.laplacian_mean_agents;
+    safe.diagnostics.laplacian_mean_rejected = first.laplacian_mean_rejected;
     safe.diagnostics.first_failure = first_failure;
     if (isUsable(safe.status)) {
       safe.status = PlanStatus::kWithoutFormation;
@@ -407,24 +416,30 @@ PlanResult Planner::optimize(const PlannerInput& in, bool with_formation) {
   c.t0 = in.start_time;
   c.field = in.field;
 
-  // 1. OFPS over the formation stamps (paper Eq. 7-10), own agent excluded.
+  // 1. OFPS over the formation stamps (paper Eq. 7-10), own agent excluded; or a baseline's
+  //    Laplacian term over the same stamps.
+  const bool ofps = params_.formation_method == FormationMethod::kOfps;
   if (with_formation && in.desired_formation != nullptr) {
     std::vector<double> stamps(params_.formation_stamps + 1);
     for (int m = 0; m <= params_.formation_stamps; ++m)
       stamps[m] = in.start_time + m * params_.formation_stamp_dt;
-    result.ofps = computeOfps(*in.desired_formation, in.self_slot, in.neighbors, stamps,
-                              params_.prediction, params_.ofps, &ofps_state_);
-    double inliers = 0.0;
-    for (const OfpsStamp& s : result.ofps.stamps) {
-      if (!s.valid) continue;
-      c.targets.push_back({s.time, s.ofp});
-      inliers += s.inliers;
+    if (ofps) {
+      result.ofps = computeOfps(*in.desired_formation, in.self_slot, in.neighbors, stamps,
+                                params_.prediction, params_.ofps, &ofps_state_);
+      double inliers = 0.0;
+      for (const OfpsStamp& s : result.ofps.stamps) {
+        if (!s.valid) continue;
+        c.targets.push_back({s.time, s.ofp});
+        inliers += s.inliers;
+      }
+      diag.ofps_valid_stamps = static_cast<int>(c.targets.size());
+      diag.ofps_mean_inliers = c.targets.empty() ? 0.0 : inliers / c.targets.size();
+    } else {
+      prepareLaplacian(in, stamps, c, diag);
     }
-    diag.ofps_valid_stamps = static_cast<int>(c.targets.size());
-    diag.ofps_mean_inliers = c.targets.empty() ? 0.0 : inliers / c.targets.size();
   }
   const double t_ofps = now();
-  diag.ofps_ms = 1e3 * (t_ofps - t_begin);
+  (ofps ? diag.ofps_ms : diag.laplacian_ms) = 1e3 * (t_ofps - t_begin);
 
   // 2. Initial guess: local target and (if blocked) an A* path.
   diag.path_status = initialGuess(in, pb);

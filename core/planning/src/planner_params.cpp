@@ -80,6 +80,14 @@ const std::vector<Entry>& table() {
             nullptr},
       Entry{"lbfgs_max_iterations", nullptr,
             [](PlannerParams& p) -> int& { return p.lbfgs.max_iterations; }, nullptr},
+      Entry{"laplacian_weight", [](PlannerParams& p) -> double& { return p.laplacian.weight; },
+            nullptr, nullptr},
+      Entry{"laplacian_edge_fraction",
+            [](PlannerParams& p) -> double& { return p.laplacian.edge_fraction; }, nullptr,
+            nullptr},
+      Entry{"laplacian_clique_tolerance_m",
+            [](PlannerParams& p) -> double& { return p.laplacian.consistency.tolerance_m; },
+            nullptr, nullptr},
   };
   return entries;
 }

@@ -1,10 +1,14 @@
 // The FLIP local planner for one agent (paper Fig. 2 and section IV): OFPS from the other agents'
 // trajectories via RANSAC Sim(3), then MINCO trajectory optimization by L-BFGS under formation,
 // obstacle, swarm-avoidance, feasibility, effort and time penalties, then a fine validity check.
-// Pure: time comes in as arguments; an optional clock function only measures the diagnostics.
+// PlannerParams::formation_method swaps the formation term for a Laplacian baseline; nothing else
+// changes. Pure: time comes in as arguments; an optional clock function only measures the
+// diagnostics.
 #pragma once
 
+#include "flip/planning/consistency_clique.hpp"
 #include "flip/planning/distance_field.hpp"
+#include "flip/planning/laplacian_formation.hpp"
 #include "flip/planning/lbfgs.hpp"
 #include "flip/planning/minco.hpp"
 #include "flip/planning/ofps.hpp"
@@ -24,6 +28,29 @@
 #include <vector>
 
 namespace flip::planning {
+
+// Which formation term the optimizer minimises (docs/planner.md, "Baselines"). Everything else
+// (obstacle, swarm, feasibility, effort, time, validation, fallbacks, path search) is the same.
+enum class FormationMethod {
+  kOfps,             // FLIP: squared distance to the OFPS targets (RANSAC Sim(3) registration)
+  kLaplacian,        // Quan et al.: normalized-Laplacian distance over the complete graph
+  kLaplacianSparse,  // the same over a fixed sparse graph (formation_graph.hpp)
+  kLaplacianClique,  // the complete graph after a maximum-clique consistency test (RE-Formation)
+};
+const char* toString(FormationMethod method);
+
+// Settings of the Laplacian baselines (unused by kOfps).
+struct LaplacianParams {
+  // mu_f on the dimensionless f (FLIP's w_formation is per m^2, so it does not carry over). Chosen
+  // by flying smoke20 with several values (docs/planner.md, "Baselines"); raise it for a stiffer
+  // formation at the cost of more fallback plans.
+  double weight = 1000.0;
+  // laplacian_sparse: target fraction of the complete graph's edges (0, 1]; the rule's required
+  // edges are kept even when they exceed it. 0.3: RE-Formation's recommended sparsity.
+  double edge_fraction = 0.3;
+  // laplacian_clique: the pairwise consistency test (tolerance_m and the exact-search bounds).
+  ConsistencyParams consistency;
+};
 
 struct PlannerParams {
   // Dynamics limits (feasibility penalty thresholds; validation allows limit_tolerance on top).
@@ -57,7 +84,9 @@ struct PlannerParams {
   int formation_stamps = 20;        // M_c
   double formation_stamp_dt = 0.2;  // s
   OfpsParams ofps;                  // RANSAC (Table I) and fallback settings
-  PredictionRule prediction;        // how other agents' trajectories are extrapolated and expired
+  FormationMethod formation_method = FormationMethod::kOfps;  // set from planner.method
+  LaplacianParams laplacian;                                  // the baselines' settings
+  PredictionRule prediction;  // how other agents' trajectories are extrapolated and expired
   // Optimizer.
   LbfgsParams lbfgs = defaultLbfgs();
   // Validation of the result (fine check every validation_dt seconds).
@@ -151,11 +180,18 @@ struct PlanDiagnostics {
   int pieces = 0;
   int neighbors_usable = 0;        // neighbours avoided (every one with a valid trajectory)
   int neighbors_stale = 0;         // of those, stale: kept out of the formation, owed a margin
-  int ofps_valid_stamps = 0;       // stamps with a formation target
+  int ofps_valid_stamps = 0;       // stamps with a formation target (0 for the baselines)
   double ofps_mean_inliers = 0.0;  // mean RANSAC inlier count over the valid stamps
-  double ofps_ms = 0.0;            // wall time in OFPS (0 without a clock)
-  double optimize_ms = 0.0;        // wall time in path search + L-BFGS + validation
-  double cost = 0.0;               // final total cost
+  double ofps_ms = 0.0;            // wall time in OFPS (0 without a clock, 0 for the baselines)
+  // The Laplacian baselines (0 for kOfps): stamps with a term, mean agents in their graphs (own
+  // included), mean neighbours rejected by the clique test per stamp, and the wall time spent
+  // predicting the others and building the graphs.
+  int laplacian_stamps = 0;
+  double laplacian_mean_agents = 0.0;
+  double laplacian_mean_rejected = 0.0;
+  double laplacian_ms = 0.0;
+  double optimize_ms = 0.0;  // wall time in path search + L-BFGS + validation
+  double cost = 0.0;         // final total cost
   IntegralPenaltyBreakdown penalties;
   double formation_cost = 0.0;
   double min_obstacle_distance = 0.0;  // m, from the fine check
@@ -197,6 +233,11 @@ class Planner {
   PlanResult optimize(const PlannerInput& input, bool with_formation);
   PathStatus initialGuess(const PlannerInput& input, Problem& problem);
   PlanStatus validate(const Trajectory& traj, const Problem& problem, PlanDiagnostics& diag) const;
+  // The baselines' formation term for this cycle (planner_baselines.cpp): predictions at the
+  // stamps, the graphs, and the term wired into `cost`.
+  void prepareLaplacian(const PlannerInput& input, const std::vector<double>& stamps,
+                        PlanCostSetup& cost, PlanDiagnostics& diag);
+  const EdgeMask* sparseMask(const Eigen::Matrix3Xd& desired);
   double now() const { return clock_ != nullptr ? clock_() : 0.0; }
 
   PlannerParams params_;
@@ -206,6 +247,13 @@ class Planner {
   PathSearch path_search_;
   SwarmPredictor swarm_;
   OfpsState ofps_state_;
+  // The baselines: this cycle's predictions and term, and the sparse mask with the formation and
+  // fraction it was built for (rebuilt when either changes).
+  PredictedNeighbors laplacian_prediction_;
+  LaplacianFormation laplacian_;
+  EdgeMask sparse_mask_;
+  Eigen::Matrix3Xd sparse_mask_formation_;
+  double sparse_mask_fraction_ = 0.0;
   mutable std::vector<std::pair<int, double>> validation_needed_;  // validate()'s workspace
 };
 
