@@ -72,12 +72,6 @@ Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options
     return Error{"--agent-id " + std::to_string(options.agent_id) + ": not below agents.count " +
                  std::to_string(sc.agents.count)};
   }
-  if (sc.planner.method != scenario::PlannerMethod::kFlip) {
-    // Refuse rather than silently fly FLIP under another name.
-    return Error{
-        "planner.method: only 'flip' is implemented by flip_agent (the Laplacian metric exists "
-        "in core/planning/metrics.hpp, the baseline planner does not yet)"};
-  }
   auto desired = scenario::desiredFormation(sc.agents.formation, sc.agents.count);
   if (!desired) return desired.error();
   auto params = scenario::plannerParamsFor(sc);
@@ -262,7 +256,7 @@ void AgentNode::publish(double stamp, std::uint8_t status, const planning::PlanD
   msg.planner.neighbours = static_cast<uint32_t>(others_.size());
   if (diag != nullptr) {
     msg.planner.iterations = static_cast<uint32_t>(diag->iterations);
-    msg.planner.plan_time_ms = diag->ofps_ms + diag->optimize_ms;
+    msg.planner.plan_time_ms = diag->ofps_ms + diag->laplacian_ms + diag->optimize_ms;
     msg.planner.ofps_time_ms = diag->ofps_ms;
     msg.planner.inliers = static_cast<uint32_t>(std::lround(diag->ofps_mean_inliers));
     msg.planner.neighbours = static_cast<uint32_t>(diag->neighbors_usable);

@@ -1,6 +1,7 @@
 // Scenario loader: valid files load, every kind of problem is reported as "source: field: reason",
 // all problems are listed at once, unknown keys are caught, and --set overrides apply or fail.
 #include "flip/scenario/loader.hpp"
+#include "flip/scenario/planner_params.hpp"
 
 #include <gtest/gtest.h>
 
@@ -175,6 +176,30 @@ TEST(LoaderTest, ChecksPlannerValuesWithThePlannersOwnRules) {
   EXPECT_EQ(fine.scenario->planner.overrides.size(), 3u);
   EXPECT_DOUBLE_EQ(fine.scenario->planner.overrides.at("replan_period_s"), 0.4);
   EXPECT_TRUE(fine.scenario->planner.method == PlannerMethod::kFlip);
+}
+
+TEST(LoaderTest, ReadsTheBaselineMethodsAndTheirSettings) {
+  const auto sparse = parse(
+      "planner: {method: laplacian_sparse, laplacian_weight: 500, laplacian_edge_fraction: 0.4}\n");
+  ASSERT_TRUE(sparse.scenario) << messages(sparse).front();
+  EXPECT_TRUE(sparse.scenario->planner.method == PlannerMethod::kLaplacianSparse);
+  EXPECT_DOUBLE_EQ(sparse.scenario->planner.overrides.at("laplacian_edge_fraction"), 0.4);
+  const auto clique = parse(
+      kMinimal, {"planner.method=laplacian_clique", "planner.laplacian_clique_tolerance_m=0.5"});
+  ASSERT_TRUE(clique.scenario) << messages(clique).front();
+  EXPECT_TRUE(clique.scenario->planner.method == PlannerMethod::kLaplacianClique);
+  const auto params = plannerParamsFor(*clique.scenario);
+  ASSERT_TRUE(params) << params.error().message;
+  EXPECT_EQ(params->formation_method, planning::FormationMethod::kLaplacianClique);
+  EXPECT_DOUBLE_EQ(params->laplacian.consistency.tolerance_m, 0.5);
+  EXPECT_TRUE(hasProblem(parse("planner: {laplacian_edge_fraction: 0}\n"),
+                         "x.yaml: planner.laplacian_edge_fraction: must be in (0, 1], got 0"));
+  EXPECT_TRUE(hasProblem(parse("planner: {laplacian_weight: -3}\n"),
+                         "x.yaml: planner.laplacian_weight: must be a finite number >= 0, got -3"));
+  EXPECT_TRUE(hasProblem(parse("planner: {method: laplacian_spares}\n"),
+                         "x.yaml: planner.method: expected one of flip, laplacian, "
+                         "laplacian_sparse or laplacian_clique, got 'laplacian_spares' (did you "
+                         "mean 'laplacian_sparse'?)"));
 }
 
 TEST(LoaderTest, SuggestsTheClosestChoiceForABadName) {

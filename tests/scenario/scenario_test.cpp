@@ -24,6 +24,12 @@ TEST(ScenarioTest, NamesRoundTrip) {
   }
   EXPECT_EQ(mapKindFromString("octomap"), MapKind::kOctomap);
   EXPECT_EQ(plannerMethodFromString("laplacian"), PlannerMethod::kLaplacian);
+  for (int i = 0; i <= static_cast<int>(PlannerMethod::kLaplacianClique); ++i) {
+    const auto method = static_cast<PlannerMethod>(i);
+    EXPECT_EQ(plannerMethodFromString(toString(method)), method);
+  }
+  EXPECT_EQ(plannerMethodFromString("laplacian_sparse"), PlannerMethod::kLaplacianSparse);
+  EXPECT_EQ(plannerMethodFromString("laplacian_clique"), PlannerMethod::kLaplacianClique);
   for (int i = 0; i <= static_cast<int>(EndpointDiscoveryMode::kStatic); ++i) {
     const auto mode = static_cast<EndpointDiscoveryMode>(i);
     EXPECT_EQ(endpointDiscoveryModeFromString(toString(mode)), mode);
@@ -129,8 +135,12 @@ Scenario randomScenario(std::mt19937_64& rng) {
   s.world.map.octomap_file = "/tmp/a map.bt";
   s.world.clock = {0.1 + u(rng), 10.0 + 90.0 * u(rng), true};
   s.world.tracking_noise_m = 0.1 * u(rng);
-  s.planner.method = PlannerMethod::kLaplacian;
-  s.planner.overrides = {{"max_vel", 1.5 + u(rng)}, {"w_formation", 1e4 * u(rng)}};
+  s.planner.method = static_cast<PlannerMethod>(rng() % 4);
+  s.planner.overrides = {{"max_vel", 1.5 + u(rng)},
+                         {"w_formation", 1e4 * u(rng)},
+                         {"laplacian_weight", 1e4 * u(rng)},
+                         {"laplacian_edge_fraction", 0.05 + 0.9 * u(rng)},
+                         {"laplacian_clique_tolerance_m", 0.1 + u(rng)}};
   s.network.default_link = {100.0 * u(rng), 10.0 * u(rng), u(rng),
                             GilbertElliottSpec{u(rng), u(rng), u(rng)}};
   s.network.endpoint_discovery = static_cast<EndpointDiscoveryMode>(rng() % 3);

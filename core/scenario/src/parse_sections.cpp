@@ -148,7 +148,8 @@ void readWorld(MapReader& root, const std::filesystem::path& base_dir, WorldSpec
 
 void readPlanner(MapReader& root, PlannerSpec& planner) {
   MapReader r(root.take("planner"), "planner", root.diag());
-  r.choice("method", planner.method, plannerMethodFromString, enumNames(PlannerMethod::kLaplacian));
+  r.choice("method", planner.method, plannerMethodFromString,
+           enumNames(PlannerMethod::kLaplacianClique));
   // The planner's own name table decides which names exist, which must be whole numbers, and
   // (validateParams, over its defaults) which values are in range.
   planning::PlannerParams probe;

@@ -43,9 +43,11 @@ constexpr std::array<std::pair<MapKind, const char*>, 3> kMapKinds{{
     {MapKind::kEmpty, "empty"},
 }};
 
-constexpr std::array<std::pair<PlannerMethod, const char*>, 2> kMethods{{
+constexpr std::array<std::pair<PlannerMethod, const char*>, 4> kMethods{{
     {PlannerMethod::kFlip, "flip"},
     {PlannerMethod::kLaplacian, "laplacian"},
+    {PlannerMethod::kLaplacianSparse, "laplacian_sparse"},
+    {PlannerMethod::kLaplacianClique, "laplacian_clique"},
 }};
 
 constexpr std::array<std::pair<EndpointDiscoveryMode, const char*>, 3> kDiscoveryModes{{

@@ -8,7 +8,8 @@
 
 namespace flip::scenario {
 
-// agent_radius is at least agents.radius_m; each override goes through planning::setPlannerParam.
+// The formation method follows planner.method; agent_radius is at least agents.radius_m; each
+// override goes through planning::setPlannerParam.
 // Errors name the key ("planner.w_swarm: ..."). Per-agent settings (the RANSAC seed) are the
 // agent's.
 Result<planning::PlannerParams> plannerParamsFor(const Scenario& scenario);

@@ -81,12 +81,18 @@ struct WorldSpec {
   bool operator==(const WorldSpec&) const = default;
 };
 
-enum class PlannerMethod { kFlip, kLaplacian };
+// The formation term the agents plan with (docs/planner.md, "Baselines"); everything else is FLIP.
+enum class PlannerMethod {
+  kFlip,             // "flip": OFPS targets by RANSAC Sim(3) registration
+  kLaplacian,        // "laplacian": Quan et al.'s normalized Laplacian, complete graph
+  kLaplacianSparse,  // "laplacian_sparse": the same over a fixed sparse graph
+  kLaplacianClique,  // "laplacian_clique": complete graph after a maximum-clique consistency test
+};
 const char* toString(PlannerMethod method);
 std::optional<PlannerMethod> plannerMethodFromString(std::string_view name);
 
 struct PlannerSpec {
-  PlannerMethod method = PlannerMethod::kFlip;  // kLaplacian: the Quan et al. baseline
+  PlannerMethod method = PlannerMethod::kFlip;
   // Only the parameters the file sets, by name (see plannerParameterNames()); apply them with
   // flip::planning::setPlannerParam. The loader already checked them with the planner's
   // validateParams over its defaults.
