@@ -6,6 +6,9 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
 #include <limits>
 #include <vector>
 
@@ -45,16 +48,53 @@ const std::vector<FormationShape> kShapes = {FormationShape::kCube, FormationSha
                                              FormationShape::kCone, FormationShape::kRandom,
                                              FormationShape::kRectangle};
 
-TEST(FormationGraphTest, KeepsThirtyPercentOfTheCubesEdges) {
+TEST(FormationGraphTest, KeepsAboutThirtyPercentOfTheCubesEdges) {
   const FormationGraph g = sparseFormationGraph(shape(FormationShape::kCube), 0.3);
   ASSERT_EQ(g.status, FormationGraphStatus::kOk);
   EXPECT_EQ(g.target_edges, 57);  // ceil(0.3 * 190)
-  EXPECT_EQ(g.edges, 57);
-  EXPECT_LE(g.required_edges, g.edges);
+  EXPECT_TRUE(g.rigid);
+  EXPECT_GE(g.required_edges, 3 * 20 - 6);  // a rigid graph in 3D
+  EXPECT_EQ(g.edges, std::max(g.target_edges, g.required_edges));
   EXPECT_EQ(g.contour_agents, 8);  // the corners of the 3 x 3 x 3 lattice
   EXPECT_DOUBLE_EQ(g.mask.sum(), 2.0 * g.edges);
   EXPECT_TRUE(g.mask.isApprox(g.mask.transpose()));
   EXPECT_EQ(g.mask.diagonal().cwiseAbs().sum(), 0.0);
+}
+
+// Eigenvalues of the Hessian of f at the desired shape (central differences of the exact
+// gradient): its zeros are the directions f cannot see.
+Eigen::VectorXd hessianSpectrum(const Eigen::Matrix3Xd& desired, const EdgeMask& mask) {
+  LaplacianDistance f;
+  EXPECT_EQ(f.setDesired(desired, mask), LaplacianStatus::kOk);
+  const auto n = desired.size();
+  Eigen::MatrixXd h(n, n);
+  const double step = 1e-5;
+  for (Eigen::Index k = 0; k < n; ++k) {
+    Eigen::Matrix3Xd plus = desired, minus = desired;
+    plus.data()[k] += step;
+    minus.data()[k] -= step;
+    Eigen::Matrix3Xd gp, gm;
+    f.evaluate(plus, &gp);
+    f.evaluate(minus, &gm);
+    const Eigen::Matrix3Xd column = (gp - gm) / (2.0 * step);
+    h.col(k) = Eigen::Map<const Eigen::VectorXd>(column.data(), n);
+  }
+  return Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(0.5 * (h + h.transpose())).eigenvalues();
+}
+
+TEST(FormationGraphTest, TheSparseLaplacianSeesEveryShapeChangeOfASolidFormation) {
+  // Only translation, rotation and scale (7 directions) leave f flat: the graph is rigid.
+  for (const FormationShape s :
+       {FormationShape::kCube, FormationShape::kCone, FormationShape::kRandom}) {
+    const Eigen::Matrix3Xd p = shape(s);
+    const FormationGraph g = sparseFormationGraph(p, 0.3);
+    ASSERT_TRUE(g.rigid) << toString(s);
+    const Eigen::VectorXd spectrum = hessianSpectrum(p, g.mask);
+    const double largest = spectrum.maxCoeff();
+    int flat = 0;
+    for (Eigen::Index k = 0; k < spectrum.size(); ++k) flat += spectrum[k] < 1e-6 * largest;
+    EXPECT_EQ(flat, 7) << toString(s);
+  }
 }
 
 TEST(FormationGraphTest, IsConnectedAndKeepsEveryAgentsNearestNeighbourForEveryShape) {

@@ -1,5 +1,7 @@
-// The sparse formation graph: contour, nearest neighbours, connecting edges, then the shortest.
+// The sparse formation graph: contour, nearest neighbours, rigidity, then the shortest edges.
 #include "flip/planning/formation_graph.hpp"
+
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -46,6 +48,49 @@ class Components {
  private:
   std::vector<int> parent_;
 };
+
+// The rows of the graph's rigidity matrix (edge i-j: p_i - p_j in agent i's columns, p_j - p_i in
+// agent j's) as an orthonormal basis. An edge whose row leaves a residual outside the basis is
+// independent: it removes a flex. f is flat along exactly the flexes of the mask's framework (plus
+// scale), so a mask whose rank reaches the formation's full rank pins the shape.
+class RigidityBasis {
+ public:
+  explicit RigidityBasis(const Eigen::Matrix3Xd& p)
+      : p_(p), basis_(3 * p.cols(), 0), row_(3 * p.cols()) {}
+  int rank() const { return static_cast<int>(basis_.cols()); }
+  // Adds the edge's row when independent; true then.
+  bool add(int i, int j) {
+    row_.setZero();
+    const Eigen::Vector3d d = p_.col(i) - p_.col(j);
+    row_.segment<3>(3 * i) = d;
+    row_.segment<3>(3 * j) = -d;
+    const double norm = row_.norm();
+    for (int pass = 0; pass < 2; ++pass) row_ -= basis_ * (basis_.transpose() * row_);
+    if (!(row_.norm() > kIndependent * norm)) return false;
+    basis_.conservativeResize(Eigen::NoChange, basis_.cols() + 1);
+    basis_.rightCols<1>() = row_ / row_.norm();
+    return true;
+  }
+
+ private:
+  static constexpr double kIndependent = 1e-8;  // relative residual of an independent row
+  const Eigen::Matrix3Xd& p_;
+  Eigen::MatrixXd basis_;
+  Eigen::VectorXd row_;
+};
+
+// The rank of the complete graph's rigidity matrix: d N - d (d + 1) / 2 for N points spanning d
+// dimensions (every pair when N <= d).
+int fullRigidityRank(const Eigen::Matrix3Xd& p) {
+  const Eigen::Index n = p.cols();
+  const Eigen::Matrix3Xd centred = p.colwise() - p.rowwise().mean();
+  const Eigen::Vector3d spread =
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(centred * centred.transpose()).eigenvalues();
+  int d = 0;
+  for (int k = 0; k < 3; ++k) d += spread[k] > 1e-12 * std::max(spread[2], 1e-300);
+  if (n <= d) return static_cast<int>(n * (n - 1) / 2);
+  return static_cast<int>(d * n - d * (d + 1) / 2);
+}
 
 // The agents that are the strict maximum of p . u for some probe direction u: vertices of the
 // convex hull (of the outline, for a planar formation).
@@ -131,7 +176,18 @@ FormationGraph sparseFormationGraph(const Eigen::Matrix3Xd& desired, double edge
   }
   // 2. Every agent's nearest neighbour.
   for (int a = 0; a < n; ++a) nearest(a, nullptr, 1);
-  // 3. Connected: the shortest edges that join two components (Kruskal).
+  // 3. Rigid: the shortest edges that remove a flex, until none is left (a greedy basis of the
+  //    rigidity matroid). A rigid graph is connected; the Kruskal pass only guards the numerics.
+  RigidityBasis rigidity(desired);
+  for (const Edge& e : edges) {
+    if (g.mask(e.i, e.j) != 0.0) rigidity.add(e.i, e.j);
+  }
+  const int full_rank = fullRigidityRank(desired);
+  for (const Edge& e : edges) {
+    if (rigidity.rank() >= full_rank) break;
+    if (g.mask(e.i, e.j) == 0.0 && rigidity.add(e.i, e.j)) add(e.i, e.j);
+  }
+  g.rigid = rigidity.rank() >= full_rank;
   for (const Edge& e : edges) {
     if (components.find(e.i) != components.find(e.j)) add(e.i, e.j);
   }

@@ -19,6 +19,15 @@ const char* toString(FormationMethod method) {
   return "unknown";
 }
 
+std::optional<FormationMethod> formationMethodFromString(std::string_view name) {
+  for (const FormationMethod m :
+       {FormationMethod::kOfps, FormationMethod::kLaplacian, FormationMethod::kLaplacianSparse,
+        FormationMethod::kLaplacianClique}) {
+    if (name == toString(m)) return m;
+  }
+  return std::nullopt;
+}
+
 const EdgeMask* Planner::sparseMask(const Eigen::Matrix3Xd& desired) {
   const bool same =
       sparse_mask_.size() > 0 && sparse_mask_fraction_ == params_.laplacian.edge_fraction &&

@@ -1,6 +1,6 @@
 // flip_demo: runs the in-process FLIP check and prints its report as one JSON line.
 // Usage: flip_demo [--agents N] [--faults K] [--seed S] [--obstacles K] [--obstacle-spacing M]
-// [--set planner_param=value ...]
+// [--method flip|laplacian|laplacian_sparse|laplacian_clique] [--set planner_param=value ...]
 #include "flip/harness/harness.hpp"
 #include "flip/planning/planner_params.hpp"
 
@@ -31,6 +31,17 @@ int main(int argc, char** argv) {
       cfg.forest.cylinder_count = std::atoi(next());
     } else if (arg == "--obstacle-spacing") {
       cfg.forest.min_center_distance_m = std::strtod(next(), nullptr);
+    } else if (arg == "--method") {
+      const std::string name = next();
+      const auto method = flip::planning::formationMethodFromString(name);
+      if (!method) {
+        std::fprintf(stderr,
+                     "flip_demo: --method: expected flip, laplacian, laplacian_sparse or "
+                     "laplacian_clique, got '%s'\n",
+                     name.c_str());
+        return 2;
+      }
+      cfg.planner.formation_method = *method;
     } else if (arg == "--set") {
       const std::string kv = next();
       const auto eq = kv.find('=');
@@ -46,7 +57,8 @@ int main(int argc, char** argv) {
     } else if (arg == "--help" || arg == "-h") {
       std::printf(
           "usage: flip_demo [--agents N] [--faults K] [--seed S] [--obstacles K] "
-          "[--obstacle-spacing M] [--set planner_param=value ...]\n");
+          "[--obstacle-spacing M] [--method flip|laplacian|laplacian_sparse|laplacian_clique] "
+          "[--set planner_param=value ...]\n");
       return 0;
     } else {
       std::fprintf(stderr, "flip_demo: unknown argument '%s'\n", arg.c_str());

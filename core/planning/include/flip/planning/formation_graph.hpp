@@ -1,6 +1,7 @@
 // The fixed sparse graph of the laplacian_sparse baseline: a deterministic subset of the desired
-// formation's complete graph that keeps its outer contour, each agent's nearest neighbour and
-// connectivity, filled up with the shortest remaining edges (rule: docs/planner.md, "Baselines").
+// formation's complete graph that keeps its outer contour and each agent's nearest neighbour, is
+// rigid (pins the shape: the Laplacian distance over it has no flat direction but the similarity
+// ones), and is filled up with the shortest remaining edges (rule: docs/planner.md, "Baselines").
 #pragma once
 
 #include "flip/planning/metrics.hpp"
@@ -22,14 +23,18 @@ struct FormationGraph {
   EdgeMask mask;           // N x N, see EdgeMask
   int edges = 0;           // edges in the mask
   int contour_agents = 0;  // agents found on the convex hull (step 1)
-  // Edges the rule requires (contour, nearest neighbour, connecting): when they alone exceed the
-  // fraction, they are all kept and `edges` is above the target.
+  // Edges the rule requires (contour, nearest neighbour, rigidity): when they alone exceed the
+  // fraction, they are all kept and `edges` is above the target (3D: at least 3 N - 6).
   int required_edges = 0;
   int target_edges = 0;  // ceil(edge_fraction * N (N - 1) / 2), at least N - 1
+  // The mask's rigidity matrix has the complete graph's rank (always, unless the numerics fail).
+  bool rigid = false;
 };
 
-// The graph of `desired` (3 x N, metres). Deterministic: the same points give the same mask on
-// every platform (ties broken by the lower agent index). O(N^2 log N).
+// The graph of `desired` (3 x N, metres). Deterministic: the same points give the same mask (ties
+// broken by the lower agent index). O(N^4) in the worst case (the rigidity
+// test projects each candidate edge on up to 3 N rows): about a millisecond for N = 20, meant for
+// the baselines' swarm sizes (up to ~100), not for thousands.
 FormationGraph sparseFormationGraph(const Eigen::Matrix3Xd& desired, double edge_fraction);
 
 }  // namespace flip::planning

@@ -24,6 +24,8 @@
 
 #include <Eigen/Core>
 
+#include <optional>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -38,6 +40,8 @@ enum class FormationMethod {
   kLaplacianClique,  // the complete graph after a maximum-clique consistency test (RE-Formation)
 };
 const char* toString(FormationMethod method);
+// Inverse of toString ("flip", "laplacian", "laplacian_sparse", "laplacian_clique").
+std::optional<FormationMethod> formationMethodFromString(std::string_view name);
 
 // Settings of the Laplacian baselines (unused by kOfps).
 struct LaplacianParams {
