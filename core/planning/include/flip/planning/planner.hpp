@@ -45,10 +45,12 @@ std::optional<FormationMethod> formationMethodFromString(std::string_view name);
 
 // Settings of the Laplacian baselines (unused by kOfps).
 struct LaplacianParams {
-  // mu_f on the dimensionless f (FLIP's w_formation is per m^2, so it does not carry over). Chosen
-  // by flying smoke20 with several values (docs/planner.md, "Baselines"); raise it for a stiffer
-  // formation at the cost of more fallback plans.
-  double weight = 1000.0;
+  // mu_f on the dimensionless f (FLIP's w_formation is per m^2, so it does not carry over: on the
+  // 20-agent cube f grows by about 0.004 per m^2 one agent strays). Chosen by flying smoke20 from
+  // 1e3 to 1e6 (docs/planner.md, "Baselines"): below 1e5 the term is too soft to hold the shape,
+  // above 5e5 the agents' responses to each other overshoot. f scales roughly with 1 / (N size^2),
+  // so a larger or wider formation wants a larger weight.
+  double weight = 2e5;
   // laplacian_sparse: target fraction of the complete graph's edges (0, 1]; the rule's required
   // edges are kept even when they exceed it. 0.3: RE-Formation's recommended sparsity.
   double edge_fraction = 0.3;
