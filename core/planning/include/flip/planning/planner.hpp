@@ -48,8 +48,9 @@ struct LaplacianParams {
   // mu_f on the dimensionless f (FLIP's w_formation is per m^2, so it does not carry over: on the
   // 20-agent cube f grows by about 0.004 per m^2 one agent strays). Chosen by flying smoke20 from
   // 1e3 to 1e6 (docs/planner.md, "Baselines"): below 1e5 the term is too soft to hold the shape,
-  // above 5e5 the agents' responses to each other overshoot. f scales roughly with 1 / (N size^2),
-  // so a larger or wider formation wants a larger weight.
+  // above 5e5 the agents' responses to each other overshoot. f sees a stray relative to the
+  // formation's size (it is scale-invariant): a formation twice as wide needs four times the
+  // weight for the same pull per metre.
   double weight = 2e5;
   // laplacian_sparse: target fraction of the complete graph's edges (0, 1]; the rule's required
   // edges are kept even when they exceed it. 0.3: RE-Formation's recommended sparsity.
