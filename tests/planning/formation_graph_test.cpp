@@ -53,9 +53,9 @@ TEST(FormationGraphTest, KeepsAboutThirtyPercentOfTheCubesEdges) {
   ASSERT_EQ(g.status, FormationGraphStatus::kOk);
   EXPECT_EQ(g.target_edges, 57);  // ceil(0.3 * 190)
   EXPECT_TRUE(g.rigid);
-  EXPECT_GE(g.required_edges, 3 * 20 - 6);  // a rigid graph in 3D
-  EXPECT_EQ(g.edges, std::max(g.target_edges, g.required_edges));
-  EXPECT_EQ(g.contour_agents, 8);  // the corners of the 3 x 3 x 3 lattice
+  EXPECT_EQ(g.required_edges, 61);  // rigid in 3D takes 3 N - 6 = 54 at least
+  EXPECT_EQ(g.edges, 61);           // 32 % of the complete graph's edges
+  EXPECT_EQ(g.contour_agents, 8);   // the corners of the 3 x 3 x 3 lattice
   EXPECT_DOUBLE_EQ(g.mask.sum(), 2.0 * g.edges);
   EXPECT_TRUE(g.mask.isApprox(g.mask.transpose()));
   EXPECT_EQ(g.mask.diagonal().cwiseAbs().sum(), 0.0);
@@ -95,6 +95,26 @@ TEST(FormationGraphTest, TheSparseLaplacianSeesEveryShapeChangeOfASolidFormation
     for (Eigen::Index k = 0; k < spectrum.size(); ++k) flat += spectrum[k] < 1e-6 * largest;
     EXPECT_EQ(flat, 7) << toString(s);
   }
+}
+
+TEST(FormationGraphTest, OverItAnAgentsStrayCostsTenTimesWhatItDoesOverTheCompleteGraph) {
+  // One agent 1 m off its place in the 20-agent cube (1.8 m): f rises by about 0.004 over the
+  // complete graph and about ten times that over the sparse one (an agent has a few edges, not 19,
+  // so each of them weighs more in its degree).
+  FormationSpec spec;
+  spec.spacing_m = 1.8;
+  const Eigen::Matrix3Xd p = makeFormation(spec).value();
+  const FormationGraph g = sparseFormationGraph(p, 0.3);
+  double complete = 0.0, sparse = 0.0;
+  for (Eigen::Index a = 0; a < p.cols(); ++a) {
+    Eigen::Matrix3Xd moved = p;
+    moved(0, a) += 1.0;
+    complete += laplacianDistance(moved, p).value / static_cast<double>(p.cols());
+    sparse += laplacianDistance(moved, p, g.mask).value / static_cast<double>(p.cols());
+  }
+  EXPECT_NEAR(complete, 0.0042, 0.0004);
+  EXPECT_GT(sparse, 7.0 * complete);
+  EXPECT_LT(sparse, 13.0 * complete);
 }
 
 TEST(FormationGraphTest, IsConnectedAndKeepsEveryAgentsNearestNeighbourForEveryShape) {
