@@ -324,7 +324,8 @@ void AgentNode::replan(double t) {
     in.neighbors.push_back({static_cast<int>(id), &msg.trajectory});
   }
   planning::PlannerParams p = params_;
-  p.formation_enabled = mission_.fault().formationEnabled();
+  // The scenario may turn the formation off for everyone; an ignore-formation fault for one.
+  p.formation_enabled = params_.formation_enabled && mission_.fault().formationEnabled();
   planner_->setParams(p);
   const double wall0 = steadySeconds();
   planning::PlanResult r = planner_->plan(in);
