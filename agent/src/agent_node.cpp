@@ -72,12 +72,6 @@ Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options
     return Error{"--agent-id " + std::to_string(options.agent_id) + ": not below agents.count " +
                  std::to_string(sc.agents.count)};
   }
-  if (sc.planner.method != scenario::PlannerMethod::kFlip) {
-    // Refuse rather than silently fly FLIP under another name.
-    return Error{
-        "planner.method: only 'flip' is implemented by flip_agent (the Laplacian metric exists "
-        "in core/planning/metrics.hpp, the baseline planner does not yet)"};
-  }
   auto desired = scenario::desiredFormation(sc.agents.formation, sc.agents.count);
   if (!desired) return desired.error();
   auto params = scenario::plannerParamsFor(sc);
@@ -265,7 +259,7 @@ void AgentNode::publish(double stamp, std::uint8_t status, const planning::PlanD
   msg.planner.neighbours = static_cast<uint32_t>(others_.size());
   if (diag != nullptr) {
     msg.planner.iterations = static_cast<uint32_t>(diag->iterations);
-    msg.planner.plan_time_ms = diag->ofps_ms + diag->optimize_ms;
+    msg.planner.plan_time_ms = diag->ofps_ms + diag->laplacian_ms + diag->optimize_ms;
     msg.planner.ofps_time_ms = diag->ofps_ms;
     msg.planner.inliers = static_cast<uint32_t>(std::lround(diag->ofps_mean_inliers));
     msg.planner.neighbours = static_cast<uint32_t>(diag->neighbors_usable);
@@ -333,7 +327,8 @@ void AgentNode::replan(double t) {
     in.neighbors.push_back({static_cast<int>(id), &msg.trajectory});
   }
   planning::PlannerParams p = params_;
-  p.formation_enabled = mission_.fault().formationEnabled();
+  // The scenario may turn the formation off for everyone; an ignore-formation fault for one.
+  p.formation_enabled = params_.formation_enabled && mission_.fault().formationEnabled();
   planner_->setParams(p);
   const double wall0 = steadySeconds();
   planning::PlanResult r = planner_->plan(in);
