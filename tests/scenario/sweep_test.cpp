@@ -1,6 +1,5 @@
 // Sweep files: every problem of the file's own fields is listed with its field, the grid expands
-// in a fixed order to unique run ids, and every run's scenario is checked with the problem blamed
-// on the sweep file's field that set it. The shipped experiment sweeps must check clean.
+// in a fixed order to unique run ids (the runs' scenarios: tests/sweep/sweep_check_test.cpp).
 #include <gtest/gtest.h>
 
 #include "flip/scenario/sweep.hpp"
@@ -147,36 +146,6 @@ TEST(SweepTest, AMapValueOfAnAxisIsNamedByItsPlaceInTheRunId) {
   EXPECT_EQ(runs[1].label, "map={kind: forest} method=flip");
 }
 
-TEST(SweepTest, ChecksEveryRunsScenarioBlamingTheSweepField) {
-  const auto o = parse(
-      "base: smoke20.yaml\n"
-      "axes:\n"
-      "  network.default.loss: [0, 1.5]\n"
-      "  agents.cuont: [3]\n"
-      "set: {world.clock.real_time_factor: -1}\n"
-      "seeds: [1, 2]\n");
-  ASSERT_TRUE(o.spec) << messages(o).front();
-  std::vector<SweepRun> runs = expandSweep(*o.spec);
-  const Status checked = checkSweepRuns(runs, "s.yaml");
-  ASSERT_FALSE(checked.ok());
-  // Each distinct problem once, however many runs share it.
-  EXPECT_EQ(checked.error().message,
-            "s.yaml: axes.agents.cuont[0]: agents.cuont: unknown key (did you mean 'count'?)\n"
-            "s.yaml: set.world.clock.real_time_factor: world.clock.real_time_factor: expected a "
-            "number in (0, 100], got -1\n"
-            "s.yaml: axes.network.default.loss[1]: network.default.loss: expected a number in "
-            "[0, 1], got 1.5");
-}
-
-TEST(SweepTest, ACleanSweepNotesEachRunsTimeout) {
-  const auto o = parse("base: smoke20.yaml\naxes: {timeout_s: [100, 200]}\nseeds: [1]\n");
-  ASSERT_TRUE(o.spec);
-  std::vector<SweepRun> runs = expandSweep(*o.spec);
-  ASSERT_TRUE(checkSweepRuns(runs, "s.yaml").ok());
-  EXPECT_DOUBLE_EQ(runs[0].scenario_timeout_s, 100.0);
-  EXPECT_DOUBLE_EQ(runs[1].scenario_timeout_s, 200.0);
-}
-
 TEST(SweepTest, LoadsAFileAndRefusesWhatIsNotOne) {
   flip_test::TempDir tmp("sweep");
   std::ofstream(tmp.path() / "ok.yaml") << "base: scenarios/smoke20.yaml\nseeds: [1]\n";
@@ -186,20 +155,6 @@ TEST(SweepTest, LoadsAFileAndRefusesWhatIsNotOne) {
   EXPECT_EQ(loaded->bases.front().filename(), "smoke20.yaml");
   EXPECT_FALSE(loadSweep(tmp.path() / "none.yaml", "").ok());
   EXPECT_FALSE(loadSweep(tmp.path(), "").ok());
-}
-
-TEST(SweepTest, TheShippedExperimentSweepsCheckClean) {
-  int checked = 0;
-  for (const auto& entry : fs::directory_iterator(FLIP_SCENARIO_DIR "/experiments")) {
-    if (entry.path().extension() != ".yaml") continue;
-    const auto spec = loadSweep(entry.path(), FLIP_SCENARIO_DIR "/..");
-    ASSERT_TRUE(spec.ok()) << entry.path() << ": " << spec.error().message;
-    std::vector<SweepRun> runs = expandSweep(*spec);
-    const Status s = checkSweepRuns(runs, entry.path().string());
-    EXPECT_TRUE(s.ok()) << s.error().message;
-    ++checked;
-  }
-  EXPECT_GE(checked, 7);  // the paper's evaluation, docs/results.md
 }
 
 }  // namespace

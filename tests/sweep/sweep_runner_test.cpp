@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "flip/scenario/sweep.hpp"
+#include "flip/sweep/sweep_check.hpp"
 #include "flip/sweep/sweep_dir.hpp"
 #include "flip/sweep/sweep_runner.hpp"
 #include "flip_test/child_process.hpp"
@@ -107,7 +108,7 @@ TEST_F(SweepRunnerTest, TheWatchdogEndsAFlightThatOutlivesItsTimeout) {
   auto spec = scenario::loadSweep(file, "");
   ASSERT_TRUE(spec.ok()) << spec.error().message;
   std::vector<scenario::SweepRun> runs = scenario::expandSweep(*spec);
-  ASSERT_TRUE(scenario::checkSweepRuns(runs, file.string()).ok());
+  ASSERT_TRUE(checkRuns(runs, file.string()).ok());
   auto dir = SweepDir::create(tmp_.path() / "out", file, runs);
   ASSERT_TRUE(dir.ok()) << dir.error().message;
   RunnerParams params;

@@ -14,8 +14,8 @@ add_library(flip_launch_lib STATIC
 add_library(flip::launch ALIAS flip_launch_lib)
 target_include_directories(flip_launch_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(flip_launch_lib
-  PUBLIC flip::common flip::command_line nlohmann_json::nlohmann_json
-  PRIVATE flip::scenario flip::sim_world flip::participant_setup flip::security flip_warnings)
+  PUBLIC flip::common flip::command_line flip::scenario nlohmann_json::nlohmann_json
+  PRIVATE flip::sim_world flip::participant_setup flip::security flip_warnings)
 
 add_executable(flip_launch main.cpp)
 target_link_libraries(flip_launch PRIVATE flip::launch flip_warnings)

@@ -5,6 +5,7 @@ find_package(nlohmann_json 3 REQUIRED)
 add_library(flip_sweep_lib STATIC
   src/options.cpp
   src/results.cpp
+  src/sweep_check.cpp
   src/sweep_command.cpp
   src/sweep_dir.cpp
   src/sweep_runner.cpp)

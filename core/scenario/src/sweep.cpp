@@ -1,4 +1,4 @@
-// Sweep files: reading and checking the fields, listing the runs, checking every run's scenario.
+// Sweep files: reading and checking the fields, listing the runs.
 #include "flip/scenario/sweep.hpp"
 
 #include "parse_budget.hpp"
@@ -411,28 +411,6 @@ std::vector<SweepRun> expandSweep(const SweepSpec& spec) {
     }
   }
   return runs;
-}
-
-Status checkSweepRuns(std::vector<SweepRun>& runs, const std::string& source) {
-  std::vector<std::string> lines;
-  std::set<std::string> seen;
-  for (SweepRun& run : runs) {
-    std::vector<Override> overrides = run.overrides();
-    for (Override& o : overrides) o.source = source + ": " + o.source;
-    const Result<Scenario> loaded = loadScenario(run.base, overrides);
-    if (loaded) {
-      run.scenario_timeout_s = loaded->timeout_s;
-      continue;
-    }
-    std::stringstream message(loaded.error().message);
-    for (std::string line; std::getline(message, line);) {
-      if (seen.insert(line).second) lines.push_back(line);
-    }
-  }
-  if (lines.empty()) return {};
-  std::string message;
-  for (const std::string& line : lines) message += (message.empty() ? "" : "\n") + line;
-  return Error{message};
 }
 
 }  // namespace flip::scenario

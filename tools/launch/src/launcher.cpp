@@ -53,20 +53,31 @@ Result<scenario::Scenario> load(const LaunchOptions& o) {
   if (o.secure) {
     overrides.push_back({"security=true", "security", "true"});
   }
-  auto loaded = scenario::loadScenario(o.scenario, overrides);
-  if (!loaded) problems += loaded.error().message + "\n";
-  if (!problems.empty()) return Error{problems};
+  auto checked = loadChecked(o.scenario, overrides);
+  if (!problems.empty()) return Error{problems + (checked ? "" : checked.error().message)};
+  return checked;
+}
+
+}  // namespace
+
+Result<scenario::Scenario> loadChecked(const std::filesystem::path& file,
+                                       const std::vector<scenario::Override>& overrides) {
+  auto loaded = scenario::loadScenario(file, overrides);
+  if (!loaded) return Error{loaded.error().message + "\n"};
   // The agents against the map the world will build from the same scenario.
   sim_world::MapParams map_params;
   map_params.serialize = false;
   const Result<sim_world::WorldMap> map = sim_world::buildWorldMap(*loaded, map_params);
-  if (!map) return Error{o.scenario.string() + ": " + map.error().message + "\n"};
+  if (!map) return Error{file.string() + ": " + map.error().message + "\n"};
+  std::string problems;
   for (const sim_world::PlacementProblem& p : sim_world::checkPlacement(*loaded, *map)) {
-    problems += o.scenario.string() + ": " + p.field + ": " + p.reason + "\n";
+    problems += file.string() + ": " + p.field + ": " + p.reason + "\n";
   }
   if (!problems.empty()) return Error{problems};
   return loaded;
 }
+
+namespace {
 
 void cleanShm(const std::set<std::string>& before, std::ostream& out) {
   const ShmCleanReport report = cleanStaleShm(before);

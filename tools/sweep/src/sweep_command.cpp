@@ -4,6 +4,7 @@
 #include "flip/launch/run_files.hpp"
 #include "flip/scenario/sweep.hpp"
 #include "flip/sweep/results.hpp"
+#include "flip/sweep/sweep_check.hpp"
 #include "flip/sweep/sweep_runner.hpp"
 
 #include <unistd.h>
@@ -132,7 +133,7 @@ int runSweepCommand(const SweepOptions& o, std::ostream& out, std::ostream& err)
     return 2;
   }
   std::vector<scenario::SweepRun> runs = scenario::expandSweep(*spec);
-  if (const Status checked = scenario::checkSweepRuns(runs, o.sweep_file.string()); !checked) {
+  if (const Status checked = checkRuns(runs, o.sweep_file.string()); !checked) {
     err << checked.error().message << "\n";
     return 2;
   }

@@ -1,7 +1,7 @@
 // Sweep files (docs/experiments.md): a grid of scenario overrides times a list of seeds, each
 // combination one ordinary flight. Parsing is pure (text in, spec and problems out); expandSweep
-// lists the runs; checkSweepRuns loads every run's scenario so no flight starts before every cell
-// is known to be valid. Problems read "<source>: <field>: <reason>", as for scenarios.
+// lists the runs (flip::sweep::checkRuns then checks each run's scenario before any flight).
+// Problems read "<source>: <field>: <reason>", as for scenarios.
 #pragma once
 
 #include "flip/common/result.hpp"
@@ -52,7 +52,7 @@ struct SweepRun {
   std::string base_label;
   std::vector<SweepSetting> settings;  // the cell's own (axis values or an explicit cell)
   std::uint64_t seed = 0;
-  double scenario_timeout_s = 0.0;  // the run's scenario's timeout_s (checkSweepRuns fills it)
+  double scenario_timeout_s = 0.0;  // the run's scenario's timeout_s (sweep::checkRuns fills it)
   // --set arguments in order: the fixed set, the cell's settings, then seed=<seed>.
   std::vector<Override> overrides() const;
 };
@@ -73,7 +73,7 @@ struct SweepParseOutcome {
   std::vector<Problem> problems;
 };
 
-// Parses and checks the file's own fields (not the scenarios: see checkSweepRuns); reports every
+// Parses and checks the file's own fields (not the scenarios: see sweep::checkRuns); reports every
 // problem. Reads the file system only to find the base scenarios.
 SweepParseOutcome parseSweep(const SweepParseInput& input);
 
@@ -83,10 +83,5 @@ Result<SweepSpec> loadSweep(const std::filesystem::path& file,
 
 // The runs of a sweep, cell by cell, seeds innermost.
 std::vector<SweepRun> expandSweep(const SweepSpec& spec);
-
-// Loads every run's scenario with its overrides and notes its timeout_s; the error lists every
-// distinct problem, one per line, each naming the sweep file's field that caused it. `source`
-// names the sweep file.
-Status checkSweepRuns(std::vector<SweepRun>& runs, const std::string& source);
 
 }  // namespace flip::scenario

@@ -3,6 +3,7 @@
 #pragma once
 
 #include "flip/launch/options.hpp"
+#include "flip/scenario/loader.hpp"
 
 #include <ostream>
 
@@ -16,6 +17,12 @@ struct ChildBinaries {
   std::filesystem::path agent;
 };
 ChildBinaries resolveBinaries(const LaunchOptions& options);
+
+// What `flip check` checks: the scenario with its overrides (every problem), then its agents'
+// start and goal positions against the map the world will build from it. The error lists every
+// problem, one per line, each ending in a newline.
+Result<scenario::Scenario> loadChecked(const std::filesystem::path& file,
+                                       const std::vector<scenario::Override>& overrides);
 
 // Executes options.command; returns the process exit status (flip_launch --help lists them).
 int runLauncher(const LaunchOptions& options, std::ostream& out, std::ostream& err);
