@@ -6,6 +6,7 @@
 
 #include "flip_test/child_process.hpp"
 #include "flip_test/temp_dir.hpp"
+#include "flip_test/text_file.hpp"
 
 #include <nlohmann/json.hpp>
 
@@ -21,12 +22,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using flip::testing::ChildProcess;
+using flip_test::slurp;
 using namespace std::chrono_literals;
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
 // results.csv as one map per row, header names as keys (RFC 4180 quoting).
 std::vector<std::map<std::string, std::string>> readCsv(const fs::path& file) {

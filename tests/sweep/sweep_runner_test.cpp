@@ -10,6 +10,7 @@
 #include "flip/sweep/sweep_runner.hpp"
 #include "flip_test/child_process.hpp"
 #include "flip_test/temp_dir.hpp"
+#include "flip_test/text_file.hpp"
 
 #include <csignal>
 #include <fstream>
@@ -22,19 +23,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using flip::testing::ChildProcess;
+using flip_test::lines;
+using flip_test::slurp;
 using namespace std::chrono_literals;
 
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
 
-std::vector<std::string> lines(const fs::path& file) {
-  std::vector<std::string> out;
-  std::ifstream in(file);
-  for (std::string line; std::getline(in, line);) out.push_back(line);
-  return out;
-}
 
 bool alive(pid_t pid) { return ::kill(pid, 0) == 0; }
 

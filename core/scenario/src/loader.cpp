@@ -1,6 +1,5 @@
 // Scenario loading: read the file, apply --set overrides, read every section, check across fields,
 // and report all problems at once.
-#include "parse_budget.hpp"
 #include "sections.hpp"
 
 #include <algorithm>
@@ -57,30 +56,10 @@ ParseOutcome parseScenario(const ParseInput& input) {
   using detail::readWorld;
   using detail::validateAcrossFields;
   Diagnostics diag(input.source, input.overrides);
-  YAML::Node doc;
-  try {
-    // Every document is parsed: a second one would otherwise be ignored without a word.
-    std::vector<YAML::Node> docs;
-    {
-      const detail::ParseBudget budget;
-      docs = YAML::LoadAll(input.text);
-    }
-    if (docs.size() > 1) {
-      diag.addForSource(input.source, "",
-                        "the file holds " + std::to_string(docs.size()) +
-                            " YAML documents (separated by '---'); a scenario is one document");
-      return {std::nullopt, diag.take()};
-    }
-    if (!docs.empty()) doc = docs.front();
-  } catch (const YAML::Exception& e) {
-    diag.addForSource(input.source, "",
-                      "line " + std::to_string(e.mark.line + 1) + ", column " +
-                          std::to_string(e.mark.column + 1) + ": " + e.msg);
-    return {std::nullopt, diag.take()};
-  } catch (const std::bad_alloc&) {
-    diag.addForSource(input.source, "", detail::kParseBudgetMessage);
-    return {std::nullopt, diag.take()};
-  }
+  const std::optional<YAML::Node> parsed =
+      detail::parseOneDocument(input.text, input.source, "a scenario", diag);
+  if (!parsed) return {std::nullopt, diag.take()};
+  YAML::Node doc = *parsed;
   if (!doc.IsDefined() || doc.IsNull()) {
     diag.addForSource(input.source, "", "the file is empty; see docs/scenario_format.md");
     return {std::nullopt, diag.take()};

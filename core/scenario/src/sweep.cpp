@@ -1,7 +1,6 @@
 // Sweep files: reading and checking the fields, listing the runs.
 #include "flip/scenario/sweep.hpp"
 
-#include "parse_budget.hpp"
 #include "yaml_reader.hpp"
 
 #include <algorithm>
@@ -268,27 +267,10 @@ std::vector<Override> SweepRun::overrides() const {
 
 SweepParseOutcome parseSweep(const SweepParseInput& in) {
   Diagnostics diag(in.source, {});
-  YAML::Node doc;
-  try {
-    std::vector<YAML::Node> docs;
-    {
-      const detail::ParseBudget budget;
-      docs = YAML::LoadAll(in.text);
-    }
-    if (docs.size() > 1) {
-      diag.add("", "the file holds " + std::to_string(docs.size()) +
-                       " YAML documents (separated by '---'); a sweep is one document");
-      return {std::nullopt, diag.take()};
-    }
-    if (!docs.empty()) doc = docs.front();
-  } catch (const YAML::Exception& e) {
-    diag.add("", "line " + std::to_string(e.mark.line + 1) + ", column " +
-                     std::to_string(e.mark.column + 1) + ": " + e.msg);
-    return {std::nullopt, diag.take()};
-  } catch (const std::bad_alloc&) {
-    diag.add("", detail::kParseBudgetMessage);
-    return {std::nullopt, diag.take()};
-  }
+  const std::optional<YAML::Node> parsed =
+      detail::parseOneDocument(in.text, in.source, "a sweep", diag);
+  if (!parsed) return {std::nullopt, diag.take()};
+  const YAML::Node& doc = *parsed;
   if (!doc.IsDefined() || doc.IsNull() || !doc.IsMap()) {
     diag.add("", "expected a map with base, axes (or cells) and seeds; see docs/experiments.md");
     return {std::nullopt, diag.take()};

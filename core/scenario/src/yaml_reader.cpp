@@ -1,6 +1,8 @@
 // Internal: type and range checked reads from yaml-cpp nodes, with problems collected, not thrown.
 #include "yaml_reader.hpp"
 
+#include "parse_budget.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -317,6 +319,32 @@ std::string joinPath(const std::string& parent, const std::string& key) {
 
 std::string indexPath(const std::string& parent, std::size_t index) {
   return parent + "[" + std::to_string(index) + "]";
+}
+
+std::optional<YAML::Node> parseOneDocument(const std::string& text, const std::string& source,
+                                           const std::string& what, Diagnostics& diag) {
+  try {
+    // Every document is parsed: a second one would otherwise be ignored without a word.
+    std::vector<YAML::Node> docs;
+    {
+      const ParseBudget budget;
+      docs = YAML::LoadAll(text);
+    }
+    if (docs.size() > 1) {
+      diag.addForSource(source, "",
+                        "the file holds " + std::to_string(docs.size()) +
+                            " YAML documents (separated by '---'); " + what + " is one document");
+      return std::nullopt;
+    }
+    return docs.empty() ? YAML::Node(YAML::NodeType::Undefined) : docs.front();
+  } catch (const YAML::Exception& e) {
+    diag.addForSource(source, "",
+                      "line " + std::to_string(e.mark.line + 1) + ", column " +
+                          std::to_string(e.mark.column + 1) + ": " + e.msg);
+  } catch (const std::bad_alloc&) {
+    diag.addForSource(source, "", kParseBudgetMessage);
+  }
+  return std::nullopt;
 }
 
 }  // namespace flip::scenario::detail

@@ -68,6 +68,13 @@ std::optional<double> readNumber(const YAML::Node& node, const std::string& fiel
 std::optional<Eigen::Vector3d> readVec3(const YAML::Node& node, const std::string& field,
                                         Diagnostics& diag);
 
+// The one YAML document of `text`, parsed under the memory budget (parse_budget.hpp); an empty
+// text gives an undefined node. Nothing, with the problem added for `source`, when the text does
+// not parse, exhausts the budget or holds several documents (`what` names the file's kind in that
+// message: "a scenario").
+std::optional<YAML::Node> parseOneDocument(const std::string& text, const std::string& source,
+                                           const std::string& what, Diagnostics& diag);
+
 // Reads the fields of one YAML map. An absent node is an empty map; a non-map node is a problem.
 class MapReader {
  public:

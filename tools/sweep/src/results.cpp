@@ -138,11 +138,15 @@ std::string resultsMarkdown(const ReportHeader& h, const std::vector<RunResult>&
     int ok = 0;
     int runs = 0;
     int failed = 0;
+    int unflown = 0;
     const std::string label = results[i].run->label;
     for (; i < results.size() && results[i].run->cell == cell; ++i) {
       const RunResult& r = results[i];
       ++runs;
-      if (r.record == nullptr) continue;
+      if (r.record == nullptr) {
+        ++unflown;
+        continue;
+      }
       if (r.record->status != RunStatus::kOk || !r.summary) {
         ++failed;
         continue;
@@ -161,8 +165,11 @@ std::string resultsMarkdown(const ReportHeader& h, const std::vector<RunResult>&
       if (const auto v = field(s, "real_time_factor")) rtf.push_back(*v);
       wall.push_back(r.record->wall_s);
     }
+    std::string notes;
+    if (failed > 0) notes += ", " + std::to_string(failed) + " failed";
+    if (unflown > 0) notes += ", " + std::to_string(unflown) + " not flown";
     out << "| " << cell << " | " << label << " | " << ok << "/" << runs
-        << (failed > 0 ? " (" + std::to_string(failed) + " failed)" : "") << " | "
+        << (notes.empty() ? "" : " (" + notes.substr(2) + ")") << " | "
         << meanSd(spreadOf(goal), 2) << " | " << meanSd(spreadOf(collisions), 1) << " | "
         << meanSd(spreadOf(e_dist), 3) << " | " << meanSd(spreadOf(t_plan), 2) << " | "
         << meanSd(spreadOf(dropped), 0) << " | " << meanSd(spreadOf(rtf), 2) << " | "
