@@ -25,7 +25,6 @@ using flip::testing::ChildProcess;
 using flip_test::slurp;
 using namespace std::chrono_literals;
 
-
 // results.csv as one map per row, header names as keys (RFC 4180 quoting).
 std::vector<std::map<std::string, std::string>> readCsv(const fs::path& file) {
   std::ifstream in(file);

@@ -27,8 +27,6 @@ using flip_test::lines;
 using flip_test::slurp;
 using namespace std::chrono_literals;
 
-
-
 bool alive(pid_t pid) { return ::kill(pid, 0) == 0; }
 
 pid_t fakePid(const fs::path& run) {

@@ -169,11 +169,10 @@ std::string resultsMarkdown(const ReportHeader& h, const std::vector<RunResult>&
     if (failed > 0) notes += ", " + std::to_string(failed) + " failed";
     if (unflown > 0) notes += ", " + std::to_string(unflown) + " not flown";
     out << "| " << cell << " | " << label << " | " << ok << "/" << runs
-        << (notes.empty() ? "" : " (" + notes.substr(2) + ")") << " | "
-        << meanSd(spreadOf(goal), 2) << " | " << meanSd(spreadOf(collisions), 1) << " | "
-        << meanSd(spreadOf(e_dist), 3) << " | " << meanSd(spreadOf(t_plan), 2) << " | "
-        << meanSd(spreadOf(dropped), 0) << " | " << meanSd(spreadOf(rtf), 2) << " | "
-        << meanSd(spreadOf(wall), 1) << " |\n";
+        << (notes.empty() ? "" : " (" + notes.substr(2) + ")") << " | " << meanSd(spreadOf(goal), 2)
+        << " | " << meanSd(spreadOf(collisions), 1) << " | " << meanSd(spreadOf(e_dist), 3) << " | "
+        << meanSd(spreadOf(t_plan), 2) << " | " << meanSd(spreadOf(dropped), 0) << " | "
+        << meanSd(spreadOf(rtf), 2) << " | " << meanSd(spreadOf(wall), 1) << " |\n";
   }
   return out.str();
 }
