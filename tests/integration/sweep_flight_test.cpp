@@ -115,8 +115,8 @@ INSTANTIATE_TEST_SUITE_P(
     Experiments, SweepFlightTest,
     ::testing::Values(Cell{"loss_latency20", "015-loss=0.5_latency_ms=500-s1", 0.5},
                       Cell{"shapes20", "000-shape=heart_method=flip-s1", 0.3},
-                      Cell{"rectangle", "000-map#0_method=flip-s1", 0.3},
-                      Cell{"table1_forest", "001-smoke20_method=laplacian-s1", 1.0},
+                      Cell{"rectangle", "000-map#0_method=flip-s1", 0.1},
+                      Cell{"table1_forest", "001-smoke20_method=laplacian-s1", 0.3},
                       Cell{"network20", "027-default#6_latency_ms=200_method=laplacian-s1", 1.0}),
     [](const ::testing::TestParamInfo<Cell>& info) { return std::string(info.param.sweep); });
 

@@ -1,8 +1,9 @@
 # flip_sweep's parts (unit) and flip_sweep end to end with a stand-in flip_launch (integration).
 find_package(nlohmann_json 3 REQUIRED)
 foreach(name results_test sweep_dir_test sweep_check_test)
-  flip_add_test(NAME sweep_${name} SOURCES ${name}.cpp LIBS flip::sweep LABEL unit TIMEOUT 60)
-  target_compile_definitions(sweep_${name} PRIVATE
+  string(REGEX REPLACE "^sweep_" "" short ${name})
+  flip_add_test(NAME sweep_${short} SOURCES ${name}.cpp LIBS flip::sweep LABEL unit TIMEOUT 60)
+  target_compile_definitions(sweep_${short} PRIVATE
     FLIP_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")
 endforeach()
 
