@@ -39,7 +39,10 @@ pid_t fakePid(const fs::path& run) {
 class SweepRunnerTest : public ::testing::Test {
  protected:
   void SetUp() override {
-    std::ofstream(tmp_.path() / "base.yaml") << "name: base\nagents: {count: 1}\nduration_s: 5\n";
+    // High enough that a cube of any count the fake acts on starts above the ground.
+    std::ofstream(tmp_.path() / "base.yaml")
+        << "name: base\nagents: {count: 1, start_center: [0, 0, 20], goal_center: [30, 0, 20]}\n"
+           "duration_s: 5\n";
   }
   fs::path sweepFile(const std::string& name, const std::string& counts, const std::string& seeds,
                      int jobs = 1) {
