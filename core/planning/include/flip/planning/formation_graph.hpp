@@ -32,9 +32,9 @@ struct FormationGraph {
 };
 
 // The graph of `desired` (3 x N, metres). Deterministic: the same points give the same mask (ties
-// broken by the lower agent index). O(N^4) in the worst case (the rigidity
-// test projects each candidate edge on up to 3 N rows): about a millisecond for N = 20, meant for
-// the baselines' swarm sizes (up to ~100), not for thousands.
+// broken by the lower agent index). O(N^4) in the worst case (the rigidity test projects each
+// candidate edge on up to 3 N rows): a few milliseconds for N = 20 and about 0.1 s for N = 100 on
+// the development machine, once per desired formation; not meant for thousands.
 FormationGraph sparseFormationGraph(const Eigen::Matrix3Xd& desired, double edge_fraction);
 
 }  // namespace flip::planning
