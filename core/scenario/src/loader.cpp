@@ -19,12 +19,6 @@ std::string Problem::toString() const {
 namespace detail {
 namespace {
 
-bool isRunName(const std::string& name) {
-  return !name.empty() && name.front() != '.' && std::all_of(name.begin(), name.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
-  });
-}
-
 void readTopLevel(MapReader& root, Scenario& s) {
   root.text("name", s.name);
   if (!isRunName(s.name)) {

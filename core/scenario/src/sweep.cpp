@@ -23,12 +23,6 @@ constexpr std::size_t kMaxSeeds = 1000;
 constexpr std::size_t kMaxSlugBytes = 80;
 constexpr int kMaxJobs = 64;
 
-bool isRunName(const std::string& name) {
-  return !name.empty() && name.front() != '.' && std::all_of(name.begin(), name.end(), [](char c) {
-    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
-  });
-}
-
 // A YAML value as the flow text --set takes.
 std::string flowText(const YAML::Node& node) {
   if (node.IsScalar()) return node.Scalar();
@@ -279,7 +273,7 @@ SweepParseOutcome parseSweep(const SweepParseInput& in) {
   spec.name = in.default_name;
   MapReader root(doc, "", diag);
   root.text("name", spec.name);
-  if (!isRunName(spec.name)) {
+  if (!detail::isRunName(spec.name)) {
     diag.add("name",
              "expected letters, digits, '-', '_' or '.' (it names the sweep directory), "
              "got '" +

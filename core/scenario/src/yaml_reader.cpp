@@ -347,4 +347,10 @@ std::optional<YAML::Node> parseOneDocument(const std::string& text, const std::s
   return std::nullopt;
 }
 
+bool isRunName(const std::string& name) {
+  return !name.empty() && name.front() != '.' && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.';
+  });
+}
+
 }  // namespace flip::scenario::detail

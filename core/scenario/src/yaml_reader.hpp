@@ -62,6 +62,9 @@ std::string describe(const YAML::Node& node);
 std::string formatNumber(double value);
 // " (did you mean 'count'?)" when one known word is close to `word`, else "".
 std::string didYouMean(std::string_view word, const std::vector<std::string>& known);
+// A name that can name a directory: letters, digits, '-', '_', '.', not starting with '.'
+// (a scenario's run directory, a sweep's directory).
+bool isRunName(const std::string& name);
 
 std::optional<double> readNumber(const YAML::Node& node, const std::string& field,
                                  const NumberRange& range, Diagnostics& diag);
