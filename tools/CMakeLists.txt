@@ -5,6 +5,7 @@
 # check).
 add_subdirectory(launch)
 add_subdirectory(sweep)
+add_subdirectory(report)
 add_subdirectory(recorder)
 add_subdirectory(hostile)
 add_subdirectory(dds_probe)

@@ -128,6 +128,7 @@ Result<WorldMap> buildWorldMap(const scenario::Scenario& scenario, const MapPara
       return Error{"world.map.forest: the forest generator rejected the parameters"};
     }
     map.tree = forest.tree;
+    map.obstacles = forest.obstacles;
     map.incomplete = forest.status == world::ForestStatus::kIncomplete;
     msg.seed = spec.forest.seed;
     msg.source = "generated:forest";

@@ -35,6 +35,7 @@ struct MapParams {
 struct WorldMap {
   std::shared_ptr<octomap::OcTree> tree;  // never null; no occupied leaf for an empty map
   protocol::ObstacleMap message;          // ready to publish (version 1)
+  world::ObstacleSet obstacles;           // a forest's cylinders and rings (empty otherwise)
   std::string summary;                    // one line for the log, e.g. "forest seed 20: 30/30 ..."
   bool incomplete = false;                // a forest with fewer obstacles than asked for
 };
