@@ -49,12 +49,13 @@ Series downsample(const Series& series, std::size_t max_points) {
   const double width = span > 0.0 ? span / static_cast<double>(max_points) : 1.0;
   std::size_t begin = 0;
   while (begin < series.t.size()) {
-    const auto bucket = static_cast<long long>(std::floor((series.t[begin] - t0) / width));
+    const auto bucket_of = [&](double t) {  // the last time joins the last bucket
+      const auto b = static_cast<long long>(std::floor((t - t0) / width));
+      return std::min(b, static_cast<long long>(max_points) - 1);
+    };
+    const long long bucket = bucket_of(series.t[begin]);
     std::size_t end = begin + 1;
-    while (end < series.t.size() &&
-           static_cast<long long>(std::floor((series.t[end] - t0) / width)) <= bucket) {
-      ++end;
-    }
+    while (end < series.t.size() && bucket_of(series.t[end]) <= bucket) ++end;
     out.t.push_back(series.t[begin]);
     for (std::size_t c = 0; c < series.columns.size(); ++c) {
       const SeriesColumn& in = series.columns[c];
