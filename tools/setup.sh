@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Installs every Debian package the FLIP runtime needs (Debian 12, root, apt-get).
+# Installs every Debian package the FLIP runtime needs (Debian 12, root, apt-get), and the report
+# page's chart library from npm (uPlot, pinned by tools/report/web/package-lock.json).
 # Idempotent: when everything is present it only checks and returns in about a second.
 set -euo pipefail
 
@@ -11,6 +12,7 @@ PACKAGES=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev clang-format clang-tidy
   iproute2 python3
+  chromium libjs-three fonts-dejavu-core
 )
 
 missing=()
@@ -20,16 +22,27 @@ for p in "${PACKAGES[@]}"; do
   fi
 done
 
-if ((${#missing[@]} == 0)); then
-  exit 0
+# The machine image has Node.js and npm; a Debian without them gets Debian's.
+if ! command -v npm >/dev/null 2>&1; then
+  missing+=(nodejs npm)
 fi
 
-if [[ $(id -u) -ne 0 ]]; then
-  echo "setup: missing packages (${missing[*]}); run as root or install them with apt-get" >&2
-  exit 1
+if ((${#missing[@]} > 0)); then
+  if [[ $(id -u) -ne 0 ]]; then
+    echo "setup: missing packages (${missing[*]}); run as root or install them with apt-get" >&2
+    exit 1
+  fi
+  echo "setup: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
 fi
 
-echo "setup: installing ${missing[*]}" >&2
-export DEBIAN_FRONTEND=noninteractive
-apt-get update -qq
-apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+# npm ci installs exactly the lock file's versions (integrity-checked); a copy of the lock in
+# node_modules says that this lock is the one installed.
+WEB="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)/report/web"
+if ! cmp -s "$WEB/package-lock.json" "$WEB/node_modules/.flip-installed-lock.json"; then
+  echo "setup: npm ci in $WEB" >&2
+  (cd "$WEB" && npm ci --no-audit --no-fund --loglevel=error >/dev/null)
+  cp "$WEB/package-lock.json" "$WEB/node_modules/.flip-installed-lock.json"
+fi

@@ -4,6 +4,7 @@
 
 #include <fcntl.h>
 #include <poll.h>
+#include <sys/prctl.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -13,6 +14,8 @@
 #include <csignal>
 #include <cstdlib>
 #include <cstring>
+#include <fstream>
+#include <iterator>
 #include <thread>
 
 namespace flip::report {
@@ -30,7 +33,7 @@ double secondsSince(Clock::time_point start) {
 std::vector<std::string> chromiumArguments(const BrowserOptions& o, const fs::path& profile) {
   return {o.executable, "--headless",
           "--no-sandbox",  // root in a container has no user namespace for the sandbox
-          "--remote-debugging-pipe", "--user-data-dir=" + profile.string(),
+          "--remote-debugging-pipe", "--user-data-dir=" + (profile / "data").string(),
           // Software WebGL for the replay: no GPU here, and Chromium asks for the opt-in.
           "--enable-unsafe-swiftshader", "--use-angle=swiftshader",
           // Nothing of Chromium's own may leave the machine either.
@@ -49,14 +52,49 @@ std::vector<std::string> chromiumArguments(const BrowserOptions& o, const fs::pa
   dup2(devnull, 0);
   dup2(log_fd >= 0 ? log_fd : devnull, 1);
   dup2(log_fd >= 0 ? log_fd : devnull, 2);
-  dup2(socket_fd, 3);  // Chromium reads the protocol from 3 and writes it to 4
-  dup2(socket_fd, 4);
+  // Chromium's crash handler leaves the process group (it double-forks); a configuration home in
+  // the profile puts the profile's path on its command line, which is how close() finds it.
+  setenv("XDG_CONFIG_HOME", (log.parent_path() / "config").c_str(), 1);
+  // Chromium reads the protocol from 3 and writes it to 4. The socket may be 3 or 4 itself (dup2
+  // onto itself would keep its close-on-exec flag), so it moves out of the way first.
+  const int moved = fcntl(socket_fd, F_DUPFD, 10);
+  dup2(moved, 3);
+  dup2(moved, 4);
   for (int fd = 5; fd < 1024; ++fd) ::close(fd);
   std::vector<char*> argv;
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
   execvp(argv[0], argv.data());
   _exit(127);
+}
+
+// The last lines of Chromium's log but its D-Bus complaints (there is no bus here), indented.
+std::string logTail(const fs::path& log) {
+  std::ifstream in(log);
+  std::vector<std::string> lines;
+  for (std::string line; std::getline(in, line);) {
+    if (line.find("dbus") == std::string::npos) lines.push_back(line);
+  }
+  std::string out;
+  for (std::size_t i = lines.size() > 8 ? lines.size() - 8 : 0; i < lines.size(); ++i) {
+    out += "\n    " + lines[i];
+  }
+  return out;
+}
+
+// Processes whose command line names `marker` (the profile's unique path).
+std::vector<pid_t> processesMentioning(const std::string& marker) {
+  std::vector<pid_t> out;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator("/proc", ec)) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream in(entry.path() / "cmdline", std::ios::binary);
+    const std::string cmdline((std::istreambuf_iterator<char>(in)),
+                              std::istreambuf_iterator<char>());
+    if (cmdline.find(marker) != std::string::npos) out.push_back(std::stoi(name));
+  }
+  return out;
 }
 
 std::string consoleText(const nlohmann::json& args) {
@@ -86,6 +124,9 @@ Result<Browser> Browser::launch(const BrowserOptions& options) {
     return Error{std::string("chromium: socketpair: ") + std::strerror(errno)};
   }
   const std::vector<std::string> args = chromiumArguments(options, profile);
+  // Chromium's zygote and crash handler outlive their parents; as a subreaper this process gets
+  // them as children and close() can reap them (otherwise they are init's, which may not reap).
+  prctl(PR_SET_CHILD_SUBREAPER, 1);
   const pid_t pid = fork();
   if (pid < 0) {
     ::close(sv[0]);
@@ -99,7 +140,8 @@ Result<Browser> Browser::launch(const BrowserOptions& options) {
   auto target = browser.call("Target.createTarget", {{"url", "about:blank"}}, false);
   if (!target) {
     return Error{"chromium (" + options.executable + "): " + target.error().message +
-                 " (is Debian's chromium installed? ./flip setup)"};
+                 " (is Debian's chromium installed? ./flip setup); its log ends:" +
+                 logTail(profile / "chromium.log")};
   }
   auto session = browser.call(
       "Target.attachToTarget",
@@ -161,6 +203,21 @@ void Browser::close() {
     kill(-pid_, SIGKILL);
     int status = 0;
     waitpid(pid_, &status, 0);
+    // Its orphans came to this process (a subreaper, see launch): reap the group's and kill and
+    // reap the crash handlers outside it, found by the pids that name this profile.
+    const std::string marker = profile_.string() + "/";
+    const auto reap_start = Clock::now();
+    while (secondsSince(reap_start) < 5.0) {
+      while (waitpid(-pid_, &status, WNOHANG) > 0) {
+      }
+      const std::vector<pid_t> handlers = processesMentioning(marker);
+      for (pid_t p : handlers) {
+        kill(p, SIGKILL);
+        waitpid(p, &status, WNOHANG);
+      }
+      if (handlers.empty() && kill(-pid_, 0) != 0) break;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
     pid_ = -1;
   }
   if (!profile_.empty()) {

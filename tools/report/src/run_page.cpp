@@ -15,6 +15,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <set>
 #include <sstream>
 
 namespace flip::report {
@@ -50,12 +51,18 @@ struct Context {
   const fs::path& dir;
   const RunPageOptions& options;
   RunPage& page;
+  std::set<std::string> missing;  // the run's files that are not there (one warning names them)
   void warn(const std::string& file, const std::string& what) {
     page.warnings.push_back(file + ": " + what);
   }
+  bool has(const std::string& file) const { return missing.count(file) == 0; }
 };
 
+const char* const kRunFiles[] = {"summary.json", "scenario.yaml", "metrics.csv",  "positions.csv",
+                                 "planning.csv", "network.csv",   "events.jsonl", "agents.csv"};
+
 nlohmann::json metricsSeries(Context& c) {
+  if (!c.has("metrics.csv")) return nullptr;
   const auto table = readCsvFile(c.dir / "metrics.csv");
   if (!table) {
     c.warn("metrics.csv", table.error().message);
@@ -93,6 +100,7 @@ nlohmann::json metricsSeries(Context& c) {
 }
 
 nlohmann::json planningSeries(Context& c) {
+  if (!c.has("planning.csv")) return nullptr;
   std::vector<PlanSample> samples;
   std::optional<std::size_t> t_col, status_col, ms_col, after_col;
   const Status read = forEachCsvRow(
@@ -131,6 +139,7 @@ nlohmann::json planningSeries(Context& c) {
 }
 
 nlohmann::json networkSeries(Context& c) {
+  if (!c.has("network.csv")) return nullptr;
   const auto table = readCsvFile(c.dir / "network.csv");
   if (!table) {
     c.warn("network.csv", table.error().message);
@@ -185,9 +194,10 @@ nlohmann::json collisionList(const RunEvents& events) {
 }
 
 nlohmann::json agentTable(Context& c) {
+  if (!c.has("agents.csv")) return nullptr;
   const auto table = readCsvFile(c.dir / "agents.csv");
   if (!table) {
-    c.warn("agents.csv", table.error().message + " (written at the end of a run)");
+    c.warn("agents.csv", table.error().message);
     return nullptr;
   }
   nlohmann::json rows = nlohmann::json::array();
@@ -259,9 +269,10 @@ nlohmann::json boundsJson(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) 
 
 nlohmann::json replayData(Context& c, const scenario::Scenario* s, int agents,
                           const RunEvents& events, std::string& map_summary) {
+  if (!c.has("positions.csv")) return nullptr;
   const std::vector<PositionFrame> frames = readFrames(c, agents);
   if (frames.empty()) {
-    c.warn("positions.csv", "no rows: no replay");
+    c.warn("positions.csv", "no position rows: no replay");
     return nullptr;
   }
   const DesiredTimeline desired = s != nullptr ? desiredTimeline(*s) : DesiredTimeline{};
@@ -366,22 +377,34 @@ Result<RunPage> buildRunPage(const fs::path& run_dir, const RunPageOptions& opti
   page.id = fs::absolute(run_dir).lexically_normal().filename().string();
   if (page.id.empty()) page.id = fs::absolute(run_dir).lexically_normal().parent_path().filename();
 
+  std::string missing_list;
+  for (const char* file : kRunFiles) {
+    std::error_code ec;
+    if (fs::exists(run_dir / file, ec)) continue;
+    c.missing.insert(file);
+    missing_list += std::string(missing_list.empty() ? "" : ", ") + file;
+  }
+  if (!missing_list.empty()) {
+    c.warn("missing", missing_list + " (the run did not finish, or is not a whole run directory)");
+  }
+
   nlohmann::json summary = nullptr;
-  if (const auto text = readSmallFile(run_dir / "summary.json")) {
-    summary = nlohmann::json::parse(*text, nullptr, false);
-    if (summary.is_discarded()) {
-      c.warn("summary.json", "not valid JSON");
+  if (c.has("summary.json")) {
+    const auto text = readSmallFile(run_dir / "summary.json");
+    summary = text ? nlohmann::json::parse(*text, nullptr, false) : nlohmann::json();
+    if (!summary.is_object()) {
+      c.warn("summary.json", "not a JSON object");
       summary = nullptr;
     }
-  } else {
-    c.warn("summary.json", "missing (the run did not finish)");
   }
 
   std::optional<scenario::Scenario> s;
-  if (auto loaded = scenario::loadScenario(run_dir / "scenario.yaml")) {
-    s = std::move(*loaded);
-  } else {
-    c.warn("scenario.yaml", loaded.error().message);
+  if (c.has("scenario.yaml")) {
+    if (auto loaded = scenario::loadScenario(run_dir / "scenario.yaml")) {
+      s = std::move(*loaded);
+    } else {
+      c.warn("scenario.yaml", loaded.error().message);
+    }
   }
   int agents = s ? s->agents.count : 0;
   if (agents == 0 && summary.is_object() && summary.contains("agents") &&
@@ -390,10 +413,10 @@ Result<RunPage> buildRunPage(const fs::path& run_dir, const RunPageOptions& opti
   }
 
   RunEvents events;
-  if (const auto text = readSmallFile(run_dir / "events.jsonl")) {
-    events = parseEventLines(lineList(*text));
-  } else {
-    c.warn("events.jsonl", "missing");
+  if (c.has("events.jsonl")) {
+    const auto text = readSmallFile(run_dir / "events.jsonl");
+    if (text) events = parseEventLines(lineList(*text));
+    if (!text) c.warn("events.jsonl", "cannot be read");
   }
 
   std::string map_summary;

@@ -4,7 +4,10 @@
 // console, every network request, the page's state, screenshots.
 //
 // Chromium runs in its own process group with a throw-away profile; the destructor closes it and
-// ends exactly that group. If this process dies first, Chromium sees its pipe close and exits.
+// ends exactly that group, and the crash handler Chromium starts outside it (found by the
+// profile's unique path on its command line). If this process dies first, Chromium sees its pipe
+// close and exits, and its crash handler follows it about a second later. launch() makes this
+// process a child subreaper (PR_SET_CHILD_SUBREAPER), so that Chromium's orphans are reaped here.
 #pragma once
 
 #include "flip/common/result.hpp"
@@ -58,7 +61,8 @@ class Browser {
 
   const std::vector<ConsoleMessage>& console() const { return console_; }
   const std::vector<std::string>& requests() const { return requests_; }  // every URL requested
-  pid_t pid() const { return pid_; }
+  pid_t pid() const { return pid_; }  // also its process group id
+  const std::filesystem::path& profile() const { return profile_; }
 
  private:
   Browser(pid_t pid, int fd, std::filesystem::path profile, BrowserOptions options);
