@@ -9,3 +9,12 @@ target_link_libraries(world_measure PRIVATE flip::world flip_warnings)
 
 add_executable(recorder_measure recorder_measure.cpp)
 target_link_libraries(recorder_measure PRIVATE flip::recorder flip_warnings)
+
+# report_measure: flip_report's time and page size on a large synthetic run, and with --browser 1
+# the page's load time and replay frame rate in headless Chromium (`./flip bench report`).
+add_executable(report_measure report_measure.cpp)
+target_link_libraries(report_measure PRIVATE flip::report flip::scenario flip::sim_world
+  flip_warnings)
+add_dependencies(report_measure flip_report_assets)
+target_compile_definitions(report_measure PRIVATE
+  FLIP_SCENARIO_DIR="${PROJECT_SOURCE_DIR}/scenarios")

@@ -35,8 +35,8 @@ struct ReplayFrames {
   std::vector<std::uint8_t> flags;  // [frame][agent]
 };
 
-// 2.7 MB of Float32 for 120 agents x 60 s at 10 Hz: every frame of such a run is kept.
-inline constexpr std::size_t kMaxReplayAgentFrames = 120 * 600;
+// Every frame of 120 agents x 60 s at 10 Hz (72 thousand) is kept: 2.3 MB of base64 Float32.
+inline constexpr std::size_t kMaxReplayAgentFrames = 100000;
 
 // Keeps every k-th frame, k the smallest with frames / k * agents <= max_agent_frames, plus the
 // last. Frames whose width differs from the first's are skipped.
