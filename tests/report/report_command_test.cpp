@@ -38,6 +38,16 @@ TEST(ReportCommandTest, EveryBadInputIsListedWithExitTwoAndNothingIsWritten) {
   EXPECT_FALSE(std::filesystem::exists(temp / "out"));
 }
 
+TEST(ReportCommandTest, TheReportIsNotWrittenIntoAnInputDirectory) {
+  const flip_test::TempDir temp("report_into_input");
+  testing::writeRunDir(temp / "r1");
+  ReportOptions o = parsed({(temp / "r1").string(), "--out", (temp / "r1").string()});
+  std::ostringstream out, err;
+  EXPECT_EQ(runReportCommand(o, out, err), 2);
+  EXPECT_NE(err.str().find("that is an input directory"), std::string::npos) << err.str();
+  EXPECT_FALSE(std::filesystem::exists(temp / "r1" / "index.html"));
+}
+
 TEST(ReportCommandTest, OneRunIsTheIndexPageAndSeveralGetAnOverview) {
   const flip_test::TempDir temp("report_pages");
   testing::writeRunDir(temp / "r1");

@@ -1,5 +1,7 @@
 #include "flip/report/run_page.hpp"
 
+#include "flip/world/map_io.hpp"
+
 #include <gtest/gtest.h>
 
 #include "flip_test/temp_dir.hpp"
@@ -71,6 +73,29 @@ TEST(RunPageTest, WithoutTheReplayThereAreNoPositions) {
   const auto page = buildRunPage(temp / "r", o);
   ASSERT_TRUE(page);
   EXPECT_TRUE(page->data["replay"].is_null());
+}
+
+TEST(RunPageTest, AnOctomapMapIsDrawnAsItsOccupiedVoxels) {
+  const flip_test::TempDir temp("run_page_octomap");
+  const auto run = temp / "r";
+  testing::writeRunDir(run);
+  world::ObstacleSet wall;
+  wall.boxes.push_back({Eigen::Vector3d(10, -3, 0), Eigen::Vector3d(11, 3, 4)});
+  const auto tree =
+      world::rasterize(wall, 0.2, {Eigen::Vector3d(-5, -8, 0), Eigen::Vector3d(35, 8, 6)});
+  ASSERT_TRUE(world::saveOctree(*tree, (temp / "wall.bt").string()));
+  auto s = scenario::loadScenario(run / "scenario.yaml");
+  ASSERT_TRUE(s) << s.error().message;
+  s->world.map.kind = scenario::MapKind::kOctomap;
+  s->world.map.octomap_file = (temp / "wall.bt").string();
+  testing::writeFile(run / "scenario.yaml", scenario::toYaml(*s));
+  const auto page = buildRunPage(run, {});
+  ASSERT_TRUE(page) << page.error().message;
+  const nlohmann::json& o = page->data["replay"]["obstacles"];
+  EXPECT_TRUE(o["cylinders"].empty());
+  ASSERT_TRUE(o["voxels"].is_object());
+  EXPECT_GT(o["voxels"]["count"].get<int>(), 10);
+  EXPECT_NE(page->data["info"]["map"].get<std::string>().find("wall.bt"), std::string::npos);
 }
 
 TEST(RunPageTest, ADirectoryThatIsNoRunIsAnError) {

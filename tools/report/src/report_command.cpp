@@ -173,6 +173,14 @@ int runReportCommand(const ReportOptions& options, std::ostream& out, std::ostre
     return 2;
   }
   const fs::path dir = options.out ? *options.out : options.inputs.front() / "report";
+  for (const Input& in : *inputs) {
+    std::error_code ec;
+    if (fs::equivalent(in.dir, dir, ec)) {
+      err << "flip_report: --out " << dir.string()
+          << ": that is an input directory; the report goes into a directory of its own\n";
+      return 2;
+    }
+  }
   if (Status s = writeAssets(options.assets, dir); !s) {
     err << "flip_report: " << s.error().message << '\n';
     return 1;
