@@ -2,8 +2,8 @@
 #  1. Fast DDS, Fast CDR and the generated flip_msgs headers only in core/transport (and its
 #     tests, which check the XML with Fast DDS itself);
 #  2. flip/transport headers nowhere in the pure libraries: core/planning, core/protocol,
-#     core/world, core/scenario, and the non-node sources of agent/, sim_world/, tools/recorder/
-#     and tools/harness/ (the *_node files and main.cpp are the processes' DDS side);
+#     core/world, core/scenario, and the non-node sources of agent/, sim_world/, tools/recorder/,
+#     tools/harness/ and tools/report/ (the *_node files and main.cpp are the processes' DDS side);
 #  3. core/planning includes nothing of the project but core/common and itself, and no library
 #     but Eigen and the standard library.
 if(NOT ROOT)
@@ -25,7 +25,7 @@ foreach(source IN LISTS sources)
   set(pure FALSE)
   if(source MATCHES "^core/(planning|protocol|world|scenario|common)/")
     set(pure TRUE)
-  elseif(source MATCHES "^(agent|sim_world|tools/recorder|tools/harness)/"
+  elseif(source MATCHES "^(agent|sim_world|tools/recorder|tools/harness|tools/report)/"
          AND NOT source MATCHES "_node[._]|main\\.cpp$")
     set(pure TRUE)
   endif()
