@@ -120,7 +120,7 @@
     if (Number.isInteger(v)) return String(v);
     const digits = sig || 3;
     const a = Math.abs(v);
-    if (a >= 1e6 || a < 1e-4) return v.toExponential(digits - 1);
+    if (a >= 1e6 || a < 1e-5) return v.toExponential(digits - 1);
     if (a >= Math.pow(10, digits)) return v.toFixed(0);
     return String(Number(v.toPrecision(digits)));
   }
@@ -600,11 +600,14 @@
       value: (r) => r[ci],
       cell: (r) => fmtNum(r[ci], 4),
     }));
-    return dataTable(cols, agents.rows, {
-      className: "agents", tall: true,
-      rowAttrs: (r) => ({ class: [abnormal.has(r[0]) ? "abnormal" : null, reachedCol >= 0 && r[reachedCol] === false ? "missed" : null]
-        .filter(Boolean).join(" ") || null }),
-    });
+    return el("div", null, [
+      dataTable(cols, agents.rows, {
+        className: "agents", tall: true,
+        rowAttrs: (r) => ({ class: [abnormal.has(r[0]) ? "abnormal" : null, reachedCol >= 0 && r[reachedCol] === false ? "missed" : null]
+          .filter(Boolean).join(" ") || null }),
+      }),
+      el("div", { class: "muted small", text: agents.rows.length + " agents; orange mark: abnormal agent; red row: goal not reached; click a header to sort" }),
+    ]);
   }
 
   function renderRun(R, app) {
@@ -620,10 +623,7 @@
       runPlots(R)]));
     app.appendChild(section("Events", guarded("events", () => eventsTable(R.events))));
     app.appendChild(section("3D replay", guarded("replay", () => replaySection(R.replay, info))));
-    app.appendChild(section("Agents", [
-      guarded("agents", () => agentsTable(R.agents, info)),
-      el("div", { class: "muted small", text: "orange rows: abnormal agents; red: goal not reached" }),
-    ]));
+    app.appendChild(section("Agents", guarded("agents", () => agentsTable(R.agents, info))));
   }
 
   // ---------------------------------------------------------------------------------------------
@@ -837,7 +837,30 @@
     });
     api.drawNow = () => draw(performance.now());
     api.request = request;
+    api.benchmark = (n) => benchmark(n || 100);
     return api;
+
+    // Draws n frames across the whole run back to back, waiting for the GPU after each (when there
+    // is one), so the cost of a frame can be measured without the display's frame rate.
+    function benchmark(n) {
+      const wasPlaying = api.playing;
+      const t = api.time;
+      api.playing = false;
+      const start = performance.now();
+      let update = 0;
+      for (let k = 0; k < n; k++) {
+        api.time = m.t0 + ((m.t1 - m.t0) * k) / Math.max(1, n - 1);
+        const t0 = performance.now();
+        draw(t0);
+        update += api.stats.renderMs;
+        if (view && view.finish) view.finish();
+      }
+      const total = performance.now() - start;
+      api.time = t;
+      api.playing = wasPlaying;
+      request();
+      return { frames: n, ms_per_frame: total / n, update_ms_per_frame: update / n, fps: (1000 * n) / total };
+    }
   }
 
   // Time plots show the replay time as a line; redraw them at most 5 times a second, always
@@ -916,11 +939,20 @@
     return el("div", null, [fig.root, controls]);
   }
 
+  // OR of every flag byte: which agent states the run shows at all.
+  function flagsSeen(m) {
+    let seen = 0;
+    if (!m.flags) return 0;
+    for (let i = 0; i < m.flags.length && seen !== 7; i++) seen |= m.flags[i];
+    return seen & 7;
+  }
+
   function replayLegend(m) {
-    const items = [
-      ["dot", "#1f77b4", "normal agent"], ["dot", "#ff7f0e", "abnormal"], ["dot", "#9a9a9a", "down"],
-      ["dot", "#d62728", "colliding (flashes)"],
-    ];
+    const seen = flagsSeen(m);
+    const items = [["dot", "#1f77b4", "normal agent"]];
+    if (seen & 1) items.push(["dot", "#ff7f0e", "abnormal"]);
+    if (seen & 2) items.push(["dot", "#9a9a9a", "down"]);
+    if (seen & 4) items.push(["dot", "#d62728", "colliding (flashes)"]);
     if (m.ghost) items.push(["ring", "#2ca02c", "desired formation"]);
     if (m.trailS) items.push(["line", "#1f77b4", "trail"]);
     const o = m.obstacles;
@@ -980,6 +1012,7 @@
     const self = {
       onChange: null, sizeFactor: 1, showTrails: true, showGhost: true,
       update, resize, toggles,
+      finish: () => { const px = new Uint8Array(4); gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px); },
     };
     controls.addEventListener("change", () => self.onChange && self.onChange());
     window.addEventListener("resize", () => { resize(); if (self.onChange) self.onChange(); });
@@ -1210,7 +1243,7 @@
   // attribute, which r111's vertexColors path reads (r111 has no setColorAt).
   function agentMeshes(m) {
     const N = m.N;
-    const geo = new THREE.SphereBufferGeometry(1, 16, 12);
+    const geo = new THREE.SphereBufferGeometry(1, 14, 10);   // agents are a few pixels wide
     const colour = new THREE.InstancedBufferAttribute(new Float32Array(N * 3), 3);
     colour.setUsage(THREE.DynamicDrawUsage);
     geo.setAttribute("color", colour);
@@ -1646,7 +1679,7 @@
     const labelW = Math.max.apply(null, yLabels.map((s) => ctx0.measureText(s).width).concat([20]));
     const L = { left: 28 + labelW + 10, right: 96, top: 8, bottom: 52 };
     const cw = (W - L.left - L.right) / G.nx;
-    const ch = Math.max(30, Math.min(56, cw * 0.6));
+    const ch = Math.max(40, Math.min(56, cw * 0.6));
     const H = Math.round(L.top + ch * G.ny + L.bottom);
     hm.canvas.width = Math.round(W * px);
     hm.canvas.height = Math.round(H * px);
@@ -1717,6 +1750,16 @@
   function heatColourBar(ctx, range, x, y, h, measure) {
     if (!range) return;
     const w = 14;
+    if (range[1] === range[0]) {       // one value everywhere: one colour, one label
+      ctx.fillStyle = rgbCss(viridis(0.5));
+      ctx.fillRect(x, y, w, h);
+      ctx.fillStyle = "#333";
+      ctx.textAlign = "left";
+      ctx.textBaseline = "middle";
+      ctx.font = "11px system-ui, sans-serif";
+      ctx.fillText("all " + fmtNum(range[0], 3), x + w + 6, y + h / 2);
+      return;
+    }
     for (let k = 0; k < h; k++) {
       ctx.fillStyle = rgbCss(viridis(1 - k / (h - 1)));
       ctx.fillRect(x, y + k, w, 1.5);
