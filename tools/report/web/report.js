@@ -8,7 +8,8 @@
   // ---------------------------------------------------------------------------------------------
   // Page obligations: the C++ side polls flipReport.ready, then screenshots every [data-figure].
 
-  const report = { ready: false, errors: [], figures: [] };
+  // timings: ms since navigation start (script start, DOM built, ready), for load-time checks.
+  const report = { ready: false, errors: [], figures: [], timings: { script: Math.round(performance.now()) } };
   window.flipReport = report;
 
   window.addEventListener("error", (e) => report.errors.push(String(e.message || e)));
@@ -32,6 +33,7 @@
   function checkReady() {
     if (!built || pending.size > 0 || report.ready) return;
     report.figures = Array.from(document.querySelectorAll("[data-figure]")).map((n) => n.dataset.figure);
+    report.timings.ready = Math.round(performance.now());
     report.ready = true;
     document.documentElement.setAttribute("data-ready", "1");
   }
@@ -1901,6 +1903,7 @@
       });
     });
     built = true;
+    report.timings.built = Math.round(performance.now());
     readyFallback();
     checkReady();
   }
