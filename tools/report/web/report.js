@@ -924,7 +924,7 @@
         : "WebGL is not available in this browser; no 3D view. The controls still move the time.", "webgl-off"));
     }
     view.appendChild(overlay);
-    fig.legend.appendChild(replayLegend(m));
+    if (scene) fig.legend.appendChild(replayLegend(m));
     const api = replayController(m, scene, ui);
     window.flipReplay = api;
     if (scene) scene.onChange = api.request;
