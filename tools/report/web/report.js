@@ -1017,7 +1017,7 @@
       finish: () => { const px = new Uint8Array(4); gl.readPixels(0, 0, 1, 1, gl.RGBA, gl.UNSIGNED_BYTE, px); },
     };
     controls.addEventListener("change", () => self.onChange && self.onChange());
-    window.addEventListener("resize", () => { resize(); if (self.onChange) self.onChange(); });
+    widthListeners.push(() => { resize(); if (self.onChange) self.onChange(); });
 
     // Until the user moves the camera, the view is refitted to the map and the canvas is made no
     // taller than the fitted map needs (a long flat map should not leave white bands).
@@ -1863,6 +1863,27 @@
   // ---------------------------------------------------------------------------------------------
   // Main
 
+  // Figures follow the page width. A ResizeObserver on #app sees every width change (window
+  // resize events were not delivered reliably in headless Chromium); one rAF batches them.
+  const widthListeners = [];
+
+  function watchWidth(app) {
+    let queued = false;
+    let lastWidth = app.clientWidth;
+    const changed = () => {
+      if (queued) return;
+      queued = true;
+      requestAnimationFrame(() => {
+        queued = false;
+        if (app.clientWidth === lastWidth) return;
+        lastWidth = app.clientWidth;
+        for (const fn of widthListeners) guarded("resize", fn);
+      });
+    };
+    if (typeof ResizeObserver === "function") new ResizeObserver(changed).observe(app);
+    window.addEventListener("resize", changed);
+  }
+
   function footer(D) {
     return el("footer", { class: "page-footer" }, [
       "FLIP swarm runtime — flip report",
@@ -1892,16 +1913,8 @@
       app.appendChild(note(recordError("page", err), "error"));
     }
     resizePlots();
-    let resizeQueued = false;
-    window.addEventListener("resize", () => {
-      if (resizeQueued) return;
-      resizeQueued = true;
-      requestAnimationFrame(() => {
-        resizeQueued = false;
-        resizePlots();
-        heatmaps.forEach((hm) => guarded("heatmap", () => drawHeatmap(hm)));
-      });
-    });
+    widthListeners.push(resizePlots, () => heatmaps.forEach((hm) => guarded("heatmap", () => drawHeatmap(hm))));
+    watchWidth(app);
     built = true;
     report.timings.built = Math.round(performance.now());
     readyFallback();
