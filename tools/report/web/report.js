@@ -1,7 +1,8 @@
 /* FLIP report page (flip report). Plain ES2019 script, no modules: the report is opened from disk
  * (file://), where module scripts and fetch are blocked. Data comes from window.FLIP_REPORT (set by
  * data/<page>.js); globals THREE (r111), THREE.OrbitControls and uPlot (1.6.32) come from assets/.
- * The contract with the C++ writer is docs/report_contract.md (kinds run / sweep / index). */
+ * The file layout and data format are the flip report contract with the C++ writer (report_contract.md:
+ * kinds run / sweep / index, flipReport / flipReplay, data-figure ids). */
 (function () {
   "use strict";
 
@@ -388,6 +389,11 @@
   function timePlot(spec) {
     const fig = figureBox(spec.id, spec.title, spec.sub);
     const x = spec.x || [];
+    for (const s of spec.series) {
+      if (!allNull(s.data) && s.data.length !== x.length) {
+        recordError("plot " + spec.id, s.label + " has " + s.data.length + " values for " + x.length + " times");
+      }
+    }
     const usable = spec.series.filter((s) => !allNull(s.data) && s.data.length === x.length);
     const missing = spec.series.filter((s) => usable.indexOf(s) < 0 && !s.constant);
     if (!uplotAvailable()) {
@@ -569,6 +575,17 @@
     ]);
   }
 
+  // Every key of summary.json, folded away: the cards show the headline ones.
+  function summaryDetails(S) {
+    const keys = S && typeof S === "object" ? Object.keys(S).sort() : [];
+    if (!keys.length) return null;
+    return el("details", { class: "summary-all" }, [
+      el("summary", { text: "all " + keys.length + " summary values (summary.json)" }),
+      el("div", { class: "kv" }, keys.map((k) => el("div", { class: "kv-row" }, [
+        el("span", { class: "muted", text: k }), el("span", { class: "kv-v", text: fmtNum(S[k], 6) })]))),
+    ]);
+  }
+
   function eventsTable(events) {
     if (!events || !events.length) return note("no events recorded");
     const rows = events.slice().sort((a, b) => compareValues(a.t, b.t));
@@ -614,18 +631,19 @@
 
   function renderRun(R, app) {
     const info = R.info || {};
-    app.appendChild(header(R.title || R.id || "run", [
+    append(app, header(R.title || R.id || "run", [
       codeLine("run", R.id), codeLine("dir", R.run_dir),
       R.generated_utc ? el("span", { class: "muted", text: "generated " + R.generated_utc }) : null,
     ], R.up, "run"));
-    app.appendChild(infoChips(info));
-    app.appendChild(guarded("summary", () => summaryCards(R.summary || {}, info)));
-    app.appendChild(section("Over time", [
+    append(app, infoChips(info));
+    append(app, guarded("summary", () => summaryCards(R.summary || {}, info)));
+    append(app, guarded("summary values", () => summaryDetails(R.summary)));
+    append(app, section("Over time", [
       el("p", { class: "hint", text: "Drag to zoom (all plots follow), double-click to reset, click to move the replay there." }),
       runPlots(R)]));
-    app.appendChild(section("Events", guarded("events", () => eventsTable(R.events))));
-    app.appendChild(section("3D replay", guarded("replay", () => replaySection(R.replay, info))));
-    app.appendChild(section("Agents", guarded("agents", () => agentsTable(R.agents, info))));
+    append(app, section("Events", guarded("events", () => eventsTable(R.events))));
+    append(app, section("3D replay", guarded("replay", () => replaySection(R.replay))));
+    append(app, section("Agents", guarded("agents", () => agentsTable(R.agents, info))));
   }
 
   // ---------------------------------------------------------------------------------------------
@@ -735,7 +753,7 @@
     const loc = { i: 0, w: 0 };
     let lastWall = 0;
     let scheduled = false;
-    let lastLabel = "";
+    let lastLabel = NaN;
     let fpsT0 = 0;
     let fpsN = 0;
 
@@ -811,9 +829,10 @@
     function draw(now) {
       locateFrame(m, api.time, loc);
       api.frame = loc.i;
-      const label = fmtTime(api.time);
-      if (label !== lastLabel) {
-        lastLabel = label;
+      const tenths = Math.round(api.time * 10);       // the label shows 0.1 s; format only on change
+      if (tenths !== lastLabel) {
+        lastLabel = tenths;
+        const label = fmtTime(api.time);
         ui.time.textContent = label;
         ui.overlay.textContent = label;
         if (document.activeElement !== ui.slider) ui.slider.value = String(api.time);
@@ -895,11 +914,18 @@
     }
   }
 
-  function replaySection(rp, info) {
+  // Without a replay the API still exists (frames 0), so scripted checks need no special case.
+  function replayStub() {
+    const noop = () => {};
+    return { time: 0, playing: false, speed: 1, frame: 0, frames: 0, play: noop, pause: noop, setTime: noop, setSpeed: noop };
+  }
+
+  function replaySection(rp) {
+    window.flipReplay = replayStub();
     if (!rp) return note("no positions recorded");
     const m = replayModel(rp);
     const fig = figureBox("replay", "3D replay",
-      m.N + " agents, " + m.F + " frames over " + fmtNum(m.t1 - m.t0, 4) + " s" +
+      m.N + " agents, " + m.F + (m.F === 1 ? " frame" : " frames") + " over " + fmtNum(m.t1 - m.t0, 4) + " s" +
       (m.trailS ? "; trails: last " + fmtNum(m.trailS) + " s" : "") + "; drag to orbit, wheel to zoom, right-drag to pan");
     fig.root.classList.add("replay-figure");
     const view = el("div", { class: "replay-view" });
@@ -960,7 +986,11 @@
     const o = m.obstacles;
     if ((o.cylinders && o.cylinders.length) || (o.boxes && o.boxes.length)) items.push(["square", "#8d7767", "obstacle"]);
     if (o.rings && o.rings.length) items.push(["square", "#7e57c2", "ring"]);
-    if (o.voxels && o.voxels.count) items.push(["square", "#90a4ae", "occupied voxel (" + fmtNum(o.voxels.size) + " m)"]);
+    if (o.voxels && o.voxels.count) {
+      const stride = Math.max(1, Math.ceil(o.voxels.count / MAX_VOXELS));
+      items.push(["square", "#90a4ae", "occupied voxel (" + fmtNum(o.voxels.size) + " m" +
+        (stride > 1 ? "; every " + stride + "th of " + o.voxels.count + " shown" : "") + ")"]);
+    }
     if (m.collisions.length) items.push(["burst", "#d62728", "collision (" + m.collisions.length + ")"]);
     items.push(["text", "", "floor grid " + gridStep(m.bounds) + " m; axes x red, y green, z blue (" + axisLength(m.bounds) + " m)"]);
     return el("div", { class: "replay-legend" }, items.map((it) => el("span", { class: "chip" }, [
@@ -1001,7 +1031,7 @@
     frameCamera(camera, controls, b);
 
     addFloor(world, b);
-    addObstacles(world, m.obstacles, b);
+    addObstacles(world, m.obstacles);
     const agents = agentMeshes(m);
     world.add(agents.mesh);
     const trails = m.trailS ? trailLines(m) : null;
@@ -1147,7 +1177,7 @@
     return (m < 2 ? 1 : m < 5 ? 2 : 5) * p;
   }
 
-  function addObstacles(world, o, b) {
+  function addObstacles(world, o) {
     const cyl = (o.cylinders || []).filter((c) => Array.isArray(c) && c.length >= 5 && c.every(isNum));
     if (cyl.length) world.add(cylinderMesh(cyl));
     const rings = (o.rings || []).filter((r) => Array.isArray(r) && r.length >= 8 && r.every(isNum));
@@ -1155,7 +1185,6 @@
     const boxes = (o.boxes || []).filter((x) => Array.isArray(x) && x.length >= 6 && x.every(isNum));
     if (boxes.length) world.add(boxMesh(boxes));
     if (o.voxels && o.voxels.count > 0 && o.voxels.centers) world.add(voxelMesh(o.voxels));
-    void b;
   }
 
   function lambert(color, extra) {
@@ -1423,8 +1452,9 @@
   // ---------------------------------------------------------------------------------------------
   // Sweep page
 
+  // Axis values compare as text, so 0.1 in a cell matches "0.1" in the axis list.
   function valueKey(v) {
-    return typeof v === "number" ? String(v) : JSON.stringify(v);
+    return String(v);
   }
 
   function axisIndex(axis, v) {
@@ -1608,9 +1638,15 @@
 
   // ----- heatmap (canvas): first axis across, second axis down (numeric ascending upwards).
 
+  // A numeric axis with its values ascending (the grid and its labels then read in order).
+  function sortedAxis(axis) {
+    if (!axis.numeric) return axis;
+    return Object.assign({}, axis, { values: axis.values.slice().sort((a, b) => a - b) });
+  }
+
   function heatGrid(S, measure) {
-    const ax = S.axes[0];
-    const ay = S.axes[1];
+    const ax = sortedAxis(S.axes[0]);
+    const ay = sortedAxis(S.axes[1]);
     const byCell = runsByCell(S);
     const nx = ax.values.length;
     const ny = ay.values.length;
@@ -1698,8 +1734,8 @@
     for (let j = 0; j < G.ny; j++) {
       for (let i = 0; i < G.nx; i++) heatCell(ctx, G.acc[j][i], L.left + i * cw, L.top + rowOf(j) * ch, cw, ch, range);
     }
-    heatAxes(ctx, G, L, cw, ch, rowOf, yLabels, W, H);
-    heatColourBar(ctx, range, W - L.right + 18, L.top, Math.max(ch * G.ny, 60), hm.measure);
+    heatAxes(ctx, G, L, cw, ch, rowOf, yLabels);
+    heatColourBar(ctx, range, W - L.right + 18, L.top, Math.max(ch * G.ny, 60));
   }
 
   function heatCell(ctx, a, x, y, w, h, range) {
@@ -1728,7 +1764,7 @@
     ctx.font = "12px system-ui, -apple-system, 'Segoe UI', Roboto, sans-serif";
   }
 
-  function heatAxes(ctx, G, L, cw, ch, rowOf, yLabels, W, H) {
+  function heatAxes(ctx, G, L, cw, ch, rowOf, yLabels) {
     ctx.fillStyle = "#333";
     ctx.textBaseline = "top";
     ctx.textAlign = "center";
@@ -1746,10 +1782,9 @@
     ctx.font = "600 12px system-ui, sans-serif";
     ctx.fillText(G.ay.label, 0, 0);
     ctx.restore();
-    void W; void H;
   }
 
-  function heatColourBar(ctx, range, x, y, h, measure) {
+  function heatColourBar(ctx, range, x, y, h) {
     if (!range) return;
     const w = 14;
     if (range[1] === range[0]) {       // one value everywhere: one colour, one label
@@ -1780,7 +1815,6 @@
       ctx.fillRect(x + w, yy, 4, 1);
       ctx.fillText(fmtNum(v, 3), x + w + 7, yy);
     }
-    void measure;
   }
 
   function heatCellAt(hm, e) {
@@ -1806,30 +1840,30 @@
   function renderSweep(S, app) {
     const runs = S.runs || [];
     const ok = runs.filter((r) => r.status === "ok").length;
-    app.appendChild(header(S.title || "sweep", [
+    append(app, header(S.title || "sweep", [
       codeLine("dir", S.sweep_dir),
       el("span", null, (S.cells || []).length + " cells, " + runs.length + " runs (" + ok + " ok)"),
       S.generated_utc ? el("span", { class: "muted", text: "generated " + S.generated_utc }) : null,
     ], S.up, "sweep"));
     const axes = (S.axes || []).filter((a) => a && Array.isArray(a.values));
     S.axes = axes;
-    app.appendChild(el("div", { class: "chips" }, axes.map((a) => el("span", { class: "chip info" }, [
+    append(app, el("div", { class: "chips" }, axes.map((a) => el("span", { class: "chip info" }, [
       el("span", { class: "muted", text: a.label + " " }), a.values.map(fmtAxisValue).join(", ")]))));
-    app.appendChild(section("Cells", [guarded("sweep table", () => sweepTable(S)),
+    append(app, section("Cells", [guarded("sweep table", () => sweepTable(S)),
       el("div", { class: "muted small", text: "mean ± sd over the cell's ok runs; s1, s2, …: the runs by seed (links open their pages)" })]));
     const measures = S.measures || [];
     if (axes.length >= 2) {
-      app.appendChild(section("Heatmaps", el("div", { class: "plot-grid" },
+      append(app, section("Heatmaps", el("div", { class: "plot-grid" },
         measures.map((m) => guarded("heatmap " + m.key, () => heatmap(S, m))))));
     }
     if (axes.length) {
       const figs = [];
       for (const m of measures) axes.forEach((a, ai) => figs.push(guarded("sweep plot " + m.key, () => sweepPlot(S, m, ai))));
-      app.appendChild(section("Measures against the axes", el("div", { class: "plot-grid" }, figs)));
+      append(app, section("Measures against the axes", el("div", { class: "plot-grid" }, figs)));
     } else {
-      app.appendChild(note("this sweep has no axes"));
+      append(app, note("this sweep has no axes"));
     }
-    app.appendChild(section("Runs", guarded("runs table", () => runsTable(S))));
+    append(app, section("Runs", guarded("runs table", () => runsTable(S))));
   }
 
   // ---------------------------------------------------------------------------------------------
@@ -1837,12 +1871,12 @@
 
   function renderIndex(I, app) {
     const entries = I.entries || [];
-    app.appendChild(header(I.title || "FLIP report", [
+    append(app, header(I.title || "FLIP report", [
       el("span", null, entries.length + " entries"),
       I.generated_utc ? el("span", { class: "muted", text: "generated " + I.generated_utc }) : null,
     ], I.up || null, "overview"));
     if (!entries.length) {
-      app.appendChild(note("no entries"));
+      append(app, note("no entries"));
       return;
     }
     const cols = [
@@ -1851,7 +1885,7 @@
       { label: "summary", value: () => null, cell: (e) => summaryPairs(e.summary) },
       { label: "path", value: (e) => e.path, cell: (e) => el("code", { text: e.path || "" }) },
     ];
-    app.appendChild(section("Entries", dataTable(cols, entries, { className: "index" })));
+    append(app, section("Entries", dataTable(cols, entries, { className: "index" })));
   }
 
   function summaryPairs(s) {
@@ -1898,19 +1932,19 @@
     const D = window.FLIP_REPORT;
     try {
       if (!D || typeof D !== "object") {
-        app.appendChild(note("No report data: data/<page>.js did not set window.FLIP_REPORT.", "error"));
+        append(app, note("No report data: data/<page>.js did not set window.FLIP_REPORT.", "error"));
         report.errors.push("no FLIP_REPORT data");
       } else {
         document.title = D.title ? D.title + " — FLIP report" : "FLIP report";
-        if (D.schema !== undefined && D.schema !== 1) app.appendChild(note("data schema " + D.schema + "; this page knows schema 1"));
+        if (D.schema !== undefined && D.schema !== 1) append(app, note("data schema " + D.schema + "; this page knows schema 1"));
         if (D.kind === "run") renderRun(D, app);
         else if (D.kind === "sweep") renderSweep(D, app);
         else if (D.kind === "index") renderIndex(D, app);
-        else app.appendChild(note("unknown report kind: " + String(D.kind), "error"));
-        app.appendChild(footer(D));
+        else append(app, note("unknown report kind: " + String(D.kind), "error"));
+        append(app, footer(D));
       }
     } catch (err) {
-      app.appendChild(note(recordError("page", err), "error"));
+      append(app, note(recordError("page", err), "error"));
     }
     resizePlots();
     widthListeners.push(resizePlots, () => heatmaps.forEach((hm) => guarded("heatmap", () => drawHeatmap(hm))));
