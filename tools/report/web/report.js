@@ -281,28 +281,32 @@
     };
   }
 
-  // The replay's current time as a thin black line, once the user has moved it.
+  // The replay's current time on the time plots, once the user has moved it: a positioned element
+  // over each plot, so following the replay never redraws a plot canvas.
   const replayMarker = { t: null };
+  const markers = [];
 
-  function replayMarkerPlugin() {
-    return {
-      hooks: {
-        draw: [(u) => {
-          if (!isNum(replayMarker.t)) return;
-          const x = u.valToPos(replayMarker.t, "x", true);
-          if (x < u.bbox.left || x > u.bbox.left + u.bbox.width) return;
-          const ctx = u.ctx;
-          ctx.save();
-          ctx.strokeStyle = "rgba(0,0,0,0.55)";
-          ctx.lineWidth = 1.5 * (uPlot.pxRatio || 1);
-          ctx.beginPath();
-          ctx.moveTo(x, u.bbox.top);
-          ctx.lineTo(x, u.bbox.top + u.bbox.height);
-          ctx.stroke();
-          ctx.restore();
-        }],
-      },
-    };
+  function addReplayMarker(u) {
+    const line = el("div", { class: "replay-marker" });
+    u.over.appendChild(line);
+    markers.push({ u, line });
+  }
+
+  function placeMarker(mk) {
+    const t = replayMarker.t;
+    const x = isNum(t) ? mk.u.valToPos(t, "x") : -1;
+    const inside = x >= 0 && x <= mk.u.over.clientWidth;
+    mk.line.style.display = inside ? "block" : "none";
+    if (inside) mk.line.style.transform = "translateX(" + x.toFixed(1) + "px)";
+  }
+
+  function placeMarkers() {
+    for (const mk of markers) placeMarker(mk);
+  }
+
+  function markerHooksPlugin() {
+    const follow = (u) => { for (const mk of markers) if (mk.u === u) placeMarker(mk); };
+    return { hooks: { setScale: [follow], setSize: [follow] } };
   }
 
   // Error bars (±sd) for every visible series, drawn in the series colour.
@@ -420,7 +424,7 @@
       ],
       cursor: { sync: { key: "flip-time" }, drag: { x: true, y: false } },
       legend: { live: true, markers: { dash: legendDash } },
-      plugins: [eventsPlugin(spec.events), replayMarkerPlugin(), drawnPlugin(done)],
+      plugins: [eventsPlugin(spec.events), markerHooksPlugin(), drawnPlugin(done)],
       hooks: { setScale: [syncZoomHook] },
     };
     if (spec.yMin !== undefined) {
@@ -430,6 +434,7 @@
     const u = new uPlot(opts, data, fig.body);
     plots.push({ u, holder: fig.body });
     timeGroup.push(u);
+    addReplayMarker(u);
     seekOnClick(u);
     append(fig.legend, [
       eventLegend(spec.events),
@@ -754,6 +759,7 @@
     let lastWall = 0;
     let scheduled = false;
     let lastLabel = NaN;
+    let dragging = false;      // while the slider is held, playback does not move its thumb
     let fpsT0 = 0;
     let fpsN = 0;
 
@@ -835,8 +841,8 @@
         const label = fmtTime(api.time);
         ui.time.textContent = label;
         ui.overlay.textContent = label;
-        if (document.activeElement !== ui.slider) ui.slider.value = String(api.time);
-        refreshPlotMarkers();
+        if (!dragging) ui.slider.value = String(api.time);
+        placeMarkers();
       }
       let more = false;
       if (view) {
@@ -851,6 +857,8 @@
     ui.play.addEventListener("click", () => api.toggle());
     ui.speed.addEventListener("change", () => setSpeed(ui.speed.value));
     ui.slider.addEventListener("input", () => setTime(Number(ui.slider.value)));
+    ui.slider.addEventListener("pointerdown", () => { dragging = true; });
+    window.addEventListener("pointerup", () => { dragging = false; });
     document.addEventListener("keydown", (e) => {
       if (e.key !== " " || e.target !== document.body) return;
       e.preventDefault();
@@ -868,31 +876,20 @@
       const t = api.time;
       api.playing = false;
       const start = performance.now();
-      let update = 0;
+      let cpu = 0;
       for (let k = 0; k < n; k++) {
         api.time = m.t0 + ((m.t1 - m.t0) * k) / Math.max(1, n - 1);
-        const t0 = performance.now();
-        draw(t0);
-        update += api.stats.renderMs;
+        draw(performance.now());
+        cpu += api.stats.renderMs;
         if (view && view.finish) view.finish();
       }
       const total = performance.now() - start;
       api.time = t;
       api.playing = wasPlaying;
       request();
-      return { frames: n, ms_per_frame: total / n, update_ms_per_frame: update / n, fps: (1000 * n) / total };
+      // cpu: buffer updates plus the render call's JavaScript side, without waiting for the GPU
+      return { frames: n, ms_per_frame: total / n, cpu_ms_per_frame: cpu / n, fps: (1000 * n) / total };
     }
-  }
-
-  // Time plots show the replay time as a line; redraw them at most 5 times a second, always
-  // ending on the latest time (trailing timer).
-  let markerTimer = null;
-  function refreshPlotMarkers() {
-    if (markerTimer !== null || !isNum(replayMarker.t)) return;
-    markerTimer = setTimeout(() => {
-      markerTimer = null;
-      for (const u of timeGroup) u.redraw(false);
-    }, 200);
   }
 
   function replayControls(m) {
