@@ -1586,6 +1586,7 @@
       scales: { x: { time: false, range: () => xRange(axis, sx.xs) }, y: { range: () => yRangeWithBars(ys, sds) } },
       series: [{ label: axis.label, value: (u, v) => fmtX(axis, v) }].concat(ser.list.map((g, k) => ({
         label: g.label, stroke: colours[k], width: 1.75, spanGaps: false,
+        dash: k >= PALETTE.length ? [6, 3] : undefined,      // past ten lines the colours repeat
         points: { show: true, size: 7, fill: colours[k] },
         value: (u, v) => fmtNum(v, 4),
       }))),
