@@ -1,10 +1,10 @@
 // report_measure: what `flip report` costs on a large run. Writes a run directory as the recorder
-// would for N agents of rocket120's scenario over T sim seconds at R rows per second (positions
-// flying the formation from start to goal with a wobble, metrics, a replan per agent every
-// 0.5 s, network counters), then times flip_report's whole command on it (pages, data, assets)
-// and reports the page's size. --browser 1 also opens the page in headless Chromium: load to
-// ready, and the replay's frame rate while it plays (requestAnimationFrame callbacks per second).
-// Prints one JSON line.
+// would for N agents of rocket120's scenario (a random formation unless N = 120) over T sim seconds
+// at R rows per second (positions flying the formation from start to goal with a wobble, metrics, a
+// replan per agent every 0.5 s, network counters), then times flip_report's whole command on it
+// (pages, data, assets) and reports the page's size. --browser 1 also opens the page in headless
+// Chromium: load to ready, and the replay's frame rate while it plays (requestAnimationFrame
+// callbacks per second). Prints one JSON line.
 #include "bench_util.hpp"
 #include "flip/report/browser.hpp"
 #include "flip/report/figures.hpp"
@@ -85,9 +85,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "report_measure: %s\n", opt.error().c_str());
     return 2;
   }
-  auto count = flip::scenario::parseOverride("agents.count=" + std::to_string(agents));
+  // rocket120's scenario; other counts fly a random formation of the same spacing.
+  std::vector<flip::scenario::Override> overrides = {
+      *flip::scenario::parseOverride("agents.count=" + std::to_string(agents))};
+  if (agents != 120)
+    overrides.push_back(*flip::scenario::parseOverride("agents.formation.shape=random"));
   auto s = flip::scenario::loadScenario(
-      std::string(FLIP_SCENARIO_DIR) + "/experiments/bases/rocket120.yaml", {*count});
+      std::string(FLIP_SCENARIO_DIR) + "/experiments/bases/rocket120.yaml", overrides);
   if (!s) {
     std::fprintf(stderr, "report_measure: %s\n", s.error().message.c_str());
     return 1;
