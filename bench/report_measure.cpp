@@ -142,8 +142,16 @@ int main(int argc, char** argv) {
         " const tick = () => { n++; if (performance.now() - t0 < 3000) requestAnimationFrame(tick);"
         " else { flipReplay.pause(); done(n / ((performance.now() - t0) / 1000)); } };"
         " requestAnimationFrame(tick); })");
+    // The cost of one frame without the display's pacing: frames drawn back to back, each waited
+    // for.
+    auto bench = b->evaluate("flipReplay.benchmark(100)");
+    const auto number = [](const flip::Result<nlohmann::json>& r, const char* key) {
+      return r && r->is_object() && (*r)[key].is_number() ? (*r)[key].get<double>() : -1.0;
+    };
     line.add("browser_load_s", load_s)
-        .add("replay_fps", fps && fps->is_number() ? fps->get<double>() : -1.0);
+        .add("replay_fps", fps && fps->is_number() ? fps->get<double>() : -1.0)
+        .add("replay_ms_per_frame", number(bench, "ms_per_frame"))
+        .add("replay_cpu_ms_per_frame", number(bench, "cpu_ms_per_frame"));
   }
   line.print();
   fs::remove_all(dir);
