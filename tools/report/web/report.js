@@ -902,8 +902,22 @@
     return { play, speed, slider, time };
   }
 
+  // Software WebGL (SwiftShader, llvmpipe: headless Chromium, a machine without a GPU) spends two
+  // thirds of a frame on multisampling (120 agents: 58 ms a frame with it, 20 ms without), so it
+  // draws without; a GPU draws antialiased.
+  function softwareWebGL() {
+    try {
+      const probe = document.createElement("canvas").getContext("webgl");
+      const info = probe && probe.getExtension("WEBGL_debug_renderer_info");
+      const name = info ? String(probe.getParameter(info.UNMASKED_RENDERER_WEBGL)) : "";
+      return /swiftshader|llvmpipe|softpipe|software/i.test(name);
+    } catch (e) {
+      return false;
+    }
+  }
+
   function webglContext(canvas) {
-    const attrs = { antialias: true, alpha: false, preserveDrawingBuffer: true, powerPreference: "high-performance" };
+    const attrs = { antialias: !softwareWebGL(), alpha: false, preserveDrawingBuffer: true, powerPreference: "high-performance" };
     try {
       return canvas.getContext("webgl", attrs) || canvas.getContext("experimental-webgl", attrs);
     } catch (e) {
@@ -1005,7 +1019,8 @@
   const MAX_TRAIL_SEGMENTS = 30;
 
   function replayScene(m, canvas, gl, holder) {
-    const renderer = new THREE.WebGLRenderer({ canvas, context: gl, antialias: true, preserveDrawingBuffer: true });
+    const renderer = new THREE.WebGLRenderer({ canvas, context: gl, antialias: gl.getContextAttributes().antialias,
+      preserveDrawingBuffer: true });
     renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
     renderer.setClearColor(0xffffff, 1);
     const scene = new THREE.Scene();
