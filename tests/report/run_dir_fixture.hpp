@@ -40,7 +40,9 @@ inline void writeRunDir(const std::filesystem::path& dir, bool with_scenario = t
                (row == 2 ? "0.25" : "1.8") + ",3,5,0.5,0,0," + (row == 2 ? "1" : "0") +
                ",30,0,2.5\n";
     for (int i = 0; i < 8; ++i) {
-      const double x = (i % 2) * 1.8 + t, y = (i / 2 % 2) * 1.8, z = (i / 4) * 1.8 + 1.0;
+      // A cube of 8 with 1.8 m sides, moving along x.
+      const int ix = i % 2, iy = (i / 2) % 2, iz = i / 4;
+      const double x = ix * 1.8 + t, y = iy * 1.8, z = iz * 1.8 + 1.0;
       positions += std::to_string(t) + "," + std::to_string(i) + "," + std::to_string(x) + "," +
                    std::to_string(y) + "," + std::to_string(z) + ",1,0,0," +
                    (row == 2 && (i == 3 || i == 5) ? "4" : "0") + "\n";

@@ -7,6 +7,7 @@
 #include "flip/report/sweep_page.hpp"
 
 #include <chrono>
+#include <cstdio>
 #include <ctime>
 #include <map>
 #include <ostream>
@@ -225,10 +226,11 @@ int runReportCommand(const ReportOptions& options, std::ostream& out, std::ostre
   if (options.png && renderPngs(options, dir, figure_pages, out, err) != 0) status = 1;
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  char size[32];
-  std::snprintf(size, sizeof size, "%.1f", static_cast<double>(directoryBytes(dir)) / (1 << 20));
-  out << "report: " << (dir / "index.html").string() << " (" << writer.pages << " pages, " << size
-      << " MiB, " << static_cast<int>(wall * 10.0 + 0.5) / 10.0 << " s)\n";
+  char numbers[64];
+  std::snprintf(numbers, sizeof numbers, "%.1f MiB, %.1f s",
+                static_cast<double>(directoryBytes(dir)) / (1 << 20), wall);
+  out << "report: " << (dir / "index.html").string() << " (" << writer.pages << " pages, "
+      << numbers << ")\n";
   return status;
 }
 

@@ -17,18 +17,14 @@ double reduce(const std::vector<double>& values, std::size_t begin, std::size_t 
   for (std::size_t i = begin; i < end && i < values.size(); ++i) {
     const double v = values[i];
     if (!std::isfinite(v)) continue;
-    if (n == 0) {
+    ++n;
+    if (n == 1 || how == Reduce::kLast) {
       acc = v;
     } else if (how == Reduce::kMean) {
       acc += v;
-    } else if (how == Reduce::kMin) {
-      acc = std::min(acc, v);
-    } else if (how == Reduce::kMax) {
-      acc = std::max(acc, v);
     } else {
-      acc = v;
+      acc = how == Reduce::kMin ? std::min(acc, v) : std::max(acc, v);
     }
-    ++n;
   }
   if (how == Reduce::kMean && n > 0) acc /= static_cast<double>(n);
   return acc;

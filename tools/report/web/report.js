@@ -1,8 +1,8 @@
 /* FLIP report page (flip report). Plain ES2019 script, no modules: the report is opened from disk
  * (file://), where module scripts and fetch are blocked. Data comes from window.FLIP_REPORT (set by
- * data/<page>.js); globals THREE (r111), THREE.OrbitControls and uPlot (1.6.32) come from assets/.
- * The file layout and data format are the flip report contract with the C++ writer (report_contract.md:
- * kinds run / sweep / index, flipReport / flipReplay, data-figure ids). */
+ * the page's <page>.data.js); globals THREE (r111), THREE.OrbitControls and uPlot (1.6.32) come from
+ * assets/. The file layout and data format are docs/report.md ("Files"): kinds run / sweep / index,
+ * flipReport / flipReplay, data-figure ids. */
 (function () {
   "use strict";
 
@@ -627,7 +627,7 @@
     return el("div", null, [
       dataTable(cols, agents.rows, {
         className: "agents", tall: true,
-        rowAttrs: (r) => ({ class: [abnormal.has(r[0]) ? "abnormal" : null, reachedCol >= 0 && r[reachedCol] === false ? "missed" : null]
+        rowAttrs: (r) => ({ class: [abnormal.has(r[0]) ? "abnormal" : null, reachedCol >= 0 && (r[reachedCol] === false || r[reachedCol] === 0) ? "missed" : null]
           .filter(Boolean).join(" ") || null }),
       }),
       el("div", { class: "muted small", text: agents.rows.length + " agents; orange mark: abnormal agent; red row: goal not reached; click a header to sort" }),
