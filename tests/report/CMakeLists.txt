@@ -35,3 +35,10 @@ target_compile_definitions(report_browser_test PRIVATE
 gtest_discover_tests(report_browser_test
   PROPERTIES LABELS integration TIMEOUT 180 FIXTURES_REQUIRED report_pages
   DISCOVERY_TIMEOUT 60)
+
+# The page's parts (tools/report/web/src/) joined by the build parse as one plain script.
+find_program(FLIP_NODE node REQUIRED)
+add_test(NAME ReportPageScript.TheJoinedPartsParseAsOneScript
+  COMMAND ${FLIP_NODE} --check ${CMAKE_BINARY_DIR}/tools/report_assets/report.js)
+set_tests_properties(ReportPageScript.TheJoinedPartsParseAsOneScript PROPERTIES
+  LABELS unit TIMEOUT 60)

@@ -24,12 +24,15 @@ target_link_libraries(flip_report_lib
   PUBLIC flip::common flip::command_line flip::world nlohmann_json::nlohmann_json
   PRIVATE flip::sim_world flip::scenario flip::planning flip::protocol flip::sweep flip_warnings)
 
-# The page's assets, staged beside the executable: our script and style, three.js r111 from
+# The page's assets, staged beside the executable: our script (web/src/*.js joined into report.js)
+# and style, three.js r111 from
 # Debian's libjs-three, uPlot from npm (pinned in web/package-lock.json; tools/setup.sh runs
 # `npm ci`). A missing file is left out here and named by flip_report when it is needed.
 set(FLIP_REPORT_ASSET_DIR ${CMAKE_BINARY_DIR}/tools/report_assets)
+set(FLIP_REPORT_JS_PARTS header page plots run replay scene sweep main)
+list(TRANSFORM FLIP_REPORT_JS_PARTS PREPEND ${CMAKE_CURRENT_SOURCE_DIR}/web/src/)
+list(TRANSFORM FLIP_REPORT_JS_PARTS APPEND .js)
 set(FLIP_REPORT_ASSET_SOURCES
-  ${CMAKE_CURRENT_SOURCE_DIR}/web/report.js
   ${CMAKE_CURRENT_SOURCE_DIR}/web/report.css
   /usr/share/javascript/three/three.min.js
   /usr/share/javascript/three/examples/js/controls/OrbitControls.js
@@ -37,7 +40,7 @@ set(FLIP_REPORT_ASSET_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/web/node_modules/uplot/dist/uPlot.min.css)
 add_custom_target(flip_report_assets ALL
   COMMAND ${CMAKE_COMMAND} -DOUT=${FLIP_REPORT_ASSET_DIR}
-    "-DFILES=${FLIP_REPORT_ASSET_SOURCES}" -P ${CMAKE_CURRENT_SOURCE_DIR}/stage_assets.cmake
+    "-DFILES=${FLIP_REPORT_ASSET_SOURCES}" "-DJS_PARTS=${FLIP_REPORT_JS_PARTS}" -P ${CMAKE_CURRENT_SOURCE_DIR}/stage_assets.cmake
   COMMENT "Staging the report's assets"
   VERBATIM)
 target_compile_definitions(flip_report_lib PRIVATE
