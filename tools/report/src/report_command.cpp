@@ -77,6 +77,13 @@ struct Writer {
     for (const std::string& w : warnings) err << "flip_report: " << what << ": " << w << '\n';
   }
 
+  // A page that could not be made: said, counted, and no entry for an overview.
+  nlohmann::json failed(const Error& error) {
+    err << "flip_report: " << error.message << '\n';
+    ++failures;
+    return nullptr;
+  }
+
   // One run's page at `page`; its headline for an overview, or null when it failed.
   nlohmann::json run(const fs::path& dir, const std::string& page, const std::string& up) {
     RunPageOptions o;
@@ -84,16 +91,10 @@ struct Writer {
     o.up_href = up;
     o.generated_utc = generated;
     auto built = buildRunPage(dir, o);
-    if (!built) {
-      err << "flip_report: " << built.error().message << '\n';
-      ++failures;
-      return nullptr;
-    }
+    if (!built) return failed(built.error());
     warnAll(dir.string(), built->warnings);
     if (Status s = writePage(out, page, built->title + " - " + built->id, built->data); !s) {
-      err << "flip_report: " << s.error().message << '\n';
-      ++failures;
-      return nullptr;
+      return failed(s.error());
     }
     ++pages;
     return {{"title", built->title}, {"summary", headline(built->data["summary"])}};
@@ -108,19 +109,13 @@ struct Writer {
     o.generated_utc = generated;
     o.run_href = [](const std::string& id) { return "runs/" + id + ".html"; };
     auto built = buildSweepPage(dir, o);
-    if (!built) {
-      err << "flip_report: " << built.error().message << '\n';
-      ++failures;
-      return nullptr;
-    }
+    if (!built) return failed(built.error());
     warnAll(dir.string(), built->warnings);
     for (const SweepRunEntry& r : built->runs) {
       if (r.has_run_dir) run(r.dir, prefix + "runs/" + r.id + ".html", "../index.html");
     }
     if (Status s = writePage(out, page, "sweep " + built->title, built->data); !s) {
-      err << "flip_report: " << s.error().message << '\n';
-      ++failures;
-      return nullptr;
+      return failed(s.error());
     }
     ++pages;
     return {{"title", built->title}, {"summary", {{"runs", built->runs.size()}}}};

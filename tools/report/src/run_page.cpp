@@ -61,13 +61,27 @@ struct Context {
 const char* const kRunFiles[] = {"summary.json", "scenario.yaml", "metrics.csv",  "positions.csv",
                                  "planning.csv", "network.csv",   "events.jsonl", "agents.csv"};
 
-nlohmann::json metricsSeries(Context& c) {
-  if (!c.has("metrics.csv")) return nullptr;
-  const auto table = readCsvFile(c.dir / "metrics.csv");
+// One of the run's CSV files, or nothing: missing (the one warning names it) or unreadable
+// (warned).
+std::optional<CsvTable> readTable(Context& c, const std::string& file) {
+  if (!c.has(file)) return std::nullopt;
+  auto table = readCsvFile(c.dir / file);
   if (!table) {
-    c.warn("metrics.csv", table.error().message);
-    return nullptr;
+    c.warn(file, table.error().message);
+    return std::nullopt;
   }
+  return std::move(*table);
+}
+
+nlohmann::json seriesJson(const Series& series) {
+  nlohmann::json out = {{"t", numberArray(series.t)}};
+  for (const SeriesColumn& column : series.columns) out[column.name] = numberArray(column.values);
+  return out;
+}
+
+nlohmann::json metricsSeries(Context& c) {
+  const auto table = readTable(c, "metrics.csv");
+  if (!table) return nullptr;
   const struct {
     const char* name;
     Reduce reduce;
@@ -93,10 +107,7 @@ nlohmann::json metricsSeries(Context& c) {
       series.columns[k].values.push_back(row < columns[k].size() ? columns[k][row] : kNaN);
     }
   }
-  const Series thin = downsample(series, c.options.max_series_points);
-  nlohmann::json out = {{"t", numberArray(thin.t)}};
-  for (const SeriesColumn& column : thin.columns) out[column.name] = numberArray(column.values);
-  return out;
+  return seriesJson(downsample(series, c.options.max_series_points));
 }
 
 nlohmann::json planningSeries(Context& c) {
@@ -139,12 +150,8 @@ nlohmann::json planningSeries(Context& c) {
 }
 
 nlohmann::json networkSeries(Context& c) {
-  if (!c.has("network.csv")) return nullptr;
-  const auto table = readCsvFile(c.dir / "network.csv");
-  if (!table) {
-    c.warn("network.csv", table.error().message);
-    return nullptr;
-  }
+  const auto table = readTable(c, "network.csv");
+  if (!table) return nullptr;
   const auto t = table->numbers("sim_time_s");
   const auto participant = table->numbers("participant");
   const auto dropped = table->numbers("datagrams_dropped");
@@ -164,10 +171,7 @@ nlohmann::json networkSeries(Context& c) {
                 {{"dropped", totals.dropped, Reduce::kLast},
                  {"delayed", totals.delayed, Reduce::kLast},
                  {"rejected", totals.rejected, Reduce::kLast}}};
-  const Series thin = downsample(series, c.options.max_series_points);
-  nlohmann::json out = {{"t", numberArray(thin.t)}};
-  for (const SeriesColumn& column : thin.columns) out[column.name] = numberArray(column.values);
-  return out;
+  return seriesJson(downsample(series, c.options.max_series_points));
 }
 
 nlohmann::json eventList(const RunEvents& events) {
@@ -194,12 +198,8 @@ nlohmann::json collisionList(const RunEvents& events) {
 }
 
 nlohmann::json agentTable(Context& c) {
-  if (!c.has("agents.csv")) return nullptr;
-  const auto table = readCsvFile(c.dir / "agents.csv");
-  if (!table) {
-    c.warn("agents.csv", table.error().message);
-    return nullptr;
-  }
+  const auto table = readTable(c, "agents.csv");
+  if (!table) return nullptr;
   nlohmann::json rows = nlohmann::json::array();
   for (const auto& row : table->rows()) {
     nlohmann::json cells = nlohmann::json::array();
