@@ -73,6 +73,8 @@ TEST(SweepPageTest, AxesAreTheSettingsThatDifferAndCellsAverageTheirOkRuns) {
   EXPECT_EQ(d["axes"][1]["key"], "planner.method");
   EXPECT_EQ(d["axes"][1]["label"], "method");
   EXPECT_EQ(d["axes"][1]["numeric"], false);
+  EXPECT_EQ(d["measures"][2]["key"], "e_dist_normal_mean");
+  EXPECT_EQ(d["measures"][2]["short"], "e_dist normal (m)");
   ASSERT_EQ(d["cells"].size(), 4u);
   const nlohmann::json& c0 = d["cells"][0];
   EXPECT_EQ(c0["ok"], 2);

@@ -145,20 +145,20 @@ bool isSweepDir(const fs::path& dir) {
 
 const std::vector<SweepMeasure>& sweepMeasures() {
   static const std::vector<SweepMeasure> kMeasures = {
-      {"goal_fraction", "normal agents at the goal (fraction)"},
-      {"collisions", "collisions (obstacle + agent)"},
-      {"e_dist_normal_mean", "e_dist of the normal agents, time mean (m)"},
-      {"e_dist_mean", "e_dist of all agents, time mean (m)"},
-      {"e_dist_normal_final", "e_dist of the normal agents at the end (m)"},
-      {"laplacian_mean", "Laplacian distance, time mean"},
-      {"min_agent_distance_m", "minimum agent-agent distance (m)"},
-      {"min_obstacle_clearance_m", "minimum obstacle clearance (m)"},
-      {"t_plan_mean_ms", "planning time, mean (ms)"},
-      {"plan_failures", "plan failures"},
-      {"messages_dropped", "messages dropped"},
-      {"latency_p99_ms", "trajectory latency, 99th percentile (ms)"},
-      {"real_time_factor", "real-time factor kept"},
-      {"wall_s", "wall time of the run (s)"},
+      {"goal_fraction", "normal agents at the goal (fraction)", "at the goal (fraction)"},
+      {"collisions", "collisions (obstacle + agent)", "collisions"},
+      {"e_dist_normal_mean", "e_dist of the normal agents, time mean (m)", "e_dist normal (m)"},
+      {"e_dist_mean", "e_dist of all agents, time mean (m)", "e_dist all (m)"},
+      {"e_dist_normal_final", "e_dist of the normal agents at the end (m)", "e_dist final (m)"},
+      {"laplacian_mean", "Laplacian distance, time mean", "Laplacian distance"},
+      {"min_agent_distance_m", "minimum agent-agent distance (m)", "agent distance (m)"},
+      {"min_obstacle_clearance_m", "minimum obstacle clearance (m)", "clearance (m)"},
+      {"t_plan_mean_ms", "planning time, mean (ms)", "planning time (ms)"},
+      {"plan_failures", "plan failures", "plan failures"},
+      {"messages_dropped", "messages dropped", "messages dropped"},
+      {"latency_p99_ms", "trajectory latency, 99th percentile (ms)", "latency p99 (ms)"},
+      {"real_time_factor", "real-time factor kept", "real-time factor"},
+      {"wall_s", "wall time of the run (s)", "wall time (s)"},
   };
   return kMeasures;
 }
@@ -260,7 +260,7 @@ Result<SweepPage> buildSweepPage(const fs::path& sweep_dir, const SweepPageOptio
   }
   nlohmann::json measures = nlohmann::json::array();
   for (const SweepMeasure& m : sweepMeasures()) {
-    measures.push_back({{"key", m.key}, {"label", m.label}});
+    measures.push_back({{"key", m.key}, {"label", m.label}, {"short", m.short_label}});
   }
   if (!fs::exists(sweep_dir / "records.jsonl")) {
     page.warnings.push_back("records.jsonl: missing: no run has finished");

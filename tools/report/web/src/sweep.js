@@ -148,7 +148,7 @@
       axes: [
         { label: axis.label + (axis.numeric ? "" : ""), size: X_AXIS_SIZE, grid: { stroke: "#eee" },
           splits: () => sx.xs, values: (u, splits) => splits.map((v) => fmtX(axis, v)) },
-        { label: measure.label, size: Y_AXIS_SIZE, grid: { stroke: "#eee" }, values: (u, vals) => vals.map((v) => fmtNum(v, 3)) },
+        { label: measure.short || measure.label, size: Y_AXIS_SIZE, grid: { stroke: "#eee" }, values: (u, vals) => vals.map((v) => fmtNum(v, 3)) },
       ],
       cursor: { drag: { x: false, y: false } },
       legend: { live: true, markers: { dash: legendDash } },

@@ -39,10 +39,12 @@ struct SweepPageOptions {
 };
 
 // The measures plotted and tabled, in order: key (a summary.json key, or goal_fraction,
-// collisions and wall_s, which the report derives) and label.
+// collisions and wall_s, which the report derives), label, and a short label with the unit for a
+// plot's value axis.
 struct SweepMeasure {
   const char* key;
   const char* label;
+  const char* short_label;
 };
 const std::vector<SweepMeasure>& sweepMeasures();
 
