@@ -104,11 +104,14 @@ Result<SweepDir> SweepDir::resume(const fs::path& dir,
   SweepDir out(fs::absolute(dir));
   std::error_code ec;
   fs::create_directories(out.dir_ / "runs", ec);
-  std::ifstream in(out.dir_ / kRecords);
-  int line_number = 0;
+  out.records_ = readRecords(out.dir_ / kRecords);  // a run with a cut-short record runs again
+  return out;
+}
+
+std::map<std::string, RunRecord> readRecords(const fs::path& file) {
+  std::map<std::string, RunRecord> records;
+  std::ifstream in(file);
   for (std::string line; std::getline(in, line);) {
-    ++line_number;
-    // A line cut short by a crash mid-write is skipped: that run simply runs again.
     const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
     if (!j.is_object() || !j.contains("id") || !j["id"].is_string()) continue;
     const auto status = statusFromString(j.value("status", std::string()));
@@ -119,9 +122,9 @@ Result<SweepDir> SweepDir::resume(const fs::path& dir,
     r.exit_code = j.value("exit_code", -1);
     r.wall_s = j.value("wall_s", 0.0);
     r.reason = j.value("reason", std::string());
-    out.records_[r.id] = r;
+    records[r.id] = r;
   }
-  return out;
+  return records;
 }
 
 Status SweepDir::clearRun(const std::string& id) {

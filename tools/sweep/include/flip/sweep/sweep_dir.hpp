@@ -34,6 +34,11 @@ struct RunRecord {
 // The plan of a sweep: every run's id, base and overrides in order, as plan.json holds it.
 nlohmann::json planJson(const std::vector<scenario::SweepRun>& runs);
 
+// A sweep directory's records.jsonl by run id, the last record of a run winning (a retried run).
+// A line cut short by a crash mid-write, or without an id and a known status, is skipped; a
+// missing file has no records.
+std::map<std::string, RunRecord> readRecords(const std::filesystem::path& file);
+
 class SweepDir {
  public:
   // A new sweep in `dir` (must not exist or be empty): writes sweep.yaml and plan.json.
