@@ -28,6 +28,10 @@ TEST(PageWriterTest, WritesThePageAndItsDataBesideIt) {
   EXPECT_NE(flip_test::slurp(temp / "runs" / "r1.html").find("../assets/report.js"),
             std::string::npos);
   EXPECT_FALSE(std::filesystem::exists(temp / "runs" / "r1.html.tmp"));
+  // Nothing but the page and its data: no temporary file is left beside them.
+  const auto entries = std::distance(std::filesystem::directory_iterator(temp / "runs"),
+                                     std::filesystem::directory_iterator());
+  EXPECT_EQ(entries, 2);
 }
 
 TEST(PageWriterTest, AMissingAssetIsNamed) {

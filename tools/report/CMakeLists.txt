@@ -17,12 +17,14 @@ add_library(flip_report_lib STATIC
   src/run_page.cpp
   src/scene.cpp
   src/series.cpp
-  src/sweep_page.cpp)
+  src/sweep_page.cpp
+  src/text_file.cpp)
 add_library(flip::report ALIAS flip_report_lib)
 target_include_directories(flip_report_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(flip_report_lib
   PUBLIC flip::common flip::command_line flip::world nlohmann_json::nlohmann_json
-  PRIVATE flip::sim_world flip::scenario flip::planning flip::protocol flip::sweep flip_warnings)
+  PRIVATE flip::sim_world flip::scenario flip::planning flip::protocol flip::sweep flip::recorder
+    flip_warnings)
 
 # The page's assets, staged beside the executable: our script (web/src/*.js joined into report.js)
 # and style, three.js r111 from

@@ -1,5 +1,7 @@
 #include "flip/report/csv_table.hpp"
 
+#include "flip/report/text_file.hpp"
+
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -90,26 +92,11 @@ CsvTable parseCsv(std::string_view text) {
   return CsvTable(std::move(header), std::move(rows));
 }
 
-namespace {
-
-Status checkSize(const std::filesystem::path& file, std::uintmax_t max_bytes) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(file, ec);
-  if (ec) return Error{file.string() + ": cannot read: " + ec.message()};
-  if (size > max_bytes) {
-    return Error{file.string() + ": " + std::to_string(size) + " bytes, more than the " +
-                 std::to_string(max_bytes) + " a report reads"};
-  }
-  return Status::success();
-}
-
-}  // namespace
-
 Status forEachCsvRow(const std::filesystem::path& file,
                      const std::function<void(const std::vector<std::string>&)>& header,
                      const std::function<void(const std::vector<std::string>&)>& row,
                      std::uintmax_t max_bytes) {
-  if (Status size = checkSize(file, max_bytes); !size) return size;
+  if (Status size = checkFileSize(file, max_bytes); !size) return size;
   std::ifstream in(file, std::ios::binary);
   if (!in) return Error{file.string() + ": cannot open"};
   std::vector<std::string> fields;

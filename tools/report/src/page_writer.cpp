@@ -1,7 +1,8 @@
 #include "flip/report/page_writer.hpp"
 
+#include "flip/recorder/row_writer.hpp"
+
 #include <algorithm>
-#include <fstream>
 #include <system_error>
 
 namespace flip::report {
@@ -10,19 +11,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
-Status writeFileAtomically(const fs::path& file, const std::string& text) {
+// The recorder's atomic write (a reader sees the old or the new file), after making the folder.
+Status writeInto(const fs::path& file, const std::string& text) {
   std::error_code ec;
   fs::create_directories(file.parent_path(), ec);
   if (ec) return Error{file.parent_path().string() + ": cannot create: " + ec.message()};
-  const fs::path tmp = file.string() + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    out << text;
-    if (!out.flush()) return Error{tmp.string() + ": cannot write"};
-  }
-  fs::rename(tmp, file, ec);
-  if (ec) return Error{file.string() + ": cannot write: " + ec.message()};
-  return Status::success();
+  return recorder::writeFileAtomically(file, text);
 }
 
 }  // namespace
@@ -110,8 +104,8 @@ Status writePage(const fs::path& out, const std::string& page, const std::string
   const std::string script = "window.FLIP_REPORT = " +
                              data.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
                              ";\n";
-  if (Status s = writeFileAtomically(html.parent_path() / data_name, script); !s) return s;
-  return writeFileAtomically(html, pageHtml(title, data_name, depth));
+  if (Status s = writeInto(html.parent_path() / data_name, script); !s) return s;
+  return writeInto(html, pageHtml(title, data_name, depth));
 }
 
 }  // namespace flip::report

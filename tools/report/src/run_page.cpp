@@ -7,11 +7,11 @@
 #include "flip/report/json_numbers.hpp"
 #include "flip/report/run_events.hpp"
 #include "flip/report/series.hpp"
+#include "flip/report/text_file.hpp"
 #include "flip/scenario/loader.hpp"
 #include "flip/sim_world/world_map.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -28,17 +28,6 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // summary.json, events.jsonl and the scenario are small; a larger file is not the recorder's.
 constexpr std::uintmax_t kMaxSmallFileBytes = std::uintmax_t{64} << 20;
-
-std::optional<std::string> readSmallFile(const fs::path& file) {
-  std::error_code ec;
-  const auto size = fs::file_size(file, ec);
-  if (ec || size > kMaxSmallFileBytes) return std::nullopt;
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 std::vector<std::string> lineList(const std::string& text) {
   std::vector<std::string> out;
@@ -305,11 +294,10 @@ nlohmann::json replayData(Context& c, const scenario::Scenario* s, int agents,
       c.warn("scenario.yaml", "the map could not be rebuilt: " + map.error().message);
     }
   }
-  std::vector<double> t = replay.t;
   return {{"frames", replay.t.size()},
           {"agents", replay.agents},
           {"stride", replay.stride},
-          {"t", numberArray(t)},
+          {"t", numberArray(replay.t)},
           {"radius_m", s != nullptr ? s->agents.radius_m : 0.15},
           {"trail_s", 3.0},
           {"positions", encodeFloat32(replay.positions)},
@@ -373,7 +361,7 @@ Result<RunPage> buildRunPage(const fs::path& run_dir, const RunPageOptions& opti
     return Error{run_dir.string() + ": not a run directory (no summary.json or metrics.csv)"};
   }
   RunPage page;
-  Context c{run_dir, options, page};
+  Context c{run_dir, options, page, {}};
   page.id = fs::absolute(run_dir).lexically_normal().filename().string();
   if (page.id.empty()) page.id = fs::absolute(run_dir).lexically_normal().parent_path().filename();
 
@@ -390,10 +378,10 @@ Result<RunPage> buildRunPage(const fs::path& run_dir, const RunPageOptions& opti
 
   nlohmann::json summary = nullptr;
   if (c.has("summary.json")) {
-    const auto text = readSmallFile(run_dir / "summary.json");
+    const auto text = readTextFile(run_dir / "summary.json", kMaxSmallFileBytes);
     summary = text ? nlohmann::json::parse(*text, nullptr, false) : nlohmann::json();
     if (!summary.is_object()) {
-      c.warn("summary.json", "not a JSON object");
+      c.warn("summary.json", text ? "not a JSON object" : text.error().message);
       summary = nullptr;
     }
   }
@@ -414,9 +402,9 @@ Result<RunPage> buildRunPage(const fs::path& run_dir, const RunPageOptions& opti
 
   RunEvents events;
   if (c.has("events.jsonl")) {
-    const auto text = readSmallFile(run_dir / "events.jsonl");
+    const auto text = readTextFile(run_dir / "events.jsonl", kMaxSmallFileBytes);
     if (text) events = parseEventLines(lineList(*text));
-    if (!text) c.warn("events.jsonl", "cannot be read");
+    if (!text) c.warn("events.jsonl", text.error().message);
   }
 
   std::string map_summary;

@@ -3,14 +3,14 @@
 #include "flip/report/csv_table.hpp"
 #include "flip/report/json_numbers.hpp"
 #include "flip/report/run_page.hpp"
+#include "flip/report/text_file.hpp"
 #include "flip/sweep/results.hpp"
+#include "flip/sweep/sweep_dir.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <limits>
 #include <map>
 #include <set>
-#include <sstream>
 
 namespace flip::report {
 
@@ -22,12 +22,9 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr std::uintmax_t kMaxJsonBytes = std::uintmax_t{256} << 20;
 
 Result<nlohmann::json> readJson(const fs::path& file) {
-  std::error_code ec;
-  const auto size = fs::file_size(file, ec);
-  if (ec) return Error{file.string() + ": cannot read: " + ec.message()};
-  if (size > kMaxJsonBytes) return Error{file.string() + ": too large for a sweep file"};
-  std::ifstream in(file, std::ios::binary);
-  nlohmann::json j = nlohmann::json::parse(in, nullptr, false);
+  auto text = readTextFile(file, kMaxJsonBytes);
+  if (!text) return text.error();
+  nlohmann::json j = nlohmann::json::parse(*text, nullptr, false);
   if (j.is_discarded()) return Error{file.string() + ": not valid JSON"};
   return j;
 }
@@ -68,26 +65,6 @@ Result<std::vector<PlannedRun>> readPlan(const fs::path& file) {
     runs.push_back(std::move(r));
   }
   return runs;
-}
-
-struct Record {
-  std::string status;
-  double wall_s = kNaN;
-};
-
-// records.jsonl: the last record of a run wins (a retried run).
-std::map<std::string, Record> readRecords(const fs::path& file) {
-  std::map<std::string, Record> out;
-  std::ifstream in(file);
-  for (std::string line; std::getline(in, line);) {
-    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-    if (!j.is_object() || !j.contains("id") || !j["id"].is_string()) continue;
-    Record r;
-    r.status = j.value("status", std::string("failed"));
-    if (j.contains("wall_s") && j["wall_s"].is_number()) r.wall_s = j["wall_s"].get<double>();
-    out[j["id"].get<std::string>()] = r;
-  }
-  return out;
 }
 
 struct Axis {
@@ -180,7 +157,8 @@ double measureValue(const std::string& key, const nlohmann::json& summary, doubl
 Result<SweepPage> buildSweepPage(const fs::path& sweep_dir, const SweepPageOptions& options) {
   auto plan = readPlan(sweep_dir / "plan.json");
   if (!plan) return plan.error();
-  const std::map<std::string, Record> records = readRecords(sweep_dir / "records.jsonl");
+  const std::map<std::string, sweep::RunRecord> records =
+      sweep::readRecords(sweep_dir / "records.jsonl");
   SweepPage page;
   page.title = fs::absolute(sweep_dir).lexically_normal().filename().string();
   const std::vector<Axis> axes = sweptAxes(*plan);
@@ -194,7 +172,7 @@ Result<SweepPage> buildSweepPage(const fs::path& sweep_dir, const SweepPageOptio
     SweepRunEntry entry{r.id, sweep_dir / "runs" / r.id, false};
     entry.has_run_dir = isRunDir(entry.dir);
     const auto rec = records.find(r.id);
-    std::string status = rec != records.end()    ? rec->second.status
+    std::string status = rec != records.end()    ? sweep::toString(rec->second.status)
                          : fs::exists(entry.dir) ? "interrupted"
                                                  : "not flown";
     nlohmann::json summary = nullptr;
