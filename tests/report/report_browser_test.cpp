@@ -128,12 +128,10 @@ TEST_F(ReportBrowserTest, ScreenshotsOfThePageAndOfTheReplayAreNotBlank) {
   const auto page = browser_->screenshot();
   ASSERT_TRUE(page) << page.error().message;
   EXPECT_GT(distinctColours(*page), 50);
-  const nlohmann::json rect = eval(
-      "(() => { const e = document.querySelector('[data-figure=\"replay\"]'); e.scrollIntoView();"
-      " const r = e.getBoundingClientRect(); return {x: r.left + scrollX, y: r.top + scrollY,"
-      " width: r.width, height: r.height}; })()");
-  ASSERT_GT(rect["width"].get<double>(), 100.0);
-  const auto replay = browser_->screenshot(rect);
+  const auto rect = figureClip(*browser_, "replay");
+  ASSERT_TRUE(rect) << rect.error().message;
+  ASSERT_GT((*rect)["width"].get<double>(), 100.0);
+  const auto replay = browser_->screenshot(*rect);
   ASSERT_TRUE(replay) << replay.error().message;
   EXPECT_GT(distinctColours(*replay), 20) << "the 3D scene was not drawn";
 }

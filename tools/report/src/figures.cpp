@@ -22,6 +22,20 @@ std::string figureFileName(const std::string& prefix, const std::string& id) {
   return name + ".png";
 }
 
+Result<nlohmann::json> figureClip(Browser& browser, const std::string& id) {
+  auto rect = browser.evaluate(
+      "(() => { const e = document.querySelector('[data-figure=' + JSON.stringify(" + jsString(id) +
+      ") + ']'); if (!e) return null; e.scrollIntoView(); const r = e.getBoundingClientRect();"
+      " return {x: r.left + scrollX, y: r.top + scrollY, width: r.width, height: r.height}; "
+      "})()");
+  if (!rect) return rect.error();
+  if (rect->is_null() || (*rect)["width"].get<double>() < 1.0 ||
+      (*rect)["height"].get<double>() < 1.0) {
+    return Error{"figure " + id + " has no area"};
+  }
+  return rect;
+}
+
 Status openReportPage(Browser& browser, const fs::path& page, double timeout_s) {
   const std::string url = "file://" + fs::absolute(page).lexically_normal().string();
   if (Status s = browser.open(url); !s) return s;
@@ -55,17 +69,8 @@ Result<std::vector<fs::path>> renderFigures(Browser& browser, const fs::path& pa
   for (const nlohmann::json& id : *ids) {
     if (!id.is_string()) continue;
     const std::string name = id.get<std::string>();
-    auto rect = browser.evaluate(
-        "(() => { const e = document.querySelector('[data-figure=' + JSON.stringify(" +
-        jsString(name) +
-        ") + ']'); if (!e) return null; e.scrollIntoView(); const r = e.getBoundingClientRect();"
-        " return {x: r.left + scrollX, y: r.top + scrollY, width: r.width, height: r.height}; "
-        "})()");
-    if (!rect) return rect.error();
-    if (rect->is_null() || (*rect)["width"].get<double>() < 1.0 ||
-        (*rect)["height"].get<double>() < 1.0) {
-      return Error{page.string() + ": figure " + name + " has no area"};
-    }
+    auto rect = figureClip(browser, name);
+    if (!rect) return Error{page.string() + ": " + rect.error().message};
     auto png = browser.screenshot(*rect);
     if (!png) return png.error();
     const fs::path file = out_dir / figureFileName(prefix, name);

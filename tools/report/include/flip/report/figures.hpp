@@ -14,6 +14,10 @@ namespace flip::report {
 // Waits until the page says it is drawn (window.flipReport.ready, and no error it reports).
 Status openReportPage(Browser& browser, const std::filesystem::path& page, double timeout_s);
 
+// The page region of the figure `id` (scrolled into view): {x, y, width, height} in CSS pixels,
+// the clip for Browser::screenshot. Error when there is no such figure or it has no area.
+Result<nlohmann::json> figureClip(Browser& browser, const std::string& id);
+
 // Opens the page, puts the replay at its last frame, and writes out_dir/<prefix><figure>.png for
 // every figure. Returns the files written.
 Result<std::vector<std::filesystem::path>> renderFigures(Browser& browser,
