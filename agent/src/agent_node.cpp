@@ -2,6 +2,7 @@
 // the sim clock, the fault's motion, publication.
 #include "flip/agent/agent_node.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -12,6 +13,7 @@
 #include "flip/agent/motion.hpp"
 #include "flip/agent/obstacle_field.hpp"
 #include "flip/participant_setup/participant_setup.hpp"
+#include "flip/protocol/host_layout.hpp"
 #include "flip/planning/prediction.hpp"
 #include "flip/protocol/agent_status.hpp"
 #include "flip/scenario/formation.hpp"
@@ -96,6 +98,11 @@ Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options
   auto participant = transport::Participant::create(*config);
   if (!participant) return participant.error();
   node->participant_ = std::move(*participant);
+  const protocol::RunLayout run_layout{static_cast<uint32_t>(sc.agents.count)};
+  if (protocol::HostLayout(run_layout, sc.network.hosts).partOf(options.agent_id) != 0) {
+    node->part_exit_.emplace();
+    node->recorder_index_ = run_layout.recorderIndex();
+  }
   node->io_ = std::make_unique<Endpoints>();
   Endpoints& io = *node->io_;
   auto tw = node->participant_->createWriter<protocol::AgentTrajectory>();
@@ -244,6 +251,7 @@ void AgentNode::takeInputs() {
           " at t = " + std::to_string(c.sim_time));
     } else if (c.kind == protocol::CommandKind::kStop) {
       committed_ = hoverTrajectory(stateAt(sim_time_).col(0), sim_time_, kHoverDuration);
+      if (part_exit_) part_exit_->stopped(steadySeconds());
     }
   }
 }
@@ -357,6 +365,11 @@ void AgentNode::waitForStart(double wall_now) {
   }
 }
 
+bool AgentNode::recorderPresent() const {
+  const std::vector<uint32_t> peers = participant_->discoveredIndices();
+  return std::binary_search(peers.begin(), peers.end(), recorder_index_);
+}
+
 int AgentNode::run(const std::atomic<bool>& stop) {
   log("up: " + std::to_string(agents_) + " agents, domain " + std::to_string(options_.domain));
   double last_status = steadySeconds();
@@ -365,6 +378,11 @@ int AgentNode::run(const std::atomic<bool>& stop) {
     takeInputs();
     if (awaiting_body_) continue;  // a restart publishes nothing before it knows where it is
     const double now = steadySeconds();
+    // After the stop the world's clock no longer runs: this check comes first.
+    if (part_exit_ && part_exit_->due(now, recorderPresent())) {
+      log("the flight is over and the recorder has left: leaving (an agent of another host)");
+      break;
+    }
     if (!mission_.started() || !clock_running_) {
       waitForStart(now);
       continue;

@@ -3,6 +3,7 @@
 # the recorder and the agents' pure parts use it without linking Fast DDS; core/transport maps it
 # to the wire. tests/architecture checks that no source here includes a Fast DDS header.
 add_library(flip_protocol STATIC
+  src/host_layout.cpp
   src/link_model.cpp
   src/messages.cpp
   src/sender_id.cpp

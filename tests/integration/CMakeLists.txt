@@ -45,3 +45,11 @@ add_dependencies(integration_sweep_flight_test flip_sweep flip_launch flip_world
 gtest_discover_tests(integration_sweep_flight_test
   PROPERTIES LABELS integration TIMEOUT 500 RUN_SERIAL TRUE
   DISCOVERY_TIMEOUT 60)
+
+# One run across three hosts: network namespaces as hosts, 3 x 7 agents through
+# flip_launch run --hosts (needs root; CI runs as root). Creates and removes its namespaces.
+add_test(NAME integration_netns_three_hosts
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/netns_hosts_test.sh ${CMAKE_BINARY_DIR}
+          ${PROJECT_SOURCE_DIR}/scenarios)
+set_tests_properties(integration_netns_three_hosts PROPERTIES
+  LABELS integration TIMEOUT 400 RUN_SERIAL TRUE)

@@ -327,8 +327,8 @@ TEST(ParticipantConfigTest, RefusesInvalidConfigurationsWithTheField) {
   c = config(testDomain(), 0, 3, 4);
   expectError(c, "agent_count");
   c = config(testDomain(), 0, 3, 0);
-  c.peer_hosts = {"localhost"};
-  expectError(c, "peer_hosts");
+  c.hosts = {"localhost"};
+  expectError(c, "hosts");
   c = config(testDomain(), 0, 3, 0);
   c.emulation.defaults.loss = 2.0;
   expectError(c, "emulation.defaults.loss");

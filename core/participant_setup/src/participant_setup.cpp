@@ -36,6 +36,7 @@ Result<transport::ParticipantConfig> participantConfigFor(const scenario::Scenar
   config.domain_id = domain;
   config.participant_count = layout.participantCount();
   config.agent_count = agents;
+  config.hosts = scenario.network.hosts;
   switch (role) {
     case Role::kAgent:
       if (index >= agents) {

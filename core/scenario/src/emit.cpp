@@ -117,6 +117,12 @@ void network(YAML::Emitter& out, const NetworkSpec& n) {
   out << toString(n.endpoint_discovery);
   key(out, "impair_from");
   out << toString(n.impair_from);
+  if (!n.hosts.empty()) {
+    key(out, "hosts");
+    out << YAML::Flow << YAML::BeginSeq;
+    for (const std::string& host : n.hosts) out << host;
+    out << YAML::EndSeq;
+  }
   key(out, "default");
   out << YAML::BeginMap;
   linkFields(out, n.default_link);

@@ -1,6 +1,9 @@
 // Readers for the network, faults and commands sections of a scenario file.
 #include "sections.hpp"
 
+#include <arpa/inet.h>
+
+#include <algorithm>
 #include <charconv>
 
 namespace flip::scenario::detail {
@@ -122,6 +125,25 @@ std::vector<std::string> fileFaultKindNames() {
   return names;
 }
 
+// network.hosts: distinct dotted IPv4 addresses, one per part of a run across hosts.
+void readHosts(const YAML::Node& node, const std::string& path, Diagnostics& diag,
+               std::vector<std::string>& hosts) {
+  if (!isListOrAbsent(node, path, "IPv4 addresses, one per host", diag, kMaxHosts)) return;
+  for (std::size_t i = 0; i < node.size(); ++i) {
+    const std::string field = indexPath(path, i);
+    in_addr parsed{};
+    if (!node[i].IsScalar() || inet_pton(AF_INET, node[i].Scalar().c_str(), &parsed) != 1) {
+      diag.add(field, "expected a dotted IPv4 address such as 10.0.0.2, got " + describe(node[i]));
+      continue;
+    }
+    if (std::find(hosts.begin(), hosts.end(), node[i].Scalar()) != hosts.end()) {
+      diag.add(field, "'" + node[i].Scalar() + "' is listed twice (one entry per host)");
+      continue;
+    }
+    hosts.push_back(node[i].Scalar());
+  }
+}
+
 void readFaultParams(MapReader& r, FaultSpec& fault) {
   MapReader params(r.take("params"), r.field("params"), r.diag());
   switch (fault.fault.kind) {
@@ -148,6 +170,7 @@ void readNetwork(MapReader& root, NetworkSpec& network) {
            enumNames(EndpointDiscoveryMode::kStatic));
   r.choice("impair_from", network.impair_from, impairFromFromString,
            enumNames(ImpairFrom::kClockStart));
+  readHosts(r.take("hosts"), r.field("hosts"), r.diag(), network.hosts);
   MapReader def(r.take("default"), r.field("default"), r.diag());
   readLinkFields(def, network.default_link);
   def.finish();

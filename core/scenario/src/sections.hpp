@@ -30,6 +30,7 @@ inline constexpr std::size_t kMaxCommands = 48;
 inline constexpr std::size_t kMaxFaults = 1024;
 inline constexpr std::size_t kMaxLinks = 1024;
 inline constexpr std::size_t kMaxPartitions = 64;
+inline constexpr std::size_t kMaxHosts = 64;
 
 // A formation map (shape, spacing_m, points) at `path`, starting from `base`.
 FormationSpec readFormation(const YAML::Node& node, const std::string& path, Diagnostics& diag,

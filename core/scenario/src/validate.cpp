@@ -3,6 +3,7 @@
 #include "sections.hpp"
 
 #include "flip/planning/formations.hpp"
+#include "flip/protocol/host_layout.hpp"
 #include "flip/scenario/formation.hpp"
 
 #include <algorithm>
@@ -173,6 +174,40 @@ void checkServiceFaults(const Scenario& s, Diagnostics& diag) {
 
 }  // namespace
 
+// A run across hosts: every host flies agents; what only one host's launcher can do stays there.
+void checkHosts(const Scenario& s, Diagnostics& diag) {
+  const auto& hosts = s.network.hosts;
+  if (hosts.empty()) return;
+  if (static_cast<int>(hosts.size()) > s.agents.count) {
+    diag.add("network.hosts", std::to_string(hosts.size()) + " hosts for " +
+                                  std::to_string(s.agents.count) +
+                                  " agents (agents.count): every host flies at least one agent");
+    return;
+  }
+  if (s.security) {
+    diag.add("network.hosts",
+             "a secured run (security: true) cannot span hosts yet: each host's launcher would "
+             "make its own certificate authority");
+  }
+  // Process faults are timed by the launcher on the recorder's progress.json, which only the
+  // first host has.
+  const protocol::HostLayout layout(static_cast<uint32_t>(s.agents.count),
+                                    static_cast<uint32_t>(s.agents.count) + 3, hosts);
+  for (std::size_t i = 0; i < s.process_faults.size(); ++i) {
+    const ProcessFaultSpec& f = s.process_faults[i];
+    const int agent = f.agent;
+    if (agent >= 0 && agent < s.agents.count && layout.partOf(static_cast<uint32_t>(agent)) != 0) {
+      diag.add("faults (" + std::string(toString(f.kind)) + " of agent " + std::to_string(agent) +
+                   " at " + num(f.at_s) + " s).agent",
+               "agent " + std::to_string(agent) + " flies on host " +
+                   std::to_string(layout.partOf(static_cast<uint32_t>(agent)) + 1) + " of " +
+                   std::to_string(hosts.size()) +
+                   ": process faults need the agent on the first host (agents 0.." +
+                   std::to_string(layout.agentsOf(0) - 1) + "), whose launcher sees the clock");
+    }
+  }
+}
+
 void validateAcrossFields(const Scenario& s, Diagnostics& diag) {
   const AgentsSpec& agents = s.agents;
   const double gap = (agents.goal_center - agents.start_center).norm();
@@ -186,6 +221,7 @@ void validateAcrossFields(const Scenario& s, Diagnostics& diag) {
   checkFaults(s, diag);
   checkProcessFaults(s, diag);
   checkServiceFaults(s, diag);
+  checkHosts(s, diag);
   for (std::size_t i = 0; i < s.network.partitions.size(); ++i) {
     const PartitionSpec& partition = s.network.partitions[i];
     const std::string path = indexPath("network.partitions", i);

@@ -39,7 +39,12 @@ std::optional<DiscoveryGates::Outgoing> DiscoveryGates::classify(const uint8_t* 
   return std::nullopt;
 }
 
-std::optional<uint32_t> DiscoveryGates::peerOfPort(uint32_t port) const {
+std::optional<uint32_t> DiscoveryGates::peerOf(uint32_t ipv4, uint32_t port) const {
+  if (params_.peer_of_destination) {
+    const auto found = params_.peer_of_destination->find(destinationKey(ipv4, port));
+    if (found == params_.peer_of_destination->end()) return std::nullopt;
+    return found->second;
+  }
   const uint32_t first = params_.first_metatraffic_port;
   if (port < first || (port - first) % params_.participant_gain != 0) {
     return std::nullopt;
@@ -49,10 +54,10 @@ std::optional<uint32_t> DiscoveryGates::peerOfPort(uint32_t port) const {
 
 bool DiscoveryGates::allow(const Outgoing& datagram, uint32_t ipv4, uint32_t port,
                            Clock::time_point now) {
-  const std::optional<uint32_t> peer = peerOfPort(port);
+  const std::optional<uint32_t> peer = peerOf(ipv4, port);
   std::lock_guard<std::mutex> lock(mutex_);
   if (datagram.announcement) {
-    const uint64_t destination = (uint64_t{ipv4} << 32) | port;
+    const uint64_t destination = destinationKey(ipv4, port);
     return !announcements_ || announcements_->allow(destination, peer, *datagram.announcement, now);
   }
   if (!peer || !heartbeats_) {

@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -18,13 +19,20 @@
 
 namespace flip::transport::detail {
 
+// A UDP destination as one number: the IPv4 address as a big-endian integer, then the port.
+inline uint64_t destinationKey(uint32_t ipv4, uint32_t port) {
+  return (uint64_t{ipv4} << 32) | port;
+}
+
 struct DiscoveryGateParams {
   // Announcement gate (AnnouncementGate's min_interval); zero = off.
   std::chrono::milliseconds announcement_min_interval{0};
   // Heartbeat gate (HeartbeatGate's refresh); zero = off.
   std::chrono::milliseconds heartbeat_refresh{0};
-  // Unicast metatraffic port of participant 0 and the port step per participant index: a
-  // destination port maps to a run participant when it is first_port + gain * index.
+  // Who a destination is: destinationKey(ipv4, metatraffic port) -> participant index, for every
+  // participant of the run on every host. Without it (a single host's tests) a destination port
+  // maps to participant index k when it is first_metatraffic_port + participant_gain * k.
+  std::shared_ptr<const std::unordered_map<uint64_t, uint32_t>> peer_of_destination;
   uint32_t first_metatraffic_port = 0;
   uint32_t participant_gain = 2;
   // Who sent an arriving datagram; null = FLIP prefixes only (a plain run).
@@ -73,7 +81,7 @@ class DiscoveryGates {
   uint64_t heartbeatsSuppressed() const;
 
  private:
-  std::optional<uint32_t> peerOfPort(uint32_t port) const;
+  std::optional<uint32_t> peerOf(uint32_t ipv4, uint32_t port) const;
 
   DiscoveryGateParams params_;
   mutable std::mutex mutex_;

@@ -14,8 +14,12 @@
 #include <regex>
 #include <set>
 #include <sstream>
+#include <unordered_map>
+
+#include "flip/protocol/host_layout.hpp"
 
 #include "catalogue_file.hpp"
+#include "discovery_gates.hpp"
 #include "census_transport.hpp"
 #include "gated_transport.hpp"
 #include "participant_core.hpp"
@@ -124,6 +128,36 @@ frtps::Locator_t udpLocator(const std::string& address, uint32_t port) {
   return locator;
 }
 
+protocol::HostLayout hostLayoutOf(const ParticipantConfig& config) {
+  return protocol::HostLayout(config.agent_count, config.participant_count, config.hosts);
+}
+
+const std::string& ownAddress(const ParticipantConfig& config) {
+  return config.hosts[hostLayoutOf(config).partOf(config.participant_index)];
+}
+
+uint32_t mostSlotsOnOneHost(const ParticipantConfig& config) {
+  const protocol::HostLayout hosts = hostLayoutOf(config);
+  uint32_t most = 0;
+  for (uint32_t p = 0; p < hosts.partCount(); ++p) most = std::max(most, hosts.slotsOf(p));
+  return std::max(most, 1u);
+}
+
+// (IPv4 << 32 | metatraffic port) of every participant of the run -> its index: whom a discovery
+// datagram goes to (the gates count per peer).
+std::shared_ptr<const std::unordered_map<uint64_t, uint32_t>> metatrafficDestinations(
+    const ParticipantConfig& config, const frtps::PortParameters& port) {
+  const protocol::HostLayout hosts = hostLayoutOf(config);
+  auto table = std::make_shared<std::unordered_map<uint64_t, uint32_t>>();
+  for (uint32_t i = 0; i < config.participant_count; ++i) {
+    in_addr address{};
+    inet_pton(AF_INET, hosts.addressOf(i).c_str(), &address);
+    const uint32_t meta_port = port.getUnicastPort(config.domain_id, hosts.slotOf(i));
+    (*table)[detail::destinationKey(ntohl(address.s_addr), meta_port)] = i;
+  }
+  return table;
+}
+
 // Highest port the run uses in its domain must stay inside the domain's range and below 65536.
 Status checkPorts(const frtps::PortParameters& port, uint32_t domain, uint32_t count) {
   const uint64_t base = port.portBase + uint64_t{port.domainIDGain} * domain;
@@ -162,8 +196,8 @@ Status prepareTransports(dds::DomainParticipantQos& qos, const ParticipantConfig
     }
     has_udp = true;
     auto copy = std::make_shared<rtps::UDPv4TransportDescriptor>(*udp);
-    if (!config.interfaces.empty()) {
-      copy->interfaceWhiteList = config.interfaces;
+    if (!config.hosts.empty()) {
+      copy->interfaceWhiteList = {ownAddress(config)};
     }
     if (self_address.empty()) {
       self_address =
@@ -184,7 +218,7 @@ Status prepareTransports(dds::DomainParticipantQos& qos, const ParticipantConfig
         "profile: the emulated network needs useBuiltinTransports=false and a UDPv4 transport"};
   }
   if (self_address.empty()) {
-    self_address = config.interfaces.empty() ? "127.0.0.1" : config.interfaces.front();
+    self_address = config.hosts.empty() ? "127.0.0.1" : ownAddress(config);
   }
   return Status::success();
 }
@@ -196,20 +230,21 @@ uint32_t setIdentityAndPeers(dds::DomainParticipantQos& qos, const ParticipantCo
   auto& wire = qos.wire_protocol();
   const frtps::PortParameters& port = wire.port;
   const uint32_t domain = config.domain_id;
-  wire.participant_id = static_cast<int32_t>(config.participant_index);
+  const protocol::HostLayout hosts = hostLayoutOf(config);
+  const uint32_t self = config.participant_index;
+  wire.participant_id = static_cast<int32_t>(hosts.slotOf(self));
   std::copy(prefix.begin(), prefix.end(), wire.prefix.value);
   auto& builtin = wire.builtin;
-  const uint32_t meta_port = port.getUnicastPort(domain, config.participant_index);
+  const uint32_t meta_port = port.getUnicastPort(domain, hosts.slotOf(self));
   if (builtin.metatrafficUnicastLocatorList.empty() &&
       builtin.metatrafficMulticastLocatorList.empty()) {
     builtin.metatrafficUnicastLocatorList.push_back(udpLocator(self_address, meta_port));
   }
   if (builtin.initialPeersList.empty()) {
-    for (const std::string& host : config.peer_hosts) {
-      for (uint32_t i = 0; i < config.participant_count; ++i) {
-        if (i != config.participant_index) {
-          builtin.initialPeersList.push_back(udpLocator(host, port.getUnicastPort(domain, i)));
-        }
+    for (uint32_t i = 0; i < config.participant_count; ++i) {
+      if (i != self) {
+        builtin.initialPeersList.push_back(
+            udpLocator(hosts.addressOf(i), port.getUnicastPort(domain, hosts.slotOf(i))));
       }
     }
   }
@@ -321,16 +356,15 @@ Status checkParticipantConfig(const ParticipantConfig& config) {
   if (config.name.empty()) {
     return Error{"name: must not be empty"};
   }
-  if (config.peer_hosts.empty()) {
-    return Error{"peer_hosts: needs at least one IPv4 address (127.0.0.1 for one host)"};
-  }
-  for (const auto& [field, list] :
-       {std::pair{"peer_hosts", &config.peer_hosts}, std::pair{"interfaces", &config.interfaces}}) {
-    for (const std::string& address : *list) {
-      if (!isIpv4(address)) {
-        return Error{std::string(field) + ": '" + address + "' is not an IPv4 address"};
-      }
+  for (const std::string& address : config.hosts) {
+    if (!isIpv4(address)) {
+      return Error{"hosts: '" + address + "' is not an IPv4 address"};
     }
+  }
+  if (!config.hosts.empty() && config.participant_count < config.agent_count + 2) {
+    why << "hosts: a run across hosts needs the world and the recorder after its "
+        << config.agent_count << " agents (participant_count " << config.participant_count << ")";
+    return Error{why.str()};
   }
   if (Status s = protocol::checkNetworkEmulation(config.emulation); !s) {
     return Error{"emulation." + s.error().message};
@@ -367,7 +401,7 @@ Result<std::unique_ptr<Participant>> Participant::make(const ParticipantConfig& 
   }
   const uint32_t domain = config.domain_id;
   const frtps::PortParameters& port = qos.wire_protocol().port;
-  if (Status s = checkPorts(port, domain, config.participant_count); !s) {
+  if (Status s = checkPorts(port, domain, mostSlotsOnOneHost(config)); !s) {
     return s.error();
   }
   auto core = std::make_shared<detail::ParticipantCore>(
@@ -375,8 +409,7 @@ Result<std::unique_ptr<Participant>> Participant::make(const ParticipantConfig& 
   detail::DiscoveryGateParams gates;
   gates.announcement_min_interval = config.gates.announcement_min_interval;
   gates.heartbeat_refresh = config.gates.heartbeat_refresh;
-  gates.first_metatraffic_port = port.getUnicastPort(domain, 0);
-  gates.participant_gain = port.participantIDGain;
+  gates.peer_of_destination = metatrafficDestinations(config, port);
   gates.senders = core->senders;
   gates.own_prefix = core->prefix;
   if (gates.any()) {
@@ -476,8 +509,9 @@ protocol::GuidPrefix Participant::guidPrefix() const { return core_->prefix; }
 
 ParticipantPorts Participant::portsOf(uint32_t index) const {
   const frtps::PortParameters& p = core_->ports;
+  const uint32_t slot = hostLayoutOf(core_->config).slotOf(index);
   const uint32_t base =
-      p.portBase + p.domainIDGain * core_->config.domain_id + p.participantIDGain * index;
+      p.portBase + p.domainIDGain * core_->config.domain_id + p.participantIDGain * slot;
   return {base + p.offsetd1, base + p.offsetd3};
 }
 

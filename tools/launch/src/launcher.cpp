@@ -2,9 +2,11 @@
 #include "flip/launch/launcher.hpp"
 
 #include "flip/launch/domain_lease.hpp"
+#include "flip/launch/hosts_run.hpp"
 #include "flip/launch/shm_cleaner.hpp"
 #include "flip/launch/supervisor.hpp"
 #include "flip/participant_setup/participant_setup.hpp"
+#include "flip/protocol/host_layout.hpp"
 #include "flip/scenario/loader.hpp"
 #include "flip/security/run_pki.hpp"
 #include "flip/sim_world/placement_check.hpp"
@@ -36,7 +38,7 @@ std::filesystem::path orDefault(const std::filesystem::path& given,
   return given.empty() ? fallback : std::filesystem::absolute(given);
 }
 
-Result<scenario::Scenario> load(const LaunchOptions& o) {
+Result<scenario::Scenario> loadOptions(const LaunchOptions& o) {
   std::vector<scenario::Override> overrides;
   std::string problems;
   for (const auto& set : o.sets) {
@@ -52,6 +54,12 @@ Result<scenario::Scenario> load(const LaunchOptions& o) {
   }
   if (o.secure) {
     overrides.push_back({"security=true", "security", "true"});
+  }
+  if (!o.peers.empty()) {
+    std::string list = "[";
+    for (const std::string& peer : o.peers) list += (list.size() > 1 ? ", " : "") + peer;
+    list += "]";
+    overrides.push_back({"--peers " + list, "network.hosts", list});
   }
   auto checked = loadChecked(o.scenario, overrides);
   if (!problems.empty()) return Error{problems + (checked ? "" : checked.error().message)};
@@ -131,8 +139,13 @@ ChildBinaries resolveBinaries(const LaunchOptions& o) {
           orDefault(o.agent_bin, (dir / "../agent/flip_agent").lexically_normal())};
 }
 
+Result<scenario::Scenario> loadForRun(const LaunchOptions& options) {
+  return loadOptions(options);
+}
+
 int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
-  const auto scenario = load(o);
+  if (o.hosts_file && o.command == Command::kRun) return runAcrossHosts(o, out, err);
+  const auto scenario = loadOptions(o);
   if (!scenario) {
     err << scenario.error().message;
     return kExitInvalid;
@@ -150,16 +163,20 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
       return kExitFailed;
     }
   }
+  const int part = o.part ? o.part->first - 1 : 0;
+  const protocol::HostLayout hosts(
+      protocol::RunLayout{static_cast<uint32_t>(s.agents.count), static_cast<uint32_t>(kToolSlots)}, s.network.hosts);
   DomainLeaseParams lease_params;
   lease_params.lock_dir = o.lock_dir;
-  lease_params.participants = s.agents.count + 2 + kToolSlots;
+  lease_params.participants = static_cast<int>(hosts.slotsOf(static_cast<uint32_t>(part)));
   auto lease = o.domain ? DomainLease::acquireExactly(lease_params, *o.domain)
                         : DomainLease::acquire(lease_params);
   if (!lease) {
     err << lease.error().message << "\n";
     return kExitFailed;
   }
-  const auto paths = createRunDir(o.out, s.name, std::time(nullptr));
+  const auto paths = createRunDir(
+      o.out, part == 0 ? s.name : s.name + "-part" + std::to_string(part + 1), std::time(nullptr));
   if (!paths) {
     err << paths.error().message << "\n";
     return kExitFailed;
@@ -204,13 +221,34 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
   params.late_joiners = lateJoiners(process_faults);
   params.real_time_factor = s.world.clock.real_time_factor;
   params.impair_from = scenario::toString(s.network.impair_from);
+  params.part = part;
+  params.parts = static_cast<int>(hosts.partCount());
+  params.first_agent = static_cast<int>(hosts.firstAgent(static_cast<uint32_t>(part)));
+  params.part_agents = static_cast<int>(hosts.agentsOf(static_cast<uint32_t>(part)));
+  params.stop_on_eof = o.stop_on_eof;
   params.world_bin = bins.world;
   params.recorder_bin = bins.recorder;
   params.agent_bin = bins.agent;
   out << "flip run " << s.name << ": " << s.agents.count << " agents, run directory "
       << paths->dir.string() << "\n";
+  if (o.part) {
+    out << "part " << o.part->first << "/" << o.part->second << " on " << hosts.hostOf(part)
+        << ": agents " << params.first_agent << ".." << params.first_agent + params.part_agents - 1
+        << (part == 0 ? ", the world and the recorder" : "") << "\n";
+  }
   const RunReport report = supervise(params, out);
   cleanShm(shm_before, out);
+  if (part != 0) {
+    char line[160];
+    std::snprintf(line, sizeof(line), "run %s (part %d/%d): %s after %.1f s (wall)\n",
+                  paths->dir.c_str(), part + 1, params.parts, toString(report.outcome),
+                  report.wall_s);
+    out << line;
+    for (const auto& r : report.processes) {
+      if (isFailure(r.state)) out << "  " << describeEnd(r) << "; log: " << r.spec.log << "\n";
+    }
+    return exitCode(report);  // the summary is the first part's
+  }
   printSummary(*paths, report, out);
   const int code = exitCode(report);
   if (code == 0 && !std::filesystem::exists(paths->summary())) return kExitFailed;

@@ -3,6 +3,8 @@
 
 #include "flip/common/cli_app.hpp"
 
+#include <sstream>
+
 namespace flip::launch {
 namespace {
 
@@ -61,6 +63,18 @@ Result<cli::Parsed<LaunchOptions>> parseCommandLine(const std::vector<std::strin
   run->add_option("--recorder-bin", o.recorder_bin, "flip_recorder to start");
   run->add_option("--agent-bin", o.agent_bin, "flip_agent to start");
   run->add_flag("--quiet", o.quiet, "no progress line");
+  std::string part;
+  run->add_option("--part", part,
+                  "K/P: start part K of a run across P hosts (its block of agents; the world "
+                  "and the recorder with part 1); needs --peers and --domain");
+  run->add_option("--peers", o.peers,
+                  "A1,...,AP: each part's host address (IPv4), in part order")
+      ->delimiter(',');
+  run->add_option("--hosts", o.hosts_file,
+                  "FILE: start every part of a run across hosts as FILE says (ssh), stop them "
+                  "all on Ctrl-C or a failure, and merge their run directories here");
+  run->add_flag("--stop-on-eof", o.stop_on_eof,
+                "stop the run, as on SIGHUP, when standard input ends");
 
   if (!args.empty() && args[0].rfind('-', 0) != 0 && args[0] != "run" && args[0] != "check" &&
       args[0] != "help") {
@@ -75,6 +89,31 @@ Result<cli::Parsed<LaunchOptions>> parseCommandLine(const std::vector<std::strin
     return cli::Parsed<LaunchOptions>(cli::HelpRequested{app.help()});
   }
   o.command = check->parsed() ? Command::kCheck : Command::kRun;
+  if (!part.empty()) {
+    int k = 0;
+    int p = 0;
+    char slash = 0;
+    std::istringstream in(part);
+    if (!(in >> k >> slash >> p) || slash != '/' || !in.eof() || p < 1 || k < 1 || k > p) {
+      return Error{"flip_launch: --part: expected K/P with 1 <= K <= P (e.g. 2/3), got '" + part +
+                   "'"};
+    }
+    o.part = std::pair{k, p};
+  }
+  if (o.part && o.peers.size() != static_cast<std::size_t>(o.part->second)) {
+    return Error{"flip_launch: --peers: --part " + part + " needs " +
+                 std::to_string(o.part->second) + " addresses, one per part, got " +
+                 std::to_string(o.peers.size())};
+  }
+  if (!o.part && !o.peers.empty()) {
+    return Error{"flip_launch: --peers: only with --part K/P"};
+  }
+  if (o.part && !o.domain) {
+    return Error{"flip_launch: --part: needs --domain D (every part of the run uses the same)"};
+  }
+  if (o.hosts_file && o.part) {
+    return Error{"flip_launch: --hosts: starts every part itself; not with --part"};
+  }
   return cli::Parsed<LaunchOptions>(o);
 }
 

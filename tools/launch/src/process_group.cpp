@@ -105,11 +105,32 @@ Status ProcessGroup::open() {
 }
 
 Result<ProcessGroup::Pending> ProcessGroup::forkChild(const ChildSpec& spec) {
-  const int log_fd = ::open(spec.log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-  if (log_fd < 0) return Error{"flip_launch: " + spec.log.string() + ": " + std::strerror(errno)};
+  const auto openFile = [](const std::filesystem::path& path, int flags) -> Result<int> {
+    const int fd = ::open(path.c_str(), flags | O_CLOEXEC, 0644);
+    if (fd < 0) return Error{"flip_launch: " + path.string() + ": " + std::strerror(errno)};
+    return fd;
+  };
+  const int kWrite = O_WRONLY | O_CREAT | O_TRUNC;
+  Result<int> log_fd = openFile(spec.log, kWrite);
+  if (!log_fd) return log_fd.error();
+  Result<int> err_fd = spec.stderr_log.empty() ? Result<int>(*log_fd)
+                                               : openFile(spec.stderr_log, kWrite);
+  Result<int> in_fd = spec.stdin_fd >= 0          ? Result<int>(spec.stdin_fd)
+                      : spec.stdin_file.empty() ? openFile("/dev/null", O_RDONLY)
+                                                : openFile(spec.stdin_file, O_RDONLY);
+  const auto closeOwn = [&] {
+    if (*log_fd >= 0) ::close(*log_fd);
+    if (err_fd && *err_fd != *log_fd) ::close(*err_fd);
+    if (in_fd && *in_fd != spec.stdin_fd) ::close(*in_fd);
+  };
+  if (!err_fd || !in_fd) {
+    const Error error = !err_fd ? err_fd.error() : in_fd.error();
+    closeOwn();
+    return error;
+  }
   int report[2];
   if (pipe2(report, O_CLOEXEC) != 0) {
-    ::close(log_fd);
+    closeOwn();
     return Error{std::string("flip_launch: pipe: ") + std::strerror(errno)};
   }
   std::vector<std::string> argv_text{spec.binary.string()};
@@ -124,16 +145,19 @@ Result<ProcessGroup::Pending> ProcessGroup::forkChild(const ChildSpec& spec) {
     setpgid(0, pgid_);
     dieWithParent(parent);
     resetSignals();
-    const int null_fd = ::open("/dev/null", O_RDONLY);
-    dup2(null_fd, 0);
-    dup2(log_fd, 1);
-    dup2(log_fd, 2);
-    execv(argv[0], argv.data());
+    dup2(*in_fd, 0);
+    dup2(*log_fd, 1);
+    dup2(*err_fd, 2);
+    if (spec.binary.has_parent_path()) {
+      execv(argv[0], argv.data());
+    } else {
+      execvp(argv[0], argv.data());
+    }
     const int error = errno;
     [[maybe_unused]] const ssize_t n = write(report[1], &error, sizeof(error));
     _exit(127);
   }
-  ::close(log_fd);
+  closeOwn();
   ::close(report[1]);
   if (pid < 0) {
     ::close(report[0]);

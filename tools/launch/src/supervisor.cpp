@@ -3,10 +3,13 @@
 
 #include "flip/launch/blocked_signals.hpp"
 
+#include <poll.h>
 #include <signal.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <map>
 
@@ -43,6 +46,14 @@ class Run {
     const std::string& name = group_.records()[i].spec.name;
     return name.rfind("agent_", 0) == 0;
   }
+  bool hasServices() const { return p_.part == 0; }
+  bool agentsRunning() const {
+    for (std::size_t i = 0; i < group_.records().size(); ++i) {
+      if (isAgentRecord(i) && group_.running(i)) return true;
+    }
+    return false;
+  }
+  bool stdinEnded();  // --stop-on-eof: standard input reached its end (or failed)
 
   const SupervisorParams& p_;
   std::ostream& out_;
@@ -58,8 +69,9 @@ class Run {
   std::size_t next_action_ = 0;
   std::map<int, std::size_t> agent_record_;  // agent id -> its newest process record
   std::map<int, int> incarnations_;          // agent id -> processes started for it
-  std::size_t world_record_ = 0;             // the newest world's process record
-  std::size_t recorder_record_ = 1;          // the newest recorder's process record
+  // The newest world's and recorder's process records (none on a part without them).
+  std::size_t world_record_ = hasServices() ? 0 : SIZE_MAX;
+  std::size_t recorder_record_ = hasServices() ? 1 : SIZE_MAX;
   int world_incarnations_ = 1;
   int services_down_ = 0;  // world and recorder processes killed and not started again yet
   int recorder_incarnations_ = 1;
@@ -199,7 +211,7 @@ bool Run::handleEnded() {
       event(describeEnd(r) + "; log: " + r.spec.log.string());
     } else if (r.state == ProcessState::kKilledAsScheduled) {
       // act() reported it
-    } else if (!r.sent_term && i != world_record_) {
+    } else if (!r.sent_term && i != world_record_ && hasServices()) {
       event(describeEnd(r) + " before the end of the run");
     }
     if (i == world_record_ && !r.sent_term && r.state != ProcessState::kKilledAsScheduled) {
@@ -236,19 +248,14 @@ void Run::waitFor(Done done, double seconds) {
 }
 
 void Run::teardown(bool orderly) {
-  const auto agentsDone = [this] {
-    for (std::size_t i = 2; i < group_.records().size(); ++i) {
-      if (isAgentRecord(i) && group_.running(i)) return false;
-    }
-    return true;
-  };
+  const auto agentsDone = [this] { return !agentsRunning(); };
   if (orderly && report_.signal == 0) {
     // Agents first, then the recorder, so the recorder's summary sees the whole flight.
-    for (std::size_t i = 2; i < group_.records().size(); ++i) {
+    for (std::size_t i = 0; i < group_.records().size(); ++i) {
       if (isAgentRecord(i)) group_.terminate(i);
     }
     waitFor(agentsDone, p_.grace_s);
-    if (report_.signal == 0 && group_.records().size() > 1) {
+    if (report_.signal == 0 && hasServices() && group_.records().size() > 1) {
       group_.terminate(recorder_record_);
       waitFor([this] { return !group_.running(recorder_record_); }, p_.grace_s);
     }
@@ -302,6 +309,15 @@ void Run::finish() {
   }
 }
 
+bool Run::stdinEnded() {
+  pollfd in{STDIN_FILENO, POLLIN, 0};
+  if (poll(&in, 1, 0) <= 0) return false;
+  if ((in.revents & (POLLIN | POLLHUP)) == 0) return (in.revents & (POLLERR | POLLNVAL)) != 0;
+  char buffer[256];
+  const ssize_t n = read(STDIN_FILENO, buffer, sizeof buffer);  // input itself is ignored
+  return n == 0 || (n < 0 && errno != EAGAIN && errno != EINTR);
+}
+
 RunReport Run::execute() {
   info_ = RunInfo{p_.scenario_name, p_.domain, -1, getpid()};
   report_.outcome = RunOutcome::kCompleted;
@@ -320,8 +336,9 @@ RunReport Run::execute() {
     finish();
     return report_;
   }
-  for (std::size_t i = 2; i < group_.records().size(); ++i) {
+  for (std::size_t i = 0; i < group_.records().size(); ++i) {
     // Agents start in id order, late joiners left out (childSpecs).
+    if (!isAgentRecord(i)) continue;
     const std::string& name = group_.records()[i].spec.name;
     agent_record_[std::stoi(name.substr(name.find('_') + 1))] = i;
     incarnations_[std::stoi(name.substr(name.find('_') + 1))] = 1;
@@ -340,6 +357,26 @@ RunReport Run::execute() {
       report_.signal = sig;
       event("flip_launch: got SIG" + std::string(sigabbrev_np(sig)) + ": stopping the run");
       break;
+    }
+    if (p_.stop_on_eof && stdinEnded()) {
+      report_.signal = SIGHUP;
+      event("flip_launch: standard input ended: stopping the run");
+      break;
+    }
+    if (!hasServices()) {
+      // Another host's part: its agents leave by themselves once the flight is over.
+      handleEnded();
+      if (!agentsRunning()) {
+        orderly = true;
+        if (report_.crashed + report_.killed > 0) report_.outcome = RunOutcome::kProcessFailed;
+        event("every agent of part " + std::to_string(p_.part + 1) + "/" +
+              std::to_string(p_.parts) + " has left");
+        break;
+      }
+      if (report_.crashed > 0) {
+        report_.outcome = RunOutcome::kProcessFailed;
+        break;
+      }
     }
     if (!report_.ready && std::filesystem::exists(p_.paths.ready())) {
       report_.ready = true;
@@ -415,9 +452,12 @@ std::vector<std::string> commonArgs(const SupervisorParams& p, int index) {
 std::vector<ChildSpec> childSpecs(const SupervisorParams& p) {
   // Spawn order world, recorder, agents; DDS indices follow protocol::RunLayout (agents first).
   std::vector<ChildSpec> specs;
-  specs.push_back(worldSpec(p, 1));
-  specs.push_back(recorderSpec(p, 1));
-  for (int i = 0; i < p.agents; ++i) {
+  if (p.part == 0) {
+    specs.push_back(worldSpec(p, 1));
+    specs.push_back(recorderSpec(p, 1));
+  }
+  const int end = p.part_agents < 0 ? p.agents : p.first_agent + p.part_agents;
+  for (int i = p.first_agent; i < end; ++i) {
     if (p.late_joiners.count(i) == 0) specs.push_back(agentSpec(p, i, 1, false));
   }
   return specs;

@@ -15,6 +15,7 @@
 
 #include "flip/agent/broadcast_repeats.hpp"
 #include "flip/agent/mission.hpp"
+#include "flip/agent/part_exit.hpp"
 #include "flip/agent/options.hpp"
 #include "flip/agent/prestart_broadcast.hpp"
 #include "flip/agent/progress_monitor.hpp"
@@ -71,6 +72,7 @@ class AgentNode {
   void repeatIfDue();
   void watchForConflict(const planning::Trajectory& other);
   void log(const std::string& line) const;
+  bool recorderPresent() const;  // the recorder's participant is discovered (not lost)
   Eigen::Matrix3d stateAt(double t) const;
 
   AgentOptions options_;
@@ -84,6 +86,9 @@ class AgentNode {
   ProgressMonitor progress_;
   BroadcastRepeats repeats_;
   SimClockFollower clock_;
+  // Set when this agent flies on a host other than the run's first (network.hosts).
+  std::optional<PartExit> part_exit_;
+  uint32_t recorder_index_ = 0;
 
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<Endpoints> io_;

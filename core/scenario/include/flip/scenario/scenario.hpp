@@ -185,6 +185,10 @@ struct NetworkSpec {
   std::vector<PartitionSpec> partitions;
   std::vector<LinkOverride> links;  // the first entry that matches a link wins
   std::uint64_t seed = 1;           // impairment seed; defaults to the scenario seed
+  // A run across hosts: the IPv4 address of each part's host, in part order (agents split into
+  // contiguous blocks, the world and the recorder on the first; protocol::HostLayout). Empty:
+  // one host, loopback. The launcher's --peers sets it.
+  std::vector<std::string> hosts;
   bool operator==(const NetworkSpec&) const = default;
 };
 

@@ -66,11 +66,12 @@ struct ParticipantConfig {
   // DDS domain of the run; the launcher gives every run its own so runs never see each other.
   // With the shipped profile (500 ports per domain) at most 115.
   uint32_t domain_id = 0;
-  // This process's index in the run (RunLayout: agents first); also its DDS participant id, so
-  // its ports are well known. Must be below participant_count.
+  // This process's index in the run (RunLayout: agents first). Its DDS participant id, which
+  // sets its ports, is its slot on its host (the index itself on one host). Must be below
+  // participant_count.
   uint32_t participant_index = 0;
   // Participants in the run; the unicast initial peers are indices 0..participant_count-1.
-  // At most 245 with the shipped profile.
+  // At most 245 per host with the shipped profile.
   uint32_t participant_count = 1;
   // Agents in the run (indices 0..agent_count-1). Readers drop trajectories from anyone else.
   uint32_t agent_count = 0;
@@ -81,10 +82,12 @@ struct ParticipantConfig {
   std::string profile_file;
   // Participant profile to use; change only with your own XML.
   std::string participant_profile = "flip_participant";
-  // IPv4 addresses of the hosts running the run's participants (initial peers on each).
-  std::vector<std::string> peer_hosts = {"127.0.0.1"};
-  // Interface whitelist replacing the profile's (127.0.0.1); set for multi-host runs.
-  std::vector<std::string> interfaces;
+  // The IPv4 address of each host of a run that spans hosts, in part order (protocol::HostLayout:
+  // agents split into contiguous blocks, the world, recorder and tools on the first). Empty: one
+  // host on loopback. Each participant binds its host's address (replacing the profile's
+  // interface whitelist), takes its slot on that host as its participant id and has every other
+  // participant's host and slot as initial peers.
+  std::vector<std::string> hosts;
   // GUID prefix nonce; 0 derives one from the pid and the clock (a restart is a new participant).
   uint32_t incarnation = 0;
   // SEDP or the run's static catalogue. With kStatic the DDS participant name is fixed by the
@@ -171,7 +174,7 @@ class Participant {
   const ParticipantConfig& config() const;
   // The prefix Fast DDS uses: the FLIP prefix, or under security the one PKI-DH derived.
   protocol::GuidPrefix guidPrefix() const;
-  // Ports of participant `index` of this participant's domain.
+  // Ports of participant `index` of this run on its host (its slot's ports in this domain).
   ParticipantPorts portsOf(uint32_t index) const;
 
  private:

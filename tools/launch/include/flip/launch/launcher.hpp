@@ -24,6 +24,9 @@ ChildBinaries resolveBinaries(const LaunchOptions& options);
 Result<scenario::Scenario> loadChecked(const std::filesystem::path& file,
                                        const std::vector<scenario::Override>& overrides);
 
+// The scenario of `options` (file, --set, --agents, --secure, --peers) through loadChecked.
+Result<scenario::Scenario> loadForRun(const LaunchOptions& options);
+
 // Executes options.command; returns the process exit status (flip_launch --help lists them).
 int runLauncher(const LaunchOptions& options, std::ostream& out, std::ostream& err);
 

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "flip/common/command_line.hpp"
@@ -31,6 +32,14 @@ struct LaunchOptions {
   std::filesystem::path agent_bin;
   bool quiet = false;   // --quiet: no progress line, only events and the summary
   bool secure = false;  // --secure: same as --set security=true (DDS-Security)
+  // A run across hosts (docs/processes.md, "Across hosts"). --part K/P with --peers A1,...,AP
+  // starts host K's share of the run (1-based) and sets network.hosts; --hosts FILE starts every
+  // part where the file says (over ssh) and merges their run directories.
+  std::optional<std::pair<int, int>> part;  // --part K/P: K, P
+  std::vector<std::string> peers;           // --peers: one IPv4 address per part, in order
+  std::optional<std::filesystem::path> hosts_file;  // --hosts FILE
+  // --stop-on-eof: end of standard input stops the run like SIGHUP (how --hosts stops a part).
+  bool stop_on_eof = false;
 };
 
 // Parses argv (without the program name); no arguments, `help`, -h and --help give the usage.

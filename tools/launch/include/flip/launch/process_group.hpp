@@ -19,6 +19,12 @@ struct ChildSpec {
   std::filesystem::path binary;   // executable path
   std::vector<std::string> args;  // argv[1..]
   std::filesystem::path log;      // stdout and stderr go here (truncated)
+  // Optional redirections (the parts of a run across hosts): standard input from this file or,
+  // when >= 0, from this descriptor (the read end of a pipe the launcher keeps the write end
+  // of) instead of /dev/null; standard error to its own file instead of `log`.
+  std::filesystem::path stdin_file;
+  int stdin_fd = -1;
+  std::filesystem::path stderr_log;
 };
 
 enum class ProcessState {
@@ -58,7 +64,8 @@ class ProcessGroup {
   Status open();
   pid_t pgid() const { return pgid_; }
 
-  // Forks, joins the group, redirects output to spec.log, sets PR_SET_PDEATHSIG = SIGKILL, execs.
+  // Forks, joins the group, redirects output to spec.log, sets PR_SET_PDEATHSIG = SIGKILL, execs
+  // (a binary without a directory is looked up in PATH).
   // Returns the record index; an exec failure is an error (and no record).
   Result<std::size_t> spawn(const ChildSpec& spec);
   // As spawn() for each spec, in order, but forks them all before waiting for any exec, so they

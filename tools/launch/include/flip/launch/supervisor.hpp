@@ -33,6 +33,14 @@ struct SupervisorParams {
   std::set<int> late_joiners;
   double real_time_factor = 1.0;  // the scenario's: the sim clock's rate before it is measured
   std::string impair_from = "discovery";  // network.impair_from, copied into summary.json
+  // A run across hosts: this launcher is part `part` (0-based) of `parts` and starts agents
+  // [first_agent, first_agent + part_agents); the world and the recorder only on part 0. A part
+  // without them ends when its agents have left (each leaves after the flight, PartExit).
+  int part = 0;
+  int parts = 1;
+  int first_agent = 0;
+  int part_agents = -1;     // -1: all `agents`
+  bool stop_on_eof = false;  // end of standard input stops the run like SIGHUP
   std::filesystem::path world_bin;
   std::filesystem::path recorder_bin;
   std::filesystem::path agent_bin;
@@ -66,8 +74,8 @@ struct RunReport {
 // Exit status of flip_launch for a report: 0, 1 (failed), 3 (timeout), 128 + signal.
 int exitCode(const RunReport& report);
 
-// The children of a run that start together, in start order: world, recorder, agents (all but
-// the late joiners). Their --index is the DDS
+// The children of a run (or of its part) that start together, in start order: world, recorder
+// (part 0 only), agents (all of the part's but the late joiners). Their --index is the DDS
 // participant index of flip::protocol::RunLayout: agent i -> i, world -> N, recorder -> N + 1
 // (N + 2 onwards belong to tools such as the hostile publisher).
 std::vector<ChildSpec> childSpecs(const SupervisorParams& params);
