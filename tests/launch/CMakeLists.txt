@@ -1,6 +1,7 @@
 # The launcher's parts (unit) and flip_launch end to end with stand-in children (integration).
 find_package(nlohmann_json 3 REQUIRED)
 foreach(name options_test domain_lease_test shm_cleaner_test run_files_test process_group_test
+    hosts_file_test
     process_schedule_test)
   flip_add_test(NAME launch_${name} SOURCES ${name}.cpp LIBS flip::launch LABEL unit TIMEOUT 60)
 endforeach()

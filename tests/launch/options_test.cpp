@@ -62,6 +62,18 @@ TEST(OptionsTest, DefaultsLeaveTheScenarioInCharge) {
   EXPECT_TRUE(isHelp({"run", "--help"}));
 }
 
+TEST(OptionsTest, ParsesThePartOfARunAcrossHosts) {
+  const LaunchOptions o = parsed({"run", "s.yaml", "--part", "2/3", "--peers",
+                                  "10.0.0.1,10.0.0.2,10.0.0.3", "--domain", "4", "--stop-on-eof"});
+  ASSERT_TRUE(o.part);
+  EXPECT_EQ(*o.part, (std::pair{2, 3}));
+  EXPECT_EQ(o.peers, (std::vector<std::string>{"10.0.0.1", "10.0.0.2", "10.0.0.3"}));
+  EXPECT_TRUE(o.stop_on_eof);
+  const LaunchOptions h = parsed({"run", "s.yaml", "--hosts", "h.yaml"});
+  EXPECT_EQ(h.hosts_file, std::filesystem::path("h.yaml"));
+  EXPECT_FALSE(h.part);
+}
+
 TEST(OptionsTest, RejectsMistakesWithAMessage) {
   const auto message = [](const std::vector<std::string>& args) {
     const auto o = parseCommandLine(args);
@@ -79,6 +91,16 @@ TEST(OptionsTest, RejectsMistakesWithAMessage) {
       {{"run", "s.yaml", "--set"}, "flip_launch: --set: 1 required TEXT missing"},
       {{"run", "s.yaml", "--fast", "1"}, "flip_launch: The following arguments were not expected"},
       {{"check", "s.yaml", "--out", "d"}, "flip_launch: The following arguments were not expected"},
+      {{"run", "s.yaml", "--part", "4/3", "--peers", "a,b,c", "--domain", "3"},
+       "flip_launch: --part: expected K/P with 1 <= K <= P (e.g. 2/3), got '4/3'"},
+      {{"run", "s.yaml", "--part", "2-3", "--domain", "3"}, "flip_launch: --part: expected K/P"},
+      {{"run", "s.yaml", "--part", "2/3", "--peers", "a,b", "--domain", "3"},
+       "flip_launch: --peers: --part 2/3 needs 3 addresses, one per part, got 2"},
+      {{"run", "s.yaml", "--part", "1/2", "--peers", "a,b"},
+       "flip_launch: --part: needs --domain D (every part of the run uses the same)"},
+      {{"run", "s.yaml", "--peers", "a,b"}, "flip_launch: --peers: only with --part K/P"},
+      {{"run", "s.yaml", "--hosts", "h.yaml", "--part", "1/2", "--peers", "a,b", "--domain", "3"},
+       "flip_launch: --hosts: starts every part itself; not with --part"},
   };
   for (const auto& [args, expected] : cases) {
     const std::string got = message(args);

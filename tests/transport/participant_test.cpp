@@ -316,6 +316,26 @@ TEST(ParticipantIsolationTest, AFullDomainStaysInsideItsPortRange) {
       << too_many.error().message;
 }
 
+TEST(ParticipantHostsTest, PortsFollowTheSlotOnTheHostAndPeersOnOneHostStillMatch) {
+  // 4 agents on two hosts: agents 0, 1, the world (4), the recorder (5) and the tool (6) on the
+  // first (slots 0, 1, 2, 3, 4), agents 2 and 3 on the second (slots 0, 1), unreachable here.
+  const uint32_t d = testDomain(33);
+  ParticipantConfig agent = config(d, 0, 7, 4);
+  agent.hosts = {"127.0.0.1", "10.255.255.254"};
+  ParticipantConfig world = agent;
+  world.participant_index = 4;
+  auto a = make(agent);
+  auto w = make(world);
+  ASSERT_TRUE(a && w);
+  EXPECT_EQ(a->portsOf(2).metatraffic, a->portsOf(0).metatraffic);  // slot 0 on each host
+  EXPECT_EQ(a->portsOf(4).metatraffic, a->portsOf(0).metatraffic + 4);  // slot 2, gain 2
+  EXPECT_EQ(a->portsOf(6).user_data, a->portsOf(0).user_data + 8);      // slot 4
+  auto writer = std::move(w->createWriter<protocol::ClockTick>()).value();
+  auto reader = std::move(a->createReader<protocol::ClockTick>()).value();
+  EXPECT_TRUE(waitUntil([&] { return writer->matchedReaders() == 1; }));
+  EXPECT_EQ(a->discoveredIndices(), (std::vector<uint32_t>{4}));
+}
+
 TEST(ParticipantConfigTest, RefusesInvalidConfigurationsWithTheField) {
   auto expectError = [](const ParticipantConfig& c, const std::string& field) {
     Result<std::unique_ptr<Participant>> p = Participant::create(c);
