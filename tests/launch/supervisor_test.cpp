@@ -80,7 +80,8 @@ class SupervisorTest : public ::testing::Test {
 
   // Starts flip_launch with the fake children and `env` added; output goes to <run>.out.
   pid_t start(const std::string& run, std::vector<std::string> args,
-              const std::map<std::string, std::string>& env = {}, bool stdout_closed = false) {
+              const std::map<std::string, std::string>& env = {}, bool stdout_closed = false,
+              int stdin_fd = -1) {
     const fs::path run_dir = dir_ / run;
     runs_.push_back(run_dir);
     std::vector<std::string> argv = {FLIP_LAUNCH_BIN,
@@ -99,13 +100,14 @@ class SupervisorTest : public ::testing::Test {
                                      "--grace",
                                      "1"};
     argv.insert(argv.end(), args.begin(), args.end());
-    return spawn(argv, env, dir_ / (run + ".out"), stdout_closed);
+    return spawn(argv, env, dir_ / (run + ".out"), stdout_closed, stdin_fd);
   }
 
   // `stdout_closed`: stdout is a pipe whose reading end is already closed (`flip run | head`
   // after head exits); stderr still goes to `output`.
+  // `stdin_fd` >= 0 becomes its standard input.
   pid_t spawn(const std::vector<std::string>& args, const std::map<std::string, std::string>& env,
-              const fs::path& output, bool stdout_closed = false) {
+              const fs::path& output, bool stdout_closed = false, int stdin_fd = -1) {
     std::vector<std::string> env_text;
     for (char** e = environ; *e != nullptr; ++e) {
       if (std::string(*e).rfind("FLIP_FAKE_", 0) != 0) env_text.emplace_back(*e);
@@ -124,6 +126,7 @@ class SupervisorTest : public ::testing::Test {
       const int fd = ::open(output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       dup2(stdout_closed ? pipe_fds[1] : fd, 1);
       dup2(fd, 2);
+      if (stdin_fd >= 0) dup2(stdin_fd, 0);
       if (stdout_closed) close(pipe_fds[0]);
       execve(argv[0], argv.data(), envp.data());
       _exit(127);
@@ -232,6 +235,33 @@ TEST_F(SupervisorTest, CompletesARunAndLeavesNoSurvivors) {
   EXPECT_NE(out.find("ready after"), std::string::npos) << out;
   EXPECT_NE(out.find("agents_reached_goal"), std::string::npos) << out;
   EXPECT_NE(slurp(dir_ / "ok" / "scenario.yaml").find("count: 3"), std::string::npos);
+  EXPECT_TRUE(settledSurvivors().empty());
+}
+
+TEST_F(SupervisorTest, APartOfARunAcrossHostsStartsItsAgentsOnlyAndStopsWhenItsInputEnds) {
+  int input[2];
+  ASSERT_EQ(pipe2(input, O_CLOEXEC), 0);
+  // 4 agents on 2 hosts: part 2 flies agents 2 and 3, without the world and the recorder.
+  const pid_t launcher = start("part2",
+                               {"--part", "2/2", "--peers", "127.0.0.1,10.0.0.2", "--domain", "7",
+                                "--stop-on-eof"},
+                               {}, false, input[0]);
+  close(input[0]);
+  const bool up = waitUntil(
+      [&] {
+        const auto procs = processesByName("part2");
+        return procs.size() == 2 && procs.count("agent_002") == 1 && procs.count("agent_003") == 1;
+      },
+      10.0);
+  EXPECT_TRUE(up) << output("part2");
+  EXPECT_NE(slurp(dir_ / "part2" / "scenario.yaml").find("10.0.0.2"), std::string::npos);
+  close(input[1]);  // what flip_launch run --hosts does to stop a part
+  EXPECT_EQ(finish(launcher, 20.0), 128 + SIGHUP) << output("part2");
+  for (const auto& [name, p] : processesByName("part2")) {
+    EXPECT_EQ(p["exit_code"], 0) << name;  // stopped by the launcher's SIGTERM
+  }
+  EXPECT_NE(output("part2").find("standard input ended"), std::string::npos) << output("part2");
+  EXPECT_FALSE(fs::exists(dir_ / "part2" / "summary.json"));
   EXPECT_TRUE(settledSurvivors().empty());
 }
 
