@@ -85,6 +85,10 @@ assert summary["agents_reached_goal"] == 21, f"{summary['agents_reached_goal']} 
 assert summary["collisions_obstacle"] == 0 and summary["collisions_agent"] == 0, "a collision"
 assert summary["processes_crashed"] == 0, summary["processes_crashed"]
 assert summary["hosts"] == ["10.251.0.1", "10.251.0.2", "10.251.0.3"], summary["hosts"]
+# Clocks not declared synchronized: latencies of the 14 agents on hosts 2 and 3 are unknown,
+# those of host 1's agents measured.
+assert summary["latency_unknown_samples"] > 0, summary["latency_unknown_samples"]
+assert summary["latency_p50_ms"] is not None
 procs = json.loads((run / "processes.json").read_text())
 names = {p["name"]: p for p in procs["processes"]}
 assert len(names) == 23, sorted(names)

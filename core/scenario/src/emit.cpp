@@ -123,6 +123,8 @@ void network(YAML::Emitter& out, const NetworkSpec& n) {
     for (const std::string& host : n.hosts) out << host;
     out << YAML::EndSeq;
   }
+  key(out, "clocks_synchronized");
+  out << (n.clocks_synchronized ? "true" : "false");
   key(out, "default");
   out << YAML::BeginMap;
   linkFields(out, n.default_link);

@@ -171,6 +171,7 @@ void readNetwork(MapReader& root, NetworkSpec& network) {
   r.choice("impair_from", network.impair_from, impairFromFromString,
            enumNames(ImpairFrom::kClockStart));
   readHosts(r.take("hosts"), r.field("hosts"), r.diag(), network.hosts);
+  r.boolean("clocks_synchronized", network.clocks_synchronized);
   MapReader def(r.take("default"), r.field("default"), r.diag());
   readLinkFields(def, network.default_link);
   def.finish();

@@ -138,7 +138,10 @@ void Recorder::onTrajectory(const protocol::AgentTrajectory& trajectory,
   }
   const int64_t sent_ns =
       trajectory.wall_stamp_ns != 0 ? trajectory.wall_stamp_ns : info.source_wall_ns;
-  if (sent_ns != 0 && info.receive_wall_ns != 0) {
+  const auto id = static_cast<std::size_t>(trajectory.agent_id);
+  if (id < params_.wall_clock_unknown.size() && params_.wall_clock_unknown[id]) {
+    ++latency_unknown_;
+  } else if (sent_ns != 0 && info.receive_wall_ns != 0) {
     receipt.latency_ms = static_cast<double>(info.receive_wall_ns - sent_ns) * 1e-6;
   }
   receipt.after_start = started_;

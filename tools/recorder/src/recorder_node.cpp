@@ -3,6 +3,7 @@
 #include "flip/recorder/recorder_node.hpp"
 
 #include "flip/participant_setup/participant_setup.hpp"
+#include "flip/protocol/host_layout.hpp"
 #include "flip/scenario/loader.hpp"
 
 #include <chrono>
@@ -41,6 +42,14 @@ Result<std::unique_ptr<RecorderNode>> RecorderNode::create(
   params.metrics.agent_radius_m = s.agents.radius_m;
   params.write_positions = options.positions;
   params.resume = options.resume;
+  if (!s.network.hosts.empty() && !s.network.clocks_synchronized) {
+    // Agents off the recorder's host (the first) have clocks of their own.
+    const protocol::HostLayout hosts(protocol::RunLayout{static_cast<uint32_t>(n)},
+                                     s.network.hosts);
+    for (int i = 0; i < n; ++i) {
+      params.wall_clock_unknown.push_back(hosts.partOf(static_cast<uint32_t>(i)) != 0);
+    }
+  }
   auto recorder = Recorder::create(params, s.agents.goal_center, *desired);
   if (!recorder) return recorder.error();
   node->recorder_ = std::move(recorder).value();

@@ -145,6 +145,7 @@ RunSummary Recorder::summary() const {
   s.message_age_mean_s = planning_.age().mean();
   s.latency_p50_ms = planning_.latencyQuantile(0.5);
   s.latency_p99_ms = planning_.latencyQuantile(0.99);
+  s.latency_unknown_samples = latency_unknown_;
   const protocol::NetworkStats own =
       combined(own_network_before_, own_network_.value_or(protocol::NetworkStats{}));
   const bool has_own = own_network_ || restarts_ > 0;

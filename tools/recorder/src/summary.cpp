@@ -27,6 +27,7 @@ std::string toJson(const RunSummary& s) {
   j["message_age_mean_s"] = s.message_age_mean_s;
   j["latency_p50_ms"] = s.latency_p50_ms;
   j["latency_p99_ms"] = s.latency_p99_ms;
+  j["latency_unknown_samples"] = s.latency_unknown_samples;
   j["messages_dropped"] = s.messages_dropped;
   j["messages_delayed"] = s.messages_delayed;
   j["samples_rejected"] = s.samples_rejected;

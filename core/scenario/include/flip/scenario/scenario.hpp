@@ -189,6 +189,9 @@ struct NetworkSpec {
   // contiguous blocks, the world and the recorder on the first; protocol::HostLayout). Empty:
   // one host, loopback. The launcher's --peers sets it.
   std::vector<std::string> hosts;
+  // The hosts' wall clocks agree (NTP): wall-clock latencies between hosts are then measured;
+  // otherwise the recorder reports them as unknown (docs/processes.md, "Across hosts").
+  bool clocks_synchronized = false;
   bool operator==(const NetworkSpec&) const = default;
 };
 

@@ -47,6 +47,9 @@ struct RecorderParams {
   // averages, the trajectories' planning statistics, the events' collision counts and the network
   // counters. Events and commands the world sends again (transient local) are not recorded twice.
   bool resume = false;
+  // Agents whose wall clock cannot be compared with the recorder's (another host, clocks not
+  // declared synchronized): their trajectories' latencies are unknown, counted, not measured.
+  std::vector<bool> wall_clock_unknown;  // by agent id; empty = every agent comparable
 };
 
 // Files in run_dir: metrics.csv, positions.csv, planning.csv, network.csv, events.jsonl
@@ -148,6 +151,7 @@ class Recorder {
   bool start_recorded_ = false;
   std::optional<double> resumed_after_s_;  // sim time of the last row before this restart
   int restarts_ = 0;
+  uint64_t latency_unknown_ = 0;  // trajectories from agents in wall_clock_unknown
   double gap_s_ = 0.0;
   std::string resume_note_;
   double ground_truth_gap_s_ = 0.0;    // sim s of ground-truth gaps this recorder saw

@@ -33,6 +33,9 @@ struct RunSummary {
   double message_age_mean_s = kNoValue;  // sim s, recorder clock minus trajectory stamp
   double latency_p50_ms = kNoValue;      // wall ms, trajectory publish to receive
   double latency_p99_ms = kNoValue;
+  // Trajectories whose latency is unknown: sent from another host whose clock is not declared
+  // synchronized with the recorder's (network.clocks_synchronized).
+  uint64_t latency_unknown_samples = 0;
   uint64_t messages_dropped = 0;       // emulated drops + validation rejections, over processes
   uint64_t messages_delayed = 0;       // datagrams delayed by the emulated latency, over processes
   uint64_t samples_rejected = 0;       // validation rejections alone, over processes
