@@ -18,7 +18,11 @@ target_link_libraries(flip_agent_lib
   PUBLIC flip::planning flip::protocol flip::world flip::command_line
   PRIVATE flip_warnings)
 
+# The agent's file I/O: the per-host distance field cache.
+add_library(flip_agent_io STATIC src/esdf_cache.cpp)
+target_link_libraries(flip_agent_io PUBLIC flip::agent PRIVATE flip_warnings)
+
 add_executable(flip_agent main.cpp src/agent_node.cpp)
 target_link_libraries(flip_agent PRIVATE
-  flip::agent flip::scenario flip::participant_setup flip::transport flip_warnings)
+  flip::agent flip_agent_io flip::scenario flip::participant_setup flip::transport flip_warnings)
 set_target_properties(flip_agent PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/agent)

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -21,7 +22,15 @@ void onSignal(int /*signal*/) { g_stop.store(true); }
 int main(int argc, char** argv) {
   const auto parsed = flip::agent::parseAgentOptions({argv + 1, argv + argc});
   if (const auto status = flip::cli::exitStatusFor(parsed)) return *status;
-  const auto& options = std::get<flip::agent::AgentOptions>(*parsed);
+  flip::agent::AgentOptions options = std::get<flip::agent::AgentOptions>(*parsed);
+  if (const char* cache = std::getenv("FLIP_ESDF_CACHE"); cache != nullptr) {
+    const std::string value = cache;
+    if (value != "0" && value != "1") {
+      std::fprintf(stderr, "flip_agent: FLIP_ESDF_CACHE: expected 0 or 1, got '%s'\n", cache);
+      return 2;
+    }
+    options.esdf_cache = value == "1";
+  }
   const auto dds = flip::transport::overridesFromEnvironment();
   if (!dds) {
     std::fprintf(stderr, "flip_agent: %s\n", dds.error().message.c_str());

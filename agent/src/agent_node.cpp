@@ -10,6 +10,7 @@
 #include <string_view>
 #include <utility>
 
+#include "flip/agent/esdf_cache.hpp"
 #include "flip/agent/motion.hpp"
 #include "flip/agent/obstacle_field.hpp"
 #include "flip/participant_setup/participant_setup.hpp"
@@ -153,15 +154,27 @@ void AgentNode::onMap(const protocol::ObstacleMap& map) {
   if (esdf_ && map_digest_ && *map_digest_ == std::make_pair(map.version, digest)) return;
   map_digest_ = std::make_pair(map.version, digest);
   const double t0 = steadySeconds();
-  auto field = buildObstacleField(map);
-  if (!field) {
-    log("map rejected: " + field.error().message);
-    return;
+  bool built_here = true;
+  if (options_.esdf_cache) {
+    auto cached = cachedObstacleField(map, defaultEsdfCacheDir());
+    if (!cached) {
+      log("map rejected: " + cached.error().message);
+      return;
+    }
+    esdf_ = std::move(cached->field);
+    built_here = cached->built_here;
+  } else {
+    auto field = buildObstacleField(map);
+    if (!field) {
+      log("map rejected: " + field.error().message);
+      return;
+    }
+    esdf_ = std::move(*field);
   }
-  esdf_ = std::move(*field);
   char buf[160];
-  std::snprintf(buf, sizeof buf, "map v%u after %.1f s: ESDF %.1f MiB, %.0f ms", map.version,
-                t0 - created_s_, esdf_->memoryBytes() / 1048576.0, 1e3 * (steadySeconds() - t0));
+  std::snprintf(buf, sizeof buf, "map v%u after %.1f s: ESDF %.1f MiB %s, %.0f ms", map.version,
+                t0 - created_s_, esdf_->memoryBytes() / 1048576.0,
+                built_here ? "built" : "shared", 1e3 * (steadySeconds() - t0));
   log(buf);
 }
 

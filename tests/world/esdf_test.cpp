@@ -269,5 +269,29 @@ TEST(EsdfTest, StoresFourBytesPerCell) {
   EXPECT_EQ(build.map->memoryBytes(), static_cast<std::size_t>(n.prod()) * sizeof(float));
 }
 
+TEST(EsdfTest, BytesReadBackToTheSameFieldInPlaceAndBadBytesAreRefused) {
+  const ForestFixture f = smallForest();
+  const EsdfBuild built = EsdfMap::build(*f.tree, f.params);
+  ASSERT_EQ(built.status, EsdfStatus::kOk);
+  auto bytes = std::make_shared<std::vector<uint8_t>>(built.map->toBytes());
+  auto view = EsdfMap::fromBytes(bytes->data(), bytes->size(), bytes);
+  ASSERT_TRUE(view.ok()) << view.error().message;
+  EXPECT_EQ((*view)->size(), built.map->size());
+  EXPECT_EQ((*view)->memoryBytes(), built.map->memoryBytes());
+  std::mt19937_64 rng(5);
+  for (int n = 0; n < 200; ++n) {
+    const Eigen::Vector3d p = randomPoint(rng, f.params.bounds);
+    Eigen::Vector3d g_built;
+    Eigen::Vector3d g_view;
+    EXPECT_EQ((*view)->distance(p, &g_view), built.map->distance(p, &g_built));
+    EXPECT_EQ(g_view, g_built);
+  }
+  EXPECT_FALSE(EsdfMap::fromBytes(bytes->data(), 10, bytes).ok());                 // no header
+  EXPECT_FALSE(EsdfMap::fromBytes(bytes->data(), bytes->size() - 4, bytes).ok());  // cut short
+  std::vector<uint8_t> other = *bytes;
+  other[0] = 'X';
+  EXPECT_FALSE(EsdfMap::fromBytes(other.data(), other.size(), nullptr).ok());  // not an ESDF
+}
+
 }  // namespace
 }  // namespace flip::world

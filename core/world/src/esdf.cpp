@@ -2,6 +2,7 @@
 // (to obstacles for free cells, to free space for obstacle cells), combined into metres.
 #include "flip/world/esdf.hpp"
 
+#include <cstring>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -220,14 +221,16 @@ EsdfBuild EsdfMap::build(const octomap::OcTree& tree, const EsdfParams& params) 
   map->origin_ = g.origin;
   map->size_ = g.size;
   map->resolution_ = res;
-  map->values_ = std::move(values);
+  map->owned_ = std::move(values);
+  map->values_ = map->owned_.data();
+  map->cell_count_ = map->owned_.size();
   result.map = std::move(map);
   result.status = EsdfStatus::kOk;
   return result;
 }
 
 double EsdfMap::distance(const Eigen::Vector3d& p, Eigen::Vector3d* grad) const {
-  if (!p.allFinite() || values_.empty()) {
+  if (!p.allFinite() || cell_count_ == 0) {
     if (grad != nullptr) grad->setZero();
     return std::numeric_limits<double>::quiet_NaN();
   }
@@ -270,6 +273,65 @@ double EsdfMap::distance(const Eigen::Vector3d& p, Eigen::Vector3d* grad) const 
     *grad = Eigen::Vector3d(gx, gy, gz) / resolution_;
   }
   return value;
+}
+
+namespace {
+
+// The byte form: magic, version, then size (3 x int32), origin (3 x double), resolution (double),
+// then the values (float), all in this machine's byte order (the file never leaves the host).
+constexpr char kMagic[8] = {'F', 'L', 'I', 'P', 'E', 'S', 'D', 'F'};
+constexpr uint32_t kVersion = 1;
+struct Header {
+  char magic[8];
+  uint32_t version;
+  int32_t size[3];
+  double origin[3];
+  double resolution;
+};
+
+}  // namespace
+
+std::vector<uint8_t> EsdfMap::toBytes() const {
+  Header h{};
+  std::copy(std::begin(kMagic), std::end(kMagic), h.magic);
+  h.version = kVersion;
+  for (int a = 0; a < 3; ++a) {
+    h.size[a] = size_[a];
+    h.origin[a] = origin_[a];
+  }
+  h.resolution = resolution_;
+  std::vector<uint8_t> bytes(sizeof(Header) + cell_count_ * sizeof(float));
+  std::memcpy(bytes.data(), &h, sizeof(Header));
+  std::memcpy(bytes.data() + sizeof(Header), values_, cell_count_ * sizeof(float));
+  return bytes;
+}
+
+Result<std::unique_ptr<EsdfMap>> EsdfMap::fromBytes(const uint8_t* data, std::size_t size,
+                                                    std::shared_ptr<const void> owner) {
+  if (data == nullptr || size < sizeof(Header)) return Error{"ESDF bytes: shorter than a header"};
+  Header h{};
+  std::memcpy(&h, data, sizeof(Header));
+  if (!std::equal(std::begin(kMagic), std::end(kMagic), h.magic) || h.version != kVersion) {
+    return Error{"ESDF bytes: not an ESDF of this version"};
+  }
+  uint64_t cells = 1;
+  for (int32_t n : h.size) {
+    if (n < 2 || n > (1 << 20)) return Error{"ESDF bytes: a grid side out of range"};
+    cells *= static_cast<uint64_t>(n);
+  }
+  if (!(h.resolution > 0.0) || cells != (size - sizeof(Header)) / sizeof(float) ||
+      (size - sizeof(Header)) % sizeof(float) != 0 ||
+      reinterpret_cast<uintptr_t>(data + sizeof(Header)) % alignof(float) != 0) {
+    return Error{"ESDF bytes: the values do not match the header"};
+  }
+  auto map = std::unique_ptr<EsdfMap>(new EsdfMap());
+  map->size_ = Eigen::Vector3i(h.size[0], h.size[1], h.size[2]);
+  map->origin_ = Eigen::Vector3d(h.origin[0], h.origin[1], h.origin[2]);
+  map->resolution_ = h.resolution;
+  map->viewed_ = std::move(owner);
+  map->values_ = reinterpret_cast<const float*>(data + sizeof(Header));
+  map->cell_count_ = static_cast<std::size_t>(cells);
+  return map;
 }
 
 }  // namespace flip::world

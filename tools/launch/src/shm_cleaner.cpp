@@ -52,12 +52,14 @@ bool isFastDdsShmName(std::string_view name) {
          startsWith(name, "fast_datasharing_");
 }
 
+bool isFieldCacheName(std::string_view name) { return startsWith(name, "flip-esdf-"); }
+
 std::set<std::string> shmSnapshot(const std::filesystem::path& dir) {
   std::set<std::string> names;
   std::error_code ec;
   for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
     const std::string name = entry.path().filename().string();
-    if (isFastDdsShmName(name)) names.insert(name);
+    if (isFastDdsShmName(name) || isFieldCacheName(name)) names.insert(name);
   }
   return names;
 }
@@ -82,7 +84,7 @@ ShmCleanReport cleanStaleShm(const std::set<std::string>& before,
     }
     std::error_code rm_ec;
     if (std::filesystem::remove(path, rm_ec)) {
-      ++report.removed;
+      ++(isFieldCacheName(path.filename().string()) ? report.caches_removed : report.removed);
     } else if (rm_ec) {
       report.errors.push_back(path.string() + ": " + rm_ec.message());
     }

@@ -21,6 +21,9 @@ struct AgentOptions {
   // A restarted process (--rejoin): its body is flying, so it starts from its position in the
   // world's ground truth, and publishes nothing before it has it.
   bool rejoin = false;
+  // Share the distance field with the host's other agents (esdf_cache.hpp); main() turns it off
+  // when FLIP_ESDF_CACHE=0 is in the environment (comparison runs).
+  bool esdf_cache = true;
 };
 
 // Every option but --rejoin is required (flip_launch always gives them all); errors name the

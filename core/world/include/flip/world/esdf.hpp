@@ -6,9 +6,11 @@
 
 #include <Eigen/Core>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
+#include "flip/common/result.hpp"
 #include "flip/planning/distance_field.hpp"
 #include "flip/world/aabb.hpp"
 
@@ -69,6 +71,13 @@ class EsdfMap final : public planning::DistanceField {
   // gradient still points away from obstacles there). Non-finite p: NaN and a zero gradient.
   double distance(const Eigen::Vector3d& p, Eigen::Vector3d* grad) const override;
 
+  // The map as bytes (a header, then the cell values) and back: fromBytes() reads the values in
+  // place, without copying, from memory that `owner` keeps alive (a file mapping shared by every
+  // agent of a host: docs/world.md, "Distance field"). Errors name what is wrong.
+  std::vector<uint8_t> toBytes() const;
+  static Result<std::unique_ptr<EsdfMap>> fromBytes(const uint8_t* data, std::size_t size,
+                                                    std::shared_ptr<const void> owner);
+
   // Stored value of a cell (m); indices must lie in [0, size()).
   float cellValue(int i, int j, int k) const { return values_[index(i, j, k)]; }
   Eigen::Vector3d cellCenter(int i, int j, int k) const {
@@ -77,8 +86,8 @@ class EsdfMap final : public planning::DistanceField {
   Eigen::Vector3i size() const { return size_; }
   double resolution() const { return resolution_; }
   const Eigen::Vector3d& origin() const { return origin_; }
-  // Bytes held by the distance values (the object itself adds a few dozen).
-  std::size_t memoryBytes() const { return values_.capacity() * sizeof(float); }
+  // Bytes of the distance values (the object itself adds a few dozen), owned or viewed.
+  std::size_t memoryBytes() const { return cell_count_ * sizeof(float); }
 
  private:
   EsdfMap() = default;
@@ -90,7 +99,10 @@ class EsdfMap final : public planning::DistanceField {
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   Eigen::Vector3i size_ = Eigen::Vector3i::Zero();
   double resolution_ = 0.0;
-  std::vector<float> values_;
+  std::vector<float> owned_;           // the values when built here
+  std::shared_ptr<const void> viewed_;  // keeps viewed values alive (fromBytes)
+  const float* values_ = nullptr;       // owned_.data() or into viewed memory
+  std::size_t cell_count_ = 0;
 };
 
 // Squared 1D distance transform (Felzenszwalb & Huttenlocher 2012): out[q] = min_p (q - p)^2 + f[p]

@@ -1,0 +1,99 @@
+// The per-host distance field cache: one build, the others map the file; keys; bad files.
+#include "flip/agent/esdf_cache.hpp"
+
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include "flip/agent/obstacle_field.hpp"
+#include "flip_test/temp_dir.hpp"
+
+namespace flip::agent {
+namespace {
+
+protocol::ObstacleMap mapWithAColumn(double x0) {
+  octomap::OcTree tree(0.1);
+  for (double z = 0.05; z < 2.0; z += 0.1) {
+    for (double x = x0 - 0.25; x <= x0 + 0.25; x += 0.1) {
+      for (double y = -0.25; y <= 0.25; y += 0.1) tree.updateNode(octomap::point3d(x, y, z), true);
+    }
+  }
+  std::ostringstream bytes;
+  tree.writeBinary(bytes);
+  const std::string b = bytes.str();
+  protocol::ObstacleMap map;
+  map.resolution = 0.1;
+  map.bounds_min = Eigen::Vector3d(-3, -3, 0);
+  map.bounds_max = Eigen::Vector3d(3, 3, 2);
+  map.octomap_binary.assign(b.begin(), b.end());
+  return map;
+}
+
+double distanceAt(const world::EsdfMap& field, const Eigen::Vector3d& p) {
+  return field.distance(p, nullptr);
+}
+
+TEST(EsdfCache, OneProcessBuildsAndTheOthersMapItsFileWithTheSameValues) {
+  flip_test::TempDir dir("esdf_cache");
+  const protocol::ObstacleMap map = mapWithAColumn(0.0);
+  auto first = cachedObstacleField(map, dir.path());
+  ASSERT_TRUE(first.ok()) << first.error().message;
+  EXPECT_TRUE(first->built_here);
+  EXPECT_TRUE(std::filesystem::exists(dir.path() / (esdfCacheName(map) + ".bin")));
+  // Agents of a host asking at once: none builds again.
+  std::vector<std::thread> agents;
+  std::vector<std::optional<Result<CachedField>>> got(4);
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    agents.emplace_back([&, i] { got[i].emplace(cachedObstacleField(map, dir.path())); });
+  }
+  for (auto& a : agents) a.join();
+  auto own = buildObstacleField(map);
+  ASSERT_TRUE(own.ok());
+  for (const auto& slot : got) {
+    ASSERT_TRUE(slot.has_value());
+    const Result<CachedField>& g = *slot;
+    ASSERT_TRUE(g.ok()) << g.error().message;
+    EXPECT_FALSE(g->built_here);
+    for (const Eigen::Vector3d p : {Eigen::Vector3d(0.5, 0.0, 1.0), Eigen::Vector3d(-2, 1, 0.3)}) {
+      EXPECT_EQ(distanceAt(*g->field, p), distanceAt(**own, p));
+    }
+  }
+}
+
+TEST(EsdfCache, AnotherMapIsAnotherFile) {
+  const protocol::ObstacleMap a = mapWithAColumn(0.0);
+  const protocol::ObstacleMap b = mapWithAColumn(1.0);
+  EXPECT_NE(esdfCacheName(a), esdfCacheName(b));
+  protocol::ObstacleMap wider = a;
+  wider.bounds_max.x() = 5.0;  // the same bytes on another grid
+  EXPECT_NE(esdfCacheName(a), esdfCacheName(wider));
+  EXPECT_EQ(esdfCacheName(a), esdfCacheName(mapWithAColumn(0.0)));
+}
+
+TEST(EsdfCache, ACorruptFileIsReplacedByAFreshBuild) {
+  flip_test::TempDir dir("esdf_cache");
+  const protocol::ObstacleMap map = mapWithAColumn(0.0);
+  std::ofstream(dir.path() / (esdfCacheName(map) + ".bin")) << "not a field";
+  auto got = cachedObstacleField(map, dir.path());
+  ASSERT_TRUE(got.ok()) << got.error().message;
+  EXPECT_TRUE(got->built_here);
+  auto again = cachedObstacleField(map, dir.path());
+  ASSERT_TRUE(again.ok());
+  EXPECT_FALSE(again->built_here);
+}
+
+TEST(EsdfCache, AnUnwritableDirectoryStillGivesAField) {
+  const protocol::ObstacleMap map = mapWithAColumn(0.0);
+  auto got = cachedObstacleField(map, "/nonexistent/flip-esdf-dir");
+  ASSERT_TRUE(got.ok()) << got.error().message;
+  EXPECT_TRUE(got->built_here);
+  EXPECT_GT(got->field->memoryBytes(), 0u);
+}
+
+}  // namespace
+}  // namespace flip::agent
