@@ -193,9 +193,25 @@ def line():
         "processes_crashed": summary.get("processes_crashed"),
     }
     ok = lambda v, f: r["exit"] == 0 and v is not None and f(v)
-    r["targets"] = {"rtf_ge_0.5": ok(r["rtf"], lambda v: v >= 0.5),
-                    "ready_le_45s": ok(r["ready_s"], lambda v: v <= 45),
-                    "rss_le_40mib": ok(r["rss_agent_max_mib"], lambda v: v <= 40)}
+    # The targets of docs/benchmarks.md ("Runtime scale"): 120 agents in real time, ready within
+    # 20 s; 240 at half real time, ready within 60 s, 40 MiB per agent, trajectory latency p99
+    # below one replanning period (1 s of sim time = 1/rtf wall s), everyone at the goal, nothing
+    # collided. Smaller swarms are held to the 120-agent targets.
+    n = r["agents"]
+    if n <= 120:
+        r["targets"] = {"rtf_ge_1.0": ok(r["rtf"], lambda v: v >= 0.995),
+                        "ready_le_20s": ok(r["ready_s"], lambda v: v <= 20),
+                        "rss_le_40mib": ok(r["rss_agent_max_mib"], lambda v: v <= 40)}
+    else:
+        period_ms = 1000.0 / r["rtf_set"]
+        r["targets"] = {"rtf_ge_0.5": ok(r["rtf"], lambda v: v >= 0.495),
+                        "ready_le_60s": ok(r["ready_s"], lambda v: v <= 60),
+                        "rss_le_40mib": ok(r["rss_agent_max_mib"], lambda v: v <= 40),
+                        "latency_p99_lt_period": ok(r["latency_p99_ms"],
+                                                    lambda v: v < period_ms),
+                        "all_at_goal": ok(r["agents_reached_goal"], lambda v: v == n),
+                        "no_collision": ok((r["collisions_obstacle"] or 0) +
+                                           (r["collisions_agent"] or 0), lambda v: v == 0)}
     print(json.dumps(r))
 
 def table():
