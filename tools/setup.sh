@@ -11,7 +11,7 @@ PACKAGES=(
   libeigen3-dev liboctomap-dev libdynamicedt3d-dev libfcl-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev clang-format clang-tidy
-  iproute2 python3
+  iproute2 openssh-client python3
   chromium libjs-three fonts-dejavu-core
 )
 

@@ -14,9 +14,9 @@
 #include "flip/agent/motion.hpp"
 #include "flip/agent/obstacle_field.hpp"
 #include "flip/participant_setup/participant_setup.hpp"
-#include "flip/protocol/host_layout.hpp"
 #include "flip/planning/prediction.hpp"
 #include "flip/protocol/agent_status.hpp"
+#include "flip/protocol/host_layout.hpp"
 #include "flip/scenario/formation.hpp"
 #include "flip/scenario/loader.hpp"
 #include "flip/scenario/planner_params.hpp"
@@ -173,8 +173,8 @@ void AgentNode::onMap(const protocol::ObstacleMap& map) {
   }
   char buf[160];
   std::snprintf(buf, sizeof buf, "map v%u after %.1f s: ESDF %.1f MiB %s, %.0f ms", map.version,
-                t0 - created_s_, esdf_->memoryBytes() / 1048576.0,
-                built_here ? "built" : "shared", 1e3 * (steadySeconds() - t0));
+                t0 - created_s_, esdf_->memoryBytes() / 1048576.0, built_here ? "built" : "shared",
+                1e3 * (steadySeconds() - t0));
   log(buf);
 }
 

@@ -44,9 +44,8 @@ class Fd {
 std::shared_ptr<const void> mapFile(int fd, std::size_t size) {
   void* at = mmap(nullptr, size, PROT_READ, MAP_SHARED, fd, 0);
   if (at == MAP_FAILED) return nullptr;
-  return std::shared_ptr<const void>(at, [size](const void* p) {
-    munmap(const_cast<void*>(p), size);
-  });
+  return std::shared_ptr<const void>(at,
+                                     [size](const void* p) { munmap(const_cast<void*>(p), size); });
 }
 
 // The cached field at `path`, or nothing when the file is absent or not a valid field.
@@ -117,8 +116,8 @@ Result<CachedField> cachedObstacleField(const protocol::ObstacleMap& map,
                                         const std::filesystem::path& dir) {
   const std::string name = esdfCacheName(map);
   const std::filesystem::path file = dir / (name + ".bin");
-  const Fd lock(::open((dir / (name + ".lock")).c_str(),
-                       O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644));
+  const Fd lock(
+      ::open((dir / (name + ".lock")).c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644));
   // Whoever holds the lock is building: wait for it, then read its file.
   if (lock.get() >= 0 && flock(lock.get(), LOCK_EX) == 0) {
     if (auto cached = readCached(file)) return CachedField{std::move(cached), false};

@@ -242,10 +242,9 @@ TEST_F(SupervisorTest, APartOfARunAcrossHostsStartsItsAgentsOnlyAndStopsWhenItsI
   int input[2];
   ASSERT_EQ(pipe2(input, O_CLOEXEC), 0);
   // 4 agents on 2 hosts: part 2 flies agents 2 and 3, without the world and the recorder.
-  const pid_t launcher = start("part2",
-                               {"--part", "2/2", "--peers", "127.0.0.1,10.0.0.2", "--domain", "7",
-                                "--stop-on-eof"},
-                               {}, false, input[0]);
+  const pid_t launcher = start(
+      "part2", {"--part", "2/2", "--peers", "127.0.0.1,10.0.0.2", "--domain", "7", "--stop-on-eof"},
+      {}, false, input[0]);
   close(input[0]);
   const bool up = waitUntil(
       [&] {

@@ -61,7 +61,7 @@ TEST(HostLayout, EveryHostsSlotsAreDistinctAndDense) {
   for (uint32_t p = 0; p < 3; ++p) {
     ASSERT_EQ(slots[p].size(), l.slotsOf(p));
     EXPECT_EQ(*slots[p].rbegin(), l.slotsOf(p) - 1);  // 0..slots-1: no gap
-    EXPECT_LE(l.slotsOf(p), 245u);                  // a 500-agent run fits one domain per host
+    EXPECT_LE(l.slotsOf(p), 245u);                    // a 500-agent run fits one domain per host
   }
 }
 

@@ -229,18 +229,19 @@ TEST(LoaderTest, ReadsTheHostsOfARunAcrossHostsAndWritesThemBack) {
   ASSERT_TRUE(three.scenario) << messages(three).front();
   EXPECT_EQ(three.scenario->network.hosts,
             (std::vector<std::string>{"10.0.0.1", "10.0.0.2", "10.0.0.3"}));
-  const auto again =
-      parseScenario(ParseInput{toYaml(*three.scenario), "copy.yaml", "/", "x", {}});
+  const auto again = parseScenario(ParseInput{toYaml(*three.scenario), "copy.yaml", "/", "x", {}});
   ASSERT_TRUE(again.scenario) << messages(again).front();
   EXPECT_EQ(again.scenario->network.hosts, three.scenario->network.hosts);
 }
 
 TEST(LoaderTest, ChecksTheHostsOfARunAcrossHosts) {
   const auto bad = parse("agents: {count: 4}\nnetwork: {hosts: [10.0.0.1, node2, 10.0.0.1]}\n");
-  EXPECT_TRUE(hasProblem(bad, "x.yaml: network.hosts[1]: expected a dotted IPv4 address such as "
-                              "10.0.0.2, got 'node2'"));
-  EXPECT_TRUE(hasProblem(bad, "x.yaml: network.hosts[2]: '10.0.0.1' is listed twice (one entry "
-                              "per host)"));
+  EXPECT_TRUE(hasProblem(bad,
+                         "x.yaml: network.hosts[1]: expected a dotted IPv4 address such as "
+                         "10.0.0.2, got 'node2'"));
+  EXPECT_TRUE(hasProblem(bad,
+                         "x.yaml: network.hosts[2]: '10.0.0.1' is listed twice (one entry "
+                         "per host)"));
   EXPECT_TRUE(hasProblem(parse("agents: {count: 2}\nnetwork: {hosts: [10.0.0.1, 10.0.0.2, "
                                "10.0.0.3]}\n"),
                          "x.yaml: network.hosts: 3 hosts for 2 agents (agents.count): every host "
@@ -255,9 +256,10 @@ TEST(LoaderTest, ChecksTheHostsOfARunAcrossHosts) {
       "faults:\n  - {type: kill, agent: 1, at_s: 5}\n  - {type: kill, agent: 3, at_s: 5}\n";
   const auto killed = parse(kills);
   EXPECT_EQ(killed.problems.size(), 1u) << ::testing::PrintToString(messages(killed));
-  EXPECT_TRUE(hasProblem(killed, "x.yaml: faults (kill of agent 3 at 5 s).agent: agent 3 flies on "
-                                 "host 2 of 2: process faults need the agent on the first host "
-                                 "(agents 0..1), whose launcher sees the clock"));
+  EXPECT_TRUE(hasProblem(killed,
+                         "x.yaml: faults (kill of agent 3 at 5 s).agent: agent 3 flies on "
+                         "host 2 of 2: process faults need the agent on the first host "
+                         "(agents 0..1), whose launcher sees the clock"));
 }
 
 TEST(LoaderTest, ReadsWhenTheImpairmentsStart) {

@@ -327,7 +327,7 @@ TEST(ParticipantHostsTest, PortsFollowTheSlotOnTheHostAndPeersOnOneHostStillMatc
   auto a = make(agent);
   auto w = make(world);
   ASSERT_TRUE(a && w);
-  EXPECT_EQ(a->portsOf(2).metatraffic, a->portsOf(0).metatraffic);  // slot 0 on each host
+  EXPECT_EQ(a->portsOf(2).metatraffic, a->portsOf(0).metatraffic);      // slot 0 on each host
   EXPECT_EQ(a->portsOf(4).metatraffic, a->portsOf(0).metatraffic + 4);  // slot 2, gain 2
   EXPECT_EQ(a->portsOf(6).user_data, a->portsOf(0).user_data + 8);      // slot 4
   auto writer = std::move(w->createWriter<protocol::ClockTick>()).value();

@@ -19,8 +19,8 @@
 #include "flip/protocol/host_layout.hpp"
 
 #include "catalogue_file.hpp"
-#include "discovery_gates.hpp"
 #include "census_transport.hpp"
+#include "discovery_gates.hpp"
 #include "gated_transport.hpp"
 #include "participant_core.hpp"
 #include "static_discovery.hpp"

@@ -2,9 +2,9 @@
 // (to obstacles for free cells, to free space for obstacle cells), combined into metres.
 #include "flip/world/esdf.hpp"
 
-#include <cstring>
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 namespace flip::world {

@@ -49,7 +49,8 @@ bool isIpv4(const std::string& text) {
 bool isPlainText(const YAML::Node& node) {
   if (!node.IsScalar() || node.Scalar().empty() || node.Scalar().size() > 4096) return false;
   const std::string& s = node.Scalar();
-  return std::none_of(s.begin(), s.end(), [](char c) { return static_cast<unsigned char>(c) < 32; });
+  return std::none_of(s.begin(), s.end(),
+                      [](char c) { return static_cast<unsigned char>(c) < 32; });
 }
 
 void readText(const YAML::Node& entry, const std::string& key, const std::string& path,
@@ -73,7 +74,7 @@ HostEntry readHost(const YAML::Node& entry, const std::string& path, Problems& p
     problems.add(path, "expected a map with address (and ssh or exec), got " + shown(entry));
     return host;
   }
-  static const std::set<std::string> kKeys{"address", "ssh",      "exec",
+  static const std::set<std::string> kKeys{"address",  "ssh",      "exec",
                                            "launcher", "run_root", "lock_dir"};
   for (const auto& kv : entry) {
     const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : "?";

@@ -125,22 +125,21 @@ std::string HostsRun::launchCommand(const Part& part) const {
   const HostEntry& h = part.host;
   std::string peers;
   for (const HostEntry& other : file_.hosts) peers += (peers.empty() ? "" : ",") + other.address;
-  std::vector<std::string> words{
-      h.launcher.empty() ? ownExecutable().string() : h.launcher,
-      "run",
-      part.staged,
-      "--part",
-      std::to_string(part.number) + "/" + std::to_string(parts_.size()),
-      "--peers",
-      peers,
-      "--domain",
-      std::to_string(domain_),
-      "--out",
-      part.remote_dir,
-      "--grace",
-      std::to_string(o_.grace_s),
-      "--stop-on-eof",
-      "--quiet"};
+  std::vector<std::string> words{h.launcher.empty() ? ownExecutable().string() : h.launcher,
+                                 "run",
+                                 part.staged,
+                                 "--part",
+                                 std::to_string(part.number) + "/" + std::to_string(parts_.size()),
+                                 "--peers",
+                                 peers,
+                                 "--domain",
+                                 std::to_string(domain_),
+                                 "--out",
+                                 part.remote_dir,
+                                 "--grace",
+                                 std::to_string(o_.grace_s),
+                                 "--stop-on-eof",
+                                 "--quiet"};
   if (o_.timeout_s) words.insert(words.end(), {"--timeout", std::to_string(*o_.timeout_s)});
   if (!h.lock_dir.empty()) words.insert(words.end(), {"--lock-dir", h.lock_dir});
   std::string command = "exec";
@@ -149,11 +148,11 @@ std::string HostsRun::launchCommand(const Part& part) const {
 }
 
 Status HostsRun::stage(const Part& part) {
-  const std::string command = "mkdir -p " + shellQuoted(part.host.run_root) + " && cat > " +
-                              shellQuoted(part.staged);
-  ChildSpec spec = specOn(part.host, "staging on host " + std::to_string(part.number), command,
-                          paths_.dir / "parts" / ("part-" + std::to_string(part.number) +
-                                                  ".stage.log"));
+  const std::string command =
+      "mkdir -p " + shellQuoted(part.host.run_root) + " && cat > " + shellQuoted(part.staged);
+  ChildSpec spec =
+      specOn(part.host, "staging on host " + std::to_string(part.number), command,
+             paths_.dir / "parts" / ("part-" + std::to_string(part.number) + ".stage.log"));
   spec.stdin_file = paths_.scenario();
   return runToEnd(spec, kStageTimeoutS);
 }
@@ -162,8 +161,8 @@ Status HostsRun::start() {
   for (Part& part : parts_) {
     int pipe_fds[2];
     if (pipe2(pipe_fds, O_CLOEXEC) != 0) return Error{"flip_launch: pipe failed"};
-    ChildSpec spec = specOn(part.host, "part " + std::to_string(part.number),
-                            launchCommand(part), part.log);
+    ChildSpec spec =
+        specOn(part.host, "part " + std::to_string(part.number), launchCommand(part), part.log);
     spec.stdin_fd = pipe_fds[0];
     Result<std::size_t> spawned = group_.spawn(spec);
     ::close(pipe_fds[0]);
@@ -271,8 +270,8 @@ Status HostsRun::fetch(Part& part) {
   if (Status unpacked = runToEnd(unpack, kStageTimeoutS); !unpacked) return unpacked;
   std::filesystem::remove(tar);
   std::filesystem::remove(pack.stderr_log);
-  const std::string clean = "rm -rf -- " + shellQuoted(part.remote_dir) + " " +
-                            shellQuoted(part.staged);
+  const std::string clean =
+      "rm -rf -- " + shellQuoted(part.remote_dir) + " " + shellQuoted(part.staged);
   return runToEnd(specOn(part.host, "cleaning " + name, clean, parts / (name + ".clean.log")),
                   kStageTimeoutS);
 }
@@ -365,8 +364,8 @@ int HostsRun::execute(std::ostream& err) {
     Part part;
     part.number = static_cast<int>(k) + 1;
     part.host = file_.hosts[k];
-    const std::string base = part.host.run_root + "/flip-" + tag + "-part" +
-                             std::to_string(part.number);
+    const std::string base =
+        part.host.run_root + "/flip-" + tag + "-part" + std::to_string(part.number);
     part.remote_dir = base;
     part.staged = base + ".yaml";
     part.log = paths_.dir / "parts" / ("part-" + std::to_string(part.number) + ".log");
@@ -378,7 +377,9 @@ int HostsRun::execute(std::ostream& err) {
   for (const Part& part : parts_) {
     const auto k = static_cast<uint32_t>(part.number - 1);
     say("  part " + std::to_string(part.number) + " on " + part.host.address + " (" +
-        (part.host.local() ? "here" : part.host.ssh.empty() ? "exec" : "ssh " + part.host.ssh) +
+        (part.host.local()       ? "here"
+         : part.host.ssh.empty() ? "exec"
+                                 : "ssh " + part.host.ssh) +
         "): agents " + std::to_string(layout.firstAgent(k)) + ".." +
         std::to_string(layout.firstAgent(k) + layout.agentsOf(k) - 1) +
         (k == 0 ? ", the world and the recorder" : ""));

@@ -139,9 +139,7 @@ ChildBinaries resolveBinaries(const LaunchOptions& o) {
           orDefault(o.agent_bin, (dir / "../agent/flip_agent").lexically_normal())};
 }
 
-Result<scenario::Scenario> loadForRun(const LaunchOptions& options) {
-  return loadOptions(options);
-}
+Result<scenario::Scenario> loadForRun(const LaunchOptions& options) { return loadOptions(options); }
 
 int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
   if (o.hosts_file && o.command == Command::kRun) return runAcrossHosts(o, out, err);
@@ -165,7 +163,8 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
   }
   const int part = o.part ? o.part->first - 1 : 0;
   const protocol::HostLayout hosts(
-      protocol::RunLayout{static_cast<uint32_t>(s.agents.count), static_cast<uint32_t>(kToolSlots)}, s.network.hosts);
+      protocol::RunLayout{static_cast<uint32_t>(s.agents.count), static_cast<uint32_t>(kToolSlots)},
+      s.network.hosts);
   DomainLeaseParams lease_params;
   lease_params.lock_dir = o.lock_dir;
   lease_params.participants = static_cast<int>(hosts.slotsOf(static_cast<uint32_t>(part)));

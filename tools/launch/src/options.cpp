@@ -67,8 +67,7 @@ Result<cli::Parsed<LaunchOptions>> parseCommandLine(const std::vector<std::strin
   run->add_option("--part", part,
                   "K/P: start part K of a run across P hosts (its block of agents; the world "
                   "and the recorder with part 1); needs --peers and --domain");
-  run->add_option("--peers", o.peers,
-                  "A1,...,AP: each part's host address (IPv4), in part order")
+  run->add_option("--peers", o.peers, "A1,...,AP: each part's host address (IPv4), in part order")
       ->delimiter(',');
   run->add_option("--hosts", o.hosts_file,
                   "FILE: start every part of a run across hosts as FILE says (ssh), stop them "

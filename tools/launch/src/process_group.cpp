@@ -113,9 +113,9 @@ Result<ProcessGroup::Pending> ProcessGroup::forkChild(const ChildSpec& spec) {
   const int kWrite = O_WRONLY | O_CREAT | O_TRUNC;
   Result<int> log_fd = openFile(spec.log, kWrite);
   if (!log_fd) return log_fd.error();
-  Result<int> err_fd = spec.stderr_log.empty() ? Result<int>(*log_fd)
-                                               : openFile(spec.stderr_log, kWrite);
-  Result<int> in_fd = spec.stdin_fd >= 0          ? Result<int>(spec.stdin_fd)
+  Result<int> err_fd =
+      spec.stderr_log.empty() ? Result<int>(*log_fd) : openFile(spec.stderr_log, kWrite);
+  Result<int> in_fd = spec.stdin_fd >= 0        ? Result<int>(spec.stdin_fd)
                       : spec.stdin_file.empty() ? openFile("/dev/null", O_RDONLY)
                                                 : openFile(spec.stdin_file, O_RDONLY);
   const auto closeOwn = [&] {

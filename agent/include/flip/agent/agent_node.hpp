@@ -15,8 +15,8 @@
 
 #include "flip/agent/broadcast_repeats.hpp"
 #include "flip/agent/mission.hpp"
-#include "flip/agent/part_exit.hpp"
 #include "flip/agent/options.hpp"
+#include "flip/agent/part_exit.hpp"
 #include "flip/agent/prestart_broadcast.hpp"
 #include "flip/agent/progress_monitor.hpp"
 #include "flip/agent/replan_schedule.hpp"

@@ -99,7 +99,7 @@ class EsdfMap final : public planning::DistanceField {
   Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
   Eigen::Vector3i size_ = Eigen::Vector3i::Zero();
   double resolution_ = 0.0;
-  std::vector<float> owned_;           // the values when built here
+  std::vector<float> owned_;            // the values when built here
   std::shared_ptr<const void> viewed_;  // keeps viewed values alive (fromBytes)
   const float* values_ = nullptr;       // owned_.data() or into viewed memory
   std::size_t cell_count_ = 0;

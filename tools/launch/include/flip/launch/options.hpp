@@ -35,8 +35,8 @@ struct LaunchOptions {
   // A run across hosts (docs/processes.md, "Across hosts"). --part K/P with --peers A1,...,AP
   // starts host K's share of the run (1-based) and sets network.hosts; --hosts FILE starts every
   // part where the file says (over ssh) and merges their run directories.
-  std::optional<std::pair<int, int>> part;  // --part K/P: K, P
-  std::vector<std::string> peers;           // --peers: one IPv4 address per part, in order
+  std::optional<std::pair<int, int>> part;          // --part K/P: K, P
+  std::vector<std::string> peers;                   // --peers: one IPv4 address per part, in order
   std::optional<std::filesystem::path> hosts_file;  // --hosts FILE
   // --stop-on-eof: end of standard input stops the run like SIGHUP (how --hosts stops a part).
   bool stop_on_eof = false;

@@ -14,9 +14,9 @@
 namespace flip::launch {
 
 struct ShmCleanReport {
-  int removed = 0;  // stale Fast DDS files unlinked
+  int removed = 0;         // stale Fast DDS files unlinked
   int caches_removed = 0;  // distance field cache files of the run unlinked
-  int in_use = 0;   // matching files kept because a live process maps or opened them
+  int in_use = 0;          // matching files kept because a live process maps or opened them
   std::vector<std::string> errors;  // files that could not be removed, with the reason
 };
 

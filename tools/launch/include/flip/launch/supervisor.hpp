@@ -39,7 +39,7 @@ struct SupervisorParams {
   int part = 0;
   int parts = 1;
   int first_agent = 0;
-  int part_agents = -1;     // -1: all `agents`
+  int part_agents = -1;      // -1: all `agents`
   bool stop_on_eof = false;  // end of standard input stops the run like SIGHUP
   std::filesystem::path world_bin;
   std::filesystem::path recorder_bin;
