@@ -5,7 +5,6 @@
 #include <octomap/OcTree.h>
 
 #include <fstream>
-#include <optional>
 #include <sstream>
 #include <thread>
 #include <vector>
@@ -47,20 +46,24 @@ TEST(EsdfCache, OneProcessBuildsAndTheOthersMapItsFileWithTheSameValues) {
   EXPECT_TRUE(std::filesystem::exists(dir.path() / (esdfCacheName(map) + ".bin")));
   // Agents of a host asking at once: none builds again.
   std::vector<std::thread> agents;
-  std::vector<std::optional<Result<CachedField>>> got(4);
-  for (std::size_t i = 0; i < got.size(); ++i) {
-    agents.emplace_back([&, i] { got[i].emplace(cachedObstacleField(map, dir.path())); });
+  std::vector<std::unique_ptr<world::EsdfMap>> fields(4);
+  std::vector<int> built_here(fields.size(), -1);
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    agents.emplace_back([&, i] {
+      Result<CachedField> got = cachedObstacleField(map, dir.path());
+      if (!got) return;
+      built_here[i] = got->built_here ? 1 : 0;
+      fields[i] = std::move(got->field);
+    });
   }
   for (auto& a : agents) a.join();
   auto own = buildObstacleField(map);
   ASSERT_TRUE(own.ok());
-  for (const auto& slot : got) {
-    ASSERT_TRUE(slot.has_value());
-    const Result<CachedField>& g = *slot;
-    ASSERT_TRUE(g.ok()) << g.error().message;
-    EXPECT_FALSE(g->built_here);
-    for (const Eigen::Vector3d p : {Eigen::Vector3d(0.5, 0.0, 1.0), Eigen::Vector3d(-2, 1, 0.3)}) {
-      EXPECT_EQ(distanceAt(*g->field, p), distanceAt(**own, p));
+  for (std::size_t i = 0; i < fields.size(); ++i) {
+    ASSERT_NE(fields[i], nullptr) << i;
+    EXPECT_EQ(built_here[i], 0) << i;
+    for (const Eigen::Vector3d& p : {Eigen::Vector3d(0.5, 0.0, 1.0), Eigen::Vector3d(-2, 1, 0.3)}) {
+      EXPECT_EQ(distanceAt(*fields[i], p), distanceAt(**own, p));
     }
   }
 }
