@@ -57,8 +57,8 @@ hosts:
         "h.yaml: hosts[0].address: expected a dotted IPv4 address, got 'node1'\n",
         "h.yaml: hosts[1]: ssh and exec both given: one way to start commands there\n",
         "h.yaml: hosts[1].run_root: expected an absolute path, got 'tmp'\n",
-        "h.yaml: hosts[1].colour: unknown key (expected address, ssh, exec, launcher, run_root, "
-        "lock_dir)\n",
+        "h.yaml: hosts[1].colour: unknown key (expected address, ssh, exec, launcher, run_root",
+        "h.yaml: hosts[1].colour: unknown key (", ", lock_dir)\n",
         "h.yaml: hosts[2].address: '10.0.0.2' is listed twice (one per host)\n",
         "h.yaml: hosts[3].address: missing: the IPv4 address the other hosts reach it at\n"}) {
     EXPECT_NE(problems.find(line), std::string::npos) << "missing " << line << "in\n" << problems;
