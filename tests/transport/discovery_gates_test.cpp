@@ -5,6 +5,8 @@
 
 #include <chrono>
 #include <cstdint>
+#include <memory>
+#include <unordered_map>
 #include <vector>
 
 #include "announcement_gate.hpp"
@@ -240,13 +242,15 @@ TEST(HeartbeatGate, SuppressesOnlyWhatThePeerAlreadyHolds) {
   EXPECT_EQ(gate.suppressed(), 2u);
 }
 
-// Both gates behind one component: ports 7410 + 2 i are participant i's metatraffic ports.
+// Both gates behind one component: 127.0.0.1:7410 + 2 i is participant i's metatraffic port, for
+// participants 0..31.
 DiscoveryGateParams bothGates() {
   DiscoveryGateParams p;
   p.announcement_min_interval = 3000ms;
   p.heartbeat_refresh = 10000ms;
-  p.first_metatraffic_port = 7410;
-  p.participant_gain = 2;
+  auto peers = std::make_shared<std::unordered_map<uint64_t, uint32_t>>();
+  for (uint32_t i = 0; i < 32; ++i) (*peers)[destinationKey(0x7f000001, 7410 + 2 * i)] = i;
+  p.peer_of_destination = peers;
   return p;
 }
 

@@ -8,7 +8,6 @@
 namespace flip::transport::detail {
 
 DiscoveryGates::DiscoveryGates(const DiscoveryGateParams& params) : params_(params) {
-  params_.participant_gain = std::max<uint32_t>(1, params_.participant_gain);
   if (!params_.senders) {
     params_.senders = std::make_shared<protocol::SenderDirectory>();
   }
@@ -40,16 +39,10 @@ std::optional<DiscoveryGates::Outgoing> DiscoveryGates::classify(const uint8_t* 
 }
 
 std::optional<uint32_t> DiscoveryGates::peerOf(uint32_t ipv4, uint32_t port) const {
-  if (params_.peer_of_destination) {
-    const auto found = params_.peer_of_destination->find(destinationKey(ipv4, port));
-    if (found == params_.peer_of_destination->end()) return std::nullopt;
-    return found->second;
-  }
-  const uint32_t first = params_.first_metatraffic_port;
-  if (port < first || (port - first) % params_.participant_gain != 0) {
-    return std::nullopt;
-  }
-  return (port - first) / params_.participant_gain;
+  if (!params_.peer_of_destination) return std::nullopt;
+  const auto found = params_.peer_of_destination->find(destinationKey(ipv4, port));
+  if (found == params_.peer_of_destination->end()) return std::nullopt;
+  return found->second;
 }
 
 bool DiscoveryGates::allow(const Outgoing& datagram, uint32_t ipv4, uint32_t port,

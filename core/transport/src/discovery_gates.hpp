@@ -30,11 +30,9 @@ struct DiscoveryGateParams {
   // Heartbeat gate (HeartbeatGate's refresh); zero = off.
   std::chrono::milliseconds heartbeat_refresh{0};
   // Who a destination is: destinationKey(ipv4, metatraffic port) -> participant index, for every
-  // participant of the run on every host. Without it (a single host's tests) a destination port
-  // maps to participant index k when it is first_metatraffic_port + participant_gain * k.
+  // participant of the run on every host. A destination outside it is no run participant (and
+  // nothing maps to one when it is null).
   std::shared_ptr<const std::unordered_map<uint64_t, uint32_t>> peer_of_destination;
-  uint32_t first_metatraffic_port = 0;
-  uint32_t participant_gain = 2;
   // Who sent an arriving datagram; null = FLIP prefixes only (a plain run).
   std::shared_ptr<const protocol::SenderDirectory> senders;
   // This participant's GUID prefix (all zero: not known). Once known, only traffic addressed to
