@@ -102,7 +102,6 @@ Result<std::unique_ptr<AgentNode>> AgentNode::create(const AgentOptions& options
   const protocol::RunLayout run_layout{static_cast<uint32_t>(sc.agents.count)};
   if (protocol::HostLayout(run_layout, sc.network.hosts).partOf(options.agent_id) != 0) {
     node->part_exit_.emplace();
-    node->recorder_index_ = run_layout.recorderIndex();
   }
   node->io_ = std::make_unique<Endpoints>();
   Endpoints& io = *node->io_;
@@ -154,23 +153,15 @@ void AgentNode::onMap(const protocol::ObstacleMap& map) {
   if (esdf_ && map_digest_ && *map_digest_ == std::make_pair(map.version, digest)) return;
   map_digest_ = std::make_pair(map.version, digest);
   const double t0 = steadySeconds();
-  bool built_here = true;
-  if (options_.esdf_cache) {
-    auto cached = cachedObstacleField(map, defaultEsdfCacheDir());
-    if (!cached) {
-      log("map rejected: " + cached.error().message);
-      return;
-    }
-    esdf_ = std::move(cached->field);
-    built_here = cached->built_here;
-  } else {
-    auto field = buildObstacleField(map);
-    if (!field) {
-      log("map rejected: " + field.error().message);
-      return;
-    }
-    esdf_ = std::move(*field);
+  Result<CachedField> field = options_.esdf_cache
+                                  ? cachedObstacleField(map, defaultEsdfCacheDir())
+                                  : ownObstacleField(map);
+  if (!field) {
+    log("map rejected: " + field.error().message);
+    return;
   }
+  esdf_ = std::move(field->field);
+  const bool built_here = field->built_here;
   char buf[160];
   std::snprintf(buf, sizeof buf, "map v%u after %.1f s: ESDF %.1f MiB %s, %.0f ms", map.version,
                 t0 - created_s_, esdf_->memoryBytes() / 1048576.0, built_here ? "built" : "shared",
@@ -380,7 +371,8 @@ void AgentNode::waitForStart(double wall_now) {
 
 bool AgentNode::recorderPresent() const {
   const std::vector<uint32_t> peers = participant_->discoveredIndices();
-  return std::binary_search(peers.begin(), peers.end(), recorder_index_);
+  const uint32_t recorder = protocol::RunLayout{static_cast<uint32_t>(agents_)}.recorderIndex();
+  return std::binary_search(peers.begin(), peers.end(), recorder);
 }
 
 int AgentNode::run(const std::atomic<bool>& stop) {
@@ -392,7 +384,8 @@ int AgentNode::run(const std::atomic<bool>& stop) {
     if (awaiting_body_) continue;  // a restart publishes nothing before it knows where it is
     const double now = steadySeconds();
     // After the stop the world's clock no longer runs: this check comes first.
-    if (part_exit_ && part_exit_->due(now, recorderPresent())) {
+    // The recorder is looked for only once the stop came (a discovery query per loop otherwise).
+    if (part_exit_ && part_exit_->stopped() && part_exit_->due(now, recorderPresent())) {
       log("the flight is over and the recorder has left: leaving (an agent of another host)");
       break;
     }

@@ -122,12 +122,18 @@ Result<CachedField> cachedObstacleField(const protocol::ObstacleMap& map,
   if (lock.get() >= 0 && flock(lock.get(), LOCK_EX) == 0) {
     if (auto cached = readCached(file)) return CachedField{std::move(cached), false};
   }
-  auto built = buildObstacleField(map);
-  if (!built) return built.error();
-  if (lock.get() >= 0 && writeCached(**built, file)) {
+  Result<CachedField> built = ownObstacleField(map);
+  if (!built) return built;
+  if (lock.get() >= 0 && writeCached(*built->field, file)) {
     // Serve this process from the shared file too, so its pages are the host's one copy.
     if (auto cached = readCached(file)) return CachedField{std::move(cached), true};
   }
+  return built;
+}
+
+Result<CachedField> ownObstacleField(const protocol::ObstacleMap& map) {
+  auto built = buildObstacleField(map);
+  if (!built) return built.error();
   return CachedField{std::move(*built), true};
 }
 

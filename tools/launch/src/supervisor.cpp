@@ -363,21 +363,6 @@ RunReport Run::execute() {
       event("flip_launch: standard input ended: stopping the run");
       break;
     }
-    if (!hasServices()) {
-      // Another host's part: its agents leave by themselves once the flight is over.
-      handleEnded();
-      if (!agentsRunning()) {
-        orderly = true;
-        if (report_.crashed + report_.killed > 0) report_.outcome = RunOutcome::kProcessFailed;
-        event("every agent of part " + std::to_string(p_.part + 1) + "/" +
-              std::to_string(p_.parts) + " has left");
-        break;
-      }
-      if (report_.crashed > 0) {
-        report_.outcome = RunOutcome::kProcessFailed;
-        break;
-      }
-    }
     if (!report_.ready && std::filesystem::exists(p_.paths.ready())) {
       report_.ready = true;
       report_.ready_after_s = elapsed();
@@ -389,6 +374,20 @@ RunReport Run::execute() {
       orderly = world_finished_;
       if (!world_finished_) report_.outcome = RunOutcome::kProcessFailed;
       break;
+    }
+    if (!hasServices()) {
+      // Another host's part: its agents leave by themselves once the flight is over.
+      if (!agentsRunning()) {
+        orderly = true;
+        if (report_.crashed + report_.killed > 0) report_.outcome = RunOutcome::kProcessFailed;
+        event("every agent of part " + std::to_string(p_.part + 1) + "/" +
+              std::to_string(p_.parts) + " has left");
+        break;
+      }
+      if (report_.crashed > 0) {
+        report_.outcome = RunOutcome::kProcessFailed;
+        break;
+      }
     }
     if (elapsed() >= p_.timeout_s) {
       report_.outcome = RunOutcome::kTimedOut;

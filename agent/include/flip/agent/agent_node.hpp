@@ -88,7 +88,6 @@ class AgentNode {
   SimClockFollower clock_;
   // Set when this agent flies on a host other than the run's first (network.hosts).
   std::optional<PartExit> part_exit_;
-  uint32_t recorder_index_ = 0;
 
   std::unique_ptr<transport::Participant> participant_;
   std::unique_ptr<Endpoints> io_;

@@ -31,5 +31,7 @@ struct CachedField {
 // field of this process's own (the run goes on, only without sharing).
 Result<CachedField> cachedObstacleField(const protocol::ObstacleMap& map,
                                         const std::filesystem::path& dir);
+// The field of `map` built by this process alone, without the cache (FLIP_ESDF_CACHE=0).
+Result<CachedField> ownObstacleField(const protocol::ObstacleMap& map);
 
 }  // namespace flip::agent

@@ -16,6 +16,7 @@ class PartExit {
   void stopped(double now) {
     if (!stopped_at_) stopped_at_ = now;
   }
+  bool stopped() const { return stopped_at_.has_value(); }
   // True when the agent should leave: stopped, and the recorder gone or the linger over.
   bool due(double now, bool recorder_present) const {
     return stopped_at_ && (!recorder_present || now - *stopped_at_ >= linger_s_);
