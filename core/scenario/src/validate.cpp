@@ -191,8 +191,8 @@ void checkHosts(const Scenario& s, Diagnostics& diag) {
   }
   // Process faults are timed by the launcher on the recorder's progress.json, which only the
   // first host has.
-  const protocol::HostLayout layout(static_cast<uint32_t>(s.agents.count),
-                                    static_cast<uint32_t>(s.agents.count) + 3, hosts);
+  const protocol::HostLayout layout(protocol::RunLayout{static_cast<uint32_t>(s.agents.count)},
+                                    hosts);
   for (std::size_t i = 0; i < s.process_faults.size(); ++i) {
     const ProcessFaultSpec& f = s.process_faults[i];
     const int agent = f.agent;

@@ -211,6 +211,7 @@ void HostsRun::supervise() {
   const auto start = Clock::now();
   std::optional<double> first_ended_at;
   std::optional<double> stopped_at;
+  bool terminated = false;
   for (;;) {
     const int sig = signals_.wait(0.1);
     if (isStopSignal(sig)) {
@@ -242,10 +243,10 @@ void HostsRun::supervise() {
       stopParts("wall timeout reached");
     }
     if (stopping_ && !stopped_at) stopped_at = since(start);
-    if (stopped_at && since(start) - *stopped_at > 2 * o_.grace_s + 10.0) {
+    if (stopped_at && !terminated && since(start) - *stopped_at > 2 * o_.grace_s + 10.0) {
       say("flip_launch: parts did not stop after their input closed: terminating them");
       group_.terminateAll();
-      stopped_at = since(start) + 1e9;  // once
+      terminated = true;
     }
   }
   group_.killAll(5.0);
@@ -331,13 +332,13 @@ void HostsRun::merge() {
 
 int HostsRun::execute(std::ostream& err) {
   // The domain: given, or the first this host has free (each part locks it on its host).
+  const protocol::HostLayout layout(protocol::RunLayout{static_cast<uint32_t>(s_.agents.count)},
+                                    s_.network.hosts);
   if (o_.domain || file_.domain) {
     domain_ = o_.domain ? *o_.domain : *file_.domain;
   } else {
     DomainLeaseParams lease_params;
     lease_params.lock_dir = o_.lock_dir;
-    const protocol::HostLayout layout(protocol::RunLayout{static_cast<uint32_t>(s_.agents.count)},
-                                      s_.network.hosts);
     lease_params.participants = static_cast<int>(layout.slotsOf(0));
     auto lease = DomainLease::acquire(lease_params);
     if (!lease) {
@@ -357,8 +358,6 @@ int HostsRun::execute(std::ostream& err) {
     err << written.error().message << "\n";
     return kExitFailed;
   }
-  const protocol::HostLayout layout(protocol::RunLayout{static_cast<uint32_t>(s_.agents.count)},
-                                    s_.network.hosts);
   const std::string tag = paths_.dir.filename().string() + "-" + std::to_string(getpid());
   for (std::size_t k = 0; k < file_.hosts.size(); ++k) {
     Part part;
