@@ -153,9 +153,8 @@ void AgentNode::onMap(const protocol::ObstacleMap& map) {
   if (esdf_ && map_digest_ && *map_digest_ == std::make_pair(map.version, digest)) return;
   map_digest_ = std::make_pair(map.version, digest);
   const double t0 = steadySeconds();
-  Result<CachedField> field = options_.esdf_cache
-                                  ? cachedObstacleField(map, defaultEsdfCacheDir())
-                                  : ownObstacleField(map);
+  Result<CachedField> field =
+      options_.esdf_cache ? cachedObstacleField(map, defaultEsdfCacheDir()) : ownObstacleField(map);
   if (!field) {
     log("map rejected: " + field.error().message);
     return;

@@ -12,18 +12,10 @@
 #include <utility>
 
 #include "flip/agent/obstacle_field.hpp"
+#include "flip/common/fnv1a.hpp"
 
 namespace flip::agent {
 namespace {
-
-constexpr uint64_t kFnvOffset = 0xcbf29ce484222325ull;
-constexpr uint64_t kFnvPrime = 0x100000001b3ull;
-
-uint64_t fnv1a(uint64_t hash, const void* data, std::size_t size) {
-  const auto* bytes = static_cast<const uint8_t*>(data);
-  for (std::size_t i = 0; i < size; ++i) hash = (hash ^ bytes[i]) * kFnvPrime;
-  return hash;
-}
 
 // Closes a descriptor when it goes out of scope (and releases its flock with it).
 class Fd {
@@ -100,7 +92,7 @@ std::filesystem::path defaultEsdfCacheDir() {
 
 std::string esdfCacheName(const protocol::ObstacleMap& map) {
   const world::EsdfParams p = esdfParamsFor(map);
-  uint64_t h = fnv1a(kFnvOffset, map.octomap_binary.data(), map.octomap_binary.size());
+  uint64_t h = fnv1a(kFnv1aOffset, map.octomap_binary.data(), map.octomap_binary.size());
   const double grid[] = {p.bounds.min.x(), p.bounds.min.y(), p.bounds.min.z(),
                          p.bounds.max.x(), p.bounds.max.y(), p.bounds.max.z(),
                          p.resolution_m,   p.floor_z_m,      p.ceiling_z_m};

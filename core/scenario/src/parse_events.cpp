@@ -1,7 +1,7 @@
 // Readers for the network, faults and commands sections of a scenario file.
 #include "sections.hpp"
 
-#include <arpa/inet.h>
+#include "flip/common/ipv4.hpp"
 
 #include <algorithm>
 #include <charconv>
@@ -131,8 +131,7 @@ void readHosts(const YAML::Node& node, const std::string& path, Diagnostics& dia
   if (!isListOrAbsent(node, path, "IPv4 addresses, one per host", diag, kMaxHosts)) return;
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string field = indexPath(path, i);
-    in_addr parsed{};
-    if (!node[i].IsScalar() || inet_pton(AF_INET, node[i].Scalar().c_str(), &parsed) != 1) {
+    if (!node[i].IsScalar() || !isIpv4(node[i].Scalar())) {
       diag.add(field, "expected a dotted IPv4 address such as 10.0.0.2, got " + describe(node[i]));
       continue;
     }

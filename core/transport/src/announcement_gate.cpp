@@ -1,7 +1,7 @@
 // The announcement gate's bookkeeping and the SPDP datagram hash.
 #include "announcement_gate.hpp"
 
-#include "fnv1a.hpp"
+#include "flip/common/fnv1a.hpp"
 #include "rtps_wire.hpp"
 
 namespace flip::transport::detail {

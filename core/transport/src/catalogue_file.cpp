@@ -13,7 +13,7 @@
 #include <fstream>
 #include <string>
 
-#include "fnv1a.hpp"
+#include "flip/common/fnv1a.hpp"
 
 namespace flip::transport::detail {
 namespace {

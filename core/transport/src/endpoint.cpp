@@ -11,7 +11,7 @@
 #include <limits>
 #include <type_traits>
 
-#include "fnv1a.hpp"
+#include "flip/common/fnv1a.hpp"
 #include "participant_core.hpp"
 #include "static_discovery.hpp"
 #include "topic_traits.hpp"

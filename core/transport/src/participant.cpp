@@ -1,6 +1,5 @@
 // Participant factory: XML profiles (user first, built-in last), run identity (participant id,
 // GUID prefix), unicast peers without multicast, port-range checks, and the emulated UDPv4.
-#include <arpa/inet.h>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <unistd.h>
@@ -21,6 +20,7 @@
 #include "catalogue_file.hpp"
 #include "census_transport.hpp"
 #include "discovery_gates.hpp"
+#include "flip/common/ipv4.hpp"
 #include "gated_transport.hpp"
 #include "participant_core.hpp"
 #include "static_discovery.hpp"
@@ -32,11 +32,6 @@ namespace {
 namespace dds = eprosima::fastdds::dds;
 namespace rtps = eprosima::fastdds::rtps;
 namespace frtps = eprosima::fastrtps::rtps;
-
-bool isIpv4(const std::string& address) {
-  in_addr parsed{};
-  return inet_pton(AF_INET, address.c_str(), &parsed) == 1;
-}
 
 // Loads ./DEFAULT_FASTRTPS_PROFILES.xml and $FASTRTPS_DEFAULT_PROFILES_FILE (Fast DDS's own
 // rules), then `file`, then the built-in profile: the first profile of a name wins, so users
@@ -150,10 +145,8 @@ std::shared_ptr<const std::unordered_map<uint64_t, uint32_t>> metatrafficDestina
   const protocol::HostLayout hosts = hostLayoutOf(config);
   auto table = std::make_shared<std::unordered_map<uint64_t, uint32_t>>();
   for (uint32_t i = 0; i < config.participant_count; ++i) {
-    in_addr address{};
-    inet_pton(AF_INET, hosts.addressOf(i).c_str(), &address);
     const uint32_t meta_port = port.getUnicastPort(config.domain_id, hosts.slotOf(i));
-    (*table)[detail::destinationKey(ntohl(address.s_addr), meta_port)] = i;
+    (*table)[detail::destinationKey(parseIpv4(hosts.addressOf(i)).value_or(0), meta_port)] = i;
   }
   return table;
 }

@@ -1,7 +1,8 @@
 // Reading and checking the hosts file of a run across hosts.
 #include "flip/launch/hosts_file.hpp"
 
-#include <arpa/inet.h>
+#include "flip/common/ipv4.hpp"
+
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -38,11 +39,6 @@ std::string shown(const YAML::Node& node) {
   if (node.IsSequence()) return "a list";
   if (node.IsMap()) return "a map";
   return "nothing";
-}
-
-bool isIpv4(const std::string& text) {
-  in_addr parsed{};
-  return inet_pton(AF_INET, text.c_str(), &parsed) == 1;
 }
 
 // A scalar that is a plain word: no control characters (it ends up in a command line).

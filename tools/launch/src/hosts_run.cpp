@@ -12,6 +12,7 @@
 #include <map>
 #include <optional>
 
+#include "flip/common/own_executable.hpp"
 #include "flip/launch/blocked_signals.hpp"
 #include "flip/launch/domain_lease.hpp"
 #include "flip/launch/launcher.hpp"
@@ -31,10 +32,10 @@ constexpr double kStageTimeoutS = 120.0;  // copying the scenario to a host, fet
 // recorder has gone, at most 30 s after the stop); then their standard input is closed.
 constexpr double kOtherPartsLingerS = 45.0;
 
-std::filesystem::path ownExecutable() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::filesystem::path("flip_launch") : exe;
+// This flip_launch, for hosts that do not name theirs (or the name, found in PATH there).
+std::string launcherPath() {
+  const std::filesystem::path self = ownExecutable();
+  return self.empty() ? "flip_launch" : self.string();
 }
 
 double since(Clock::time_point start) {
@@ -125,7 +126,7 @@ std::string HostsRun::launchCommand(const Part& part) const {
   const HostEntry& h = part.host;
   std::string peers;
   for (const HostEntry& other : file_.hosts) peers += (peers.empty() ? "" : ",") + other.address;
-  std::vector<std::string> words{h.launcher.empty() ? ownExecutable().string() : h.launcher,
+  std::vector<std::string> words{h.launcher.empty() ? launcherPath() : h.launcher,
                                  "run",
                                  part.staged,
                                  "--part",

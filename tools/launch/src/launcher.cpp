@@ -1,6 +1,7 @@
 // flip_launch commands: validation, domain lease, run directory, supervision and the summary.
 #include "flip/launch/launcher.hpp"
 
+#include "flip/common/own_executable.hpp"
 #include "flip/launch/domain_lease.hpp"
 #include "flip/launch/hosts_run.hpp"
 #include "flip/launch/shm_cleaner.hpp"
@@ -28,9 +29,8 @@ constexpr int kExitInvalid = 2;
 constexpr int kToolSlots = 1;  // participant indices after the recorder (protocol::RunLayout)
 
 std::filesystem::path ownDirectory() {
-  std::error_code ec;
-  const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  return ec ? std::filesystem::current_path() : exe.parent_path();
+  const std::filesystem::path self = ownExecutable();
+  return self.empty() ? std::filesystem::current_path() : self.parent_path();
 }
 
 std::filesystem::path orDefault(const std::filesystem::path& given,

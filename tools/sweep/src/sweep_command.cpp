@@ -1,6 +1,7 @@
 // flip_sweep: check the sweep, open its directory, fly the missing runs, write the results.
 #include "flip/sweep/sweep_command.hpp"
 
+#include "flip/common/own_executable.hpp"
 #include "flip/launch/run_files.hpp"
 #include "flip/scenario/sweep.hpp"
 #include "flip/sweep/results.hpp"
@@ -36,9 +37,8 @@ fs::path defaultOut(const std::string& name) {
 }
 
 fs::path besideSelf(const std::string& name) {
-  std::error_code ec;
-  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
-  return ec ? fs::path(name) : self.parent_path() / name;
+  const fs::path self = ownExecutable();
+  return self.empty() ? fs::path(name) : self.parent_path() / name;
 }
 
 std::string firstLineWith(const char* file, const std::string& key) {

@@ -1,11 +1,12 @@
-// FNV-1a, 64 bits: the transport's hash for writer keys, SPDP contents and catalogue file names
-// (fast and stable across processes and runs; not for anything an attacker must not collide).
+// FNV-1a, 64 bits: the hash for the transport's writer keys, SPDP contents and catalogue file
+// names and for the agents' distance field cache names (fast and stable across processes and
+// runs; not for anything an attacker must not collide).
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 
-namespace flip::transport::detail {
+namespace flip {
 
 inline constexpr uint64_t kFnv1aOffset = 0xCBF29CE484222325ull;
 
@@ -18,4 +19,4 @@ inline uint64_t fnv1a(uint64_t hash, const void* data, size_t size) {
   return hash;
 }
 
-}  // namespace flip::transport::detail
+}  // namespace flip
