@@ -2,36 +2,19 @@
 #include "flip/agent/esdf_cache.hpp"
 
 #include <gtest/gtest.h>
-#include <octomap/OcTree.h>
 
 #include <fstream>
-#include <sstream>
 #include <thread>
 #include <vector>
 
+#include "column_map.hpp"
 #include "flip/agent/obstacle_field.hpp"
 #include "flip_test/temp_dir.hpp"
 
 namespace flip::agent {
 namespace {
 
-protocol::ObstacleMap mapWithAColumn(double x0) {
-  octomap::OcTree tree(0.1);
-  for (double z = 0.05; z < 2.0; z += 0.1) {
-    for (double x = x0 - 0.25; x <= x0 + 0.25; x += 0.1) {
-      for (double y = -0.25; y <= 0.25; y += 0.1) tree.updateNode(octomap::point3d(x, y, z), true);
-    }
-  }
-  std::ostringstream bytes;
-  tree.writeBinary(bytes);
-  const std::string b = bytes.str();
-  protocol::ObstacleMap map;
-  map.resolution = 0.1;
-  map.bounds_min = Eigen::Vector3d(-3, -3, 0);
-  map.bounds_max = Eigen::Vector3d(3, 3, 2);
-  map.octomap_binary.assign(b.begin(), b.end());
-  return map;
-}
+protocol::ObstacleMap mapWithAColumn(double x0) { return testing::mapWithAColumn(x0, 2.0, 3.0); }
 
 double distanceAt(const world::EsdfMap& field, const Eigen::Vector3d& p) {
   return field.distance(p, nullptr);

@@ -2,34 +2,14 @@
 #include "flip/agent/obstacle_field.hpp"
 
 #include <gtest/gtest.h>
-#include <octomap/OcTree.h>
 
-#include <sstream>
-
+#include "column_map.hpp"
 #include "flip/world/map_io.hpp"
 
 namespace flip::agent {
 namespace {
 
-protocol::ObstacleMap mapWithAColumn() {
-  octomap::OcTree tree(0.1);
-  for (double z = 0.05; z < 3.0; z += 0.1) {
-    for (double x = -0.25; x <= 0.25; x += 0.1) {
-      for (double y = -0.25; y <= 0.25; y += 0.1) {
-        tree.updateNode(octomap::point3d(x, y, z), true);
-      }
-    }
-  }
-  std::ostringstream bytes;
-  tree.writeBinary(bytes);
-  const std::string b = bytes.str();
-  protocol::ObstacleMap map;
-  map.resolution = 0.1;
-  map.bounds_min = Eigen::Vector3d(-5, -5, 0);
-  map.bounds_max = Eigen::Vector3d(5, 5, 3);
-  map.octomap_binary.assign(b.begin(), b.end());
-  return map;
-}
+protocol::ObstacleMap mapWithAColumn() { return testing::mapWithAColumn(0.0, 3.0, 5.0); }
 
 TEST(ObstacleFieldTest, TheGridCoversTheBoundsPlusTheMarginOnCellCorners) {
   protocol::ObstacleMap map;
