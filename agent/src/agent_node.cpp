@@ -60,7 +60,9 @@ AgentNode::AgentNode(const AgentOptions& options, const scenario::Scenario& scen
                     : params.replan_period_s * options.agent_id / scenario.agents.count),
       prestart_(scenario.agents.count),
       repeats_(params.repeat_count, params.repeat_interval_s),
-      clock_(SimClockFollowerParams{scenario.world.clock.real_time_factor}),
+      clock_(
+          SimClockFollowerParams{.real_time_factor = scenario.world.clock.real_time_factor,
+                                 .sample_interval_s = scenario.world.clock.clockSampleInterval()}),
       created_s_(steadySeconds()),
       lockstep_(scenario.world.clock.lockstep) {}
 
@@ -214,11 +216,15 @@ void AgentNode::takeInputs() {
     io_->trajectories->setSimTime(sim_time_);
     participant_->setSimTime(sim_time_);  // windowed link rules of the emulated network
   } else if (clock_seen_) {
-    // No tick: the world may be down (a restart); the swarm flies on on its own clock.
+    // Between the world's samples the clock runs on; without them for long the world may be
+    // down (a restart), and the swarm flies on on its own clock.
     const bool was = clock_.extrapolating();
+    const double before = sim_time_;
     sim_time_ = clock_.now(steadySeconds());
-    if (clock_.extrapolating()) {
-      if (!was) log("no clock tick for 1 s: keeping time from t = " + std::to_string(sim_time_));
+    if (clock_.extrapolating() && !was) {
+      log("no clock tick for 1 s: keeping time from t = " + std::to_string(sim_time_));
+    }
+    if (sim_time_ != before) {
       io_->trajectories->setSimTime(sim_time_);
       participant_->setSimTime(sim_time_);
     }
@@ -361,7 +367,9 @@ void AgentNode::waitForStart(double wall_now) {
   // Before the start: hover at the start position and say whether the map is in.
   const std::uint8_t status = protocol::toCode(esdf_ ? protocol::AgentStatus::kReady
                                                      : protocol::AgentStatus::kWaitingForMap);
-  const PreStartState state{status, others_.size(), io_->trajectory_out->matchedReaders()};
+  const bool complete = esdf_ && static_cast<int>(others_.size()) + 1 == agents_;
+  const PreStartState state{status, others_.size(), io_->trajectory_out->matchedReaders(),
+                            complete};
   if (!mission_.started() && prestart_.due(state, wall_now)) {
     committed_.setStartTime(std::max(0.0, sim_time_));
     publish(sim_time_, status, nullptr);

@@ -10,7 +10,8 @@ PreStartBroadcast::PreStartBroadcast(int agents)
 
 bool PreStartBroadcast::due(const PreStartState& state, double now_s) {
   const double since = now_s - last_s_;
-  if (since < kRefreshS && (state == told_ || since < min_gap_s_)) {
+  const bool newly_complete = state.complete && !told_.complete;
+  if (!newly_complete && since < kRefreshS && (state == told_ || since < min_gap_s_)) {
     return false;
   }
   last_s_ = now_s;

@@ -1,4 +1,4 @@
-// The world's ticks, extrapolated at the real-time factor while they are missing.
+// The world's clock samples, run on at the real-time factor between and without them.
 #include "flip/agent/sim_clock_follower.hpp"
 
 #include <algorithm>
@@ -7,8 +7,9 @@ namespace flip::agent {
 
 void SimClockFollower::onTick(double sim_time, bool running, bool lockstep, double wall_s) {
   last_tick_wall_s_ = wall_s;
-  last_tick_sim_ = std::max(sim_time, sim_);
-  sim_ = last_tick_sim_;
+  // Anchored on the world's time, not on the agent's: a lead never grows from sample to sample.
+  last_tick_sim_ = sim_time;
+  sim_ = std::max(sim_time, sim_);
   running_ = running;
   lockstep_ = lockstep;
   extrapolating_ = false;
@@ -17,10 +18,14 @@ void SimClockFollower::onTick(double sim_time, bool running, bool lockstep, doub
 double SimClockFollower::now(double wall_s) {
   if (!last_tick_wall_s_ || !running_ || lockstep_) return sim_;
   const double silent = wall_s - *last_tick_wall_s_;
-  if (silent < params_.silence_s) return sim_;
+  const double run_on = params_.real_time_factor * silent;
+  if (silent < params_.silence_s) {
+    sim_ = std::max(sim_, last_tick_sim_ + std::min(run_on, params_.sample_interval_s));
+    return sim_;
+  }
   if (!extrapolating_) ++silences_;
   extrapolating_ = true;
-  sim_ = std::max(sim_, last_tick_sim_ + params_.real_time_factor * silent);
+  sim_ = std::max(sim_, last_tick_sim_ + run_on);
   return sim_;
 }
 

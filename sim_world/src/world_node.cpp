@@ -245,7 +245,11 @@ bool WorldNode::fly(bool resumed) {
     const TickOutput& out = sim_->tick();
     tick_cpu_s_ += threadCpu() - cpu0;
     ++tick_count_;
-    publishClock(true);
+    // One clock sample every few ticks (world.clock.broadcast_hz), the first tick's included:
+    // each is a delivery to every process, and the agents run on between samples.
+    if (flight_ticks_++ % static_cast<uint64_t>(scenario_.world.clock.ticksPerClockSample()) == 0) {
+      publishClock(true);
+    }
     if (!ground_truth_->publish(out.ground_truth)) {
       ++publish_failures_;
     }

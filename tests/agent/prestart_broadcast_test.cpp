@@ -1,4 +1,5 @@
-// agent::PreStartBroadcast: changes at most every N/30 s (1..4 s), unchanged states every 5 s.
+// agent::PreStartBroadcast: changes at most every N/30 s (1..4 s), unchanged states every 5 s, the
+// complete state (what the world's barrier awaits) at once.
 #include "flip/agent/prestart_broadcast.hpp"
 
 #include <gtest/gtest.h>
@@ -25,6 +26,15 @@ TEST(PreStartBroadcastTest, AChangeWaitsForTheGapAndAnUnchangedStateForTheRefres
   EXPECT_TRUE(b.due(ready, 17.0));
   EXPECT_FALSE(b.due(ready, 18.0));
   EXPECT_TRUE(b.due(PreStartState{101, 59, 62}, 19.0));
+}
+
+TEST(PreStartBroadcastTest, TheStateTheWorldAwaitsGoesOutAtOnce) {
+  PreStartBroadcast b(120);  // gap 4 s
+  EXPECT_TRUE(b.due(PreStartState{101, 100, 110, false}, 10.0));
+  EXPECT_FALSE(b.due(PreStartState{101, 110, 115, false}, 11.0));  // within the gap
+  EXPECT_TRUE(b.due(PreStartState{101, 119, 121, true}, 11.5));    // complete: at once
+  EXPECT_FALSE(b.due(PreStartState{101, 119, 122, true}, 12.0));   // later changes: the gap
+  EXPECT_TRUE(b.due(PreStartState{101, 119, 122, true}, 15.5));
 }
 
 }  // namespace

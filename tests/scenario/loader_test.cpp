@@ -221,6 +221,30 @@ TEST(LoaderTest, ReadsTheEndpointDiscoveryMode) {
                          "static, got 'statik' (did you mean 'static'?)"));
 }
 
+TEST(LoaderTest, ReadsTheClockSampleRate) {
+  const auto fallback = parse(kMinimal);
+  ASSERT_TRUE(fallback.scenario);
+  const ClockSpec& d = fallback.scenario->world.clock;
+  EXPECT_EQ(d.ticksPerClockSample(), 5);  // 50 Hz ticks, 10 samples per sim s
+  EXPECT_DOUBLE_EQ(d.clockSampleInterval(), 0.1);
+  const auto every = parse(kMinimal, {"world.clock.broadcast_hz=25", "world.clock.tick_hz=25"});
+  ASSERT_TRUE(every.scenario) << messages(every).front();
+  EXPECT_EQ(every.scenario->world.clock.ticksPerClockSample(), 1);
+  const auto faster = parse(kMinimal, {"world.clock.broadcast_hz=100"});  // never above ticks
+  ASSERT_TRUE(faster.scenario);
+  EXPECT_EQ(faster.scenario->world.clock.ticksPerClockSample(), 1);
+  const auto uneven = parse(kMinimal, {"world.clock.broadcast_hz=8", "world.clock.tick_hz=25"});
+  ASSERT_TRUE(uneven.scenario);
+  EXPECT_EQ(uneven.scenario->world.clock.ticksPerClockSample(), 3);  // round(25 / 8)
+  EXPECT_DOUBLE_EQ(uneven.scenario->world.clock.clockSampleInterval(), 0.12);
+  const auto lockstep = parse(kMinimal, {"world.clock.lockstep=true"});
+  ASSERT_TRUE(lockstep.scenario);
+  EXPECT_EQ(lockstep.scenario->world.clock.ticksPerClockSample(), 1);  // agents wait per tick
+  EXPECT_TRUE(hasProblem(parse(kMinimal, {"world.clock.broadcast_hz=0"}),
+                         "--set world.clock.broadcast_hz=0: world.clock.broadcast_hz: expected a "
+                         "number in (0, 1000], got 0"));
+}
+
 TEST(LoaderTest, ReadsTheHostsOfARunAcrossHostsAndWritesThemBack) {
   const auto one = parse(kMinimal);
   ASSERT_TRUE(one.scenario);

@@ -79,6 +79,8 @@ void world(YAML::Emitter& out, const WorldSpec& w) {
   number(out, w.clock.real_time_factor);
   key(out, "tick_hz");
   number(out, w.clock.tick_hz);
+  key(out, "broadcast_hz");
+  number(out, w.clock.broadcast_hz);
   key(out, "lockstep");
   out << (w.clock.lockstep ? "true" : "false");
   out << YAML::EndMap;

@@ -140,6 +140,7 @@ void readWorld(MapReader& root, const std::filesystem::path& base_dir, WorldSpec
   MapReader clock(r.take("clock"), r.field("clock"), r.diag());
   clock.number("real_time_factor", world.clock.real_time_factor, NumberRange::upTo(100.0));
   clock.number("tick_hz", world.clock.tick_hz, NumberRange::upTo(1000.0));
+  clock.number("broadcast_hz", world.clock.broadcast_hz, NumberRange::upTo(1000.0));
   clock.boolean("lockstep", world.clock.lockstep);
   clock.finish();
   r.number("tracking_noise_m", world.tracking_noise_m, NumberRange::between(0.0, 10.0));

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <utility>
 
 namespace flip::scenario {
@@ -173,6 +174,11 @@ LinkSpec linkFor(const NetworkSpec& network, const Endpoint& from, const Endpoin
     }
   }
   return isWorld(from) || isWorld(to) ? LinkSpec{} : network.default_link;
+}
+
+int ClockSpec::ticksPerClockSample() const {
+  if (lockstep || !(broadcast_hz < tick_hz)) return 1;
+  return std::max(1, static_cast<int>(std::lround(tick_hz / broadcast_hz)));
 }
 
 }  // namespace flip::scenario

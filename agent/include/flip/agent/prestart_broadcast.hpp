@@ -1,7 +1,9 @@
 // When a waiting agent re-announces itself before the start (docs/runtime.md, "Start-up"). Each
 // broadcast costs N - 1 deliveries, so a changed state (status, neighbours held, readers matched)
 // goes out at most every N / 30 s (1..4 s) and an unchanged one every 5 s: at 120 agents,
-// broadcasts every second were a fifth of all start-up datagrams (docs/dds.md). Pure, wall time.
+// broadcasts every second were a fifth of all start-up datagrams (docs/dds.md). The state the
+// world's ready barrier waits for (ready, every other agent held) goes out at once: it comes once
+// per agent, and the gap would hold the whole swarm's start. Pure, wall time.
 #pragma once
 
 #include <cstddef>
@@ -13,6 +15,7 @@ struct PreStartState {
   std::uint8_t status = 0;            // protocol::AgentStatus code
   std::size_t neighbours = 0;         // other agents whose trajectory it holds
   std::uint32_t matched_readers = 0;  // readers its trajectory writer matched
+  bool complete = false;              // ready, holding every other agent: what the world awaits
   bool operator==(const PreStartState&) const = default;
 };
 
@@ -30,7 +33,7 @@ class PreStartBroadcast {
  private:
   double min_gap_s_;
   double last_s_ = -1e300;
-  PreStartState told_{0xff, 0, 0};
+  PreStartState told_{0xff, 0, 0, false};
 };
 
 }  // namespace flip::agent

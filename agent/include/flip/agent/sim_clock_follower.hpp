@@ -1,6 +1,7 @@
-// The agent's sim clock: the world's ticks, and while they stop (a world restart) the agent's own
-// extrapolation at the scenario's real-time factor, so that the swarm flies its committed
-// trajectories on (docs/runtime.md, "World and recorder restarts"). Pure: wall times are given.
+// The agent's sim clock: the world's clock samples, run on at the scenario's real-time factor
+// between two of them (at most one sample interval past the last), and while they stop (a world
+// restart) the agent's own extrapolation, so that the swarm flies its committed trajectories on
+// (docs/runtime.md, "Clock"). Pure: wall times are given.
 #pragma once
 
 #include <optional>
@@ -9,20 +10,25 @@ namespace flip::agent {
 
 struct SimClockFollowerParams {
   double real_time_factor = 1.0;  // sim s per wall s (world.clock.real_time_factor)
-  // Wall s without a tick before the agent keeps time itself: ticks come at tick_hz (50 Hz); a
-  // loaded box or a burst of emulated loss delays them by up to a few hundred milliseconds.
+  // Wall s without a sample before the agent keeps time itself: samples come every 0.1 sim s
+  // by default; a loaded box or a burst of emulated loss delays them by a few hundred ms.
   double silence_s = 1.0;
+  // Sim s between two of the world's samples (world.clock.broadcast_hz; 0: hold each sample).
+  // Between samples the clock runs on at the real-time factor, at most this far past the last
+  // one, so an agent is never more than one interval ahead of a world that runs slow.
+  double sample_interval_s = 0.0;
 };
 
 class SimClockFollower {
  public:
   explicit SimClockFollower(const SimClockFollowerParams& params) : params_(params) {}
 
-  // A tick of the world at wall_s. Its time is taken unless it lies behind the extrapolated one
+  // A sample of the world's clock at wall_s. Its time is taken unless it lies behind the agent's
   // (a restarted world resumes at its own estimate): the clock never goes back.
   void onTick(double sim_time, bool running, bool lockstep, double wall_s);
-  // Sim time at wall_s: the last tick's, or extrapolated from it after `silence_s` without ticks
-  // while the clock runs (never in lockstep: there the world's silence holds everyone).
+  // Sim time at wall_s while the clock runs: the last sample's, run on for up to one sample
+  // interval, and without bound after `silence_s` without samples. In lockstep or before the
+  // run: the last sample's (there the world's silence holds everyone).
   double now(double wall_s);
   bool extrapolating() const { return extrapolating_; }
   int silences() const { return silences_; }  // times the ticks stopped and the agent kept time

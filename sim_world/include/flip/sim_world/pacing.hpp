@@ -10,9 +10,9 @@ namespace flip::sim_world {
 struct PacerParams {
   double period_s = 0.02;  // wall s per tick: 1 / (tick_hz * real_time_factor)
   // Wall s a tick may fall behind its deadline and still be made up (the next ticks run back to
-  // back): absorbs wake-up jitter. Behind by more, the schedule restarts (a late tick) and the
-  // lost time is not made up. Raise it for a steadier rate on a busy machine.
-  double max_lag_s = 0.05;
+  // back): absorbs the world's descheduling on a machine shared with the swarm. Behind by more,
+  // the schedule restarts (a late tick) and the lost time is not made up (docs/runtime.md).
+  double max_lag_s = 0.25;
 };
 
 class TickPacer {

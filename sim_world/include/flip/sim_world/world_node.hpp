@@ -76,7 +76,8 @@ class WorldNode {
   std::vector<protocol::Event> pending_events_;
   uint32_t event_seq_ = 0;
   uint32_t command_seq_ = 0;
-  uint64_t clock_tick_ = 0;
+  uint64_t clock_tick_ = 0;    // clock samples sent
+  uint64_t flight_ticks_ = 0;  // ticks since this process started the flight
   uint64_t publish_failures_ = 0;
   double wall0_ = 0.0;
   double start_wall_ = 0.0;

@@ -48,10 +48,11 @@ struct AgentTrajectory {
   NetworkStats network;  // set by Writer::publish from the sending participant
 };
 
-// rt/flip/clock: the simulation clock, one sample per tick.
+// rt/flip/clock: the simulation clock, one sample every world.clock.broadcast_hz (per tick in
+// lockstep).
 struct ClockTick {
   double sim_time = 0.0;      // s
-  uint64_t tick = 0;          // +1 per tick
+  uint64_t tick = 0;          // +1 per clock sample
   double step = 0.0;          // s of sim time per tick
   double rate = 1.0;          // target real-time factor (sim s per wall s)
   bool running = false;       // false before start and after stop or pause

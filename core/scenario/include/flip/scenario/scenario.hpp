@@ -69,9 +69,16 @@ struct MapSpec {
 
 struct ClockSpec {
   double real_time_factor = 1.0;  // sim seconds per wall second; lower it for large swarms
-  double tick_hz = 50.0;          // world ticks (clock, ground truth, collision checks) per sim s
+  double tick_hz = 50.0;          // world ticks (ground truth, collision checks) per sim s
+  // Clock samples the world sends per sim s; the agents run on between them. At most one per
+  // tick, and one per tick in lockstep (the agents wait for each).
+  double broadcast_hz = 10.0;
   bool lockstep = false;  // true: the world advances only when every agent finished its step
   bool operator==(const ClockSpec&) const = default;
+
+  // Ticks from one clock sample to the next (>= 1), and the sim s between two samples.
+  int ticksPerClockSample() const;
+  double clockSampleInterval() const { return ticksPerClockSample() / tick_hz; }
 };
 
 struct WorldSpec {
