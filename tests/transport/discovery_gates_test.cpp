@@ -188,14 +188,20 @@ TEST(AnnouncementGate, SendsUntilThePeerKnowsUsThenOncePerInterval) {
   // A changed announcement always goes.
   EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5100ms));
   // A restarted peer (or one claiming its index) knows nothing of us, and from now on the index
-  // is never taken to know us: copies every interval / 6.
+  // is never taken to know us: copies interval / 6, / 3, / 1.5 apart, then once per interval.
   gate.announcementFrom(5, 78);
   EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5200ms));
   EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5800ms));
   gate.knownBy(5, 78);
   EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 6000ms));
-  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 6400ms));
-  EXPECT_EQ(gate.suppressed(), 5u);
+  EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 6400ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 6800ms));
+  EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 8700ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 8800ms));
+  EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 11700ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 11800ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 14800ms));  // at most the interval apart
+  EXPECT_EQ(gate.suppressed(), 8u);
 }
 
 TEST(AnnouncementGate, KeepsDestinationsApart) {

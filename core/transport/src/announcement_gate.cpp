@@ -1,6 +1,8 @@
 // The announcement gate's bookkeeping and the SPDP datagram hash.
 #include "announcement_gate.hpp"
 
+#include <algorithm>
+
 #include "flip/common/fnv1a.hpp"
 #include "rtps_wire.hpp"
 
@@ -40,14 +42,20 @@ bool AnnouncementGate::allow(uint64_t destination, std::optional<uint32_t> peer_
   }
   auto [it, first] = sent_.try_emplace(destination);
   Sent& last = it->second;
-  const Clock::duration interval = peer.knows_us ? min_interval_ : min_interval_ / 6;
-  const bool pass = first || last.content_hash != content_hash ||
-                    last.peer_generation != peer.generation || now - last.at >= interval;
-  if (!pass) {
+  const bool fresh =
+      first || last.content_hash != content_hash || last.peer_generation != peer.generation;
+  if (fresh) last.unanswered = 0;
+  Clock::duration interval = min_interval_;
+  if (!peer.knows_us) {
+    // Exponential back-off while unanswered: min_interval / 6, / 3, / 1.5, then min_interval.
+    const uint32_t doublings = last.unanswered == 0 ? 0 : std::min(last.unanswered - 1, 3u);
+    interval = std::min(min_interval_, (min_interval_ / 6) * (1 << doublings));
+  }
+  if (!fresh && now - last.at < interval) {
     ++suppressed_;
     return false;
   }
-  last = Sent{content_hash, peer.generation, now};
+  last = Sent{content_hash, peer.generation, now, peer.knows_us ? 0 : last.unanswered + 1};
   ++passed_;
   return true;
 }

@@ -7,8 +7,11 @@
 //  - it is the first since a new incarnation of that peer was heard (the peer is up), or
 //  - `min_interval` passed, once the peer talks endpoint discovery (SEDP) with us: it has our
 //    announcement, and Fast DDS's periodic ones keep its lease; or
-//  - `min_interval / 6` passed before that: a peer just heard from may not have its discovery
-//    reader yet (measured: a 10 s stall at 20 participants when the first copy was the only one).
+//  - before that, `min_interval / 6` after the first copy, then twice as long after each further
+//    one (at most `min_interval`): a peer just heard from may not have its discovery reader yet
+//    (measured: a 10 s stall at 20 participants when the first copy was the only one), and a copy
+//    every min_interval / 6 to every peer that has not answered yet was most of a 240-agent
+//    start's 5 million datagrams (docs/dds.md).
 // A changed announcement always passes. Pure: no Fast DDS types, no clock of its own.
 #pragma once
 
@@ -43,6 +46,7 @@ class AnnouncementGate {
     uint64_t content_hash = 0;
     uint64_t peer_generation = 0;  // of the peer when this copy went out
     Clock::time_point at;
+    uint32_t unanswered = 0;  // copies of this content to this generation before it knew us
   };
   struct Peer {
     uint32_t incarnation = 0;

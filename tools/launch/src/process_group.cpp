@@ -148,6 +148,10 @@ Result<ProcessGroup::Pending> ProcessGroup::forkChild(const ChildSpec& spec) {
     dup2(*in_fd, 0);
     dup2(*log_fd, 1);
     dup2(*err_fd, 2);
+    if (spec.nice_increment > 0) {
+      errno = 0;
+      [[maybe_unused]] const int niced = nice(spec.nice_increment);
+    }
     if (spec.binary.has_parent_path()) {
       execv(argv[0], argv.data());
     } else {

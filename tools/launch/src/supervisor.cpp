@@ -19,6 +19,10 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr double kPipeProgressPeriodS = 10.0;  // status line period when stdout is not a TTY
+// Agents run this much nicer than the world and the recorder: the world is the clock and the map
+// server of a swarm that can keep every core busy, and it needs a few per cent of one core
+// (docs/processes.md, "Priorities").
+constexpr int kAgentNiceIncrement = 5;
 
 class Run {
  public:
@@ -472,7 +476,9 @@ ChildSpec agentSpec(const SupervisorParams& p, int agent, int incarnation, bool 
   std::vector<std::string> args = commonArgs(p, agent);
   args.insert(args.end(), {"--agent-id", std::to_string(agent)});
   if (rejoin) args.emplace_back("--rejoin");
-  return {name, p.agent_bin, args, p.paths.log(name)};
+  ChildSpec spec{name, p.agent_bin, args, p.paths.log(name)};
+  spec.nice_increment = kAgentNiceIncrement;
+  return spec;
 }
 
 ChildSpec worldSpec(const SupervisorParams& p, int incarnation) {

@@ -25,6 +25,8 @@ struct ChildSpec {
   std::filesystem::path stdin_file;
   int stdin_fd = -1;
   std::filesystem::path stderr_log;
+  // Added to the child's nice value before exec (>= 0: any user may lower its own priority).
+  int nice_increment = 0;
 };
 
 enum class ProcessState {
