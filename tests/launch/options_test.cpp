@@ -56,6 +56,8 @@ TEST(OptionsTest, DefaultsLeaveTheScenarioInCharge) {
   EXPECT_EQ(o.agents, 3);
   EXPECT_FALSE(o.out || o.timeout_s || o.domain);
   EXPECT_EQ(o.grace_s, 5.0);
+  EXPECT_EQ(o.agent_nice, 19);
+  EXPECT_EQ(parsed({"run", "s.yaml", "--agent-nice", "0"}).agent_nice, 0);
   EXPECT_TRUE(isHelp({}));
   EXPECT_TRUE(isHelp({"help"}));
   EXPECT_TRUE(isHelp({"--help"}));
@@ -88,6 +90,8 @@ TEST(OptionsTest, RejectsMistakesWithAMessage) {
       {{"run", "s.yaml", "--timeout", "-1"}, "flip_launch: --timeout: Value -1 not in range"},
       {{"run", "s.yaml", "--domain", "300"},
        "flip_launch: --domain: Value 300 not in range 0 to 115"},
+      {{"run", "s.yaml", "--agent-nice", "20"},
+       "flip_launch: --agent-nice: Value 20 not in range 0 to 19"},
       {{"run", "s.yaml", "--set"}, "flip_launch: --set: 1 required TEXT missing"},
       {{"run", "s.yaml", "--fast", "1"}, "flip_launch: The following arguments were not expected"},
       {{"check", "s.yaml", "--out", "d"}, "flip_launch: The following arguments were not expected"},

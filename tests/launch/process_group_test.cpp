@@ -93,6 +93,28 @@ TEST_F(ProcessGroupTest, WritesOutputToTheLogAndJoinsTheGroup) {
   EXPECT_EQ(text.str(), "out\nerr\n");
 }
 
+// The nice value of a running process (field 19 of /proc/PID/stat).
+int niceOf(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string line;
+  std::getline(stat, line);
+  std::istringstream fields(line.substr(line.rfind(')') + 2));
+  std::string field;
+  for (int i = 3; i <= 19; ++i) fields >> field;
+  return std::stoi(field);
+}
+
+TEST_F(ProcessGroupTest, StartsAChildNiceLevelsBelowItsLauncher) {
+  ChildSpec spec{"nicer", "/bin/sh", {"-c", "exec sleep 30"}, dir_ / "nicer.log"};
+  spec.nice_increment = 7;
+  const auto nicer = group_.spawn(spec);
+  ASSERT_TRUE(nicer.ok()) << nicer.error().message;
+  const auto plain = sh("plain", "exec sleep 30");
+  const int own = niceOf(getpid());
+  EXPECT_EQ(niceOf(group_.records()[*nicer].pid), std::min(19, own + 7));
+  EXPECT_EQ(niceOf(group_.records()[plain].pid), own);
+}
+
 TEST_F(ProcessGroupTest, KillAllFindsDescendantsThatLeftTheGroup) {
   const std::string pid_file = (dir_ / "escaped.pid").string();
   sh("parent", "setsid sleep 30 & echo $! > " + pid_file + "; sleep 30 & wait");

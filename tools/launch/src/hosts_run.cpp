@@ -140,6 +140,8 @@ std::string HostsRun::launchCommand(const Part& part) const {
                                  "--grace",
                                  std::to_string(o_.grace_s),
                                  "--stop-on-eof",
+                                 "--agent-nice",
+                                 std::to_string(o_.agent_nice),
                                  "--quiet"};
   if (o_.timeout_s) words.insert(words.end(), {"--timeout", std::to_string(*o_.timeout_s)});
   if (!h.lock_dir.empty()) words.insert(words.end(), {"--lock-dir", h.lock_dir});

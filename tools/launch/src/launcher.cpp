@@ -225,6 +225,7 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
   params.first_agent = static_cast<int>(hosts.firstAgent(static_cast<uint32_t>(part)));
   params.part_agents = static_cast<int>(hosts.agentsOf(static_cast<uint32_t>(part)));
   params.stop_on_eof = o.stop_on_eof;
+  params.agent_nice = o.agent_nice;
   params.world_bin = bins.world;
   params.recorder_bin = bins.recorder;
   params.agent_bin = bins.agent;

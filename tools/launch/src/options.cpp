@@ -74,6 +74,11 @@ Result<cli::Parsed<LaunchOptions>> parseCommandLine(const std::vector<std::strin
                   "all on Ctrl-C or a failure, and merge their run directories here");
   run->add_flag("--stop-on-eof", o.stop_on_eof,
                 "stop the run, as on SIGHUP, when standard input ends");
+  run->add_option("--agent-nice", o.agent_nice,
+                  "N: the agents run N nice levels below the world and the recorder, which keep "
+                  "the clock and serve the map (0..19)")
+      ->check(CLI::Range(0, 19))
+      ->capture_default_str();
 
   if (!args.empty() && args[0].rfind('-', 0) != 0 && args[0] != "run" && args[0] != "check" &&
       args[0] != "help") {

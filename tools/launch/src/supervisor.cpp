@@ -19,10 +19,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 constexpr double kPipeProgressPeriodS = 10.0;  // status line period when stdout is not a TTY
-// Agents run this much nicer than the world and the recorder: the world is the clock and the map
-// server of a swarm that can keep every core busy, and it needs a few per cent of one core
-// (docs/processes.md, "Priorities").
-constexpr int kAgentNiceIncrement = 5;
 
 class Run {
  public:
@@ -477,7 +473,7 @@ ChildSpec agentSpec(const SupervisorParams& p, int agent, int incarnation, bool 
   args.insert(args.end(), {"--agent-id", std::to_string(agent)});
   if (rejoin) args.emplace_back("--rejoin");
   ChildSpec spec{name, p.agent_bin, args, p.paths.log(name)};
-  spec.nice_increment = kAgentNiceIncrement;
+  spec.nice_increment = p.agent_nice;
   return spec;
 }
 

@@ -40,6 +40,7 @@ struct LaunchOptions {
   std::optional<std::filesystem::path> hosts_file;  // --hosts FILE
   // --stop-on-eof: end of standard input stops the run like SIGHUP (how --hosts stops a part).
   bool stop_on_eof = false;
+  int agent_nice = 19;  // --agent-nice N: added to every agent process's nice value
 };
 
 // Parses argv (without the program name); no arguments, `help`, -h and --help give the usage.

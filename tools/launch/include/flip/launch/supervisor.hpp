@@ -41,6 +41,9 @@ struct SupervisorParams {
   int first_agent = 0;
   int part_agents = -1;      // -1: all `agents`
   bool stop_on_eof = false;  // end of standard input stops the run like SIGHUP
+  // Nice levels added to every agent process: the world keeps the clock and serves the map, and
+  // a swarm that keeps every core busy must not starve it (docs/processes.md, "Priorities").
+  int agent_nice = 19;
   std::filesystem::path world_bin;
   std::filesystem::path recorder_bin;
   std::filesystem::path agent_bin;
