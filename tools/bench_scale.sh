@@ -28,7 +28,8 @@ usage: ./flip bench scale [--agents "20 60 120"] [--rtf R] [--tick-hz H] [--out 
   --build-dir D   build directory of flip_launch and the processes ($FLIP_BUILD_DIR, or build)
 
 Per-size defaults (chosen by measurement, docs/benchmarks.md "Runtime scale"):
-  N <= 60: real_time_factor 1.0, tick_hz 50;  N > 60: real_time_factor 0.6, tick_hz 25.
+  N <= 60: real_time_factor 1.0, tick_hz 50;  60 < N <= 120: 1.0, 25 Hz;  N > 120: 0.5, 25 Hz
+  (the targets' factors).
 Samples /proc while each run flies: utime+stime of every process in RUN/processes.json, agents'
 VmRSS (mid-flight snapshot and peak), /proc/stat busy share. Never signals anything but the
 launcher it started, and that only (SIGTERM) when a run overruns --timeout by 30 s.
@@ -425,7 +426,7 @@ runOne() {
 }
 
 for n in $agents_list; do
-  if [[ -n "$rtf_all" ]]; then rtf="$rtf_all"; elif ((n <= 60)); then rtf=1.0; else rtf=0.6; fi
+  if [[ -n "$rtf_all" ]]; then rtf="$rtf_all"; elif ((n <= 120)); then rtf=1.0; else rtf=0.5; fi
   if [[ -n "$tick_all" ]]; then tick="$tick_all"; elif ((n <= 60)); then tick=50; else tick=25; fi
   runOne "$n" "$rtf" "$tick"
 done
