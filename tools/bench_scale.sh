@@ -11,7 +11,7 @@ usage() {
   cat <<'USAGE'
 usage: ./flip bench scale [--agents "20 60 120"] [--rtf R] [--tick-hz H] [--out DIR]
                           [--scenario FILE] [--keep-geometry] [--set key=value ...]
-                          [--timeout S] [--build-dir DIR]
+                          [--timeout S] [--agent-nice N] [--build-dir DIR]
 
   --agents LIST   swarm sizes, flown one after the other (default "20 60 120")
   --rtf R         world.clock.real_time_factor for every size (default: per size, below)
@@ -25,6 +25,8 @@ usage: ./flip bench scale [--agents "20 60 120"] [--rtf R] [--tick-hz H] [--out 
                   (otherwise the bottom layer starts below z = 0); other scenarios are kept as is
   --set k=v       extra override for every run (repeatable), applied after the script's own
   --timeout S     wall seconds a run may take, discovery included (default 420)
+  --agent-nice N  flip_launch run --agent-nice N: the agents N nice levels below the world
+                  (default 19, flip_launch's; docs/processes.md, "Priorities")
   --build-dir D   build directory of flip_launch and the processes ($FLIP_BUILD_DIR, or build)
 
 Per-size defaults (chosen by measurement, docs/benchmarks.md "Runtime scale"):
@@ -43,6 +45,7 @@ out_dir=""
 scenario="$ROOT/scenarios/smoke20.yaml"
 fit_geometry=1
 timeout_s=420
+agent_nice=19
 extra_sets=()
 while (($# > 0)); do
   case "$1" in
@@ -54,6 +57,7 @@ while (($# > 0)); do
     --keep-geometry) fit_geometry=0; shift ;;
     --set) extra_sets+=(--set "$2"); shift 2 ;;
     --timeout) timeout_s="$2"; shift 2 ;;
+    --agent-nice) agent_nice="$2"; shift 2 ;;
     --build-dir) BUILD_DIR="$2"; shift 2 ;;
     -h | --help) usage; exit 0 ;;
     *) echo "bench_scale: unknown argument '$1'" >&2; usage >&2; exit 2 ;;
@@ -150,6 +154,7 @@ def line():
         flight_cores = (int(e["BS_CPU_END"]) - int(e["BS_CPU_READY"])) / clk / (t_end - t_ready)
     r = {
         "agents": int(e["BS_N"]), "rtf_set": float(e["BS_RTF"]), "tick_hz": float(e["BS_TICK"]),
+        "agent_nice": int(e["BS_NICE"]),
         "exit": int(e["BS_RC"]), "load_avg_start": e["BS_LOAD"], "load_avg_end": e["BS_LOAD_END"],
         "cpus": int(e["BS_CPUS"]), "endpoint_discovery": discovery,
         "ready_s": round(t_ready - t0, 2) if t_ready else None,
@@ -373,7 +378,7 @@ runOne() {
   local n="$1" rtf="$2" tick="$3" g
   local -a geometry=()
   while read -r g; do [[ -n "$g" ]] && geometry+=(--set "$g"); done < <(geometrySets "$n")
-  M=([N]="$n" [RTF]="$rtf" [TICK]="$tick" [CLK]="$clk_tck" [CPUS]="$(nproc)" [PEAK_RSS]=0)
+  M=([N]="$n" [RTF]="$rtf" [TICK]="$tick" [NICE]="$agent_nice" [CLK]="$clk_tck" [CPUS]="$(nproc)" [PEAK_RSS]=0)
   CPU_LAST=() ROLE=() PIDS=() AGENT_PIDS=() WORLD_PID="" DURATION="" RUN="$out_dir/n$n"
   loadAverage && M[LOAD]="$REPLY"
   echo "bench_scale: N=$n rtf=$rtf tick_hz=$tick (load average ${M[LOAD]}) -> $RUN" >&2
@@ -382,7 +387,7 @@ runOne() {
   udpStat && M[UDP0]="$REPLY"
   times >"${M[TIMES0]}"
   M[T0]="$EPOCHREALTIME"
-  "$launcher" run "$scenario" --out "$RUN" --quiet --timeout "$timeout_s" \
+  "$launcher" run "$scenario" --out "$RUN" --quiet --timeout "$timeout_s" --agent-nice "$agent_nice" \
     --set "agents.count=$n" --set "world.clock.real_time_factor=$rtf" \
     --set "world.clock.tick_hz=$tick" "${geometry[@]}" "${extra_sets[@]}" \
     >"$out_dir/n$n.launch.log" 2>&1 &

@@ -137,5 +137,18 @@ TEST_F(RunFilesTest, SummaryTableListsKnownKeysFirst) {
             "  zzz_extra         \"yes\"\n");
 }
 
+TEST_F(RunFilesTest, WarnsWhenThePlansTookLongerThanTheirLead) {
+  // 240 agents at 0.5 asked: 1527 ms a plan, 0.76 s of sim time against a 0.1 s lead.
+  const std::string late =
+      overloadWarning({{"t_plan_mean_ms", 1527.0}, {"real_time_factor", 0.5}}, 0.1);
+  EXPECT_NE(late.find("1527 ms of wall time on average, 0.76 s of sim time"), std::string::npos)
+      << late;
+  EXPECT_EQ(late.back(), '\n');
+  // 120 agents at real time: 76 ms, within the lead.
+  EXPECT_EQ(overloadWarning({{"t_plan_mean_ms", 76.0}, {"real_time_factor", 1.0}}, 0.1), "");
+  EXPECT_EQ(overloadWarning({{"t_plan_mean_ms", 500.0}}, 0.1), "");  // no factor: no verdict
+  EXPECT_EQ(overloadWarning({{"t_plan_mean_ms", 500.0}, {"real_time_factor", 1.0}}, 0.0), "");
+}
+
 }  // namespace
 }  // namespace flip::launch

@@ -9,6 +9,7 @@
 #include "flip/participant_setup/participant_setup.hpp"
 #include "flip/protocol/host_layout.hpp"
 #include "flip/scenario/loader.hpp"
+#include "flip/scenario/planner_params.hpp"
 #include "flip/security/run_pki.hpp"
 #include "flip/sim_world/placement_check.hpp"
 #include "flip/sim_world/world_map.hpp"
@@ -95,7 +96,8 @@ void cleanShm(const std::set<std::string>& before, std::ostream& out) {
   for (const auto& e : report.errors) out << "flip_launch: cannot remove " << e << "\n";
 }
 
-void printSummary(const RunPaths& paths, const RunReport& report, std::ostream& out) {
+void printSummary(const RunPaths& paths, const RunReport& report, double replan_lead_s,
+                  std::ostream& out) {
   char head[160];
   std::snprintf(head, sizeof(head), "run %s: %s after %.1f s (wall)", paths.dir.c_str(),
                 toString(report.outcome), report.wall_s);
@@ -106,7 +108,7 @@ void printSummary(const RunPaths& paths, const RunReport& report, std::ostream& 
     }
   }
   if (const auto summary = readJson(paths.summary())) {
-    out << summaryTable(*summary);
+    out << summaryTable(*summary) << overloadWarning(*summary, replan_lead_s);
   } else {
     out << "  no summary.json (the recorder did not write one)\n";
   }
@@ -249,7 +251,10 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
     }
     return exitCode(report);  // the summary is the first part's
   }
-  printSummary(*paths, report, out);
+  // In lockstep the world waits for the plans: no lead to miss.
+  const Result<planning::PlannerParams> planner = scenario::plannerParamsFor(s);
+  const bool has_lead = planner && !s.world.clock.lockstep;
+  printSummary(*paths, report, has_lead ? planner->replan_lead_s : 0.0, out);
   const int code = exitCode(report);
   if (code == 0 && !std::filesystem::exists(paths->summary())) return kExitFailed;
   return code;

@@ -75,8 +75,8 @@ Result<cli::Parsed<LaunchOptions>> parseCommandLine(const std::vector<std::strin
   run->add_flag("--stop-on-eof", o.stop_on_eof,
                 "stop the run, as on SIGHUP, when standard input ends");
   run->add_option("--agent-nice", o.agent_nice,
-                  "N: the agents run N nice levels below the world and the recorder, which keep "
-                  "the clock and serve the map (0..19)")
+                  "N: the agents run N nice levels below the world and the recorder (0..19): the "
+                  "world then keeps the asked clock rate even when the agents cannot keep up")
       ->check(CLI::Range(0, 19))
       ->capture_default_str();
 

@@ -155,6 +155,26 @@ std::string describeEnd(const ProcessRecord& r) {
   return r.spec.name + " crashed: exit code " + std::to_string(r.exit_code);
 }
 
+std::string overloadWarning(const nlohmann::json& summary, double replan_lead_s) {
+  if (!summary.is_object() || !(replan_lead_s > 0.0)) return {};
+  const auto plan_ms = summary.find("t_plan_mean_ms");
+  const auto rtf = summary.find("real_time_factor");
+  if (plan_ms == summary.end() || rtf == summary.end() || !plan_ms->is_number() ||
+      !rtf->is_number()) {
+    return {};
+  }
+  const double late_s = plan_ms->get<double>() * 1e-3 * rtf->get<double>();
+  if (!(late_s > replan_lead_s)) return {};
+  char line[400];
+  std::snprintf(line, sizeof(line),
+                "warning: a plan took %.0f ms of wall time on average, %.2f s of sim time at "
+                "real-time factor %.3g, more than the %.2f s lead a plan has: the agents could "
+                "not keep up with the clock (a lower world.clock.real_time_factor, or "
+                "--agent-nice 0, gives them the time)\n",
+                plan_ms->get<double>(), late_s, rtf->get<double>(), replan_lead_s);
+  return line;
+}
+
 std::string summaryTable(const nlohmann::json& summary) {
   static const std::vector<std::string> kOrder = {
       "agents",           "agents_reached_goal", "collisions_obstacle", "collisions_agent",

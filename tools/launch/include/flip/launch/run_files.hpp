@@ -59,5 +59,9 @@ std::string describeEnd(const ProcessRecord& record);
 
 // summary.json as an aligned two-column table; the keys first, in their order.
 std::string summaryTable(const nlohmann::json& summary);
+// A warning when the agents' plans took longer on average than the replanning lead, in sim time
+// (t_plan_mean_ms x real_time_factor against replan_lead_s): the clock ran faster than the agents
+// could plan, and their plans started before they were sent. Empty otherwise.
+std::string overloadWarning(const nlohmann::json& summary, double replan_lead_s);
 
 }  // namespace flip::launch

@@ -41,8 +41,8 @@ struct SupervisorParams {
   int first_agent = 0;
   int part_agents = -1;      // -1: all `agents`
   bool stop_on_eof = false;  // end of standard input stops the run like SIGHUP
-  // Nice levels added to every agent process: the world keeps the clock and serves the map, and
-  // a swarm that keeps every core busy must not starve it (docs/processes.md, "Priorities").
+  // Nice levels added to every agent process (docs/processes.md, "Priorities"): the world keeps
+  // its clock and serves the map however busy the swarm keeps the cores.
   int agent_nice = 19;
   std::filesystem::path world_bin;
   std::filesystem::path recorder_bin;
