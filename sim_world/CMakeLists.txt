@@ -9,6 +9,7 @@ add_library(flip_sim_world STATIC
   src/lockstep.cpp
   src/options.cpp
   src/pacing.cpp
+  src/clock_governor.cpp
   src/placement_check.cpp
   src/readiness.cpp
   src/schedule.cpp

@@ -203,7 +203,7 @@ void AgentNode::takeInputs() {
     if (clock_.extrapolating())
       log("the world's clock is back at t = " + std::to_string(ticks.back().sim_time));
     clock_.onTick(ticks.back().sim_time, ticks.back().running, ticks.back().lockstep,
-                  steadySeconds());
+                  steadySeconds(), ticks.back().rate);
     sim_time_ = clock_.now(steadySeconds());
     clock_running_ = ticks.back().running;
     // A running clock is the start signal too: a lost or missed kStart command must not leave
@@ -213,6 +213,7 @@ void AgentNode::takeInputs() {
       participant_->clockStarted();  // network.impair_from: clock_start
     }
     lockstep_ = ticks.back().lockstep;
+    if (ticks.back().rate > 0.0) real_time_factor_ = ticks.back().rate;  // the world's current
     io_->trajectories->setSimTime(sim_time_);
     participant_->setSimTime(sim_time_);  // windowed link rules of the emulated network
   } else if (clock_seen_) {

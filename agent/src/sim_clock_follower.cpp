@@ -5,8 +5,10 @@
 
 namespace flip::agent {
 
-void SimClockFollower::onTick(double sim_time, bool running, bool lockstep, double wall_s) {
+void SimClockFollower::onTick(double sim_time, bool running, bool lockstep, double wall_s,
+                              double rate) {
   last_tick_wall_s_ = wall_s;
+  if (rate > 0.0) params_.real_time_factor = rate;
   // Anchored on the world's time, not on the agent's: a lead never grows from sample to sample.
   last_tick_sim_ = sim_time;
   sim_ = std::max(sim_time, sim_);

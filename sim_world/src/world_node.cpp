@@ -71,6 +71,10 @@ Result<std::unique_ptr<WorldNode>> WorldNode::create(const WorldOptions& options
   PacerParams pacing;
   pacing.period_s = 1.0 / (clock.tick_hz * clock.real_time_factor);
   node->pacer_ = std::make_unique<TickPacer>(pacing);
+  if (clock.adaptive && !clock.lockstep) {  // in lockstep the world waits for the plans anyway
+    node->governor_ = std::make_unique<ClockGovernor>(
+        ClockGovernorParams{.asked_rate = clock.real_time_factor, .lead_s = planner->replan_lead_s});
+  }
 
   dds.applyTo(*config);
   config->log = [](std::string_view text) {
@@ -149,6 +153,7 @@ void WorldNode::takeTrajectories() {
   for (size_t i = 0; i < taken_.size(); ++i) {
     const protocol::AgentTrajectory& t = taken_[i];
     const TrackUpdate u = sim_->onTrajectory(t, taken_from_[i].sender.incarnation);
+    if (governor_ && u == TrackUpdate::kAccepted) governor_->onPlan(t.planner.plan_time_ms * 1e-3);
     if (u != TrackUpdate::kAccepted && event_lines_.allow(wall())) {
       line("trajectory of agent %u seq %u dropped: %s", t.agent_id, t.seq, toString(u));
     }
@@ -184,12 +189,27 @@ void WorldNode::publishClock(bool running) {
   c.sim_time = sim_->now();
   c.tick = clock_tick_++;
   c.step = sim_->step();
-  c.rate = scenario_.world.clock.real_time_factor;
+  c.rate = clockRate();
   c.running = running;
   c.lockstep = scenario_.world.clock.lockstep;
   if (running) participant_->clockStarted();  // network.impair_from: clock_start
   if (!clock_->publish(c)) {
     ++publish_failures_;
+  }
+}
+
+double WorldNode::clockRate() const {
+  return governor_ ? governor_->rate() : scenario_.world.clock.real_time_factor;
+}
+
+void WorldNode::governClock() {
+  const double before = clockRate();
+  if (!governor_ || !governor_->update(wall())) return;
+  pacer_->setPeriod(1.0 / (scenario_.world.clock.tick_hz * governor_->rate()));
+  if (event_lines_.allow(wall())) {
+    line("clock rate %.3f (asked %.3f): the agents' plans %s", governor_->rate(),
+         scenario_.world.clock.real_time_factor,
+         governor_->rate() < before ? "come late, slower" : "keep up, faster");
   }
 }
 
@@ -262,6 +282,7 @@ bool WorldNode::fly(bool resumed) {
       finishRun(toString(out.finish));
       return true;
     }
+    governClock();
     logStatus(true);
     checkpointIfDue();
     holdLockstep();

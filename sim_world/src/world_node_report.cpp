@@ -99,7 +99,7 @@ void WorldNode::logStatus(bool flying) {
       "(obstacle %llu, agent %llu, open %zu)  tick cpu %.3f ms  process cpu %.1f%%  dropped: "
       "network %llu, rejected %llu, world %llu  late ticks %llu  lockstep %llu/%llu timed out  "
       "log lines suppressed %llu",
-      sim_->now(), rate_.window(now, sim_->now()), scenario_.world.clock.real_time_factor,
+      sim_->now(), rate_.window(now, sim_->now()), clockRate(),
       rate_.overall(now, sim_->now()), sim_->tracks().upCount(), scenario_.agents.count,
       static_cast<unsigned long long>(c.obstacle) + static_cast<unsigned long long>(c.agent),
       static_cast<unsigned long long>(c.obstacle), static_cast<unsigned long long>(c.agent),
@@ -127,7 +127,8 @@ void WorldNode::finishRun(const char* reason) {
   line(
       "flight over (%s) at sim %.2f s after %.1f wall s: achieved rtf %.3f, collisions obstacle "
       "%llu agent %llu, late ticks %llu, lockstep timeouts %llu, trajectories dropped %llu, "
-      "samples rejected %llu, datagrams dropped %llu, publish failures %llu",
+      "samples rejected %llu, datagrams dropped %llu, publish failures %llu, clock slowdowns %llu "
+      "(rate %.3f at the end, asked %.3f)",
       reason, sim_->now(), now - start_wall_, rate_.overall(now, sim_->now()),
       static_cast<unsigned long long>(c.obstacle), static_cast<unsigned long long>(c.agent),
       static_cast<unsigned long long>(pacer_->lateTicks()),
@@ -135,7 +136,9 @@ void WorldNode::finishRun(const char* reason) {
       static_cast<unsigned long long>(sim_->tracks().counters().dropped()),
       static_cast<unsigned long long>(participant_->rejections().rejected()),
       static_cast<unsigned long long>(participant_->networkCounters().total.dropped()),
-      static_cast<unsigned long long>(publish_failures_));
+      static_cast<unsigned long long>(publish_failures_),
+      static_cast<unsigned long long>(governor_ ? governor_->slowdowns() : 0), clockRate(),
+      scenario_.world.clock.real_time_factor);
 }
 
 }  // namespace flip::sim_world

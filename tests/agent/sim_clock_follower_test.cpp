@@ -40,9 +40,12 @@ TEST(SimClockFollowerTest, RunsOnBetweenSamplesAtMostOneIntervalPastTheLast) {
   clock.onTick(2.1, true, false, 10.9);
   EXPECT_DOUBLE_EQ(clock.now(11.0), 2.18);
   EXPECT_DOUBLE_EQ(clock.now(11.1), 2.2);
+  // The world slowed its clock (world.clock.adaptive): run on at its rate.
+  clock.onTick(2.2, true, false, 11.2, 0.1);
+  EXPECT_DOUBLE_EQ(clock.now(11.7), 2.25);
   // A stopped clock is not run on.
-  clock.onTick(2.2, false, false, 11.2);
-  EXPECT_DOUBLE_EQ(clock.now(11.6), 2.2);
+  clock.onTick(2.3, false, false, 12.0);
+  EXPECT_DOUBLE_EQ(clock.now(12.6), 2.3);
 }
 
 TEST(SimClockFollowerTest, NeverExtrapolatesInLockstepOrBeforeTheClockRuns) {

@@ -2,7 +2,7 @@
 # real flip_world process against agents and a recorder played by the test (label dds).
 flip_add_test(NAME sim_world_unit_test
   SOURCES agent_tracks_test.cpp collision_tracker_test.cpp finish_test.cpp lockstep_test.cpp
-          options_test.cpp pacing_test.cpp readiness_test.cpp schedule_test.cpp
+          options_test.cpp pacing_test.cpp clock_governor_test.cpp readiness_test.cpp schedule_test.cpp
           placement_check_test.cpp world_checkpoint_test.cpp world_map_test.cpp world_sim_test.cpp
   LIBS flip::sim_world
   TIMEOUT 60)

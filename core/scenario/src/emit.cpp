@@ -81,6 +81,8 @@ void world(YAML::Emitter& out, const WorldSpec& w) {
   number(out, w.clock.tick_hz);
   key(out, "broadcast_hz");
   number(out, w.clock.broadcast_hz);
+  key(out, "adaptive");
+  out << (w.clock.adaptive ? "true" : "false");
   key(out, "lockstep");
   out << (w.clock.lockstep ? "true" : "false");
   out << YAML::EndMap;

@@ -141,6 +141,7 @@ void readWorld(MapReader& root, const std::filesystem::path& base_dir, WorldSpec
   clock.number("real_time_factor", world.clock.real_time_factor, NumberRange::upTo(100.0));
   clock.number("tick_hz", world.clock.tick_hz, NumberRange::upTo(1000.0));
   clock.number("broadcast_hz", world.clock.broadcast_hz, NumberRange::upTo(1000.0));
+  clock.boolean("adaptive", world.clock.adaptive);
   clock.boolean("lockstep", world.clock.lockstep);
   clock.finish();
   r.number("tracking_noise_m", world.tracking_noise_m, NumberRange::between(0.0, 10.0));

@@ -24,8 +24,9 @@ class SimClockFollower {
   explicit SimClockFollower(const SimClockFollowerParams& params) : params_(params) {}
 
   // A sample of the world's clock at wall_s. Its time is taken unless it lies behind the agent's
-  // (a restarted world resumes at its own estimate): the clock never goes back.
-  void onTick(double sim_time, bool running, bool lockstep, double wall_s);
+  // (a restarted world resumes at its own estimate): the clock never goes back. A `rate` > 0 is
+  // the world's current one (world.clock.adaptive lowers it), run on from then on.
+  void onTick(double sim_time, bool running, bool lockstep, double wall_s, double rate = 0.0);
   // Sim time at wall_s while the clock runs: the last sample's, run on for up to one sample
   // interval, and without bound after `silence_s` without samples. In lockstep or before the
   // run: the last sample's (there the world's silence holds everyone).

@@ -26,6 +26,8 @@ class TickPacer {
   double next(double now);
   // Restarts the schedule: the next tick is due at `now` (after a lockstep hold).
   void restart(double now);
+  // A new wall period from the next tick on (the clock's rate changed).
+  void setPeriod(double period_s) { params_.period_s = period_s; }
 
   double period() const { return params_.period_s; }
   uint64_t ticks() const { return ticks_; }

@@ -4,6 +4,7 @@
 
 #include "flip/common/result.hpp"
 #include "flip/scenario/scenario.hpp"
+#include "flip/sim_world/clock_governor.hpp"
 #include "flip/sim_world/lockstep.hpp"
 #include "flip/sim_world/options.hpp"
 #include "flip/sim_world/pacing.hpp"
@@ -41,6 +42,8 @@ class WorldNode {
   void publishEvents(std::vector<protocol::Event>& events);
   void publishCommand(protocol::Command command);
   void publishClock(bool running);
+  double clockRate() const;  // the governed rate, or the asked one
+  void governClock();        // world.clock.adaptive: the rate the agents' plans keep up with
   bool discover();         // false: interrupted
   bool fly(bool resumed);  // false: interrupted
   // A restarted world: the checkpoint taken up, the commands' history sent again; false (logged)
@@ -69,6 +72,7 @@ class WorldNode {
   std::unique_ptr<transport::Reader<protocol::AgentTrajectory>> trajectories_;
   std::unique_ptr<LockstepGate> gate_;
   std::unique_ptr<TickPacer> pacer_;
+  std::unique_ptr<ClockGovernor> governor_;  // null unless world.clock.adaptive (not lockstep)
   RateMeter rate_;
   LineBudget event_lines_{5.0, 20.0};
   std::vector<protocol::AgentTrajectory> taken_;

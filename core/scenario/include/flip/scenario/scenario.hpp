@@ -73,6 +73,9 @@ struct ClockSpec {
   // Clock samples the world sends per sim s; the agents run on between them. At most one per
   // tick, and one per tick in lockstep (the agents wait for each).
   double broadcast_hz = 10.0;
+  // true: the world lowers the clock's rate while the agents' plans take longer than their lead
+  // in sim time (sim_world::ClockGovernor), and raises it back up to real_time_factor after.
+  bool adaptive = true;
   bool lockstep = false;  // true: the world advances only when every agent finished its step
   bool operator==(const ClockSpec&) const = default;
 
