@@ -6,10 +6,10 @@
 namespace flip::sim_world {
 
 namespace {
-constexpr double kLowestStep = 0.7;   // at most 30 % slower per window
-constexpr double kDownMargin = 0.8;   // aim a little under the lead
-constexpr double kRaise = 1.25;       // back up by a quarter per window
-constexpr double kRaiseBelow = 0.5;   // ... once plans take under half the lead
+constexpr double kLowestStep = 0.7;  // at most 30 % slower per window
+constexpr double kDownMargin = 0.8;  // aim a little under the lead
+constexpr double kRaise = 1.25;      // back up by a quarter per window
+constexpr double kRaiseBelow = 0.5;  // ... once plans take under half the lead
 // Late windows in a row before the rate goes down: the first plans of a flight (from a hover,
 // every agent at once) are a burst, not an overload (120 agents at real time: one late window,
 // then 16 s back up to the asked rate).

@@ -72,8 +72,8 @@ Result<std::unique_ptr<WorldNode>> WorldNode::create(const WorldOptions& options
   pacing.period_s = 1.0 / (clock.tick_hz * clock.real_time_factor);
   node->pacer_ = std::make_unique<TickPacer>(pacing);
   if (clock.adaptive && !clock.lockstep) {  // in lockstep the world waits for the plans anyway
-    node->governor_ = std::make_unique<ClockGovernor>(
-        ClockGovernorParams{.asked_rate = clock.real_time_factor, .lead_s = planner->replan_lead_s});
+    node->governor_ = std::make_unique<ClockGovernor>(ClockGovernorParams{
+        .asked_rate = clock.real_time_factor, .lead_s = planner->replan_lead_s});
   }
 
   dds.applyTo(*config);

@@ -99,8 +99,8 @@ void WorldNode::logStatus(bool flying) {
       "(obstacle %llu, agent %llu, open %zu)  tick cpu %.3f ms  process cpu %.1f%%  dropped: "
       "network %llu, rejected %llu, world %llu  late ticks %llu  lockstep %llu/%llu timed out  "
       "log lines suppressed %llu",
-      sim_->now(), rate_.window(now, sim_->now()), clockRate(),
-      rate_.overall(now, sim_->now()), sim_->tracks().upCount(), scenario_.agents.count,
+      sim_->now(), rate_.window(now, sim_->now()), clockRate(), rate_.overall(now, sim_->now()),
+      sim_->tracks().upCount(), scenario_.agents.count,
       static_cast<unsigned long long>(c.obstacle) + static_cast<unsigned long long>(c.agent),
       static_cast<unsigned long long>(c.obstacle), static_cast<unsigned long long>(c.agent),
       sim_->collisions().open(), tick_ms, 100.0 * cpu_share,

@@ -14,9 +14,9 @@ ClockGovernorParams params() {
 
 TEST(ClockGovernorTest, KeepsTheAskedRateWhilePlansFitTheirLead) {
   ClockGovernor g(params());
-  EXPECT_FALSE(g.update(0.0));  // opens the first window
+  EXPECT_FALSE(g.update(0.0));                  // opens the first window
   for (int i = 0; i < 50; ++i) g.onPlan(0.15);  // 0.075 s of sim time at 0.5
-  EXPECT_FALSE(g.update(1.0));                   // the window is not over
+  EXPECT_FALSE(g.update(1.0));                  // the window is not over
   EXPECT_FALSE(g.update(2.0));
   EXPECT_DOUBLE_EQ(g.rate(), 0.5);
   EXPECT_EQ(g.slowdowns(), 0u);
@@ -27,11 +27,11 @@ TEST(ClockGovernorTest, SlowsInProportionAfterTwoLateWindowsAndComesBack) {
   g.update(0.0);
   // 240 agents at 0.5 on two cores: 1.5 s a plan, 0.75 s of sim time against 0.1 s.
   for (int i = 0; i < 100; ++i) g.onPlan(1.5);
-  g.onPlan(0.0);                 // a hover or a stop says nothing of the planner
-  EXPECT_FALSE(g.update(2.0));   // one late window is a burst
+  g.onPlan(0.0);                // a hover or a stop says nothing of the planner
+  EXPECT_FALSE(g.update(2.0));  // one late window is a burst
   for (int i = 0; i < 100; ++i) g.onPlan(1.5);
   EXPECT_TRUE(g.update(4.0));
-  EXPECT_DOUBLE_EQ(g.rate(), 0.35);  // 0.8 x 0.1 / 0.75 is below 0.7: 30 % slower
+  EXPECT_DOUBLE_EQ(g.rate(), 0.35);             // 0.8 x 0.1 / 0.75 is below 0.7: 30 % slower
   for (int i = 0; i < 100; ++i) g.onPlan(0.3);  // 0.105 s at 0.35: still late
   EXPECT_TRUE(g.update(6.0));
   EXPECT_NEAR(g.rate(), 0.35 * 0.8 * 0.1 / 0.105, 1e-12);  // 0.267: in proportion

@@ -12,9 +12,9 @@
 namespace flip::sim_world {
 
 struct ClockGovernorParams {
-  double asked_rate = 1.0;  // world.clock.real_time_factor
-  double lead_s = 0.1;      // sim s between a plan's instant and its start (replan_lead_s)
-  double window_s = 2.0;    // wall s over which plan times are averaged
+  double asked_rate = 1.0;          // world.clock.real_time_factor
+  double lead_s = 0.1;              // sim s between a plan's instant and its start (replan_lead_s)
+  double window_s = 2.0;            // wall s over which plan times are averaged
   double min_rate_fraction = 0.05;  // the rate never goes below this fraction of the asked one
 };
 

@@ -44,8 +44,8 @@ class WorldNode {
   void publishClock(bool running);
   double clockRate() const;  // the governed rate, or the asked one
   void governClock();        // world.clock.adaptive: the rate the agents' plans keep up with
-  bool discover();         // false: interrupted
-  bool fly(bool resumed);  // false: interrupted
+  bool discover();           // false: interrupted
+  bool fly(bool resumed);    // false: interrupted
   // A restarted world: the checkpoint taken up, the commands' history sent again; false (logged)
   // when the checkpoint is missing or damaged.
   bool resumeFromCheckpoint();
