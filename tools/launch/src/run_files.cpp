@@ -169,8 +169,8 @@ std::string overloadWarning(const nlohmann::json& summary, double replan_lead_s)
   std::snprintf(line, sizeof(line),
                 "warning: a plan took %.0f ms of wall time on average, %.2f s of sim time at "
                 "real-time factor %.3g, more than the %.2f s lead a plan has: the agents could "
-                "not keep up with the clock (a lower world.clock.real_time_factor, or "
-                "--agent-nice 0, gives them the time)\n",
+                "not keep up with the clock (world.clock.adaptive, a lower "
+                "world.clock.real_time_factor or --agent-nice 0 gives them the time)\n",
                 plan_ms->get<double>(), late_s, rtf->get<double>(), replan_lead_s);
   return line;
 }
