@@ -50,7 +50,6 @@ AgentNode::AgentNode(const AgentOptions& options, const scenario::Scenario& scen
                      const planning::PlannerParams& params, Mission mission)
     : options_(options),
       agents_(scenario.agents.count),
-      real_time_factor_(scenario.world.clock.real_time_factor),
       params_(params),
       planner_(std::make_unique<planning::Planner>(params, &steadySeconds)),
       mission_(std::move(mission)),
@@ -213,7 +212,6 @@ void AgentNode::takeInputs() {
       participant_->clockStarted();  // network.impair_from: clock_start
     }
     lockstep_ = ticks.back().lockstep;
-    if (ticks.back().rate > 0.0) real_time_factor_ = ticks.back().rate;  // the world's current
     io_->trajectories->setSimTime(sim_time_);
     participant_->setSimTime(sim_time_);  // windowed link rules of the emulated network
   } else if (clock_seen_) {
@@ -353,7 +351,7 @@ void AgentNode::replan(double t) {
   const double plan_s = steadySeconds() - wall0;
   ++counters_.plans;
   if (in.detour) ++counters_.detours;
-  if (!lockstep_ && plan_s * real_time_factor_ > lead) ++counters_.late;
+  if (!lockstep_ && plan_s * clock_.rate() > lead) ++counters_.late;
   // A failed plan still yields a fresh, honest broadcast: the stop the agent now flies.
   if (planning::isCommittable(r.status)) {
     committed_ = spliceLead(committed_, t, t_start, r.trajectory);

@@ -42,6 +42,7 @@ TEST(SimClockFollowerTest, RunsOnBetweenSamplesAtMostOneIntervalPastTheLast) {
   EXPECT_DOUBLE_EQ(clock.now(11.1), 2.2);
   // The world slowed its clock (world.clock.adaptive): run on at its rate.
   clock.onTick(2.2, true, false, 11.2, 0.1);
+  EXPECT_DOUBLE_EQ(clock.rate(), 0.1);
   EXPECT_DOUBLE_EQ(clock.now(11.7), 2.25);
   // A stopped clock is not run on.
   clock.onTick(2.3, false, false, 12.0);

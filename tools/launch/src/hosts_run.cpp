@@ -2,8 +2,6 @@
 // their output, stop them all on a failure or a signal, then fetch and merge their run directories.
 #include "flip/launch/hosts_run.hpp"
 
-#include "flip/scenario/planner_params.hpp"
-
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -418,10 +416,7 @@ int HostsRun::execute(std::ostream& err) {
         std::to_string(part.exit_code) + "; output " + part.log.string());
   }
   if (const auto summary = readJson(paths_.summary())) {
-    const Result<planning::PlannerParams> planner = scenario::plannerParamsFor(s_);
-    const bool has_lead = planner && !s_.world.clock.lockstep;  // lockstep waits for plans
-    out_ << summaryTable(*summary)
-         << overloadWarning(*summary, has_lead ? planner->replan_lead_s : 0.0);
+    out_ << summaryTable(*summary) << overloadWarning(*summary, planLead(s_));
   } else {
     say("  no summary.json (the recorder did not write one)");
   }

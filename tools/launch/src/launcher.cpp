@@ -86,6 +86,11 @@ Result<scenario::Scenario> loadChecked(const std::filesystem::path& file,
   return loaded;
 }
 
+double planLead(const scenario::Scenario& s) {
+  const Result<planning::PlannerParams> planner = scenario::plannerParamsFor(s);
+  return planner && !s.world.clock.lockstep ? planner->replan_lead_s : 0.0;
+}
+
 namespace {
 
 void cleanShm(const std::set<std::string>& before, std::ostream& out) {
@@ -251,10 +256,7 @@ int runLauncher(const LaunchOptions& o, std::ostream& out, std::ostream& err) {
     }
     return exitCode(report);  // the summary is the first part's
   }
-  // In lockstep the world waits for the plans: no lead to miss.
-  const Result<planning::PlannerParams> planner = scenario::plannerParamsFor(s);
-  const bool has_lead = planner && !s.world.clock.lockstep;
-  printSummary(*paths, report, has_lead ? planner->replan_lead_s : 0.0, out);
+  printSummary(*paths, report, planLead(s), out);
   const int code = exitCode(report);
   if (code == 0 && !std::filesystem::exists(paths->summary())) return kExitFailed;
   return code;

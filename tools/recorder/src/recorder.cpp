@@ -16,8 +16,8 @@ namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 // Row times are compared with this slack (s), so a tick at 0.1 - 1e-12 still makes the row.
 constexpr double kTimeSlack = 1e-9;
-// Wall s since the last clock tick or ground truth within which the recorder's sim time is
-// current (ticks come at 50 Hz).
+// Wall s since the last clock sample or ground truth within which the recorder's sim time is
+// current (ground truth comes every tick, clock samples 10 times a sim second by default).
 constexpr double kClockFreshS = 1.0;
 // Sim s between two ground-truth samples that count as a gap (a world restart): samples come
 // every tick, and even 50 % loss leaves no second without one.

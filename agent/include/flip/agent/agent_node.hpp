@@ -77,7 +77,6 @@ class AgentNode {
 
   AgentOptions options_;
   int agents_ = 0;
-  double real_time_factor_ = 1.0;
   planning::PlannerParams params_;
   std::unique_ptr<planning::Planner> planner_;
   Mission mission_;

@@ -31,6 +31,7 @@ class SimClockFollower {
   // interval, and without bound after `silence_s` without samples. In lockstep or before the
   // run: the last sample's (there the world's silence holds everyone).
   double now(double wall_s);
+  double rate() const { return params_.real_time_factor; }  // sim s per wall s, the world's latest
   bool extrapolating() const { return extrapolating_; }
   int silences() const { return silences_; }  // times the ticks stopped and the agent kept time
 

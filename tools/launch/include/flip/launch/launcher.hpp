@@ -24,6 +24,11 @@ ChildBinaries resolveBinaries(const LaunchOptions& options);
 Result<scenario::Scenario> loadChecked(const std::filesystem::path& file,
                                        const std::vector<scenario::Override>& overrides);
 
+// Sim s between a plan's instant and its start (planner replan_lead_s), which the summary's
+// overload warning holds the agents' plan times against; 0 in lockstep, where the world waits
+// for the plans.
+double planLead(const scenario::Scenario& s);
+
 // The scenario of `options` (file, --set, --agents, --secure, --peers) through loadChecked.
 Result<scenario::Scenario> loadForRun(const LaunchOptions& options);
 
