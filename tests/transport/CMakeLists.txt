@@ -21,7 +21,7 @@ flip_add_test(NAME transport_overrides_test SOURCES overrides_test.cpp LIBS flip
 flip_add_test(NAME transport_ros2_msgs_test SOURCES ros2_msgs_test.cpp)
 target_compile_definitions(transport_ros2_msgs_test PRIVATE FLIP_IDL_DIR="${PROJECT_SOURCE_DIR}/idl")
 
-foreach(name participant_test endpoint_test emulated_transport_test)
+foreach(name participant_test endpoint_test emulated_transport_test lease_test)
   flip_add_test(NAME transport_${name} SOURCES ${name}.cpp LIBS flip::transport flip::launch
                 LABEL dds TIMEOUT 60)
 endforeach()

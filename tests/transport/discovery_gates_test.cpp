@@ -173,7 +173,8 @@ TEST(AnnouncementGate, SendsUntilThePeerKnowsUsThenOncePerInterval) {
   AnnouncementGate gate(3000ms);
   const uint64_t dest = 42;
   EXPECT_TRUE(gate.allow(dest, 5, 0xabc, t0));
-  // Unknown peer: a copy every interval / 6.
+  // Unknown peer: the second copy interval / 15 after the first (a peer just up may have
+  // dropped it).
   EXPECT_FALSE(gate.allow(dest, 5, 0xabc, t0 + 100ms));
   EXPECT_TRUE(gate.allow(dest, 5, 0xabc, t0 + 600ms));
   // A new incarnation heard: the next copy goes at once.
@@ -188,20 +189,96 @@ TEST(AnnouncementGate, SendsUntilThePeerKnowsUsThenOncePerInterval) {
   // A changed announcement always goes.
   EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5100ms));
   // A restarted peer (or one claiming its index) knows nothing of us, and from now on the index
-  // is never taken to know us: copies interval / 6, / 3, / 1.5 apart, then once per interval.
+  // is never taken to know us: copies interval / 15, / 6, / 3, / 1.5 apart, then once per
+  // interval.
   gate.announcementFrom(5, 78);
   EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5200ms));
-  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5800ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5400ms));
   gate.knownBy(5, 78);
-  EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 6000ms));
-  EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 6400ms));
-  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 6800ms));
-  EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 8700ms));
-  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 8800ms));
-  EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 11700ms));
-  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 11800ms));
-  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 14800ms));  // at most the interval apart
+  EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 5800ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 5900ms));
+  EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 6800ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 6900ms));
+  EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 8800ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 8900ms));
+  EXPECT_FALSE(gate.allow(dest, 5, 0xdef, t0 + 11800ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 11900ms));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 14900ms));  // at most the interval apart
   EXPECT_EQ(gate.suppressed(), 8u);
+}
+
+TEST(AnnouncementGate, OnceDataFlowsBothWaysOneCopyPerDataRefresh) {
+  const auto t0 = AnnouncementGate::Clock::time_point{} + 100s;
+  AnnouncementGate gate(3000ms, 30000ms);
+  const uint64_t dest = 42;
+  gate.announcementFrom(5, 77);
+  gate.knownBy(5, 77);
+  auto both = [&](std::chrono::seconds at) {
+    gate.dataTo(5, t0 + at);
+    gate.dataFrom(5, 77, t0 + at);
+  };
+  EXPECT_TRUE(gate.allow(dest, 5, 0xabc, t0));
+  // Data both ways, but for the first data_refresh the copies go at the interval rule.
+  both(9s);
+  EXPECT_TRUE(gate.allow(dest, 5, 0xabc, t0 + 10s));
+  both(19s);
+  EXPECT_TRUE(gate.allow(dest, 5, 0xabc, t0 + 20s));
+  // From then on one per data_refresh.
+  both(29s);
+  EXPECT_FALSE(gate.allow(dest, 5, 0xabc, t0 + 30s));
+  both(39s);
+  EXPECT_FALSE(gate.allow(dest, 5, 0xabc, t0 + 40s));
+  both(49s);
+  EXPECT_TRUE(gate.allow(dest, 5, 0xabc, t0 + 50s));
+  // The data stops: within half a data_refresh still thinned, then the interval rule again.
+  EXPECT_FALSE(gate.allow(dest, 5, 0xabc, t0 + 60s));
+  EXPECT_TRUE(gate.allow(dest, 5, 0xabc, t0 + 65s));
+  // Data again, both ways: thinned at once (this content has gone out since t0).
+  both(66s);
+  EXPECT_FALSE(gate.allow(dest, 5, 0xabc, t0 + 70s));
+  both(90s);
+  EXPECT_TRUE(gate.allow(dest, 5, 0xabc, t0 + 95s));
+  // A changed announcement goes, and starts a new data_refresh at the interval rule.
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 96s));
+  both(100s);
+  EXPECT_TRUE(gate.allow(dest, 5, 0xdef, t0 + 106s));
+  EXPECT_EQ(gate.suppressed(), 4u);
+}
+
+TEST(AnnouncementGate, DataOneWayOrFromAnotherIncarnationThinsNothing) {
+  const auto t0 = AnnouncementGate::Clock::time_point{} + 100s;
+  AnnouncementGate gate(3000ms, 30000ms);
+  gate.announcementFrom(5, 77);
+  gate.knownBy(5, 77);
+  gate.announcementFrom(6, 7);
+  gate.knownBy(6, 7);
+  gate.announcementFrom(8, 3);
+  gate.knownBy(8, 3);
+  EXPECT_TRUE(gate.allow(50, 5, 1, t0));
+  EXPECT_TRUE(gate.allow(60, 6, 1, t0));
+  EXPECT_TRUE(gate.allow(80, 8, 1, t0));
+  gate.dataTo(5, t0 + 39s);       // we send to 5, it sends nothing (a recorder)
+  gate.dataFrom(6, 7, t0 + 39s);  // 6 sends to us, we send nothing to it
+  gate.dataTo(8, t0 + 39s);       // 8's data comes from an incarnation we never heard
+  gate.dataFrom(8, 4, t0 + 39s);
+  EXPECT_TRUE(gate.allow(50, 5, 1, t0 + 40s));
+  EXPECT_TRUE(gate.allow(60, 6, 1, t0 + 40s));
+  EXPECT_TRUE(gate.allow(80, 8, 1, t0 + 40s));
+  // A peer's restart forgets its data: the new incarnation has to send its own.
+  gate.dataFrom(5, 77, t0 + 41s);
+  gate.announcementFrom(5, 78);
+  gate.dataTo(5, t0 + 42s);
+  EXPECT_TRUE(gate.allow(50, 5, 1, t0 + 43s));  // the first copy to a new incarnation
+  EXPECT_TRUE(gate.allow(50, 5, 1, t0 + 80s));
+  EXPECT_EQ(gate.suppressed(), 0u);
+  // Off (no data_refresh): data changes nothing.
+  AnnouncementGate off(3000ms);
+  off.announcementFrom(5, 77);
+  off.knownBy(5, 77);
+  EXPECT_TRUE(off.allow(50, 5, 1, t0));
+  off.dataTo(5, t0 + 39s);
+  off.dataFrom(5, 77, t0 + 39s);
+  EXPECT_TRUE(off.allow(50, 5, 1, t0 + 40s));
 }
 
 TEST(AnnouncementGate, KeepsDestinationsApart) {
@@ -291,7 +368,7 @@ TEST(DiscoveryGates, HeartbeatsToAPeerThatHoldsEverythingStopAfterOneWhatArrived
   // Participant 7 (the header's sender) acknowledges 1..2 of our publications writer.
   Datagram ack;
   ack.sub(rtps_id::kAckNack, ackNackBody(kSedpPublicationsWriter, 3));
-  gates.onArrival(ack.data(), ack.size(), 7, 1);
+  gates.onArrival(ack.data(), ack.size(), 7, 1, t0);
   EXPECT_TRUE(gates.allow(*out, localhost, peer7, t0 + 1s));   // the one after the first ACKNACK
   EXPECT_FALSE(gates.allow(*out, localhost, peer7, t0 + 2s));  // then none until the refresh
   EXPECT_TRUE(gates.allow(*out, localhost, 7411, t0 + 2s));    // a port outside the layout
@@ -311,16 +388,53 @@ TEST(DiscoveryGates, AnnouncementsThinOutOnceThePeerTalksToUsAndResumeWhenItRest
   const uint32_t peer7 = 7410 + 2 * 7;
   Datagram sedp;  // endpoint discovery from participant 7: it has our announcement
   sedp.sub(rtps_id::kHeartbeat, heartbeatBody(kSedpPublicationsWriter, 1, 1));
-  gates.onArrival(sedp.data(), sedp.size(), 7, 1);
+  gates.onArrival(sedp.data(), sedp.size(), 7, 1, t0);
   EXPECT_TRUE(gates.allow(*out, host, peer7, t0));
   EXPECT_FALSE(gates.allow(*out, host, peer7, t0 + 1s));
   EXPECT_TRUE(gates.allow(*out, host, peer7, t0 + 3s));
   // Its restart announces a new incarnation: our next copy goes at once.
   Datagram theirs;
   theirs.sub(rtps_id::kData, dataBody(kSpdpWriter, {9}));
-  gates.onArrival(theirs.data(), theirs.size(), 7, 2);
+  gates.onArrival(theirs.data(), theirs.size(), 7, 2, t0);
   EXPECT_TRUE(gates.allow(*out, host, peer7, t0 + 3100ms));
   EXPECT_EQ(gates.announcementsSuppressed(), 1u);
+}
+
+TEST(DiscoveryGates, UserDataBothWaysThinsTheAnnouncementsToThatPeer) {
+  const auto t0 = DiscoveryGates::Clock::time_point{} + 100s;
+  DiscoveryGateParams params = bothGates();
+  params.announcement_data_refresh = 30000ms;
+  auto peers =
+      std::make_shared<std::unordered_map<uint64_t, uint32_t>>(*params.peer_of_destination);
+  (*peers)[destinationKey(0x7f000001, 7411 + 2 * 7)] = 7;  // 7's user port
+  params.peer_of_destination = peers;
+  DiscoveryGates gates(params);
+  EXPECT_TRUE(gates.tracksData());
+  Datagram announcement, theirs, builtin, user;
+  announcement.sub(rtps_id::kData, dataBody(kSpdpWriter, {1, 2}));
+  theirs.sub(rtps_id::kData, dataBody(kSpdpWriter, {9}));
+  builtin.sub(rtps_id::kInfoTimestamp, timestamp(1)).sub(rtps_id::kData, dataBody(0x000200c2, {1}));
+  user.sub(rtps_id::kInfoTimestamp, timestamp(1)).sub(rtps_id::kData, dataBody(0x00000102, {1}));
+  const auto spdp = gates.classify(announcement.data(), announcement.size());
+  ASSERT_TRUE(spdp);
+  const uint32_t host = 0x7f000001;
+  const uint32_t meta7 = 7410 + 2 * 7;
+  gates.onArrival(theirs.data(), theirs.size(), 7, 1, t0);
+  EXPECT_TRUE(gates.allow(*spdp, host, meta7, t0));
+  EXPECT_TRUE(gates.allow(*spdp, host, meta7, t0 + 30s));
+  // Builtin data from 7 and our sends to a port outside the run say nothing.
+  gates.onArrival(builtin.data(), builtin.size(), 7, 1, t0 + 39s);
+  gates.sentTo({{host, 9999}}, t0 + 39s);
+  EXPECT_TRUE(gates.allow(*spdp, host, meta7, t0 + 40s));
+  // Its user data to us and ours to its user port: one copy per 30 s.
+  gates.onArrival(user.data(), user.size(), 7, 1, t0 + 45s);
+  gates.sentTo({{host, 7411 + 2 * 7}}, t0 + 45s);
+  EXPECT_FALSE(gates.allow(*spdp, host, meta7, t0 + 50s));
+  EXPECT_TRUE(gates.allow(*spdp, host, meta7, t0 + 70s));
+  EXPECT_EQ(gates.announcementsSuppressed(), 1u);
+  // Without the announcement gate there is nothing to track.
+  params.announcement_min_interval = 0ms;
+  EXPECT_FALSE(DiscoveryGates(params).tracksData());
 }
 
 // An INFO_DST submessage naming `prefix`.
@@ -346,7 +460,7 @@ TEST(DiscoveryGates, OnlyTrafficAddressedToUsSaysWhatAPeerHasOfOurs) {
   Datagram stale;
   stale.sub(rtps_id::kInfoDestination, destination(predecessor))
       .sub(rtps_id::kAckNack, ackNackBody(kSedpPublicationsWriter, 10));
-  gates.onArrival(stale.data(), stale.size(), 7, 1);
+  gates.onArrival(stale.data(), stale.size(), 7, 1, t0);
   EXPECT_TRUE(gates.allow(*beat, host, peer7, t0 + 1s));
   EXPECT_TRUE(gates.allow(*beat, host, peer7, t0 + 2s));
   EXPECT_EQ(gates.heartbeatsSuppressed(), 0u);
@@ -354,7 +468,7 @@ TEST(DiscoveryGates, OnlyTrafficAddressedToUsSaysWhatAPeerHasOfOurs) {
   Datagram ours;
   ours.sub(rtps_id::kInfoDestination, destination(params.own_prefix))
       .sub(rtps_id::kAckNack, ackNackBody(kSedpPublicationsWriter, 7));
-  gates.onArrival(ours.data(), ours.size(), 7, 1);
+  gates.onArrival(ours.data(), ours.size(), 7, 1, t0);
   EXPECT_TRUE(gates.allow(*beat, host, peer7, t0 + 3s));  // the one after its first ACKNACK
   EXPECT_FALSE(gates.allow(*beat, host, peer7, t0 + 4s));
   // Announcements: the stale traffic did not make us think it knows us (0.5 s resends).
@@ -363,7 +477,7 @@ TEST(DiscoveryGates, OnlyTrafficAddressedToUsSaysWhatAPeerHasOfOurs) {
   const auto spdp = gates.classify(announcement.data(), announcement.size());
   ASSERT_TRUE(spdp);
   DiscoveryGates fresh(params);
-  fresh.onArrival(stale.data(), stale.size(), 7, 1);
+  fresh.onArrival(stale.data(), stale.size(), 7, 1, t0);
   EXPECT_TRUE(fresh.allow(*spdp, host, peer7, t0));
   EXPECT_TRUE(fresh.allow(*spdp, host, peer7, t0 + 600ms));
 }

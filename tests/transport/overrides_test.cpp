@@ -25,6 +25,7 @@ TEST(OverridesTest, NothingSetChangesNothing) {
   o->applyTo(config);
   EXPECT_EQ(config.endpoint_discovery, before.endpoint_discovery);
   EXPECT_EQ(config.gates.announcement_min_interval, before.gates.announcement_min_interval);
+  EXPECT_EQ(config.gates.announcement_data_refresh, before.gates.announcement_data_refresh);
   EXPECT_EQ(config.gates.heartbeat_refresh, before.gates.heartbeat_refresh);
   EXPECT_TRUE(config.census_dir.empty());
 }
@@ -32,6 +33,7 @@ TEST(OverridesTest, NothingSetChangesNothing) {
 TEST(OverridesTest, EverySwitchReachesTheConfig) {
   const auto o = overridesFromEnvironment(env({{"FLIP_DDS_ENDPOINT_DISCOVERY", "static"},
                                                {"FLIP_DDS_ANNOUNCEMENT_GATE_MS", "0"},
+                                               {"FLIP_DDS_ANNOUNCEMENT_DATA_REFRESH_MS", "60000"},
                                                {"FLIP_DDS_HEARTBEAT_GATE_MS", "2500"},
                                                {"FLIP_DDS_CENSUS", "/tmp/census"}}));
   ASSERT_TRUE(o.ok()) << o.error().message;
@@ -39,6 +41,7 @@ TEST(OverridesTest, EverySwitchReachesTheConfig) {
   o->applyTo(config);
   EXPECT_EQ(config.endpoint_discovery, EndpointDiscovery::kStatic);
   EXPECT_EQ(config.gates.announcement_min_interval.count(), 0);
+  EXPECT_EQ(config.gates.announcement_data_refresh.count(), 60000);
   EXPECT_EQ(config.gates.heartbeat_refresh.count(), 2500);
   EXPECT_EQ(config.census_dir, "/tmp/census");
 }
@@ -55,6 +58,7 @@ TEST(OverridesTest, MalformedValuesAreErrorsNamingTheVariable) {
   const std::pair<const char*, const char*> bad[] = {
       {"FLIP_DDS_ENDPOINT_DISCOVERY", "sedp"},
       {"FLIP_DDS_ANNOUNCEMENT_GATE_MS", "-1"},
+      {"FLIP_DDS_ANNOUNCEMENT_DATA_REFRESH_MS", "30 s"},
       {"FLIP_DDS_HEARTBEAT_GATE_MS", "ten"},
       {"FLIP_DDS_HEARTBEAT_GATE_MS", "10ms"},
   };

@@ -15,6 +15,7 @@ void AnnouncementGate::announcementFrom(uint32_t index, uint32_t incarnation) {
     peer.contested = peer.contested || !inserted;
     peer.incarnation = incarnation;
     peer.knows_us = false;
+    peer.data_from.reset();
     ++peer.generation;
   }
 }
@@ -32,6 +33,23 @@ void AnnouncementGate::knownBy(uint32_t index, uint32_t incarnation) {
   peer.knows_us = !peer.contested;
 }
 
+void AnnouncementGate::dataFrom(uint32_t index, uint32_t incarnation, Clock::time_point now) {
+  const auto it = peers_.find(index);
+  // Only from the incarnation whose announcement we heard: we know whom it came from.
+  if (it != peers_.end() && it->second.incarnation == incarnation && !it->second.contested) {
+    it->second.data_from = now;
+  }
+}
+
+void AnnouncementGate::dataTo(uint32_t index, Clock::time_point now) { data_to_[index] = now; }
+
+bool AnnouncementGate::dataBothWays(uint32_t index, const Peer& peer, Clock::time_point now) const {
+  const Clock::duration window = data_refresh_ / 2;
+  const auto to = data_to_.find(index);
+  return !peer.contested && peer.data_from && now - *peer.data_from <= window &&
+         to != data_to_.end() && now - to->second <= window;
+}
+
 bool AnnouncementGate::allow(uint64_t destination, std::optional<uint32_t> peer_index,
                              uint64_t content_hash, Clock::time_point now) {
   Peer peer;
@@ -47,15 +65,25 @@ bool AnnouncementGate::allow(uint64_t destination, std::optional<uint32_t> peer_
   if (fresh) last.unanswered = 0;
   Clock::duration interval = min_interval_;
   if (!peer.knows_us) {
-    // Exponential back-off while unanswered: min_interval / 6, / 3, / 1.5, then min_interval.
-    const uint32_t doublings = last.unanswered == 0 ? 0 : std::min(last.unanswered - 1, 3u);
-    interval = std::min(min_interval_, (min_interval_ / 6) * (1 << doublings));
+    // Exponential back-off while unanswered: min_interval / 15 after the first copy (a peer
+    // just up may have dropped it), then / 6, / 3, / 1.5, then min_interval.
+    if (last.unanswered <= 1) {
+      interval = min_interval_ / 15;
+    } else {
+      const uint32_t doublings = std::min(last.unanswered - 2, 3u);
+      interval = std::min(min_interval_, (min_interval_ / 6) * (1 << doublings));
+    }
+  }
+  if (!fresh && data_refresh_.count() > 0 && peer_index && now - last.since >= data_refresh_ &&
+      dataBothWays(*peer_index, peer, now)) {
+    interval = std::max(interval, data_refresh_);
   }
   if (!fresh && now - last.at < interval) {
     ++suppressed_;
     return false;
   }
-  last = Sent{content_hash, peer.generation, now, peer.knows_us ? 0 : last.unanswered + 1};
+  last = Sent{content_hash, peer.generation, now, fresh ? now : last.since,
+              peer.knows_us ? 0 : last.unanswered + 1};
   ++passed_;
   return true;
 }

@@ -12,7 +12,7 @@ DiscoveryGates::DiscoveryGates(const DiscoveryGateParams& params) : params_(para
     params_.senders = std::make_shared<protocol::SenderDirectory>();
   }
   if (params_.announcement_min_interval.count() > 0) {
-    announcements_.emplace(params_.announcement_min_interval);
+    announcements_.emplace(params_.announcement_min_interval, params_.announcement_data_refresh);
   }
   if (params_.heartbeat_refresh.count() > 0) {
     // One heartbeat still goes after the first ACKNACK: it ends a reader's preemptive ACKNACKs.
@@ -63,7 +63,32 @@ bool DiscoveryGates::allow(const Outgoing& datagram, uint32_t ipv4, uint32_t por
   return needed;
 }
 
+void DiscoveryGates::sentTo(const std::vector<std::pair<uint32_t, uint32_t>>& destinations,
+                            Clock::time_point now) {
+  if (!tracksData()) return;
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (!announcements_) return;
+  for (const auto& [ipv4, port] : destinations) {
+    if (const std::optional<uint32_t> peer = peerOf(ipv4, port)) {
+      announcements_->dataTo(*peer, now);
+    }
+  }
+}
+
 namespace {
+
+// True when the datagram carries DATA or DATA_FRAG of a user-defined writer (entity kinds with
+// the two top bits clear; builtin ones are 0xc0 and up, vendor-specific 0x40 and up).
+bool carriesUserData(const uint8_t* data, uint32_t size) {
+  bool found = false;
+  forEachSubmessage(data, size, [&](const WireSubmessage& m) {
+    if (m.id != rtps_id::kData && m.id != rtps_id::kDataFrag) return true;
+    const uint8_t* writer = m.writerId();
+    found = writer != nullptr && (writer[3] & 0xc0) == 0;
+    return !found;
+  });
+  return found;
+}
 
 // True when the datagram carries an INFO_DST naming `prefix`.
 bool addressedTo(const uint8_t* data, uint32_t size, const protocol::GuidPrefix& prefix) {
@@ -87,8 +112,12 @@ void DiscoveryGates::setOwnPrefix(const protocol::GuidPrefix& prefix) {
 }
 
 void DiscoveryGates::onArrival(const uint8_t* data, uint32_t size, uint32_t index,
-                               uint32_t incarnation) {
+                               uint32_t incarnation, Clock::time_point now) {
   const bool announcement = spdpAnnouncementHash(data, size).has_value();
+  if (!announcement && tracksData() && carriesUserData(data, size)) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (announcements_) announcements_->dataFrom(index, incarnation, now);
+  }
   protocol::GuidPrefix own;
   {
     std::lock_guard<std::mutex> lock(mutex_);

@@ -27,11 +27,13 @@ inline uint64_t destinationKey(uint32_t ipv4, uint32_t port) {
 struct DiscoveryGateParams {
   // Announcement gate (AnnouncementGate's min_interval); zero = off.
   std::chrono::milliseconds announcement_min_interval{0};
+  // The announcement gate's data_refresh; zero = off.
+  std::chrono::milliseconds announcement_data_refresh{0};
   // Heartbeat gate (HeartbeatGate's refresh); zero = off.
   std::chrono::milliseconds heartbeat_refresh{0};
-  // Who a destination is: destinationKey(ipv4, metatraffic port) -> participant index, for every
-  // participant of the run on every host. A destination outside it is no run participant (and
-  // nothing maps to one when it is null).
+  // Who a destination is: destinationKey(ipv4, metatraffic or user unicast port) -> participant
+  // index, for every participant of the run on every host. A destination outside it is no run
+  // participant (and nothing maps to one when it is null).
   std::shared_ptr<const std::unordered_map<uint64_t, uint32_t>> peer_of_destination;
   // Who sent an arriving datagram; null = FLIP prefixes only (a plain run).
   std::shared_ptr<const protocol::SenderDirectory> senders;
@@ -66,12 +68,22 @@ class DiscoveryGates {
   // copies that go. Heartbeats to a port outside the run's layout always go.
   bool allow(const Outgoing& datagram, uint32_t ipv4, uint32_t port, Clock::time_point now);
 
+  // Does the announcement gate want to hear of sends other than announcements (sentTo)?
+  bool tracksData() const {
+    return params_.announcement_min_interval.count() > 0 &&
+           params_.announcement_data_refresh.count() > 0;
+  }
+  // A datagram that is no announcement went to these (ipv4, port) destinations.
+  void sentTo(const std::vector<std::pair<uint32_t, uint32_t>>& destinations,
+              Clock::time_point now);
+
   // The run participant that sent an arriving datagram, if it is one.
   std::optional<protocol::SenderId> senderOf(const uint8_t* data, uint32_t size) const {
     return params_.senders->datagramSender(data, size);
   }
   // A datagram from run participant (index, incarnation) reached Fast DDS.
-  void onArrival(const uint8_t* data, uint32_t size, uint32_t index, uint32_t incarnation);
+  void onArrival(const uint8_t* data, uint32_t size, uint32_t index, uint32_t incarnation,
+                 Clock::time_point now);
   // The prefix Fast DDS gave the participant (a secured one differs from the one asked for).
   void setOwnPrefix(const protocol::GuidPrefix& prefix);
 

@@ -28,6 +28,9 @@ void TransportOverrides::applyTo(ParticipantConfig& config) const {
   if (announcement_min_interval) {
     config.gates.announcement_min_interval = *announcement_min_interval;
   }
+  if (announcement_data_refresh) {
+    config.gates.announcement_data_refresh = *announcement_data_refresh;
+  }
   if (heartbeat_refresh) {
     config.gates.heartbeat_refresh = *heartbeat_refresh;
   }
@@ -54,6 +57,12 @@ Result<TransportOverrides> overridesFromEnvironment(const EnvironmentLookup& loo
     return announcement.error();
   }
   o.announcement_min_interval = *announcement;
+  auto data_refresh = milliseconds("FLIP_DDS_ANNOUNCEMENT_DATA_REFRESH_MS",
+                                   get("FLIP_DDS_ANNOUNCEMENT_DATA_REFRESH_MS"));
+  if (!data_refresh) {
+    return data_refresh.error();
+  }
+  o.announcement_data_refresh = *data_refresh;
   auto heartbeat = milliseconds("FLIP_DDS_HEARTBEAT_GATE_MS", get("FLIP_DDS_HEARTBEAT_GATE_MS"));
   if (!heartbeat) {
     return heartbeat.error();

@@ -138,15 +138,19 @@ uint32_t mostSlotsOnOneHost(const ParticipantConfig& config) {
   return std::max(most, 1u);
 }
 
-// (IPv4 << 32 | metatraffic port) of every participant of the run -> its index: whom a discovery
-// datagram goes to (the gates count per peer).
-std::shared_ptr<const std::unordered_map<uint64_t, uint32_t>> metatrafficDestinations(
+// (IPv4 << 32 | port) of every participant of the run, its metatraffic and its user unicast
+// port -> its index: whom a datagram goes to (the gates count per peer).
+std::shared_ptr<const std::unordered_map<uint64_t, uint32_t>> runDestinations(
     const ParticipantConfig& config, const frtps::PortParameters& port) {
   const protocol::HostLayout hosts = hostLayoutOf(config);
   auto table = std::make_shared<std::unordered_map<uint64_t, uint32_t>>();
   for (uint32_t i = 0; i < config.participant_count; ++i) {
-    const uint32_t meta_port = port.getUnicastPort(config.domain_id, hosts.slotOf(i));
-    (*table)[detail::destinationKey(parseIpv4(hosts.addressOf(i)).value_or(0), meta_port)] = i;
+    const uint32_t ipv4 = parseIpv4(hosts.addressOf(i)).value_or(0);
+    const uint32_t slot = hosts.slotOf(i);
+    const uint32_t meta_port = port.getUnicastPort(config.domain_id, slot);
+    const uint32_t user_port = meta_port - port.offsetd1 + port.offsetd3;
+    (*table)[detail::destinationKey(ipv4, meta_port)] = i;
+    (*table)[detail::destinationKey(ipv4, user_port)] = i;
   }
   return table;
 }
@@ -402,7 +406,8 @@ Result<std::unique_ptr<Participant>> Participant::make(const ParticipantConfig& 
   detail::DiscoveryGateParams gates;
   gates.announcement_min_interval = config.gates.announcement_min_interval;
   gates.heartbeat_refresh = config.gates.heartbeat_refresh;
-  gates.peer_of_destination = metatrafficDestinations(config, port);
+  gates.peer_of_destination = runDestinations(config, port);
+  gates.announcement_data_refresh = config.gates.announcement_data_refresh;
   gates.senders = core->senders;
   gates.own_prefix = core->prefix;
   if (gates.any()) {

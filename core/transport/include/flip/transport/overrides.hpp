@@ -2,6 +2,7 @@
 // the participant it configures, so the library itself never consults the environment:
 //   FLIP_DDS_ENDPOINT_DISCOVERY=simple|static   overrides the scenario's endpoint discovery
 //   FLIP_DDS_ANNOUNCEMENT_GATE_MS=N             announcement gate interval, 0 = off
+//   FLIP_DDS_ANNOUNCEMENT_DATA_REFRESH_MS=N     announcements to peers data flows with, 0 = off
 //   FLIP_DDS_HEARTBEAT_GATE_MS=N                heartbeat gate refresh, 0 = off
 //   FLIP_DDS_CENSUS=DIR                         write an RTPS census to DIR (docs/dds.md)
 #pragma once
@@ -19,6 +20,7 @@ namespace flip::transport {
 struct TransportOverrides {
   std::optional<EndpointDiscovery> endpoint_discovery;
   std::optional<std::chrono::milliseconds> announcement_min_interval;
+  std::optional<std::chrono::milliseconds> announcement_data_refresh;
   std::optional<std::chrono::milliseconds> heartbeat_refresh;
   std::optional<std::string> census_dir;
 

@@ -41,6 +41,9 @@ struct DiscoveryGateSettings {
   // Send an unchanged participant announcement to a peer at most once per this interval once it
   // talks endpoint discovery with us, a sixth of it before.
   std::chrono::milliseconds announcement_min_interval{3000};
+  // Once user data flows both ways with a peer, one unchanged announcement per this interval
+  // (zero: every one the rule above lets through). Our data renews our lease at the peer.
+  std::chrono::milliseconds announcement_data_refresh{30000};
   // Suppress SEDP heartbeats to a peer that acknowledged everything they announce, after its
   // first, letting one through per this interval.
   std::chrono::milliseconds heartbeat_refresh{10000};
