@@ -2,6 +2,7 @@
 #include "flip/agent/esdf_cache.hpp"
 
 #include <fcntl.h>
+#include <malloc.h>
 #include <sys/file.h>
 #include <sys/mman.h>
 #include <sys/stat.h>
@@ -117,8 +118,14 @@ Result<CachedField> cachedObstacleField(const protocol::ObstacleMap& map,
   Result<CachedField> built = ownObstacleField(map);
   if (!built) return built;
   if (lock.get() >= 0 && writeCached(*built->field, file)) {
-    // Serve this process from the shared file too, so its pages are the host's one copy.
-    if (auto cached = readCached(file)) return CachedField{std::move(cached), true};
+    // Serve this process from the shared file too, so its pages are the host's one copy, and
+    // give the build's heap back: kept, it made the builder the run's largest agent (50.2 MiB
+    // against 42.3 at most for the others in a 240-agent run).
+    if (auto cached = readCached(file)) {
+      built->field.reset();
+      malloc_trim(0);
+      return CachedField{std::move(cached), true};
+    }
   }
   return built;
 }
