@@ -65,9 +65,8 @@ bool DiscoveryGates::allow(const Outgoing& datagram, uint32_t ipv4, uint32_t por
 
 void DiscoveryGates::sentTo(const std::vector<std::pair<uint32_t, uint32_t>>& destinations,
                             Clock::time_point now) {
-  if (!tracksData()) return;
+  if (!tracksData()) return;  // it implies the announcement gate
   std::lock_guard<std::mutex> lock(mutex_);
-  if (!announcements_) return;
   for (const auto& [ipv4, port] : destinations) {
     if (const std::optional<uint32_t> peer = peerOf(ipv4, port)) {
       announcements_->dataTo(*peer, now);
@@ -77,31 +76,27 @@ void DiscoveryGates::sentTo(const std::vector<std::pair<uint32_t, uint32_t>>& de
 
 namespace {
 
-// True when the datagram carries DATA or DATA_FRAG of a user-defined writer (entity kinds with
-// the two top bits clear; builtin ones are 0xc0 and up, vendor-specific 0x40 and up).
-bool carriesUserData(const uint8_t* data, uint32_t size) {
-  bool found = false;
-  forEachSubmessage(data, size, [&](const WireSubmessage& m) {
-    if (m.id != rtps_id::kData && m.id != rtps_id::kDataFrag) return true;
-    const uint8_t* writer = m.writerId();
-    found = writer != nullptr && (writer[3] & 0xc0) == 0;
-    return !found;
-  });
-  return found;
-}
+// What an arriving datagram says besides an announcement, in one pass over its submessages.
+struct ArrivalScan {
+  // DATA or DATA_FRAG of a user-defined writer (entity kinds with the two top bits clear;
+  // builtin ones are 0xc0 and up, vendor-specific 0x40 and up).
+  bool user_data = false;
+  bool addressed_to_own = false;  // an INFO_DST naming `own`
+};
 
-// True when the datagram carries an INFO_DST naming `prefix`.
-bool addressedTo(const uint8_t* data, uint32_t size, const protocol::GuidPrefix& prefix) {
-  bool found = false;
+ArrivalScan scanArrival(const uint8_t* data, uint32_t size, const protocol::GuidPrefix& own) {
+  ArrivalScan scan;
   forEachSubmessage(data, size, [&](const WireSubmessage& m) {
-    if (m.id == rtps_id::kInfoDestination && m.body_size >= prefix.size() &&
-        std::equal(prefix.begin(), prefix.end(), m.body)) {
-      found = true;
-      return false;
+    if (m.id == rtps_id::kInfoDestination) {
+      scan.addressed_to_own = scan.addressed_to_own || (m.body_size >= own.size() &&
+                                                        std::equal(own.begin(), own.end(), m.body));
+    } else if (m.id == rtps_id::kData || m.id == rtps_id::kDataFrag) {
+      const uint8_t* writer = m.writerId();
+      scan.user_data = scan.user_data || (writer != nullptr && (writer[3] & 0xc0) == 0);
     }
-    return true;
+    return !(scan.user_data && scan.addressed_to_own);
   });
-  return found;
+  return scan;
 }
 
 }  // namespace
@@ -114,24 +109,26 @@ void DiscoveryGates::setOwnPrefix(const protocol::GuidPrefix& prefix) {
 void DiscoveryGates::onArrival(const uint8_t* data, uint32_t size, uint32_t index,
                                uint32_t incarnation, Clock::time_point now) {
   const bool announcement = spdpAnnouncementHash(data, size).has_value();
-  if (!announcement && tracksData() && carriesUserData(data, size)) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (announcements_) announcements_->dataFrom(index, incarnation, now);
-  }
   protocol::GuidPrefix own;
   {
     std::lock_guard<std::mutex> lock(mutex_);
     own = params_.own_prefix;
   }
   const bool own_known = std::any_of(own.begin(), own.end(), [](uint8_t b) { return b != 0; });
-  if (!announcement && own_known && !addressedTo(data, size, own)) {
-    return;  // for someone else (a predecessor on our ports): says nothing of what it has of ours
-  }
+  const ArrivalScan scan = announcement ? ArrivalScan{} : scanArrival(data, size, own);
+  // Traffic for someone else (a predecessor on our ports) says nothing of what it has of ours.
+  const bool for_us = announcement || !own_known || scan.addressed_to_own;
   std::vector<std::pair<uint32_t, int64_t>> acks;
-  if (!announcement && heartbeats_) {
+  if (!announcement && for_us && heartbeats_) {
     acks = sedpAckNacks(data, size);
   }
   std::lock_guard<std::mutex> lock(mutex_);
+  if (scan.user_data && tracksData()) {
+    announcements_->dataFrom(index, incarnation, now);
+  }
+  if (!for_us) {
+    return;
+  }
   for (const auto& [writer, base] : acks) {
     heartbeats_->onAckNack(index, incarnation, writer, base);
   }

@@ -138,6 +138,12 @@ uint32_t mostSlotsOnOneHost(const ParticipantConfig& config) {
   return std::max(most, 1u);
 }
 
+// The unicast ports of the participant in `slot` of its host in `domain`.
+ParticipantPorts slotPorts(const frtps::PortParameters& p, uint32_t domain, uint32_t slot) {
+  const uint32_t base = p.portBase + p.domainIDGain * domain + p.participantIDGain * slot;
+  return {base + p.offsetd1, base + p.offsetd3};
+}
+
 // (IPv4 << 32 | port) of every participant of the run, its metatraffic and its user unicast
 // port -> its index: whom a datagram goes to (the gates count per peer).
 std::shared_ptr<const std::unordered_map<uint64_t, uint32_t>> runDestinations(
@@ -146,11 +152,9 @@ std::shared_ptr<const std::unordered_map<uint64_t, uint32_t>> runDestinations(
   auto table = std::make_shared<std::unordered_map<uint64_t, uint32_t>>();
   for (uint32_t i = 0; i < config.participant_count; ++i) {
     const uint32_t ipv4 = parseIpv4(hosts.addressOf(i)).value_or(0);
-    const uint32_t slot = hosts.slotOf(i);
-    const uint32_t meta_port = port.getUnicastPort(config.domain_id, slot);
-    const uint32_t user_port = meta_port - port.offsetd1 + port.offsetd3;
-    (*table)[detail::destinationKey(ipv4, meta_port)] = i;
-    (*table)[detail::destinationKey(ipv4, user_port)] = i;
+    const ParticipantPorts ports = slotPorts(port, config.domain_id, hosts.slotOf(i));
+    (*table)[detail::destinationKey(ipv4, ports.metatraffic)] = i;
+    (*table)[detail::destinationKey(ipv4, ports.user_data)] = i;
   }
   return table;
 }
@@ -506,11 +510,8 @@ const ParticipantConfig& Participant::config() const { return core_->config; }
 protocol::GuidPrefix Participant::guidPrefix() const { return core_->prefix; }
 
 ParticipantPorts Participant::portsOf(uint32_t index) const {
-  const frtps::PortParameters& p = core_->ports;
-  const uint32_t slot = hostLayoutOf(core_->config).slotOf(index);
-  const uint32_t base =
-      p.portBase + p.domainIDGain * core_->config.domain_id + p.participantIDGain * slot;
-  return {base + p.offsetd1, base + p.offsetd3};
+  return slotPorts(core_->ports, core_->config.domain_id,
+                   hostLayoutOf(core_->config).slotOf(index));
 }
 
 }  // namespace flip::transport
